@@ -1,0 +1,42 @@
+cmake_minimum_required(VERSION 3.25)
+project(swarm_dvf VERSION 0.1.0 LANGUAGES CXX)
+
+option(SWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(SWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# One interface target carries the warning flags (and sanitizers) for every target.
+add_library(swarm_warnings INTERFACE)
+add_library(swarm::warnings ALIAS swarm_warnings)
+target_compile_options(swarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                -Wno-sign-conversion)
+if(SWARM_SANITIZE)
+  target_compile_options(swarm_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(swarm_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Where the built-in maps and scenarios live; the CLI falls back to it when no path is given.
+set(SWARM_DATA_DIR "${PROJECT_SOURCE_DIR}" CACHE PATH "Folder holding maps/ and scenarios/")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(common)
+add_subdirectory(cli)
+
+if(SWARM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(SWARM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

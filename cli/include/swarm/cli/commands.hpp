@@ -1,0 +1,39 @@
+#pragma once
+/// The `swarm` command's subcommands. Each returns the process exit code: 0 success, 1 a failure
+/// while running (a file that cannot be written), 2 bad input (nothing was started).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "swarm/config/scenario.hpp"
+
+namespace swarm::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+/// Where maps/ and scenarios/ are found when a scenario is named rather than given by path.
+std::string dataDir();
+
+/// A scenario argument as a file: an existing path is used as is; otherwise a built-in name such
+/// as "circle" or "paper/p01" resolves to DATA/scenarios/NAME.textproto.
+std::string resolveScenarioPath(const std::string& scenario);
+
+struct SimOptions {
+    std::string scenario;
+    config::Overrides overrides;
+    std::optional<std::string> outDir;
+};
+int runSim(const SimOptions& options);
+
+struct BenchPaperOptions {
+    int reps = 30;
+    bool noise = false;
+    int threads = 0;  ///< 0: one per core
+    std::string resultsDir;  ///< default DATA/docs/results
+};
+int runBenchPaper(const BenchPaperOptions& options);
+
+}  // namespace swarm::cli

@@ -1,0 +1,59 @@
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "swarm/cli/commands.hpp"
+#include "swarm/sim/simulation.hpp"
+
+namespace swarm::cli {
+
+std::string dataDir() {
+    if (const char* env = std::getenv("SWARM_DATA_DIR"); env != nullptr && *env != '\0') {
+        return env;
+    }
+    return SWARM_DEFAULT_DATA_DIR;
+}
+
+std::string resolveScenarioPath(const std::string& scenario) {
+    if (std::filesystem::exists(scenario)) {
+        return scenario;
+    }
+    const std::filesystem::path builtIn =
+        std::filesystem::path(dataDir()) / "scenarios" / (scenario + ".textproto");
+    return std::filesystem::exists(builtIn) ? builtIn.string() : scenario;
+}
+
+int runSim(const SimOptions& options) {
+    const std::string path = resolveScenarioPath(options.scenario);
+    core::Result<config::ScenarioSpec> spec = config::loadScenario(path, options.overrides);
+    if (!spec) {
+        std::cerr << spec.error() << "\n";
+        return kExitBadInput;
+    }
+    const config::ScenarioSpec& s = spec.value();
+    std::printf("swarm sim: %s: %d robots on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(), s.agents,
+                s.mapPath.c_str(), s.map.width(), s.map.height(), s.map.insideCount(),
+                static_cast<unsigned long long>(s.seed));
+    const record::RunRecord run = sim::runScenario(s, options.outDir.has_value());
+    const record::RunSummary& r = run.summary;
+    if (r.convergenceTick) {
+        std::printf("  converged at tick %d (%.1f s at %.0f ms per tick)\n", *r.convergenceTick,
+                    *r.convergenceTick * r.tickMs / 1000.0, r.tickMs);
+    } else {
+        std::printf("  not converged after %d ticks (the tick limit)\n", r.ticks);
+    }
+    std::printf("  coverage %.2f %% (r_cov %.3g cells)  entropy %.3f (%.3f of ln n)  "
+                "nearest-neighbour %.2f cells (cv %.2f)  distance %.1f cells\n",
+                100.0 * r.final.coverageRate, r.rCovCells, r.final.entropy, r.final.entropyNormalized,
+                r.final.nearestNeighbourMean, r.final.nearestNeighbourCv, r.totalDistance);
+    if (options.outDir) {
+        if (auto written = record::writeRunDirectory(run, *options.outDir); !written) {
+            std::cerr << written.error() << "\n";
+            return kExitFailure;
+        }
+        std::printf("  wrote %s/{summary.json,final_positions.csv,metrics.csv}\n", options.outDir->c_str());
+    }
+    return kExitOk;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,278 @@
+#include "swarm/config/scenario.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "scenario.pb.h"
+#include "swarm/core/pgm.hpp"
+
+namespace swarm::config {
+namespace {
+
+namespace pb = google::protobuf;
+
+class CollectErrors : public pb::io::ErrorCollector {
+public:
+    explicit CollectErrors(const std::string& path) : path_(path) {}
+    void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+        add(line, column, message);
+    }
+    void AddWarning(int line, pb::io::ColumnNumber column, const std::string& message) override {
+        add(line, column, "warning: " + message);
+    }
+    const std::string& text() const { return text_; }
+
+private:
+    void add(int line, pb::io::ColumnNumber column, const std::string& message) {
+        // Protobuf counts from 0; editors count from 1.
+        text_ += path_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message + "\n";
+    }
+    std::string path_;
+    std::string text_;
+};
+
+/// Checks values and writes "FILE:LINE:COLUMN: field = value is not allowed: rule" for each bad one,
+/// pointing at the field in the file (or at the file when the field is missing).
+class Checker {
+public:
+    explicit Checker(std::string path) : path_(std::move(path)) {}
+
+    /// `tree` and `message` locate `field` (a field name of `message`) in the file.
+    void check(bool ok, const pb::TextFormat::ParseInfoTree* tree, const pb::Message& message,
+               const std::string& field, const std::string& shownName, const std::string& value,
+               const std::string& rule) {
+        if (ok) {
+            return;
+        }
+        errors_ += where(tree, message, field) + ": " + shownName + " = " + value + " is not allowed: " + rule + "\n";
+    }
+    void fail(const std::string& text) { errors_ += path_ + ": " + text + "\n"; }
+    bool ok() const { return errors_.empty(); }
+    std::string errors() const { return errors_.substr(0, errors_.empty() ? 0 : errors_.size() - 1); }
+
+private:
+    std::string where(const pb::TextFormat::ParseInfoTree* tree, const pb::Message& message,
+                      const std::string& field) const {
+        const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
+        if (tree != nullptr && descriptor != nullptr) {
+            const pb::TextFormat::ParseLocation location =
+                tree->GetLocation(descriptor, descriptor->is_repeated() ? 0 : -1);
+            if (location.line >= 0) {
+                return path_ + ":" + std::to_string(location.line + 1) + ":" + std::to_string(location.column + 1);
+            }
+        }
+        return path_;
+    }
+    std::string path_;
+    std::string errors_;
+};
+
+std::string show(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+}
+
+const pb::TextFormat::ParseInfoTree* nested(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& message,
+                                            const std::string& field, int index = -1) {
+    const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
+    return descriptor != nullptr ? const_cast<pb::TextFormat::ParseInfoTree&>(tree).GetTreeForNested(descriptor, index)
+                                 : nullptr;
+}
+
+core::Vec2 toVec(const proto::Point& p) { return {p.x(), p.y()}; }
+
+void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check, core::DvfParams& out) {
+    check.check(in.speed() > 0 && in.speed() <= 10, tree, in, "speed", "dvf.speed", show(in.speed()),
+                "the speed V must be in (0, 10] cells per tick");
+    check.check(in.d_max() > 0 && in.d_max() <= 1000, tree, in, "d_max", "dvf.d_max", show(in.d_max()),
+                "the perception range must be in (0, 1000] cells");
+    check.check(in.a() > 0 && in.a() < 1, tree, in, "a", "dvf.a", show(in.a()),
+                "the force constant a must be in (0, 1) (Eq. 8)");
+    check.check(in.d_alpha_step() >= 0, tree, in, "d_alpha_step", "dvf.d_alpha_step", show(in.d_alpha_step()),
+                "the d_alpha growth step must be >= 0 cells per tick");
+    check.check(in.epsilon() > 0, tree, in, "epsilon", "dvf.epsilon", show(in.epsilon()),
+                "the convergence threshold must be > 0 cells");
+    check.check(in.history_moves() >= 1 && in.history_moves() <= 10000, tree, in, "history_moves",
+                "dvf.history_moves", std::to_string(in.history_moves()), "q must be in 1..10000 moves");
+    check.check(in.lambda() > 1, tree, in, "lambda", "dvf.lambda", show(in.lambda()),
+                "the density constant lambda must be > 1 (Eq. 12)");
+    check.check(in.t1() >= 1, tree, in, "t1", "dvf.t1", show(in.t1()), "the first density T1 must be >= 1");
+    out.speedCellsPerTick = in.speed();
+    out.perceptionCells = in.d_max();
+    out.forceBase = in.a();
+    out.dAlphaStepCells = in.d_alpha_step();
+    out.epsilonCells = in.epsilon();
+    out.historyMoves = static_cast<int>(in.history_moves());
+    out.densityLambda = in.lambda();
+    out.firstDensity = in.t1();
+    out.holdWhenConverged = in.hold_when_converged();
+}
+
+void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check, double tickMs,
+               core::NoiseParams& out) {
+    check.check(in.range_noise_factor() >= 0 && in.range_noise_factor() <= 1, tree, in, "range_noise_factor",
+                "noise.range_noise_factor", show(in.range_noise_factor()),
+                "the range noise factor a (sigma = a * d_max) must be in [0, 1]");
+    check.check(in.drop_probability() >= 0 && in.drop_probability() <= 1, tree, in, "drop_probability",
+                "noise.drop_probability", show(in.drop_probability()), "a probability must be in [0, 1]");
+    check.check(in.actuator_delay_ms() >= 0 && in.actuator_delay_ms() <= 60000, tree, in, "actuator_delay_ms",
+                "noise.actuator_delay_ms", show(in.actuator_delay_ms()),
+                "the actuator delay must be in [0, 60000] ms");
+    out.rangeNoiseFactor = in.range_noise_factor();
+    out.dropProbability = in.drop_probability();
+    out.staleTicks = static_cast<int>(in.stale_ticks());
+    out.actuatorDelayTicks = in.actuator_delay_ms() / tickMs;
+}
+
+void readDynamics(const proto::Dynamics& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
+                  Dynamics& out) {
+    check.check(in.every_ticks() >= 1, tree, in, "every_ticks", "dynamics.every_ticks",
+                std::to_string(in.every_ticks()), "events must be at least 1 tick apart");
+    check.check(in.grow_probability() >= 0 && in.grow_probability() <= 1, tree, in, "grow_probability",
+                "dynamics.grow_probability", show(in.grow_probability()), "a probability must be in [0, 1]");
+    check.check(in.shrink_probability() >= 0 && in.shrink_probability() <= 1, tree, in, "shrink_probability",
+                "dynamics.shrink_probability", show(in.shrink_probability()), "a probability must be in [0, 1]");
+    out.events = static_cast<int>(in.events());
+    out.firstTick = static_cast<int>(in.first_tick());
+    out.everyTicks = static_cast<int>(std::max(1u, in.every_ticks()));
+    out.stepsPerEvent = static_cast<int>(in.steps_per_event());
+    out.growProbability = in.grow_probability();
+    out.shrinkProbability = in.shrink_probability();
+}
+
+}  // namespace
+
+int ScenarioSpec::lastScheduledChangeTick() const {
+    int last = dynamics.lastEventTick();
+    for (const Failure& f : failures) {
+        last = std::max(last, f.tick);
+    }
+    return last;
+}
+
+core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
+                                         const Overrides& overrides) {
+    proto::Scenario scenario;
+    pb::TextFormat::Parser parser;
+    CollectErrors syntaxErrors(path);
+    pb::TextFormat::ParseInfoTree tree;
+    parser.RecordErrorsTo(&syntaxErrors);
+    parser.WriteLocationsTo(&tree);
+    if (!parser.ParseFromString(text, &scenario)) {
+        std::string message = syntaxErrors.text();
+        if (!message.empty() && message.back() == '\n') {
+            message.pop_back();
+        }
+        return core::Error{message.empty() ? path + ": not a valid scenario" : message};
+    }
+
+    Checker check(path);
+    ScenarioSpec spec;
+    spec.sourcePath = path;
+    spec.name = scenario.has_name() ? scenario.name() : std::filesystem::path(path).stem().string();
+    spec.description = scenario.description();
+    spec.tickMs = scenario.tick_ms();
+    check.check(spec.tickMs > 0 && spec.tickMs <= 60000, &tree, scenario, "tick_ms", "tick_ms", show(spec.tickMs),
+                "a tick must last (0, 60000] ms");
+
+    const std::uint32_t agents = overrides.agents ? static_cast<std::uint32_t>(std::max(0, *overrides.agents))
+                                                  : scenario.agents();
+    if (!scenario.has_agents() && !overrides.agents) {
+        check.fail("agents is missing: set `agents: N` with N in 1..100000");
+    } else {
+        check.check(agents >= 1 && agents <= 100000, overrides.agents ? nullptr : &tree, scenario, "agents", "agents",
+                    std::to_string(agents), "the number of agents must be in 1..100000");
+    }
+    spec.agents = static_cast<int>(agents);
+
+    spec.seed = overrides.seed.value_or(scenario.seed());
+    spec.maxTicks = overrides.maxTicks.value_or(static_cast<int>(scenario.max_ticks()));
+    check.check(spec.maxTicks >= 1 && spec.maxTicks <= 10'000'000, overrides.maxTicks ? nullptr : &tree, scenario,
+                "max_ticks", "max_ticks", std::to_string(spec.maxTicks), "the tick limit must be in 1..10000000");
+    spec.rCovCells = overrides.rCovCells.value_or(scenario.r_cov());
+    check.check(spec.rCovCells > 0 && spec.rCovCells <= 1000, overrides.rCovCells ? nullptr : &tree, scenario,
+                "r_cov", "r_cov", show(spec.rCovCells), "the coverage radius must be in (0, 1000] cells");
+    spec.stopAtConvergence = scenario.stop_at_convergence();
+
+    readDvf(scenario.dvf(), nested(tree, scenario, "dvf"), check, spec.dvf);
+    readNoise(scenario.noise(), nested(tree, scenario, "noise"), check, spec.tickMs, spec.noise);
+    readDynamics(scenario.dynamics(), nested(tree, scenario, "dynamics"), check, spec.dynamics);
+
+    const proto::Placement& placement = scenario.placement();
+    const auto* placementTree = nested(tree, scenario, "placement");
+    spec.placement.kind = placement.kind() == proto::Placement::CONCENTRATED ? Placement::Kind::Concentrated
+                          : placement.kind() == proto::Placement::EXPLICIT   ? Placement::Kind::Explicit
+                                                                             : Placement::Kind::Random;
+    spec.placement.radiusCells = placement.radius();
+    check.check(placement.radius() > 0, placementTree, placement, "radius", "placement.radius",
+                show(placement.radius()), "the concentration radius must be > 0 cells");
+    if (placement.has_centre()) {
+        spec.placement.centre = toVec(placement.centre());
+    }
+    for (const proto::Point& p : placement.position()) {
+        spec.placement.positions.push_back(toVec(p));
+    }
+    if (spec.placement.kind == Placement::Kind::Explicit) {
+        check.check(static_cast<int>(spec.placement.positions.size()) == spec.agents, placementTree, placement,
+                    "position", "the number of placement.position entries",
+                    std::to_string(spec.placement.positions.size()),
+                    "EXPLICIT placement needs exactly one position per agent (" + std::to_string(spec.agents) + ")");
+    }
+
+    for (int i = 0; i < scenario.failure_size(); ++i) {
+        const proto::Failure& f = scenario.failure(i);
+        const auto* failureTree = nested(tree, scenario, "failure", i);
+        check.check(f.has_tick(), failureTree, f, "tick", "failure.tick", "(missing)",
+                    "each failure needs the tick at which it happens");
+        check.check((f.count() > 0) != (f.agent_id_size() > 0), failureTree, f, "count", "failure.count",
+                    std::to_string(f.count()), "give either count >= 1 or a list of agent_id, not both");
+        Failure failure{static_cast<int>(f.tick()), static_cast<int>(f.count()), {}};
+        for (const std::uint32_t id : f.agent_id()) {
+            check.check(id < agents, failureTree, f, "agent_id", "failure.agent_id", std::to_string(id),
+                        "agent ids are 0.." + std::to_string(agents > 0 ? agents - 1 : 0));
+            failure.ids.push_back(id);
+        }
+        spec.failures.push_back(std::move(failure));
+    }
+
+    // The map: an override is relative to the working directory, the scenario's own is relative to it.
+    if (overrides.mapPath) {
+        spec.mapPath = *overrides.mapPath;
+    } else if (scenario.has_map()) {
+        const std::filesystem::path mapPath(scenario.map());
+        spec.mapPath = mapPath.is_absolute() ? mapPath.string()
+                                             : (std::filesystem::path(path).parent_path() / mapPath).string();
+    } else {
+        check.fail("map is missing: set `map: \"FILE.pgm\"` (a path relative to the scenario file)");
+    }
+    if (!spec.mapPath.empty()) {
+        core::Result<core::AreaGrid> map = core::loadPgm(spec.mapPath);
+        if (map) {
+            spec.map = std::move(map).value();
+        } else {
+            check.fail("map: " + map.error());
+        }
+    }
+    if (!check.ok()) {
+        return core::Error{check.errors()};
+    }
+    return spec;
+}
+
+core::Result<ScenarioSpec> loadScenario(const std::string& path, const Overrides& overrides) {
+    std::ifstream in(path);
+    if (!in) {
+        return core::Error{path + ": cannot open the scenario file"};
+    }
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return parseScenario(text, path, overrides);
+}
+
+}  // namespace swarm::config

@@ -1,0 +1,56 @@
+#pragma once
+/// A uniform-grid spatial hash over robot positions: a radius query costs O(robots nearby), not O(n).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "swarm/core/area_grid.hpp"
+
+namespace swarm::core {
+
+class SpatialIndex {
+public:
+    /// Buckets of `bucketSize` cells covering [0, width) x [0, height); positions beyond the edge fall
+    /// into the nearest edge bucket, so they are still found.
+    SpatialIndex(double width, double height, double bucketSize);
+
+    /// Re-buckets all positions (index i of the span is item i). O(n + buckets).
+    void rebuild(std::span<const Vec2> positions);
+
+    /// Calls visit(i) for every item within `radius` of `centre` (distance <= radius).
+    template <typename Visit>
+    void forEachWithin(const Vec2& centre, double radius, Visit&& visit) const {
+        const double rSq = radius * radius;
+        const int x0 = bucketX(centre.x() - radius);
+        const int x1 = bucketX(centre.x() + radius);
+        const int y0 = bucketY(centre.y() - radius);
+        const int y1 = bucketY(centre.y() + radius);
+        for (int by = y0; by <= y1; ++by) {
+            for (int bx = x0; bx <= x1; ++bx) {
+                const int b = by * cols_ + bx;
+                for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+                    const std::uint32_t i = items_[k];
+                    if ((positions_[i] - centre).squaredNorm() <= rSq) {
+                        visit(i);
+                    }
+                }
+            }
+        }
+    }
+
+private:
+    int bucketX(double x) const;
+    int bucketY(double y) const;
+
+    double inverseBucket_;
+    int cols_;
+    int rows_;
+    std::span<const Vec2> positions_;
+    std::vector<std::uint32_t> start_;
+    std::vector<std::uint32_t> items_;
+    std::vector<std::uint32_t> bucketOf_;
+    std::vector<std::uint32_t> cursor_;
+};
+
+}  // namespace swarm::core

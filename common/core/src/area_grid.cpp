@@ -1,0 +1,74 @@
+#include "swarm/core/area_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace swarm::core {
+
+AreaGrid::AreaGrid(int width, int height, Level fill)
+    : width_(width),
+      height_(height),
+      insideCount_(fill > 0 ? width * height : 0),
+      levels_(static_cast<std::size_t>(width) * height, fill) {}
+
+void AreaGrid::setLevel(Cell cell, Level level) {
+    Level& current = levels_[index(cell)];
+    insideCount_ += (level > 0 ? 1 : 0) - (current > 0 ? 1 : 0);
+    current = level;
+}
+
+AreaGrid::Level AreaGrid::maxLevel() const {
+    return levels_.empty() ? Level{0} : *std::max_element(levels_.begin(), levels_.end());
+}
+
+std::vector<Cell> AreaGrid::insideCells() const {
+    std::vector<Cell> cells;
+    cells.reserve(insideCount_);
+    for (int r = 0; r < height_; ++r) {
+        for (int c = 0; c < width_; ++c) {
+            if (levels_[index({r, c})] > 0) {
+                cells.push_back({r, c});
+            }
+        }
+    }
+    return cells;
+}
+
+std::optional<Cell> AreaGrid::nearestInside(const Vec2& pos) const {
+    if (insideCount_ == 0) {
+        return std::nullopt;
+    }
+    // Search square rings of growing radius around the position's cell. A cell on ring k is at least
+    // k - 1 cells (centre to centre, minus the position's offset) away, so once the best distance found
+    // is below that bound no farther ring can hold a nearer cell.
+    const Cell origin = cellAt(pos);
+    std::optional<Cell> best;
+    double bestSq = std::numeric_limits<double>::infinity();
+    const int maxRing = std::max(width_, height_) + std::abs(origin.row) + std::abs(origin.col) + 1;
+    for (int ring = 0; ring <= maxRing; ++ring) {
+        const double bound = std::max(0.0, ring - 1.0);
+        if (best && bound * bound > bestSq) {
+            break;
+        }
+        for (int dr = -ring; dr <= ring; ++dr) {
+            const bool edgeRow = (dr == -ring || dr == ring);
+            for (int dc = -ring; dc <= ring; dc += (edgeRow ? 1 : 2 * ring)) {
+                const Cell cell{origin.row + dr, origin.col + dc};
+                if (inside(cell)) {
+                    const double dSq = (centre(cell) - pos).squaredNorm();
+                    if (dSq < bestSq) {
+                        bestSq = dSq;
+                        best = cell;
+                    }
+                }
+                if (ring == 0) {
+                    break;
+                }
+            }
+        }
+    }
+    return best;
+}
+
+}  // namespace swarm::core

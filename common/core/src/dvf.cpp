@@ -1,0 +1,176 @@
+#include "swarm/core/dvf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace swarm::core {
+
+ForceLaw::ForceLaw(const DvfParams& params)
+    : inverseLogBase_(1.0 / std::log(params.forceBase)), scale_(256) {
+    for (int level = 1; level < 256; ++level) {
+        const double density = params.firstDensity + (level - 1);  // T_k = T_1 + k − 1
+        scale_[level] = std::pow(1.0 / params.densityLambda, density - 1.0);
+    }
+    scale_[0] = scale_[1];
+}
+
+double ForceLaw::magnitude(double distance, double dAlpha) const {
+    if (distance >= dAlpha) {
+        return 0.0;
+    }
+    return std::log(distance / dAlpha) * inverseLogBase_;  // log_a(d/d_α)
+}
+
+ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
+                         const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
+                         const DvfParams& params, Rng& rng) {
+    ForceResult result;
+    const double dMax = params.perceptionCells;
+
+    // Eq. 7: d_α is the mean distance to the robots perceived within d_max.
+    double distanceSum = 0.0;
+    for (const Perceived& n : neighbours) {
+        const double d = (n.pos - self).norm();
+        if (d <= dMax) {
+            distanceSum += d;
+            ++result.neighbours;
+        }
+    }
+    result.dAlpha = result.neighbours > 0 ? distanceSum / result.neighbours
+                                          : std::min(dMax, previousDAlpha + params.dAlphaStepCells);
+
+    // Eq. 8: only robots closer than d_α repel, with the log_a law, pointing from them to us.
+    for (const Perceived& n : neighbours) {
+        const Vec2 away = self - n.pos;
+        const double d = away.norm();
+        if (d >= result.dAlpha) {
+            continue;
+        }
+        ++result.repellers;
+        Vec2 direction;
+        double magnitude;
+        if (d > 1e-9) {
+            direction = away / d;
+            magnitude = law.magnitude(d, result.dAlpha);
+        } else {
+            // Two robots on one point: the law is infinite and the direction undefined; push a
+            // random way with the force of a robot at a hundredth of d_α.
+            const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+            direction = Vec2(std::cos(angle), std::sin(angle));
+            magnitude = law.magnitude(0.01 * result.dAlpha, result.dAlpha);
+        }
+        result.force += law.densityScale(grid.levelAt(n.pos)) * magnitude * direction;  // Eq. 12
+    }
+
+    // Eq. 9: the nearest boundary point within d_α pushes us only if we are the robot nearest to it.
+    if (const auto hit = boundary.nearest(self); hit && hit->distance < result.dAlpha) {
+        bool nearestRobot = true;
+        for (const Perceived& n : neighbours) {
+            if ((n.pos - hit->point).norm() < hit->distance) {
+                nearestRobot = false;
+                break;
+            }
+        }
+        if (nearestRobot && hit->distance > 1e-9) {
+            result.boundaryActs = true;
+            result.boundaryPoint = hit->point;
+            const Vec2 direction = (self - hit->point) / hit->distance;
+            result.force += law.densityScale(grid.levelAt(self)) * law.magnitude(hit->distance, result.dAlpha) *
+                            direction;
+        }
+    }
+    return result;  // Eq. 10: F = Σ f_i + f_p
+}
+
+Vec2 commandedHeading(const Vec2& self, const ForceResult& force, const AreaGrid& grid) {
+    if (!grid.insideAt(self)) {
+        if (const auto target = grid.nearestInside(self)) {
+            const Vec2 toward = AreaGrid::centre(*target) - self;
+            const double d = toward.norm();
+            return d > 1e-12 ? Vec2(toward / d) : Vec2::Zero();
+        }
+        return Vec2::Zero();
+    }
+    const double magnitude = force.force.norm();
+    return magnitude > 1e-12 ? Vec2(force.force / magnitude) : Vec2::Zero();
+}
+
+void MoveHistory::push(const Vec2& move) {
+    if (moves_.empty()) {
+        return;
+    }
+    sum_ += move - moves_[next_];
+    moves_[next_] = move;
+    next_ = (next_ + 1) % moves_.size();
+    count_ = std::min(count_ + 1, moves_.size());
+}
+
+void MoveHistory::clear() {
+    std::fill(moves_.begin(), moves_.end(), Vec2::Zero());
+    next_ = 0;
+    count_ = 0;
+    sum_ = Vec2::Zero();
+}
+
+namespace {
+
+bool allStillPerceived(const std::vector<std::uint32_t>& sortedIds, std::span<const Perceived> neighbours,
+                       const Vec2& self, const DvfParams& params) {
+    std::size_t found = 0;
+    for (const Perceived& n : neighbours) {
+        if ((n.pos - self).norm() <= params.perceptionCells &&
+            std::binary_search(sortedIds.begin(), sortedIds.end(), n.id)) {
+            ++found;
+        }
+    }
+    return found == sortedIds.size();
+}
+
+}  // namespace
+
+DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
+    : id_(id), position_(start), params_(params), dAlpha_(params.perceptionCells), history_(params.historyMoves) {}
+
+Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid, const BoundaryField& boundary,
+                      const ForceLaw& law, bool areaChangedNearby, Rng& rng) {
+    lastForce_ = computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng);
+    dAlpha_ = lastForce_.dAlpha;
+    repellerIds_.clear();
+    for (const Perceived& n : neighbours) {
+        if ((n.pos - position_).norm() < dAlpha_) {
+            repellerIds_.push_back(n.id);
+        }
+    }
+    std::sort(repellerIds_.begin(), repellerIds_.end());
+    if (converged_ && params_.holdWhenConverged) {
+        // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
+        // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).
+        // Neighbours that merely come and go at the edge of d_max must not release it, or robots
+        // oscillating there would wake each other for ever.
+        const bool released = areaChangedNearby || !grid.insideAt(position_) ||
+                              !allStillPerceived(repellersAtConvergence_, neighbours, position_, params_);
+        if (!released) {
+            return Vec2::Zero();
+        }
+        converged_ = false;
+        history_.clear();
+    }
+    return commandedHeading(position_, lastForce_, grid);
+}
+
+void DvfRobot::move(const Vec2& displacement) {
+    position_ += displacement;
+    distance_ += displacement.norm();
+    if (converged_ && params_.holdWhenConverged) {
+        return;
+    }
+    history_.push(displacement);
+    const bool nowConverged = history_.converged(params_.epsilonCells);
+    if (nowConverged && !converged_) {
+        repellersAtConvergence_ = repellerIds_;
+    }
+    converged_ = nowConverged;
+}
+
+}  // namespace swarm::core

@@ -1,0 +1,6 @@
+# Run records: summary.json, final_positions.csv, metrics.csv.
+add_library(swarm_record src/run_record.cpp)
+add_library(swarm::record ALIAS swarm_record)
+target_include_directories(swarm_record PUBLIC include)
+target_compile_features(swarm_record PUBLIC cxx_std_20)
+target_link_libraries(swarm_record PUBLIC swarm::core PRIVATE swarm::warnings)

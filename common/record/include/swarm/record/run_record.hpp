@@ -1,0 +1,60 @@
+#pragma once
+/// What one run leaves behind, whoever ran it (the simulator now, the monitor of a distributed run
+/// later): a summary, the final positions and a per-tick time series, written as a run directory.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/core/metrics.hpp"
+#include "swarm/core/result.hpp"
+
+namespace swarm::record {
+
+struct TickSample {
+    int tick = 0;
+    core::PlacementMetrics placement;
+    double totalDistance = 0.0;  ///< cells moved by all robots so far
+    int converged = 0;           ///< robots in the converged state
+    int alive = 0;
+    int areaVersion = 0;         ///< how many times the area changed so far
+};
+
+struct RobotPosition {
+    std::uint32_t id = 0;
+    core::Vec2 pos = core::Vec2::Zero();
+};
+
+struct RunSummary {
+    std::string scenario;
+    std::string mode;  ///< "sim" for swarm sim
+    std::uint64_t seed = 0;
+    int agents = 0;    ///< robots at the start
+    int alive = 0;     ///< robots at the end
+    double rCovCells = 0.0;
+    double tickMs = 0.0;
+    int ticks = 0;     ///< ticks run
+    std::optional<int> convergenceTick;
+    double totalDistance = 0.0;
+    core::PlacementMetrics final;  ///< measured on the final positions
+};
+
+struct RunRecord {
+    RunSummary summary;
+    std::vector<RobotPosition> finalPositions;
+    std::vector<TickSample> series;  ///< empty when the run did not record one
+};
+
+/// Writes DIR/summary.json, DIR/final_positions.csv (id,x,y) and DIR/metrics.csv (one row per tick),
+/// creating DIR. Fails with a message naming the file that could not be written.
+core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir);
+
+/// The summary as a JSON object (the content of summary.json).
+std::string summaryJson(const RunSummary& summary);
+
+/// The header of metrics.csv, and one row of it.
+std::string metricsCsvHeader();
+std::string metricsCsvRow(const TickSample& sample);
+
+}  // namespace swarm::record

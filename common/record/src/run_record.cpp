@@ -1,0 +1,130 @@
+#include "swarm/record/run_record.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace swarm::record {
+namespace {
+
+/// Shortest text that reads back as the same double; JSON has no NaN or infinity, so those are null.
+std::string number(double v) {
+    if (!std::isfinite(v)) {
+        return "null";
+    }
+    char buffer[32];
+    double back = 0;
+    for (int precision = 6; precision <= 17; ++precision) {
+        std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
+        std::sscanf(buffer, "%lf", &back);
+        if (back == v) {
+            break;
+        }
+    }
+    return buffer;
+}
+
+std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (const char c : s) {
+        switch (c) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\n': out += "\\n"; break;
+            case '\t': out += "\\t"; break;
+            default:
+                if (static_cast<unsigned char>(c) < 0x20) {
+                    char buffer[8];
+                    std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+                    out += buffer;
+                } else {
+                    out += c;
+                }
+        }
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+std::string summaryJson(const RunSummary& s) {
+    const core::PlacementMetrics& m = s.final;
+    std::ostringstream out;
+    out << "{\n"
+        << "  \"scenario\": " << quoted(s.scenario) << ",\n"
+        << "  \"mode\": " << quoted(s.mode) << ",\n"
+        << "  \"seed\": " << s.seed << ",\n"
+        << "  \"agents\": " << s.agents << ",\n"
+        << "  \"alive\": " << s.alive << ",\n"
+        << "  \"r_cov\": " << number(s.rCovCells) << ",\n"
+        << "  \"tick_ms\": " << number(s.tickMs) << ",\n"
+        << "  \"ticks\": " << s.ticks << ",\n"
+        << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null") << ",\n"
+        << "  \"coverage_rate\": " << number(m.coverageRate) << ",\n"
+        << "  \"covered_cells\": " << m.coveredCells << ",\n"
+        << "  \"area_cells\": " << m.areaCells << ",\n"
+        << "  \"entropy\": " << number(m.entropy) << ",\n"
+        << "  \"entropy_normalized\": " << number(m.entropyNormalized) << ",\n"
+        << "  \"nn_distance_mean\": " << number(m.nearestNeighbourMean) << ",\n"
+        << "  \"nn_distance_cv\": " << number(m.nearestNeighbourCv) << ",\n"
+        << "  \"total_distance\": " << number(s.totalDistance) << ",\n"
+        << "  \"robots_per_level\": [";
+    for (std::size_t k = 0; k < m.robotsPerLevel.size(); ++k) {
+        out << (k ? ", " : "") << m.robotsPerLevel[k];
+    }
+    out << "]\n}\n";
+    return out.str();
+}
+
+std::string metricsCsvHeader() {
+    return "tick,coverage_rate,entropy,entropy_normalized,nn_distance_mean,nn_distance_cv,total_distance,"
+           "converged,alive,area_cells,area_version";
+}
+
+std::string metricsCsvRow(const TickSample& t) {
+    const core::PlacementMetrics& m = t.placement;
+    std::ostringstream out;
+    out << t.tick << ',' << number(m.coverageRate) << ',' << number(m.entropy) << ',' << number(m.entropyNormalized)
+        << ',' << number(m.nearestNeighbourMean) << ',' << number(m.nearestNeighbourCv) << ','
+        << number(t.totalDistance) << ',' << t.converged << ',' << t.alive << ',' << m.areaCells << ','
+        << t.areaVersion;
+    return out.str();
+}
+
+core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
+    }
+    const auto write = [&](const std::string& name, const std::string& content) -> core::Result<bool> {
+        const std::string path = (std::filesystem::path(dir) / name).string();
+        std::ofstream out(path);
+        out << content;
+        if (!out) {
+            return core::Error{path + ": write failed"};
+        }
+        return true;
+    };
+    if (auto r = write("summary.json", summaryJson(record.summary)); !r) {
+        return r;
+    }
+    std::ostringstream positions;
+    positions << "id,x,y\n";
+    for (const RobotPosition& p : record.finalPositions) {
+        positions << p.id << ',' << number(p.pos.x()) << ',' << number(p.pos.y()) << '\n';
+    }
+    if (auto r = write("final_positions.csv", positions.str()); !r) {
+        return r;
+    }
+    std::ostringstream series;
+    series << metricsCsvHeader() << '\n';
+    for (const TickSample& t : record.series) {
+        series << metricsCsvRow(t) << '\n';
+    }
+    return write("metrics.csv", series.str());
+}
+
+}  // namespace swarm::record

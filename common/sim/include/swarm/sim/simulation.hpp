@@ -1,0 +1,86 @@
+#pragma once
+/// The single-process, deterministic simulator: every robot runs the core's DvfRobot, perceiving the
+/// others through the same observation model (range noise, lost and stale observations, actuator
+/// delay) that the agent processes apply to real beacons. Same scenario and seed, same result, bit
+/// for bit.
+
+#include <optional>
+#include <vector>
+
+#include "swarm/config/scenario.hpp"
+#include "swarm/core/boundary.hpp"
+#include "swarm/core/dvf.hpp"
+#include "swarm/core/metrics.hpp"
+#include "swarm/core/noise.hpp"
+#include "swarm/core/rng.hpp"
+#include "swarm/core/spatial_index.hpp"
+#include "swarm/record/run_record.hpp"
+
+namespace swarm::sim {
+
+/// The random stream of the world (placement, spreading, failures); robots use their ids as streams.
+inline constexpr std::uint64_t kWorldStream = 1ULL << 40;
+
+/// Initial positions for a scenario's placement (Table 2's Random, Concentrate, or an explicit list).
+std::vector<core::Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& worldRng);
+
+class Simulation {
+public:
+    explicit Simulation(const config::ScenarioSpec& spec);
+
+    /// Advances one tick; false once the run is over (converged with stop_at_convergence, tick
+    /// limit reached, or no robot left).
+    bool step();
+    bool finished() const { return finished_; }
+    int tick() const { return tick_; }
+    /// The tick since which every alive robot has been converged, counted only after the last
+    /// scheduled change of the world; nothing while the swarm is not converged.
+    std::optional<int> convergenceTick() const { return convergenceTick_; }
+
+    const core::AreaGrid& area() const { return area_; }
+    int areaVersion() const { return areaVersion_; }
+    const std::vector<core::DvfRobot>& robots() const { return robots_; }
+    bool alive(std::size_t i) const { return alive_[i]; }
+    std::vector<core::Vec2> alivePositions() const;
+    int aliveCount() const;
+    int convergedCount() const;
+    double totalDistance() const;
+
+    /// The metrics of the current placement.
+    core::PlacementMetrics measure() const;
+    record::TickSample sample() const;
+
+private:
+    struct Heard {
+        std::uint32_t id;
+        core::Vec2 pos;
+        int tick;
+    };
+
+    void applyScheduledChanges(int now);
+    void observe(std::size_t i, int now, std::vector<core::Perceived>& out);
+
+    config::ScenarioSpec spec_;
+    core::ForceLaw law_;
+    core::AreaGrid area_;
+    core::BoundaryField boundary_;
+    int areaVersion_ = 0;
+    core::Rng worldRng_;
+    std::vector<core::DvfRobot> robots_;
+    std::vector<core::Rng> robotRngs_;
+    std::vector<core::ActuatorDelay> actuators_;
+    std::vector<bool> alive_;
+    std::vector<bool> areaChangedNearby_;
+    std::vector<std::vector<Heard>> heard_;  // per robot, sorted by id; only with observation loss
+    std::vector<core::Vec2> positions_;      // scratch: positions at the start of the tick
+    std::vector<core::Vec2> headings_;       // scratch: this tick's commands
+    core::SpatialIndex index_;
+    int tick_ = 0;
+    bool finished_ = false;
+    std::optional<int> convergenceTick_;
+};
+
+/// Runs a scenario to its end. With `recordSeries`, samples the metrics after every tick.
+record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries);
+
+}  // namespace swarm::sim

@@ -1,0 +1,278 @@
+#include "swarm/sim/simulation.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+#include "swarm/core/dynamics.hpp"
+
+namespace swarm::sim {
+
+using core::Vec2;
+
+namespace {
+
+constexpr int kPlacementTries = 1000;
+
+Vec2 randomInsidePoint(const std::vector<core::Cell>& cells, core::Rng& rng) {
+    const core::Cell cell = cells[rng.below(cells.size())];
+    return {cell.col + rng.uniform01(), cell.row + rng.uniform01()};
+}
+
+}  // namespace
+
+std::vector<Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& rng) {
+    using Kind = config::Placement::Kind;
+    if (spec.placement.kind == Kind::Explicit) {
+        return spec.placement.positions;
+    }
+    const std::vector<core::Cell> cells = spec.map.insideCells();
+    std::vector<Vec2> positions;
+    positions.reserve(spec.agents);
+    if (spec.placement.kind == Kind::Random) {
+        for (int i = 0; i < spec.agents; ++i) {
+            positions.push_back(randomInsidePoint(cells, rng));
+        }
+        return positions;
+    }
+    // Concentrated: uniform in a disc, kept inside the area where the disc allows it.
+    const Vec2 centre = spec.placement.centre.value_or(randomInsidePoint(cells, rng));
+    const double radius = spec.placement.radiusCells;
+    for (int i = 0; i < spec.agents; ++i) {
+        Vec2 p = centre;
+        for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
+            const double r = radius * std::sqrt(rng.uniform01());
+            const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+            p = centre + r * Vec2(std::cos(angle), std::sin(angle));
+            if (spec.map.insideAt(p)) {
+                break;
+            }
+        }
+        positions.push_back(p);
+    }
+    return positions;
+}
+
+Simulation::Simulation(const config::ScenarioSpec& spec)
+    : spec_(spec),
+      law_(spec.dvf),
+      area_(spec.map),
+      boundary_(area_),
+      worldRng_(spec.seed, kWorldStream),
+      index_(spec.map.width(), spec.map.height(), spec.dvf.perceptionCells) {
+    const std::vector<Vec2> start = initialPositions(spec, worldRng_);
+    const std::size_t n = start.size();
+    robots_.reserve(n);
+    robotRngs_.reserve(n);
+    actuators_.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        robots_.emplace_back(static_cast<std::uint32_t>(i), start[i], spec.dvf);
+        robotRngs_.emplace_back(spec.seed, i);
+        actuators_.emplace_back(spec.noise.actuatorDelayTicks);
+    }
+    alive_.assign(n, true);
+    areaChangedNearby_.assign(n, false);
+    heard_.resize(spec.noise.dropProbability > 0 ? n : 0);
+    headings_.assign(n, Vec2::Zero());
+    finished_ = n == 0;
+}
+
+void Simulation::applyScheduledChanges(int now) {
+    std::fill(areaChangedNearby_.begin(), areaChangedNearby_.end(), false);
+    if (spec_.dynamics.isEventTick(now)) {
+        std::vector<core::Cell> changed;
+        for (int s = 0; s < spec_.dynamics.stepsPerEvent; ++s) {
+            const auto step = core::spreadArea(area_, spec_.dynamics.growProbability,
+                                               spec_.dynamics.shrinkProbability, worldRng_);
+            changed.insert(changed.end(), step.begin(), step.end());
+        }
+        if (!changed.empty()) {
+            boundary_ = core::BoundaryField(area_);
+            ++areaVersion_;
+            const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
+            for (std::size_t i = 0; i < robots_.size(); ++i) {
+                const Vec2& p = robots_[i].position();
+                areaChangedNearby_[i] = std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
+                    return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
+                });
+            }
+        }
+    }
+    for (const config::Failure& failure : spec_.failures) {
+        if (failure.tick != now) {
+            continue;
+        }
+        for (const std::uint32_t id : failure.ids) {
+            alive_[id] = false;
+        }
+        for (int k = 0; k < failure.count; ++k) {
+            std::vector<std::size_t> living;
+            for (std::size_t i = 0; i < alive_.size(); ++i) {
+                if (alive_[i]) {
+                    living.push_back(i);
+                }
+            }
+            if (living.empty()) {
+                break;
+            }
+            alive_[living[worldRng_.below(living.size())]] = false;
+        }
+    }
+}
+
+void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& out) {
+    out.clear();
+    const Vec2& self = positions_[i];
+    const double sigma = spec_.noise.rangeNoiseFactor * spec_.dvf.perceptionCells;
+    core::Rng& rng = robotRngs_[i];
+    const bool lossy = spec_.noise.dropProbability > 0;
+    std::vector<Heard> fresh;
+    index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
+        if (j == i || !alive_[j]) {
+            return;
+        }
+        if (lossy && rng.bernoulli(spec_.noise.dropProbability)) {
+            return;
+        }
+        const Vec2 seen = core::perturbRange(self, positions_[j], sigma, rng);
+        out.push_back({j, seen});
+        if (lossy) {
+            fresh.push_back({j, seen, now});
+        }
+    });
+    if (!lossy) {
+        return;
+    }
+    // A lost observation falls back on the neighbour's last heard position while it is recent enough,
+    // as an agent keeps the latest beacon of each neighbour.
+    std::sort(fresh.begin(), fresh.end(), [](const Heard& a, const Heard& b) { return a.id < b.id; });
+    std::vector<Heard> merged;
+    auto f = fresh.begin();
+    for (const Heard& old : heard_[i]) {
+        while (f != fresh.end() && f->id < old.id) {
+            merged.push_back(*f++);
+        }
+        if (f != fresh.end() && f->id == old.id) {
+            merged.push_back(*f++);
+        } else if (now - old.tick <= spec_.noise.staleTicks && alive_[old.id] &&
+                   (old.pos - self).norm() <= spec_.dvf.perceptionCells) {
+            merged.push_back(old);
+            out.push_back({old.id, old.pos});
+        }
+    }
+    merged.insert(merged.end(), f, fresh.end());
+    heard_[i] = std::move(merged);
+}
+
+bool Simulation::step() {
+    if (finished_) {
+        return false;
+    }
+    const int now = tick_ + 1;
+    applyScheduledChanges(now);
+
+    // Everyone decides from the positions at the start of the tick, then everyone moves.
+    positions_.resize(robots_.size());
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        positions_[i] = robots_[i].position();
+    }
+    index_.rebuild(positions_);
+    std::vector<core::Perceived> perceived;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        if (alive_[i]) {
+            observe(i, now, perceived);
+            headings_[i] =
+                robots_[i].decide(perceived, area_, boundary_, law_, areaChangedNearby_[i], robotRngs_[i]);
+        }
+    }
+    bool allConverged = true;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        if (alive_[i]) {
+            robots_[i].move(spec_.dvf.speedCellsPerTick * actuators_[i].execute(headings_[i]));  // Eq. 11
+            allConverged = allConverged && robots_[i].converged();
+        }
+    }
+    tick_ = now;
+
+    const bool countable = allConverged && now >= spec_.lastScheduledChangeTick() && aliveCount() > 0;
+    if (!countable) {
+        convergenceTick_.reset();
+    } else if (!convergenceTick_) {
+        convergenceTick_ = now;
+    }
+    finished_ = (convergenceTick_ && spec_.stopAtConvergence) || tick_ >= spec_.maxTicks || aliveCount() == 0;
+    return !finished_;
+}
+
+std::vector<Vec2> Simulation::alivePositions() const {
+    std::vector<Vec2> out;
+    out.reserve(robots_.size());
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        if (alive_[i]) {
+            out.push_back(robots_[i].position());
+        }
+    }
+    return out;
+}
+
+int Simulation::aliveCount() const { return static_cast<int>(std::count(alive_.begin(), alive_.end(), true)); }
+
+int Simulation::convergedCount() const {
+    int count = 0;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        count += alive_[i] && robots_[i].converged() ? 1 : 0;
+    }
+    return count;
+}
+
+double Simulation::totalDistance() const {
+    double sum = 0.0;
+    for (const core::DvfRobot& r : robots_) {
+        sum += r.distanceMoved();
+    }
+    return sum;
+}
+
+core::PlacementMetrics Simulation::measure() const {
+    const std::vector<Vec2> positions = alivePositions();
+    return core::measurePlacement(area_, positions, spec_.rCovCells);
+}
+
+record::TickSample Simulation::sample() const {
+    return {tick_, measure(), totalDistance(), convergedCount(), aliveCount(), areaVersion_};
+}
+
+record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries) {
+    Simulation sim(spec);
+    record::RunRecord record;
+    if (recordSeries) {
+        record.series.push_back(sim.sample());
+    }
+    while (sim.step()) {
+        if (recordSeries) {
+            record.series.push_back(sim.sample());
+        }
+    }
+    if (recordSeries && (record.series.empty() || record.series.back().tick != sim.tick())) {
+        record.series.push_back(sim.sample());
+    }
+    record::RunSummary& s = record.summary;
+    s.scenario = spec.name;
+    s.mode = "sim";
+    s.seed = spec.seed;
+    s.agents = static_cast<int>(sim.robots().size());
+    s.alive = sim.aliveCount();
+    s.rCovCells = spec.rCovCells;
+    s.tickMs = spec.tickMs;
+    s.ticks = sim.tick();
+    s.convergenceTick = sim.convergenceTick();
+    s.totalDistance = sim.totalDistance();
+    s.final = sim.measure();
+    for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+        if (sim.alive(i)) {
+            record.finalPositions.push_back({sim.robots()[i].id(), sim.robots()[i].position()});
+        }
+    }
+    return record;
+}
+
+}  // namespace swarm::sim

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian package that the build, the tests and later work need.
+# Safe to run again: apt-get skips what is already installed.
+set -euo pipefail
+
+packages=(
+  cmake g++ make ninja-build pkg-config git
+  libeigen3-dev
+  libprotobuf-dev protobuf-compiler
+  libspdlog-dev libfmt-dev
+  googletest libgtest-dev libgmock-dev
+  libcli11-dev
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libssl-dev libfoonathan-memory-dev libtinyxml2-dev
+  libnetfilter-queue-dev iproute2 iptables nftables
+  libcpp-httplib-dev libcairo2-dev
+  python3
+)
+
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
