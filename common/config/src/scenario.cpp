@@ -79,6 +79,12 @@ std::string show(double v) {
     return out.str();
 }
 
+std::string show(const core::Vec2& p) {
+    std::ostringstream out;
+    out << '(' << p.x() << ", " << p.y() << ')';
+    return out.str();
+}
+
 const pb::TextFormat::ParseInfoTree* nested(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& message,
                                             const std::string& field, int index = -1) {
     const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
@@ -103,7 +109,6 @@ void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Ch
                 "dvf.history_moves", std::to_string(in.history_moves()), "q must be in 1..10000 moves");
     check.check(in.lambda() > 1, tree, in, "lambda", "dvf.lambda", show(in.lambda()),
                 "the density constant lambda must be > 1 (Eq. 12)");
-    check.check(in.t1() >= 1, tree, in, "t1", "dvf.t1", show(in.t1()), "the first density T1 must be >= 1");
     out.speedCellsPerTick = in.speed();
     out.perceptionCells = in.d_max();
     out.forceBase = in.a();
@@ -111,7 +116,6 @@ void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Ch
     out.epsilonCells = in.epsilon();
     out.historyMoves = static_cast<int>(in.history_moves());
     out.densityLambda = in.lambda();
-    out.firstDensity = in.t1();
     out.holdWhenConverged = in.hold_when_converged();
 }
 
@@ -258,6 +262,21 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
             spec.map = std::move(map).value();
         } else {
             check.fail("map: " + map.error());
+        }
+    }
+    if (spec.map.width() > 0) {
+        const auto onMap = [&](const core::Vec2& p) {
+            return p.x() >= 0 && p.y() >= 0 && p.x() < spec.map.width() && p.y() < spec.map.height();
+        };
+        const std::string rule = "positions must lie on the map: 0 <= x < " + std::to_string(spec.map.width()) +
+                                 ", 0 <= y < " + std::to_string(spec.map.height()) + " (cells)";
+        for (const core::Vec2& p : spec.placement.positions) {
+            check.check(onMap(p), placementTree, placement, "position", "placement.position",
+                        show(p), rule);
+        }
+        if (spec.placement.centre) {
+            check.check(onMap(*spec.placement.centre), placementTree, placement, "centre", "placement.centre",
+                        show(*spec.placement.centre), rule);
         }
     }
     if (!check.ok()) {

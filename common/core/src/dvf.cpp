@@ -8,11 +8,11 @@ namespace swarm::core {
 
 ForceLaw::ForceLaw(const DvfParams& params)
     : inverseLogBase_(1.0 / std::log(params.forceBase)), scale_(256) {
-    for (int level = 1; level < 256; ++level) {
-        const double density = params.firstDensity + (level - 1);  // T_k = T_1 + k − 1
-        scale_[level] = std::pow(1.0 / params.densityLambda, density - 1.0);
+    // Eq. 12 with T_k = T_1 + k − 1, divided by its level-1 value so that level 1 feels the plain F
+    // as Sec. 3.4 says; T_1 itself cancels (docs/algorithm.md).
+    for (int level = 0; level < 256; ++level) {
+        scale_[level] = std::pow(1.0 / params.densityLambda, std::max(0, level - 1));
     }
-    scale_[0] = scale_[1];
 }
 
 double ForceLaw::magnitude(double distance, double dAlpha) const {

@@ -27,7 +27,7 @@ struct Dynamics {
     int events = 0;
     int firstTick = 50;
     int everyTicks = 50;
-    int stepsPerEvent = 2;
+    int stepsPerEvent = 1;
     double growProbability = 0.5;
     double shrinkProbability = 0.0;
 

@@ -24,7 +24,6 @@ struct DvfParams {
     double epsilonCells = 0.5;       ///< ε: convergence threshold on |M_α| (Eq. 14), cells.
     int historyMoves = 10;           ///< q: moves summed into M_α (Eq. 13).
     double densityLambda = 5.0;      ///< λ > 1: force ratio between adjacent density levels (Eq. 12).
-    double firstDensity = 2.0;       ///< T_1: density of level 1 (Eq. 12).
     bool holdWhenConverged = true;   ///< Algorithm 2: a converged robot stops until its area changes.
 };
 
@@ -39,7 +38,7 @@ class ForceLaw {
 public:
     explicit ForceLaw(const DvfParams& params);
 
-    /// Eq. 12: (1/λ)^(T_k − 1) for density level k, with T_k = T_1 + k − 1. Level 0 is treated as 1.
+    /// Eq. 12 relative to level 1: (1/λ)^(k − 1) for density level k. Level 0 is treated as 1.
     double densityScale(AreaGrid::Level level) const { return scale_[level == 0 ? 1 : level]; }
     /// Eq. 8/9 magnitude: log_a(d / d_α) for d < d_α, else 0. Positive (repulsive) for a in (0,1).
     double magnitude(double distance, double dAlpha) const;

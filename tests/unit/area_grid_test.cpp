@@ -1,0 +1,42 @@
+#include <gtest/gtest.h>
+
+#include "swarm/core/area_grid.hpp"
+#include "test_support.hpp"
+
+using namespace swarm::core;
+
+TEST(AreaGrid, CellCoversHalfOpenUnitSquareWithXAlongColumns) {
+    EXPECT_EQ(AreaGrid::cellAt({0.5, 0.5}), (Cell{0, 0}));
+    EXPECT_EQ(AreaGrid::cellAt({3.99, 1.0}), (Cell{1, 3}));
+    EXPECT_EQ(AreaGrid::cellAt({-0.1, 2.5}), (Cell{2, -1}));
+    EXPECT_EQ(AreaGrid::centre({2, 5}), Vec2(5.5, 2.5));
+}
+
+TEST(AreaGrid, CountsInsideCellsAsLevelsChange) {
+    AreaGrid grid(4, 3);
+    EXPECT_EQ(grid.insideCount(), 0);
+    grid.setLevel({1, 1}, 2);
+    grid.setLevel({1, 2}, 1);
+    EXPECT_EQ(grid.insideCount(), 2);
+    grid.setLevel({1, 1}, 3);
+    EXPECT_EQ(grid.insideCount(), 2);
+    grid.setLevel({1, 2}, 0);
+    EXPECT_EQ(grid.insideCount(), 1);
+    EXPECT_EQ(grid.maxLevel(), 3);
+}
+
+TEST(AreaGrid, EverythingBeyondTheEdgeIsOutside) {
+    const AreaGrid grid(3, 3, 1);
+    EXPECT_TRUE(grid.insideAt({0.1, 0.1}));
+    EXPECT_FALSE(grid.insideAt({-0.1, 1.0}));
+    EXPECT_FALSE(grid.insideAt({1.0, 3.0}));
+    EXPECT_EQ(grid.level({5, 5}), 0);
+}
+
+TEST(AreaGrid, NearestInsideCellIsTheClosestCentre) {
+    const AreaGrid grid = swarm::test::gridWithRect(20, 20, 5, 5, 9, 9);
+    EXPECT_EQ(grid.nearestInside({1.0, 7.3}), (Cell{7, 5}));
+    EXPECT_EQ(grid.nearestInside({30.0, 30.0}), (Cell{9, 9}));
+    EXPECT_EQ(grid.nearestInside({7.5, 7.5}), (Cell{7, 7}));
+    EXPECT_FALSE(AreaGrid(5, 5).nearestInside({1, 1}).has_value());
+}

@@ -1,0 +1,65 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "swarm/cli/commands.hpp"
+#include "swarm/cli/stats.hpp"
+#include "test_support.hpp"
+
+using namespace swarm;
+
+namespace {
+std::string readAll(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+}
+}  // namespace
+
+TEST(CliSim, WritesTheRunDirectory) {
+    const auto dir = test::scratchDir("cli-sim");
+    cli::SimOptions options;
+    options.scenario = test::sourcePath("scenarios/circle.textproto");
+    options.overrides.agents = 12;
+    options.outDir = (dir / "run").string();
+    ASSERT_EQ(cli::runSim(options), cli::kExitOk);
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    for (const char* key : {"\"coverage_rate\"", "\"entropy\"", "\"entropy_normalized\"", "\"total_distance\"",
+                            "\"convergence_tick\"", "\"agents\": 12", "\"r_cov\": 8"}) {
+        EXPECT_NE(summary.find(key), std::string::npos) << key;
+    }
+    const std::string positions = readAll(dir / "run" / "final_positions.csv");
+    EXPECT_EQ(positions.substr(0, 7), "id,x,y\n");
+    EXPECT_EQ(std::count(positions.begin(), positions.end(), '\n'), 13);
+    const std::string metrics = readAll(dir / "run" / "metrics.csv");
+    EXPECT_EQ(metrics.rfind("tick,coverage_rate,", 0), 0u);
+}
+
+TEST(CliSim, BuiltInScenarioNamesResolve) {
+    EXPECT_EQ(cli::resolveScenarioPath("paper/p01"),
+              (std::filesystem::path(cli::dataDir()) / "scenarios/paper/p01.textproto").string());
+}
+
+TEST(CliSim, BadScenarioExitsTwoAndWritesNothing) {
+    const auto dir = test::scratchDir("cli-bad");
+    std::ofstream(dir / "bad.textproto") << "map: \"../maps/none.pgm\"\nagents: 0\n";
+    cli::SimOptions options;
+    options.scenario = (dir / "bad.textproto").string();
+    options.outDir = (dir / "run").string();
+    EXPECT_EQ(cli::runSim(options), cli::kExitBadInput);
+    EXPECT_FALSE(std::filesystem::exists(dir / "run"));
+    options.scenario = (dir / "missing.textproto").string();
+    EXPECT_EQ(cli::runSim(options), cli::kExitBadInput);
+}
+
+TEST(Stats, MeanStdAndStudentConfidenceInterval) {
+    const double values[] = {1, 2, 3, 4, 5};
+    const cli::Describe d = cli::describe(values);
+    EXPECT_DOUBLE_EQ(d.mean, 3.0);
+    EXPECT_NEAR(d.sd, 1.5811388, 1e-6);
+    EXPECT_NEAR(d.ciHigh - d.mean, 2.776 * 1.5811388 / std::sqrt(5.0), 1e-6);
+    EXPECT_NEAR(cli::studentT975(29), 2.045, 1e-9);
+    EXPECT_NEAR(cli::studentT975(120), 1.980, 0.002);
+}

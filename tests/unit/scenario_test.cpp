@@ -1,0 +1,135 @@
+#include <gtest/gtest.h>
+
+#include "swarm/config/scenario.hpp"
+#include "test_support.hpp"
+
+using namespace swarm;
+
+namespace {
+// A scenario "file" beside scenarios/, so that "../maps/..." resolves to the built-in maps.
+const std::string kPath = test::sourcePath("scenarios/inline.textproto");
+
+core::Result<config::ScenarioSpec> parse(const std::string& text, const config::Overrides& o = {}) {
+    return config::parseScenario(text, kPath, o);
+}
+bool contains(const std::string& haystack, const std::string& needle) {
+    return haystack.find(needle) != std::string::npos;
+}
+}  // namespace
+
+TEST(Scenario, UnsetFieldsTakeTheTableOneDefaults) {
+    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 10\n");
+    ASSERT_TRUE(spec) << spec.error();
+    const config::ScenarioSpec& s = spec.value();
+    EXPECT_EQ(s.agents, 10);
+    EXPECT_DOUBLE_EQ(s.dvf.speedCellsPerTick, 0.2);
+    EXPECT_DOUBLE_EQ(s.dvf.perceptionCells, 20);
+    EXPECT_DOUBLE_EQ(s.dvf.forceBase, 0.6);
+    EXPECT_DOUBLE_EQ(s.dvf.epsilonCells, 0.5);
+    EXPECT_DOUBLE_EQ(s.dvf.densityLambda, 5);
+    EXPECT_DOUBLE_EQ(s.rCovCells, 8);
+    EXPECT_DOUBLE_EQ(s.tickMs, 100);
+    EXPECT_EQ(s.map.width(), 100);
+    EXPECT_EQ(s.name, "inline");
+}
+
+TEST(Scenario, OverridesReplaceTheFileValues) {
+    config::Overrides o;
+    o.agents = 5;
+    o.seed = 99;
+    o.rCovCells = 3.5;
+    o.maxTicks = 42;
+    o.mapPath = test::sourcePath("maps/star.pgm");
+    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 10\nseed: 1\n", o);
+    ASSERT_TRUE(spec) << spec.error();
+    EXPECT_EQ(spec.value().agents, 5);
+    EXPECT_EQ(spec.value().seed, 99u);
+    EXPECT_DOUBLE_EQ(spec.value().rCovCells, 3.5);
+    EXPECT_EQ(spec.value().maxTicks, 42);
+    EXPECT_EQ(spec.value().map.insideCount(), 2600);
+}
+
+TEST(Scenario, ActuatorDelayIsConvertedFromMillisecondsWithTheTickLength) {
+    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 3\ntick_ms: 100\nnoise { actuator_delay_ms: 150 }\n");
+    ASSERT_TRUE(spec) << spec.error();
+    EXPECT_DOUBLE_EQ(spec.value().noise.actuatorDelayTicks, 1.5);
+}
+
+TEST(Scenario, SyntaxErrorReportsFileLineAndColumn) {
+    const auto spec = parse("agents: 10\nmap: \"../maps/circle.pgm\"\ndvf { speed: 0.2\n");
+    ASSERT_FALSE(spec);
+    EXPECT_TRUE(contains(spec.error(), kPath + ":4:")) << spec.error();
+}
+
+TEST(Scenario, UnknownFieldIsASyntaxErrorNamingTheField) {
+    const auto spec = parse("agents: 10\nspeedy: 3\n");
+    ASSERT_FALSE(spec);
+    EXPECT_TRUE(contains(spec.error(), kPath + ":2:")) << spec.error();
+    EXPECT_TRUE(contains(spec.error(), "no field named \"speedy\"")) << spec.error();
+}
+
+TEST(Scenario, NegativeSpeedSaysWhereWhatAndWhatIsAllowed) {
+    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 10\ndvf {\n  speed: -1\n}\n");
+    ASSERT_FALSE(spec);
+    EXPECT_TRUE(contains(spec.error(), kPath + ":4:3: dvf.speed = -1 is not allowed")) << spec.error();
+    EXPECT_TRUE(contains(spec.error(), "(0, 10]")) << spec.error();
+}
+
+TEST(Scenario, ZeroAgentsAndMissingAgentsAreRejected) {
+    const auto zero = parse("map: \"../maps/circle.pgm\"\nagents: 0\n");
+    ASSERT_FALSE(zero);
+    EXPECT_TRUE(contains(zero.error(), ":2:1: agents = 0 is not allowed")) << zero.error();
+    const auto missing = parse("map: \"../maps/circle.pgm\"\n");
+    ASSERT_FALSE(missing);
+    EXPECT_TRUE(contains(missing.error(), "agents is missing")) << missing.error();
+}
+
+TEST(Scenario, MissingMapFieldAndMissingMapFileAreRejected) {
+    const auto noField = parse("agents: 3\n");
+    ASSERT_FALSE(noField);
+    EXPECT_TRUE(contains(noField.error(), "map is missing")) << noField.error();
+    const auto noFile = parse("agents: 3\nmap: \"../maps/nope.pgm\"\n");
+    ASSERT_FALSE(noFile);
+    EXPECT_TRUE(contains(noFile.error(), "nope.pgm: cannot open")) << noFile.error();
+}
+
+TEST(Scenario, EveryBadValueIsReportedAtOnce) {
+    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 3\ndvf { a: 1.5 lambda: 0.5 }\nr_cov: -2\n");
+    ASSERT_FALSE(spec);
+    EXPECT_TRUE(contains(spec.error(), "dvf.a = 1.5")) << spec.error();
+    EXPECT_TRUE(contains(spec.error(), "dvf.lambda = 0.5")) << spec.error();
+    EXPECT_TRUE(contains(spec.error(), "r_cov = -2")) << spec.error();
+}
+
+TEST(Scenario, ExplicitPlacementNeedsOnePositionPerAgentInsideTheGrid) {
+    const auto count = parse(
+        "map: \"../maps/circle.pgm\"\nagents: 2\nplacement { kind: EXPLICIT position { x: 50 y: 50 } }\n");
+    ASSERT_FALSE(count);
+    EXPECT_TRUE(contains(count.error(), "exactly one position per agent")) << count.error();
+    const auto outside = parse(
+        "map: \"../maps/circle.pgm\"\nagents: 1\nplacement { kind: EXPLICIT position { x: 500 y: 50 } }\n");
+    ASSERT_FALSE(outside);
+    EXPECT_TRUE(contains(outside.error(), "placement.position")) << outside.error();
+}
+
+TEST(Scenario, FailureNeedsEitherACountOrIdsOfExistingAgents) {
+    const auto both = parse("map: \"../maps/circle.pgm\"\nagents: 4\nfailure { tick: 3 count: 1 agent_id: 2 }\n");
+    ASSERT_FALSE(both);
+    EXPECT_TRUE(contains(both.error(), "not both")) << both.error();
+    const auto badId = parse("map: \"../maps/circle.pgm\"\nagents: 4\nfailure { tick: 3 agent_id: 9 }\n");
+    ASSERT_FALSE(badId);
+    EXPECT_TRUE(contains(badId.error(), "agent ids are 0..3")) << badId.error();
+}
+
+TEST(Scenario, EveryShippedScenarioLoads) {
+    for (const char* name : {"circle", "star_noisy", "failures"}) {
+        const auto spec = config::loadScenario(test::sourcePath(std::string("scenarios/") + name + ".textproto"));
+        EXPECT_TRUE(spec) << spec.error();
+    }
+    for (int p = 1; p <= 20; ++p) {
+        char name[64];
+        std::snprintf(name, sizeof name, "scenarios/paper/p%02d.textproto", p);
+        const auto spec = config::loadScenario(test::sourcePath(name));
+        EXPECT_TRUE(spec) << spec.error();
+    }
+}

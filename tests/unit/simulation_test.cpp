@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include "swarm/config/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace swarm;
+
+namespace {
+config::ScenarioSpec load(const std::string& scenario, const config::Overrides& o = {}) {
+    auto spec = config::loadScenario(test::sourcePath("scenarios/" + scenario + ".textproto"), o);
+    EXPECT_TRUE(spec) << spec.error();
+    return std::move(spec).value();
+}
+}  // namespace
+
+TEST(Simulation, SameSeedGivesBitIdenticalRuns) {
+    config::ScenarioSpec spec = load("star_noisy");  // noise on: drops, range noise, delay
+    spec.maxTicks = 300;
+    const auto a = sim::runScenario(spec, true);
+    const auto b = sim::runScenario(spec, true);
+    ASSERT_EQ(a.finalPositions.size(), b.finalPositions.size());
+    for (std::size_t i = 0; i < a.finalPositions.size(); ++i) {
+        EXPECT_EQ(a.finalPositions[i].pos.x(), b.finalPositions[i].pos.x());
+        EXPECT_EQ(a.finalPositions[i].pos.y(), b.finalPositions[i].pos.y());
+    }
+    EXPECT_EQ(record::summaryJson(a.summary), record::summaryJson(b.summary));
+    ASSERT_EQ(a.series.size(), b.series.size());
+    EXPECT_EQ(record::metricsCsvRow(a.series.back()), record::metricsCsvRow(b.series.back()));
+}
+
+TEST(Simulation, DifferentSeedsGiveDifferentRuns) {
+    config::ScenarioSpec spec = load("circle");
+    spec.seed = 1;
+    const auto a = sim::runScenario(spec, false);
+    spec.seed = 2;
+    const auto b = sim::runScenario(spec, false);
+    EXPECT_NE(a.finalPositions[0].pos, b.finalPositions[0].pos);
+}
+
+TEST(Simulation, FortySevenRobotsCoverTheCircleAndConverge) {
+    // Benchmark No. 1. Over seeds 1..30 the coverage is 89.8 % +- 0.6 % (docs/results/table3.md);
+    // 85 % leaves a margin of eight standard deviations.
+    for (std::uint64_t seed : {1, 2, 3}) {
+        config::ScenarioSpec spec = load("circle");
+        spec.seed = seed;
+        const auto run = sim::runScenario(spec, false);
+        EXPECT_GE(run.summary.final.coverageRate, 0.85) << "seed " << seed;
+        ASSERT_TRUE(run.summary.convergenceTick.has_value()) << "seed " << seed;
+        EXPECT_LT(*run.summary.convergenceTick, spec.maxTicks);
+        EXPECT_EQ(run.summary.final.robotsPerLevel[0], 0) << "a robot ended outside the area";
+        EXPECT_GT(run.summary.final.entropyNormalized, 0.95);
+    }
+}
+
+TEST(Simulation, RobotsSpreadFromAConcentratedStart) {
+    config::ScenarioSpec spec = load("paper/p15");
+    const sim::Simulation start(spec);
+    const auto before = start.measure();
+    const auto run = sim::runScenario(spec, false);
+    EXPECT_GT(run.summary.final.nearestNeighbourMean, 2.0 * before.nearestNeighbourMean);
+    EXPECT_GT(run.summary.final.coverageRate, before.coverageRate);
+}
+
+TEST(Simulation, LoneRobotThatNeverMovesConvergesAfterQTicks) {
+    config::ScenarioSpec spec = load("circle");
+    spec.agents = 1;
+    spec.placement.kind = config::Placement::Kind::Explicit;
+    spec.placement.positions = {{50, 50}};  // 45 cells from the edge: no force within d_max
+    const auto run = sim::runScenario(spec, false);
+    ASSERT_TRUE(run.summary.convergenceTick.has_value());
+    EXPECT_EQ(*run.summary.convergenceTick, spec.dvf.historyMoves);
+    EXPECT_DOUBLE_EQ(run.summary.totalDistance, 0.0);
+}
+
+TEST(Simulation, FailedRobotsLeaveTheSwarmAtTheirTick) {
+    config::ScenarioSpec spec = load("circle");
+    spec.failures = {{5, 3, {}}, {8, 0, {0, 1}}};
+    sim::Simulation sim(spec);
+    for (int t = 0; t < 4; ++t) sim.step();
+    EXPECT_EQ(sim.aliveCount(), 47);
+    sim.step();
+    EXPECT_EQ(sim.aliveCount(), 44);
+    for (int t = 0; t < 3; ++t) sim.step();
+    EXPECT_FALSE(sim.alive(0));
+    EXPECT_FALSE(sim.alive(1));
+    EXPECT_LE(sim.aliveCount(), 42);
+    EXPECT_GE(sim.aliveCount(), 42);
+}
+
+TEST(Simulation, ConvergenceIsOnlyCountedAfterTheLastScheduledChange) {
+    config::ScenarioSpec spec = load("paper/p05");  // the area spreads at ticks 50, 100, 150
+    const int startCells = spec.map.insideCount();
+    sim::Simulation sim(spec);
+    while (sim.step()) {
+    }
+    EXPECT_EQ(sim.areaVersion(), 3);
+    EXPECT_GT(sim.area().insideCount(), startCells);
+    ASSERT_TRUE(sim.convergenceTick().has_value());
+    EXPECT_GE(*sim.convergenceTick(), 150);
+}
+
+TEST(Simulation, DensityDivisionDrawsMoreRobotsPerCellIntoTheDenseLevel) {
+    config::ScenarioSpec spec = load("paper/p20");
+    const auto run = sim::runScenario(spec, false);
+    int cells[3] = {0, 0, 0};
+    for (const auto level : spec.map.levels()) {
+        ++cells[level];
+    }
+    const auto& perLevel = run.summary.final.robotsPerLevel;
+    ASSERT_EQ(perLevel.size(), 3u);
+    const double dense = static_cast<double>(perLevel[2]) / cells[2];
+    const double sparse = static_cast<double>(perLevel[1]) / cells[1];
+    EXPECT_GT(dense, 1.5 * sparse);
+}
+
+TEST(Simulation, SeriesHasOneSamplePerTickFromZero) {
+    config::ScenarioSpec spec = load("circle");
+    const auto run = sim::runScenario(spec, true);
+    ASSERT_EQ(static_cast<int>(run.series.size()), run.summary.ticks + 1);
+    for (std::size_t t = 0; t < run.series.size(); ++t) {
+        EXPECT_EQ(run.series[t].tick, static_cast<int>(t));
+    }
+    EXPECT_DOUBLE_EQ(run.series.front().totalDistance, 0.0);
+    EXPECT_DOUBLE_EQ(run.series.back().totalDistance, run.summary.totalDistance);
+}
