@@ -24,14 +24,18 @@ double ForceLaw::magnitude(double distance, double dAlpha) const {
 
 ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
                          const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
-                         const DvfParams& params, Rng& rng) {
+                         const DvfParams& params, Rng& rng, std::vector<std::uint32_t>* repellerIds) {
     ForceResult result;
     const double dMax = params.perceptionCells;
+    // Each distance is needed twice; the scratch buffer keeps the hot loop free of allocations.
+    thread_local std::vector<double> distances;
+    distances.resize(neighbours.size());
 
     // Eq. 7: d_α is the mean distance to the robots perceived within d_max.
     double distanceSum = 0.0;
-    for (const Perceived& n : neighbours) {
-        const double d = (n.pos - self).norm();
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        const double d = (neighbours[k].pos - self).norm();
+        distances[k] = d;
         if (d <= dMax) {
             distanceSum += d;
             ++result.neighbours;
@@ -41,17 +45,23 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
                                           : std::min(dMax, previousDAlpha + params.dAlphaStepCells);
 
     // Eq. 8: only robots closer than d_α repel, with the log_a law, pointing from them to us.
-    for (const Perceived& n : neighbours) {
-        const Vec2 away = self - n.pos;
-        const double d = away.norm();
+    // d_α <= d_max, so this also leaves out robots beyond perception.
+    if (repellerIds != nullptr) {
+        repellerIds->clear();
+    }
+    for (std::size_t k = 0; k < neighbours.size(); ++k) {
+        const double d = distances[k];
         if (d >= result.dAlpha) {
             continue;
         }
         ++result.repellers;
+        if (repellerIds != nullptr) {
+            repellerIds->push_back(neighbours[k].id);
+        }
         Vec2 direction;
         double magnitude;
         if (d > 1e-9) {
-            direction = away / d;
+            direction = (self - neighbours[k].pos) / d;
             magnitude = law.magnitude(d, result.dAlpha);
         } else {
             // Two robots on one point: the law is infinite and the direction undefined; push a
@@ -60,19 +70,16 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
             direction = Vec2(std::cos(angle), std::sin(angle));
             magnitude = law.magnitude(0.01 * result.dAlpha, result.dAlpha);
         }
-        result.force += law.densityScale(grid.levelAt(n.pos)) * magnitude * direction;  // Eq. 12
+        result.force += law.densityScale(grid.levelAt(neighbours[k].pos)) * magnitude * direction;  // Eq. 12
     }
 
     // Eq. 9: the nearest boundary point within d_α pushes us only if we are the robot nearest to it.
-    if (const auto hit = boundary.nearest(self); hit && hit->distance < result.dAlpha) {
-        bool nearestRobot = true;
-        for (const Perceived& n : neighbours) {
-            if ((n.pos - hit->point).norm() < hit->distance) {
-                nearestRobot = false;
-                break;
-            }
-        }
-        if (nearestRobot && hit->distance > 1e-9) {
+    if (const auto hit = boundary.nearest(self); hit && hit->distance < result.dAlpha && hit->distance > 1e-9) {
+        const double ownSq = hit->distance * hit->distance;
+        const bool nearestRobot = std::none_of(neighbours.begin(), neighbours.end(), [&](const Perceived& n) {
+            return (n.pos - hit->point).squaredNorm() < ownSq;
+        });
+        if (nearestRobot) {
             result.boundaryActs = true;
             result.boundaryPoint = hit->point;
             const Vec2 direction = (self - hit->point) / hit->distance;
@@ -117,9 +124,10 @@ namespace {
 
 bool allStillPerceived(const std::vector<std::uint32_t>& sortedIds, std::span<const Perceived> neighbours,
                        const Vec2& self, const DvfParams& params) {
+    const double reachSq = params.perceptionCells * params.perceptionCells;
     std::size_t found = 0;
     for (const Perceived& n : neighbours) {
-        if ((n.pos - self).norm() <= params.perceptionCells &&
+        if ((n.pos - self).squaredNorm() <= reachSq &&
             std::binary_search(sortedIds.begin(), sortedIds.end(), n.id)) {
             ++found;
         }
@@ -134,15 +142,6 @@ DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
 
 Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid, const BoundaryField& boundary,
                       const ForceLaw& law, bool areaChangedNearby, Rng& rng) {
-    lastForce_ = computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng);
-    dAlpha_ = lastForce_.dAlpha;
-    repellerIds_.clear();
-    for (const Perceived& n : neighbours) {
-        if ((n.pos - position_).norm() < dAlpha_) {
-            repellerIds_.push_back(n.id);
-        }
-    }
-    std::sort(repellerIds_.begin(), repellerIds_.end());
     if (converged_ && params_.holdWhenConverged) {
         // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
         // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).
@@ -156,6 +155,8 @@ Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& gri
         converged_ = false;
         history_.clear();
     }
+    lastForce_ = computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng, &repellerIds_);
+    dAlpha_ = lastForce_.dAlpha;
     return commandedHeading(position_, lastForce_, grid);
 }
 
@@ -169,6 +170,7 @@ void DvfRobot::move(const Vec2& displacement) {
     const bool nowConverged = history_.converged(params_.epsilonCells);
     if (nowConverged && !converged_) {
         repellersAtConvergence_ = repellerIds_;
+        std::sort(repellersAtConvergence_.begin(), repellersAtConvergence_.end());
     }
     converged_ = nowConverged;
 }

@@ -5,9 +5,12 @@
 namespace swarm::core {
 
 Vec2 perturbRange(const Vec2& self, const Vec2& other, double sigmaCells, Rng& rng) {
+    if (sigmaCells <= 0.0) {
+        return other;
+    }
     const Vec2 offset = other - self;
     const double range = offset.norm();
-    if (sigmaCells <= 0.0 || range < 1e-12) {
+    if (range < 1e-12) {
         return other;
     }
     const double noisyRange = std::max(0.0, range + sigmaCells * rng.normal());

@@ -61,10 +61,11 @@ struct ForceResult {
 /// `neighbours` are the robots it perceives (any farther than d_max are ignored); `previousDAlpha`
 /// is kept when nobody is perceived (grown by Δt up to d_max). `rng` only breaks the tie of two
 /// robots at the same point. Each repulsion is scaled by the density level under its source (Eq. 12);
-/// the boundary force by the level under the robot itself.
+/// the boundary force by the level under the robot itself. When `repellerIds` is given, it receives
+/// the ids of the robots that pushed.
 ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
                          const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
-                         const DvfParams& params, Rng& rng);
+                         const DvfParams& params, Rng& rng, std::vector<std::uint32_t>* repellerIds = nullptr);
 
 /// The unit direction a robot is commanded to move (Eq. 11's θ), or zero to stand still.
 /// Inside the area it follows F; a robot outside the area (or on an obstacle) heads for the centre of
@@ -108,6 +109,7 @@ public:
     double dAlpha() const { return dAlpha_; }
     bool converged() const { return converged_; }
     double distanceMoved() const { return distance_; }
+    /// The force of the last tick the robot was not held.
     const ForceResult& lastForce() const { return lastForce_; }
 
 private:
@@ -116,7 +118,7 @@ private:
     DvfParams params_;
     double dAlpha_;
     bool converged_ = false;
-    std::vector<std::uint32_t> repellerIds_;             // this tick's, sorted
+    std::vector<std::uint32_t> repellerIds_;             // this tick's
     std::vector<std::uint32_t> repellersAtConvergence_;  // sorted
     double distance_ = 0.0;
     MoveHistory history_;
