@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs every Debian package that the build, the tests and later work need.
-# Safe to run again: apt-get skips what is already installed.
+# Safe to run again: it only calls apt-get when a package is missing. --quiet: say nothing then.
 set -euo pipefail
+quiet=0
+[ "${1:-}" = "--quiet" ] && quiet=1
 
 packages=(
   cmake g++ make ninja-build pkg-config git
@@ -25,10 +27,15 @@ for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all ${#packages[@]} packages already installed"
+  [ $quiet -eq 1 ] || echo "setup: all ${#packages[@]} packages already installed"
   exit 0
 fi
-echo "setup: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ] && ! command -v sudo >/dev/null; then
+  echo "setup: missing Debian packages: ${missing[*]}" >&2
+  echo "setup: run this script as root to install them" >&2
+  exit 1
+fi
+echo "setup: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -q
-"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
+"${sudo_cmd[@]}" apt-get update -q >&2
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}" >&2
