@@ -29,11 +29,13 @@ int main(int argc, char** argv) {
         const auto start = std::chrono::steady_clock::now();
         while (sim.step()) {
         }
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double steps = static_cast<double>(spec.agents) * sim.tick();
-        std::printf("%-34s %d agents x %d ticks = %.0f agent-steps in %.3f s: %.2f M agent-steps/s (one core)\n",
-                    hold ? "converged robots hold (default):" : "robots never hold:", spec.agents, sim.tick(),
-                    steps, seconds, steps / seconds / 1e6);
+        std::printf(
+            "%-34s %d agents x %d ticks = %.0f agent-steps in %.3f s: %.2f M agent-steps/s (one core)\n",
+            hold ? "converged robots hold (default):" : "robots never hold:", spec.agents, sim.tick(), steps,
+            seconds, steps / seconds / 1e6);
     }
     std::printf("command: %s %d\n", argv[0], ticks);
     return 0;

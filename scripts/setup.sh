@@ -16,7 +16,7 @@ packages=(
   libssl-dev libfoonathan-memory-dev libtinyxml2-dev
   libnetfilter-queue-dev iproute2 iptables nftables
   libcpp-httplib-dev libcairo2-dev
-  python3
+  python3 clang-format clang-tidy
 )
 
 sudo_cmd=()

@@ -31,8 +31,8 @@ int runSim(const SimOptions& options) {
         return kExitBadInput;
     }
     const config::ScenarioSpec& s = spec.value();
-    std::printf("swarm sim: %s: %d robots on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(), s.agents,
-                s.mapPath.c_str(), s.map.width(), s.map.height(), s.map.insideCount(),
+    std::printf("swarm sim: %s: %d robots on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
+                s.agents, s.mapPath.c_str(), s.map.width(), s.map.height(), s.map.insideCount(),
                 static_cast<unsigned long long>(s.seed));
     const record::RunRecord run = sim::runScenario(s, options.outDir.has_value());
     const record::RunSummary& r = run.summary;
@@ -42,10 +42,11 @@ int runSim(const SimOptions& options) {
     } else {
         std::printf("  not converged after %d ticks (the tick limit)\n", r.ticks);
     }
-    std::printf("  coverage %.2f %% (r_cov %.3g cells)  entropy %.3f (%.3f of ln n)  "
-                "nearest-neighbour %.2f cells (cv %.2f)  distance %.1f cells\n",
-                100.0 * r.final.coverageRate, r.rCovCells, r.final.entropy, r.final.entropyNormalized,
-                r.final.nearestNeighbourMean, r.final.nearestNeighbourCv, r.totalDistance);
+    std::printf(
+        "  coverage %.2f %% (r_cov %.3g cells)  entropy %.3f (%.3f of ln n)  "
+        "nearest-neighbour %.2f cells (cv %.2f)  distance %.1f cells\n",
+        100.0 * r.final.coverageRate, r.rCovCells, r.final.entropy, r.final.entropyNormalized,
+        r.final.nearestNeighbourMean, r.final.nearestNeighbourCv, r.totalDistance);
     if (options.outDir) {
         if (auto written = record::writeRunDirectory(run, *options.outDir); !written) {
             std::cerr << written.error() << "\n";

@@ -1,6 +1,7 @@
+#include "swarm/core/area_grid.hpp"
+
 #include <gtest/gtest.h>
 
-#include "swarm/core/area_grid.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;

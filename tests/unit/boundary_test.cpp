@@ -1,9 +1,10 @@
+#include "swarm/core/boundary.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <limits>
 
-#include "swarm/core/boundary.hpp"
 #include "swarm/core/rng.hpp"
 #include "test_support.hpp"
 
@@ -11,7 +12,8 @@ using namespace swarm::core;
 
 namespace {
 bool hasPoint(const BoundaryField& field, Vec2 p) {
-    return std::any_of(field.points().begin(), field.points().end(), [&](const Vec2& q) { return (q - p).norm() < 1e-9; });
+    return std::any_of(field.points().begin(), field.points().end(),
+                       [&](const Vec2& q) { return (q - p).norm() < 1e-9; });
 }
 }  // namespace
 

@@ -26,8 +26,8 @@ TEST(CliSim, WritesTheRunDirectory) {
     options.outDir = (dir / "run").string();
     ASSERT_EQ(cli::runSim(options), cli::kExitOk);
     const std::string summary = readAll(dir / "run" / "summary.json");
-    for (const char* key : {"\"coverage_rate\"", "\"entropy\"", "\"entropy_normalized\"", "\"total_distance\"",
-                            "\"convergence_tick\"", "\"agents\": 12", "\"r_cov\": 8"}) {
+    for (const char* key : {"\"coverage_rate\"", "\"entropy\"", "\"entropy_normalized\"",
+                            "\"total_distance\"", "\"convergence_tick\"", "\"agents\": 12", "\"r_cov\": 8"}) {
         EXPECT_NE(summary.find(key), std::string::npos) << key;
     }
     const std::string positions = readAll(dir / "run" / "final_positions.csv");

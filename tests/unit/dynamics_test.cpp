@@ -1,6 +1,7 @@
+#include "swarm/core/dynamics.hpp"
+
 #include <gtest/gtest.h>
 
-#include "swarm/core/dynamics.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;

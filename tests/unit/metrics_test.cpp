@@ -1,9 +1,10 @@
+#include "swarm/core/metrics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
 
-#include "swarm/core/metrics.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;

@@ -1,8 +1,8 @@
+#include "swarm/core/noise.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "swarm/core/noise.hpp"
 
 using namespace swarm::core;
 
@@ -16,8 +16,8 @@ TEST(ActuatorDelay, WholeTickDelayShiftsCommands) {
 TEST(ActuatorDelay, FractionalDelayBlendsTheTwoCommandsItSpans) {
     ActuatorDelay delay(1.5);
     EXPECT_EQ(delay.execute({1, 0}), Vec2::Zero());
-    EXPECT_EQ(delay.execute({0, 1}), Vec2(0.5, 0));          // half of tick-1's command
-    EXPECT_EQ(delay.execute({-1, 0}), Vec2(0.5, 0.5));       // half of each of ticks 1 and 2
+    EXPECT_EQ(delay.execute({0, 1}), Vec2(0.5, 0));     // half of tick-1's command
+    EXPECT_EQ(delay.execute({-1, 0}), Vec2(0.5, 0.5));  // half of each of ticks 1 and 2
 }
 
 TEST(ActuatorDelay, ZeroDelayPassesCommandsThrough) {

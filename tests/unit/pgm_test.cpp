@@ -1,8 +1,9 @@
+#include "swarm/core/pgm.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "swarm/core/pgm.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;
@@ -74,7 +75,9 @@ TEST(Pgm, BadFilesAreRejectedWithTheReason) {
     EXPECT_NE(loadPgm(writeFile("d.pgm", "P2\n2 2\n1\n1 1 1\n")).error().find("ends after 3 of 4"),
               std::string::npos);
     EXPECT_NE(loadPgm(writeFile("e.pgm", "P2\n1 1\n1\n5\n")).error().find("above maxval"), std::string::npos);
-    EXPECT_NE(loadPgm(writeFile("f.pgm", "P2\n2 1\n1\n0 0\n")).error().find("no inside cell"), std::string::npos);
+    EXPECT_NE(loadPgm(writeFile("f.pgm", "P2\n2 1\n1\n0 0\n")).error().find("no inside cell"),
+              std::string::npos);
     EXPECT_NE(loadPgm(writeFile("g.pgm", "P2\n1 1\n65535\n1\n")).error().find("1..255"), std::string::npos);
-    EXPECT_NE(loadPgm(writeFile("h.pgm", "P2\n0 3\n1\n")).error().find("each side must be"), std::string::npos);
+    EXPECT_NE(loadPgm(writeFile("h.pgm", "P2\n0 3\n1\n")).error().find("each side must be"),
+              std::string::npos);
 }

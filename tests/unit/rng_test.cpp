@@ -1,8 +1,8 @@
+#include "swarm/core/rng.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "swarm/core/rng.hpp"
 
 using swarm::core::Rng;
 

@@ -1,6 +1,7 @@
+#include "swarm/config/scenario.hpp"
+
 #include <gtest/gtest.h>
 
-#include "swarm/config/scenario.hpp"
 #include "test_support.hpp"
 
 using namespace swarm;
@@ -50,7 +51,8 @@ TEST(Scenario, OverridesReplaceTheFileValues) {
 }
 
 TEST(Scenario, ActuatorDelayIsConvertedFromMillisecondsWithTheTickLength) {
-    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 3\ntick_ms: 100\nnoise { actuator_delay_ms: 150 }\n");
+    const auto spec =
+        parse("map: \"../maps/circle.pgm\"\nagents: 3\ntick_ms: 100\nnoise { actuator_delay_ms: 150 }\n");
     ASSERT_TRUE(spec) << spec.error();
     EXPECT_DOUBLE_EQ(spec.value().noise.actuatorDelayTicks, 1.5);
 }
@@ -94,7 +96,8 @@ TEST(Scenario, MissingMapFieldAndMissingMapFileAreRejected) {
 }
 
 TEST(Scenario, EveryBadValueIsReportedAtOnce) {
-    const auto spec = parse("map: \"../maps/circle.pgm\"\nagents: 3\ndvf { a: 1.5 lambda: 0.5 }\nr_cov: -2\n");
+    const auto spec =
+        parse("map: \"../maps/circle.pgm\"\nagents: 3\ndvf { a: 1.5 lambda: 0.5 }\nr_cov: -2\n");
     ASSERT_FALSE(spec);
     EXPECT_TRUE(contains(spec.error(), "dvf.a = 1.5")) << spec.error();
     EXPECT_TRUE(contains(spec.error(), "dvf.lambda = 0.5")) << spec.error();
@@ -113,7 +116,8 @@ TEST(Scenario, ExplicitPlacementNeedsOnePositionPerAgentInsideTheGrid) {
 }
 
 TEST(Scenario, FailureNeedsEitherACountOrIdsOfExistingAgents) {
-    const auto both = parse("map: \"../maps/circle.pgm\"\nagents: 4\nfailure { tick: 3 count: 1 agent_id: 2 }\n");
+    const auto both =
+        parse("map: \"../maps/circle.pgm\"\nagents: 4\nfailure { tick: 3 count: 1 agent_id: 2 }\n");
     ASSERT_FALSE(both);
     EXPECT_TRUE(contains(both.error(), "not both")) << both.error();
     const auto badId = parse("map: \"../maps/circle.pgm\"\nagents: 4\nfailure { tick: 3 agent_id: 9 }\n");
@@ -123,7 +127,8 @@ TEST(Scenario, FailureNeedsEitherACountOrIdsOfExistingAgents) {
 
 TEST(Scenario, EveryShippedScenarioLoads) {
     for (const char* name : {"circle", "star_noisy", "failures"}) {
-        const auto spec = config::loadScenario(test::sourcePath(std::string("scenarios/") + name + ".textproto"));
+        const auto spec =
+            config::loadScenario(test::sourcePath(std::string("scenarios/") + name + ".textproto"));
         EXPECT_TRUE(spec) << spec.error();
     }
     for (int p = 1; p <= 20; ++p) {

@@ -1,7 +1,8 @@
+#include "swarm/sim/simulation.hpp"
+
 #include <gtest/gtest.h>
 
 #include "swarm/config/scenario.hpp"
-#include "swarm/sim/simulation.hpp"
 #include "test_support.hpp"
 
 using namespace swarm;
@@ -77,11 +78,13 @@ TEST(Simulation, FailedRobotsLeaveTheSwarmAtTheirTick) {
     config::ScenarioSpec spec = load("circle");
     spec.failures = {{5, 3, {}}, {8, 0, {0, 1}}};
     sim::Simulation sim(spec);
-    for (int t = 0; t < 4; ++t) sim.step();
+    for (int t = 0; t < 4; ++t)
+        sim.step();
     EXPECT_EQ(sim.aliveCount(), 47);
     sim.step();
     EXPECT_EQ(sim.aliveCount(), 44);
-    for (int t = 0; t < 3; ++t) sim.step();
+    for (int t = 0; t < 3; ++t)
+        sim.step();
     EXPECT_FALSE(sim.alive(0));
     EXPECT_FALSE(sim.alive(1));
     EXPECT_LE(sim.aliveCount(), 42);

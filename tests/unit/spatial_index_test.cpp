@@ -1,10 +1,11 @@
+#include "swarm/core/spatial_index.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <vector>
 
 #include "swarm/core/rng.hpp"
-#include "swarm/core/spatial_index.hpp"
 
 using namespace swarm::core;
 

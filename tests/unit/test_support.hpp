@@ -1,5 +1,7 @@
 #pragma once
 // Small helpers shared by the unit tests.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 
@@ -11,9 +13,12 @@ inline std::string sourcePath(const std::string& relative) {
     return (std::filesystem::path(SWARM_SOURCE_DIR) / relative).string();
 }
 
-/// A fresh, empty folder under the system temp folder for one test.
+/// A fresh, empty folder under the system temp folder, private to the running test (ctest runs
+/// tests in parallel processes).
 inline std::filesystem::path scratchDir(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / ("swarm-test-" + name);
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("swarm-test-" + std::string(test->test_suite_name()) + "." + test->name() + "-" + name);
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir;

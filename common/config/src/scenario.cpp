@@ -18,7 +18,7 @@ namespace {
 namespace pb = google::protobuf;
 
 class CollectErrors : public pb::io::ErrorCollector {
-public:
+  public:
     explicit CollectErrors(const std::string& path) : path_(path) {}
     void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
         add(line, column, message);
@@ -28,10 +28,11 @@ public:
     }
     const std::string& text() const { return text_; }
 
-private:
+  private:
     void add(int line, pb::io::ColumnNumber column, const std::string& message) {
         // Protobuf counts from 0; editors count from 1.
-        text_ += path_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message + "\n";
+        text_ +=
+            path_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message + "\n";
     }
     std::string path_;
     std::string text_;
@@ -40,7 +41,7 @@ private:
 /// Checks values and writes "FILE:LINE:COLUMN: field = value is not allowed: rule" for each bad one,
 /// pointing at the field in the file (or at the file when the field is missing).
 class Checker {
-public:
+  public:
     explicit Checker(std::string path) : path_(std::move(path)) {}
 
     /// `tree` and `message` locate `field` (a field name of `message`) in the file.
@@ -50,13 +51,14 @@ public:
         if (ok) {
             return;
         }
-        errors_ += where(tree, message, field) + ": " + shownName + " = " + value + " is not allowed: " + rule + "\n";
+        errors_ += where(tree, message, field) + ": " + shownName + " = " + value +
+                   " is not allowed: " + rule + "\n";
     }
     void fail(const std::string& text) { errors_ += path_ + ": " + text + "\n"; }
     bool ok() const { return errors_.empty(); }
     std::string errors() const { return errors_.substr(0, errors_.empty() ? 0 : errors_.size() - 1); }
 
-private:
+  private:
     std::string where(const pb::TextFormat::ParseInfoTree* tree, const pb::Message& message,
                       const std::string& field) const {
         const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
@@ -64,7 +66,8 @@ private:
             const pb::TextFormat::ParseLocation location =
                 tree->GetLocation(descriptor, descriptor->is_repeated() ? 0 : -1);
             if (location.line >= 0) {
-                return path_ + ":" + std::to_string(location.line + 1) + ":" + std::to_string(location.column + 1);
+                return path_ + ":" + std::to_string(location.line + 1) + ":" +
+                       std::to_string(location.column + 1);
             }
         }
         return path_;
@@ -85,16 +88,21 @@ std::string show(const core::Vec2& p) {
     return out.str();
 }
 
-const pb::TextFormat::ParseInfoTree* nested(const pb::TextFormat::ParseInfoTree& tree, const pb::Message& message,
-                                            const std::string& field, int index = -1) {
+const pb::TextFormat::ParseInfoTree* nested(const pb::TextFormat::ParseInfoTree& tree,
+                                            const pb::Message& message, const std::string& field,
+                                            int index = -1) {
     const pb::FieldDescriptor* descriptor = message.GetDescriptor()->FindFieldByName(field);
-    return descriptor != nullptr ? const_cast<pb::TextFormat::ParseInfoTree&>(tree).GetTreeForNested(descriptor, index)
-                                 : nullptr;
+    return descriptor != nullptr
+               ? const_cast<pb::TextFormat::ParseInfoTree&>(tree).GetTreeForNested(descriptor, index)
+               : nullptr;
 }
 
-core::Vec2 toVec(const proto::Point& p) { return {p.x(), p.y()}; }
+core::Vec2 toVec(const proto::Point& p) {
+    return {p.x(), p.y()};
+}
 
-void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check, core::DvfParams& out) {
+void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
+             core::DvfParams& out) {
     check.check(in.speed() > 0 && in.speed() <= 10, tree, in, "speed", "dvf.speed", show(in.speed()),
                 "the speed V must be in (0, 10] cells per tick");
     check.check(in.d_max() > 0 && in.d_max() <= 1000, tree, in, "d_max", "dvf.d_max", show(in.d_max()),
@@ -119,8 +127,8 @@ void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Ch
     out.holdWhenConverged = in.hold_when_converged();
 }
 
-void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check, double tickMs,
-               core::NoiseParams& out) {
+void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
+               double tickMs, core::NoiseParams& out) {
     check.check(in.range_noise_factor() >= 0 && in.range_noise_factor() <= 1, tree, in, "range_noise_factor",
                 "noise.range_noise_factor", show(in.range_noise_factor()),
                 "the range noise factor a (sigma = a * d_max) must be in [0, 1]");
@@ -142,7 +150,8 @@ void readDynamics(const proto::Dynamics& in, const pb::TextFormat::ParseInfoTree
     check.check(in.grow_probability() >= 0 && in.grow_probability() <= 1, tree, in, "grow_probability",
                 "dynamics.grow_probability", show(in.grow_probability()), "a probability must be in [0, 1]");
     check.check(in.shrink_probability() >= 0 && in.shrink_probability() <= 1, tree, in, "shrink_probability",
-                "dynamics.shrink_probability", show(in.shrink_probability()), "a probability must be in [0, 1]");
+                "dynamics.shrink_probability", show(in.shrink_probability()),
+                "a probability must be in [0, 1]");
     out.events = static_cast<int>(in.events());
     out.firstTick = static_cast<int>(in.first_tick());
     out.everyTicks = static_cast<int>(std::max(1u, in.every_ticks()));
@@ -183,23 +192,24 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     spec.name = scenario.has_name() ? scenario.name() : std::filesystem::path(path).stem().string();
     spec.description = scenario.description();
     spec.tickMs = scenario.tick_ms();
-    check.check(spec.tickMs > 0 && spec.tickMs <= 60000, &tree, scenario, "tick_ms", "tick_ms", show(spec.tickMs),
-                "a tick must last (0, 60000] ms");
+    check.check(spec.tickMs > 0 && spec.tickMs <= 60000, &tree, scenario, "tick_ms", "tick_ms",
+                show(spec.tickMs), "a tick must last (0, 60000] ms");
 
-    const std::uint32_t agents = overrides.agents ? static_cast<std::uint32_t>(std::max(0, *overrides.agents))
-                                                  : scenario.agents();
+    const std::uint32_t agents =
+        overrides.agents ? static_cast<std::uint32_t>(std::max(0, *overrides.agents)) : scenario.agents();
     if (!scenario.has_agents() && !overrides.agents) {
         check.fail("agents is missing: set `agents: N` with N in 1..100000");
     } else {
-        check.check(agents >= 1 && agents <= 100000, overrides.agents ? nullptr : &tree, scenario, "agents", "agents",
-                    std::to_string(agents), "the number of agents must be in 1..100000");
+        check.check(agents >= 1 && agents <= 100000, overrides.agents ? nullptr : &tree, scenario, "agents",
+                    "agents", std::to_string(agents), "the number of agents must be in 1..100000");
     }
     spec.agents = static_cast<int>(agents);
 
     spec.seed = overrides.seed.value_or(scenario.seed());
     spec.maxTicks = overrides.maxTicks.value_or(static_cast<int>(scenario.max_ticks()));
-    check.check(spec.maxTicks >= 1 && spec.maxTicks <= 10'000'000, overrides.maxTicks ? nullptr : &tree, scenario,
-                "max_ticks", "max_ticks", std::to_string(spec.maxTicks), "the tick limit must be in 1..10000000");
+    check.check(spec.maxTicks >= 1 && spec.maxTicks <= 10'000'000, overrides.maxTicks ? nullptr : &tree,
+                scenario, "max_ticks", "max_ticks", std::to_string(spec.maxTicks),
+                "the tick limit must be in 1..10000000");
     spec.rCovCells = overrides.rCovCells.value_or(scenario.r_cov());
     check.check(spec.rCovCells > 0 && spec.rCovCells <= 1000, overrides.rCovCells ? nullptr : &tree, scenario,
                 "r_cov", "r_cov", show(spec.rCovCells), "the coverage radius must be in (0, 1000] cells");
@@ -224,10 +234,11 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         spec.placement.positions.push_back(toVec(p));
     }
     if (spec.placement.kind == Placement::Kind::Explicit) {
-        check.check(static_cast<int>(spec.placement.positions.size()) == spec.agents, placementTree, placement,
-                    "position", "the number of placement.position entries",
-                    std::to_string(spec.placement.positions.size()),
-                    "EXPLICIT placement needs exactly one position per agent (" + std::to_string(spec.agents) + ")");
+        check.check(
+            static_cast<int>(spec.placement.positions.size()) == spec.agents, placementTree, placement,
+            "position", "the number of placement.position entries",
+            std::to_string(spec.placement.positions.size()),
+            "EXPLICIT placement needs exactly one position per agent (" + std::to_string(spec.agents) + ")");
     }
 
     for (int i = 0; i < scenario.failure_size(); ++i) {
@@ -251,8 +262,10 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         spec.mapPath = *overrides.mapPath;
     } else if (scenario.has_map()) {
         const std::filesystem::path mapPath(scenario.map());
-        spec.mapPath = mapPath.is_absolute() ? mapPath.string()
-                                             : (std::filesystem::path(path).parent_path() / mapPath).string();
+        spec.mapPath =
+            mapPath.is_absolute()
+                ? mapPath.string()
+                : (std::filesystem::path(path).parent_path() / mapPath).lexically_normal().string();
     } else {
         check.fail("map is missing: set `map: \"FILE.pgm\"` (a path relative to the scenario file)");
     }
@@ -268,11 +281,11 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         const auto onMap = [&](const core::Vec2& p) {
             return p.x() >= 0 && p.y() >= 0 && p.x() < spec.map.width() && p.y() < spec.map.height();
         };
-        const std::string rule = "positions must lie on the map: 0 <= x < " + std::to_string(spec.map.width()) +
-                                 ", 0 <= y < " + std::to_string(spec.map.height()) + " (cells)";
+        const std::string rule = "positions must lie on the map: 0 <= x < " +
+                                 std::to_string(spec.map.width()) + ", 0 <= y < " +
+                                 std::to_string(spec.map.height()) + " (cells)";
         for (const core::Vec2& p : spec.placement.positions) {
-            check.check(onMap(p), placementTree, placement, "position", "placement.position",
-                        show(p), rule);
+            check.check(onMap(p), placementTree, placement, "position", "placement.position", show(p), rule);
         }
         if (spec.placement.centre) {
             check.check(onMap(*spec.placement.centre), placementTree, placement, "centre", "placement.centre",

@@ -22,7 +22,9 @@ bool isBoundaryCell(const AreaGrid& grid, Cell cell) {
     return false;
 }
 
-int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int floorDiv(int a, int b) {
+    return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 }  // namespace
 
@@ -68,9 +70,8 @@ std::optional<BoundaryHit> BoundaryField::nearestBySearch(const Vec2& pos) const
                               bucketRows_ - 1);
     // Positions far beyond the grid are clamped into it, so the ring bound below only holds for rings
     // past that offset; the extra rings make the search exhaustive in that case.
-    const double clampOffset = std::max(
-        {0.0, -pos.x() - originCells_, pos.x() - (gridWidth_ + originCells_), -pos.y() - originCells_,
-         pos.y() - (gridHeight_ + originCells_)});
+    const double clampOffset = std::max({0.0, -pos.x() - originCells_, pos.x() - (gridWidth_ + originCells_),
+                                         -pos.y() - originCells_, pos.y() - (gridHeight_ + originCells_)});
     std::uint32_t best = 0;
     double bestSq = std::numeric_limits<double>::infinity();
     const int maxRing = std::max(bucketCols_, bucketRows_);
@@ -110,10 +111,14 @@ const std::vector<std::uint32_t>& BoundaryField::candidatesFor(Cell cell) const 
         // it is within (distance from the centre to its nearest point) + one diagonal of the centre.
         const Vec2 centre = AreaGrid::centre(cell);
         const double radius = nearestBySearch(centre)->distance + std::numbers::sqrt2 + 1e-9;
-        const int x0 = floorDiv(static_cast<int>(std::floor(centre.x() - radius)) + originCells_, kBucketCells);
-        const int x1 = floorDiv(static_cast<int>(std::floor(centre.x() + radius)) + originCells_, kBucketCells);
-        const int y0 = floorDiv(static_cast<int>(std::floor(centre.y() - radius)) + originCells_, kBucketCells);
-        const int y1 = floorDiv(static_cast<int>(std::floor(centre.y() + radius)) + originCells_, kBucketCells);
+        const int x0 =
+            floorDiv(static_cast<int>(std::floor(centre.x() - radius)) + originCells_, kBucketCells);
+        const int x1 =
+            floorDiv(static_cast<int>(std::floor(centre.x() + radius)) + originCells_, kBucketCells);
+        const int y0 =
+            floorDiv(static_cast<int>(std::floor(centre.y() - radius)) + originCells_, kBucketCells);
+        const int y1 =
+            floorDiv(static_cast<int>(std::floor(centre.y() + radius)) + originCells_, kBucketCells);
         auto& list = candidates_[idx];
         for (int by = std::max(0, y0); by <= std::min(bucketRows_ - 1, y1); ++by) {
             for (int bx = std::max(0, x0); bx <= std::min(bucketCols_ - 1, x1); ++bx) {

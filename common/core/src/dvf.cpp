@@ -6,8 +6,7 @@
 
 namespace swarm::core {
 
-ForceLaw::ForceLaw(const DvfParams& params)
-    : inverseLogBase_(1.0 / std::log(params.forceBase)), scale_(256) {
+ForceLaw::ForceLaw(const DvfParams& params) : inverseLogBase_(1.0 / std::log(params.forceBase)), scale_(256) {
     // Eq. 12 with T_k = T_1 + k − 1, divided by its level-1 value so that level 1 feels the plain F
     // as Sec. 3.4 says; T_1 itself cancels (docs/algorithm.md).
     for (int level = 0; level < 256; ++level) {
@@ -74,7 +73,8 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
     }
 
     // Eq. 9: the nearest boundary point within d_α pushes us only if we are the robot nearest to it.
-    if (const auto hit = boundary.nearest(self); hit && hit->distance < result.dAlpha && hit->distance > 1e-9) {
+    if (const auto hit = boundary.nearest(self);
+        hit && hit->distance < result.dAlpha && hit->distance > 1e-9) {
         const double ownSq = hit->distance * hit->distance;
         const bool nearestRobot = std::none_of(neighbours.begin(), neighbours.end(), [&](const Perceived& n) {
             return (n.pos - hit->point).squaredNorm() < ownSq;
@@ -83,8 +83,8 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
             result.boundaryActs = true;
             result.boundaryPoint = hit->point;
             const Vec2 direction = (self - hit->point) / hit->distance;
-            result.force += law.densityScale(grid.levelAt(self)) * law.magnitude(hit->distance, result.dAlpha) *
-                            direction;
+            result.force += law.densityScale(grid.levelAt(self)) *
+                            law.magnitude(hit->distance, result.dAlpha) * direction;
         }
     }
     return result;  // Eq. 10: F = Σ f_i + f_p
@@ -138,10 +138,14 @@ bool allStillPerceived(const std::vector<std::uint32_t>& sortedIds, std::span<co
 }  // namespace
 
 DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
-    : id_(id), position_(start), params_(params), dAlpha_(params.perceptionCells), history_(params.historyMoves) {}
+    : id_(id),
+      position_(start),
+      params_(params),
+      dAlpha_(params.perceptionCells),
+      history_(params.historyMoves) {}
 
-Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid, const BoundaryField& boundary,
-                      const ForceLaw& law, bool areaChangedNearby, Rng& rng) {
+Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid,
+                      const BoundaryField& boundary, const ForceLaw& law, bool areaChangedNearby, Rng& rng) {
     if (converged_ && params_.holdWhenConverged) {
         // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
         // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).
@@ -155,7 +159,8 @@ Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& gri
         converged_ = false;
         history_.clear();
     }
-    lastForce_ = computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng, &repellerIds_);
+    lastForce_ =
+        computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng, &repellerIds_);
     dAlpha_ = lastForce_.dAlpha;
     return commandedHeading(position_, lastForce_, grid);
 }

@@ -46,7 +46,8 @@ void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double 
             }
         }
     }
-    out.entropyNormalized = robots.size() > 1 ? out.entropy / std::log(static_cast<double>(robots.size())) : 0.0;
+    out.entropyNormalized =
+        robots.size() > 1 ? out.entropy / std::log(static_cast<double>(robots.size())) : 0.0;
 }
 
 void measureSpacing(std::span<const Vec2> robots, PlacementMetrics& out) {
@@ -69,7 +70,8 @@ void measureSpacing(std::span<const Vec2> robots, PlacementMetrics& out) {
     const double n = static_cast<double>(robots.size());
     out.nearestNeighbourMean = sum / n;
     const double variance = std::max(0.0, sumSq / n - out.nearestNeighbourMean * out.nearestNeighbourMean);
-    out.nearestNeighbourCv = out.nearestNeighbourMean > 0 ? std::sqrt(variance) / out.nearestNeighbourMean : 0.0;
+    out.nearestNeighbourCv =
+        out.nearestNeighbourMean > 0 ? std::sqrt(variance) / out.nearestNeighbourMean : 0.0;
 }
 
 }  // namespace

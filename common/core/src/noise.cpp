@@ -26,7 +26,7 @@ Vec2 ActuatorDelay::execute(const Vec2& commanded) {
     const auto at = [this](std::size_t ticksAgo) {
         return ticksAgo < commands_.size() ? commands_[ticksAgo] : Vec2::Zero();
     };
-    const Vec2 executed = (1.0 - fraction_) * at(wholeTicks_) + fraction_ * at(wholeTicks_ + 1);
+    Vec2 executed = (1.0 - fraction_) * at(wholeTicks_) + fraction_ * at(wholeTicks_ + 1);
     while (commands_.size() > static_cast<std::size_t>(wholeTicks_) + 2) {
         commands_.pop_back();
     }

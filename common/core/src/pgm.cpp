@@ -10,7 +10,7 @@ namespace {
 
 /// Tokenizer over a Netpbm header: skips whitespace and '#' comments.
 class HeaderReader {
-public:
+  public:
     explicit HeaderReader(const std::string& data) : data_(data) {}
 
     bool nextInt(long& value) {
@@ -30,7 +30,7 @@ public:
     /// Skips the single whitespace byte that separates a P5 header from its pixels.
     std::size_t binaryStart() const { return pos_ + 1; }
 
-private:
+  private:
     void skipSpaceAndComments() {
         while (pos_ < data_.size()) {
             if (std::isspace(static_cast<unsigned char>(data_[pos_]))) {
@@ -80,14 +80,14 @@ Result<AreaGrid> loadPgm(const std::string& path) {
         long value = 0;
         if (text) {
             if (!header.nextInt(value)) {
-                return Error{path + ": pixel data ends after " + std::to_string(i) + " of " + std::to_string(count) +
-                             " values"};
+                return Error{path + ": pixel data ends after " + std::to_string(i) + " of " +
+                             std::to_string(count) + " values"};
             }
         } else {
             const std::size_t at = header.binaryStart() + i;
             if (at >= data.size()) {
-                return Error{path + ": pixel data ends after " + std::to_string(i) + " of " + std::to_string(count) +
-                             " bytes"};
+                return Error{path + ": pixel data ends after " + std::to_string(i) + " of " +
+                             std::to_string(count) + " bytes"};
             }
             value = static_cast<unsigned char>(data[at]);
         }

@@ -13,7 +13,9 @@ std::uint64_t splitMix64(std::uint64_t& state) {
     return z ^ (z >> 31);
 }
 
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+std::uint64_t rotl(std::uint64_t x, int k) {
+    return (x << k) | (x >> (64 - k));
+}
 
 }  // namespace
 
@@ -37,7 +39,9 @@ std::uint64_t Rng::nextU64() {
     return result;
 }
 
-double Rng::uniform01() { return static_cast<double>(nextU64() >> 11) * 0x1.0p-53; }
+double Rng::uniform01() {
+    return static_cast<double>(nextU64() >> 11) * 0x1.0p-53;
+}
 
 std::uint64_t Rng::below(std::uint64_t n) {
     // Rejection sampling keeps the result exactly uniform.

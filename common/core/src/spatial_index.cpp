@@ -24,7 +24,8 @@ void SpatialIndex::rebuild(std::span<const Vec2> positions) {
     std::fill(start_.begin(), start_.end(), 0);
     bucketOf_.resize(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        bucketOf_[i] = static_cast<std::uint32_t>(bucketY(positions[i].y()) * cols_ + bucketX(positions[i].x()));
+        bucketOf_[i] =
+            static_cast<std::uint32_t>(bucketY(positions[i].y()) * cols_ + bucketX(positions[i].x()));
         ++start_[bucketOf_[i] + 1];
     }
     for (std::size_t b = 1; b < start_.size(); ++b) {

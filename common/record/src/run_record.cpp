@@ -30,10 +30,18 @@ std::string quoted(const std::string& s) {
     std::string out = "\"";
     for (const char c : s) {
         switch (c) {
-            case '"': out += "\\\""; break;
-            case '\\': out += "\\\\"; break;
-            case '\n': out += "\\n"; break;
-            case '\t': out += "\\t"; break;
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
             default:
                 if (static_cast<unsigned char>(c) < 0x20) {
                     char buffer[8];
@@ -61,7 +69,8 @@ std::string summaryJson(const RunSummary& s) {
         << "  \"r_cov\": " << number(s.rCovCells) << ",\n"
         << "  \"tick_ms\": " << number(s.tickMs) << ",\n"
         << "  \"ticks\": " << s.ticks << ",\n"
-        << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null") << ",\n"
+        << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null")
+        << ",\n"
         << "  \"coverage_rate\": " << number(m.coverageRate) << ",\n"
         << "  \"covered_cells\": " << m.coveredCells << ",\n"
         << "  \"area_cells\": " << m.areaCells << ",\n"
@@ -86,10 +95,10 @@ std::string metricsCsvHeader() {
 std::string metricsCsvRow(const TickSample& t) {
     const core::PlacementMetrics& m = t.placement;
     std::ostringstream out;
-    out << t.tick << ',' << number(m.coverageRate) << ',' << number(m.entropy) << ',' << number(m.entropyNormalized)
-        << ',' << number(m.nearestNeighbourMean) << ',' << number(m.nearestNeighbourCv) << ','
-        << number(t.totalDistance) << ',' << t.converged << ',' << t.alive << ',' << m.areaCells << ','
-        << t.areaVersion;
+    out << t.tick << ',' << number(m.coverageRate) << ',' << number(m.entropy) << ','
+        << number(m.entropyNormalized) << ',' << number(m.nearestNeighbourMean) << ','
+        << number(m.nearestNeighbourCv) << ',' << number(t.totalDistance) << ',' << t.converged << ','
+        << t.alive << ',' << m.areaCells << ',' << t.areaVersion;
     return out.str();
 }
 

@@ -214,7 +214,9 @@ std::vector<Vec2> Simulation::alivePositions() const {
     return out;
 }
 
-int Simulation::aliveCount() const { return static_cast<int>(std::count(alive_.begin(), alive_.end(), true)); }
+int Simulation::aliveCount() const {
+    return static_cast<int>(std::count(alive_.begin(), alive_.end(), true));
+}
 
 int Simulation::convergedCount() const {
     int count = 0;

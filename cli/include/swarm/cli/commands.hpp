@@ -31,7 +31,7 @@ int runSim(const SimOptions& options);
 struct BenchPaperOptions {
     int reps = 30;
     bool noise = false;
-    int threads = 0;  ///< 0: one per core
+    int threads = 0;         ///< 0: one per core
     std::string resultsDir;  ///< default DATA/docs/results
 };
 int runBenchPaper(const BenchPaperOptions& options);

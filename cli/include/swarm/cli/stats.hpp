@@ -7,8 +7,8 @@ namespace swarm::cli {
 
 struct Describe {
     double mean = 0.0;
-    double sd = 0.0;      ///< sample standard deviation (n − 1)
-    double ciLow = 0.0;   ///< 95 % confidence interval of the mean (Student t)
+    double sd = 0.0;     ///< sample standard deviation (n − 1)
+    double ciLow = 0.0;  ///< 95 % confidence interval of the mean (Student t)
     double ciHigh = 0.0;
 };
 

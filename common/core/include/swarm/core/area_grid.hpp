@@ -25,7 +25,7 @@ struct Cell {
 };
 
 class AreaGrid {
-public:
+  public:
     using Level = std::uint8_t;
 
     AreaGrid() = default;
@@ -65,7 +65,7 @@ public:
         return a.width_ == b.width_ && a.height_ == b.height_ && a.levels_ == b.levels_;
     }
 
-private:
+  private:
     int width_ = 0;
     int height_ = 0;
     int insideCount_ = 0;

@@ -20,7 +20,7 @@ struct BoundaryHit {
 };
 
 class BoundaryField {
-public:
+  public:
     BoundaryField() = default;
     explicit BoundaryField(const AreaGrid& grid);
 
@@ -30,7 +30,7 @@ public:
     /// Not thread-safe: it fills a per-cell cache as it is asked.
     std::optional<BoundaryHit> nearest(const Vec2& pos) const;
 
-private:
+  private:
     std::optional<BoundaryHit> nearestBySearch(const Vec2& pos) const;
     const std::vector<std::uint32_t>& candidatesFor(Cell cell) const;
     int bucketIndex(int bx, int by) const { return by * bucketCols_ + bx; }

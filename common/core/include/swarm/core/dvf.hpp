@@ -35,7 +35,7 @@ struct Perceived {
 
 /// Constants derived once from DvfParams, so the per-tick force loop does no pow() or log(a).
 class ForceLaw {
-public:
+  public:
     explicit ForceLaw(const DvfParams& params);
 
     /// Eq. 12 relative to level 1: (1/λ)^(k − 1) for density level k. Level 0 is treated as 1.
@@ -43,7 +43,7 @@ public:
     /// Eq. 8/9 magnitude: log_a(d / d_α) for d < d_α, else 0. Positive (repulsive) for a in (0,1).
     double magnitude(double distance, double dAlpha) const;
 
-private:
+  private:
     double inverseLogBase_;
     std::vector<double> scale_;
 };
@@ -65,7 +65,8 @@ struct ForceResult {
 /// the ids of the robots that pushed.
 ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
                          const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
-                         const DvfParams& params, Rng& rng, std::vector<std::uint32_t>* repellerIds = nullptr);
+                         const DvfParams& params, Rng& rng,
+                         std::vector<std::uint32_t>* repellerIds = nullptr);
 
 /// The unit direction a robot is commanded to move (Eq. 11's θ), or zero to stand still.
 /// Inside the area it follows F; a robot outside the area (or on an obstacle) heads for the centre of
@@ -74,7 +75,7 @@ Vec2 commandedHeading(const Vec2& self, const ForceResult& force, const AreaGrid
 
 /// The last q moves of a robot and their sum M_α (Eq. 13), for the convergence rule (Eq. 14).
 class MoveHistory {
-public:
+  public:
     explicit MoveHistory(int capacity) : moves_(static_cast<std::size_t>(capacity), Vec2::Zero()) {}
 
     void push(const Vec2& move);
@@ -83,7 +84,7 @@ public:
     bool converged(double epsilon) const { return count_ == moves_.size() && sum_.norm() <= epsilon; }
     const Vec2& sum() const { return sum_; }
 
-private:
+  private:
     std::vector<Vec2> moves_;
     std::size_t next_ = 0;
     std::size_t count_ = 0;
@@ -93,7 +94,7 @@ private:
 /// One robot's controller state across ticks (Algorithm 2). The same class drives a robot in the
 /// single-process simulator and in its own agent process.
 class DvfRobot {
-public:
+  public:
     DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params);
 
     /// One control tick: the commanded unit heading (or zero). `areaChangedNearby` tells a held
@@ -112,7 +113,7 @@ public:
     /// The force of the last tick the robot was not held.
     const ForceResult& lastForce() const { return lastForce_; }
 
-private:
+  private:
     std::uint32_t id_;
     Vec2 position_;
     DvfParams params_;

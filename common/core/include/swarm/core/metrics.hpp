@@ -16,7 +16,7 @@ struct PlacementMetrics {
     /// Eq. 16 with C_i = the inside cells robot i covers and is the nearest robot to (its share of the
     /// covered area), natural log. Equals ln n when every robot covers the same share.
     double entropy = 0.0;
-    double entropyNormalized = 0.0;  ///< entropy / ln n, in [0, 1]; 0 when n < 2
+    double entropyNormalized = 0.0;     ///< entropy / ln n, in [0, 1]; 0 when n < 2
     double nearestNeighbourMean = 0.0;  ///< mean distance to the nearest other robot, cells
     double nearestNeighbourCv = 0.0;    ///< its coefficient of variation (std / mean)
     /// robotsPerLevel[k]: robots standing on a cell of density level k (k = 0: outside the area).

@@ -30,13 +30,13 @@ Vec2 perturbRange(const Vec2& self, const Vec2& other, double sigmaCells, Rng& r
 /// (k whole, φ in [0,1)), the motion during a tick follows the command of k + 1 ticks ago for the
 /// first φ of the tick and the command of k ticks ago for the rest.
 class ActuatorDelay {
-public:
+  public:
     explicit ActuatorDelay(double delayTicks);
 
     /// Records this tick's commanded velocity and returns the one executed during this tick.
     Vec2 execute(const Vec2& commanded);
 
-private:
+  private:
     int wholeTicks_;
     double fraction_;
     std::deque<Vec2> commands_;  // newest first

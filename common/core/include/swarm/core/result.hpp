@@ -15,8 +15,8 @@ struct Error {
 
 template <typename T>
 class Result {
-public:
-    Result(T value) : value_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  public:
+    Result(T value) : value_(std::move(value)) {}              // NOLINT(google-explicit-constructor)
     Result(Error error) : error_(std::move(error.message)) {}  // NOLINT(google-explicit-constructor)
 
     bool ok() const { return value_.has_value(); }
@@ -26,7 +26,7 @@ public:
     T&& value() && { return std::move(*value_); }
     const std::string& error() const { return error_; }
 
-private:
+  private:
     std::optional<T> value_;
     std::string error_;
 };

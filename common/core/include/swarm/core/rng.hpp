@@ -10,7 +10,7 @@
 namespace swarm::core {
 
 class Rng {
-public:
+  public:
     /// A generator for one independent stream of a run: the same (seed, stream) gives the same
     /// numbers. Each robot uses stream = its id, so a robot draws the same numbers in the simulator
     /// and in its own agent process.
@@ -28,7 +28,7 @@ public:
     /// True with probability p.
     bool bernoulli(double p) { return uniform01() < p; }
 
-private:
+  private:
     std::uint64_t s_[4];
 };
 

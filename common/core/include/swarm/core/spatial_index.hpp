@@ -10,7 +10,7 @@
 namespace swarm::core {
 
 class SpatialIndex {
-public:
+  public:
     /// Buckets of `bucketSize` cells covering [0, width) x [0, height); positions beyond the edge fall
     /// into the nearest edge bucket, so they are still found.
     SpatialIndex(double width, double height, double bucketSize);
@@ -39,7 +39,7 @@ public:
         }
     }
 
-private:
+  private:
     int bucketX(double x) const;
     int bucketY(double y) const;
 

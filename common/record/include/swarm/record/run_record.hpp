@@ -18,7 +18,7 @@ struct TickSample {
     double totalDistance = 0.0;  ///< cells moved by all robots so far
     int converged = 0;           ///< robots in the converged state
     int alive = 0;
-    int areaVersion = 0;         ///< how many times the area changed so far
+    int areaVersion = 0;  ///< how many times the area changed so far
 };
 
 struct RobotPosition {
@@ -30,11 +30,11 @@ struct RunSummary {
     std::string scenario;
     std::string mode;  ///< "sim" for swarm sim
     std::uint64_t seed = 0;
-    int agents = 0;    ///< robots at the start
-    int alive = 0;     ///< robots at the end
+    int agents = 0;  ///< robots at the start
+    int alive = 0;   ///< robots at the end
     double rCovCells = 0.0;
     double tickMs = 0.0;
-    int ticks = 0;     ///< ticks run
+    int ticks = 0;  ///< ticks run
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
     core::PlacementMetrics final;  ///< measured on the final positions

@@ -25,7 +25,7 @@ inline constexpr std::uint64_t kWorldStream = 1ULL << 40;
 std::vector<core::Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& worldRng);
 
 class Simulation {
-public:
+  public:
     explicit Simulation(const config::ScenarioSpec& spec);
 
     /// Advances one tick; false once the run is over (converged with stop_at_convergence, tick
@@ -50,7 +50,7 @@ public:
     core::PlacementMetrics measure() const;
     record::TickSample sample() const;
 
-private:
+  private:
     struct Heard {
         std::uint32_t id;
         core::Vec2 pos;
