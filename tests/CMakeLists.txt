@@ -19,3 +19,7 @@ target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_
 target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::sim swarm::commands
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The command line as a user meets it: exit codes and messages of the real binary.
+add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:swarm> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)

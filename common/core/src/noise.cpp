@@ -18,19 +18,20 @@ Vec2 perturbRange(const Vec2& self, const Vec2& other, double sigmaCells, Rng& r
 }
 
 ActuatorDelay::ActuatorDelay(double delayTicks)
-    : wholeTicks_(static_cast<int>(std::floor(delayTicks))), fraction_(delayTicks - std::floor(delayTicks)) {}
+    : wholeTicks_(static_cast<int>(std::floor(delayTicks))),
+      fraction_(delayTicks - std::floor(delayTicks)),
+      ring_(static_cast<std::size_t>(wholeTicks_) + 2, Vec2::Zero()) {}
 
 Vec2 ActuatorDelay::execute(const Vec2& commanded) {
-    commands_.push_front(commanded);
-    // A robot stands still before its first command, so missing history is a zero command.
-    const auto at = [this](std::size_t ticksAgo) {
-        return ticksAgo < commands_.size() ? commands_[ticksAgo] : Vec2::Zero();
+    newest_ = (newest_ + 1) % ring_.size();
+    ring_[newest_] = commanded;
+    const auto ticksAgo = [this](std::size_t k) -> const Vec2& {
+        return ring_[(newest_ + ring_.size() - k) % ring_.size()];
     };
-    Vec2 executed = (1.0 - fraction_) * at(wholeTicks_) + fraction_ * at(wholeTicks_ + 1);
-    while (commands_.size() > static_cast<std::size_t>(wholeTicks_) + 2) {
-        commands_.pop_back();
+    if (fraction_ == 0.0) {
+        return ticksAgo(wholeTicks_);
     }
-    return executed;
+    return (1.0 - fraction_) * ticksAgo(wholeTicks_) + fraction_ * ticksAgo(wholeTicks_ + 1);
 }
 
 }  // namespace swarm::core

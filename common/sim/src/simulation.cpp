@@ -133,7 +133,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
         if (lossy && rng.bernoulli(spec_.noise.dropProbability)) {
             return;
         }
-        const Vec2 seen = core::perturbRange(self, positions_[j], sigma, rng);
+        const Vec2 seen = sigma > 0 ? core::perturbRange(self, positions_[j], sigma, rng) : positions_[j];
         out.push_back({j, seen});
         if (lossy) {
             fresh.push_back({j, seen, now});

@@ -1,7 +1,7 @@
 #pragma once
 /// The paper's Table 4 noise: sensor range noise, lost observations and actuator delay.
 
-#include <deque>
+#include <vector>
 
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/rng.hpp"
@@ -39,7 +39,8 @@ class ActuatorDelay {
   private:
     int wholeTicks_;
     double fraction_;
-    std::deque<Vec2> commands_;  // newest first
+    std::vector<Vec2> ring_;  // the last wholeTicks_ + 2 commands; a robot stands still before its first
+    std::size_t newest_ = 0;
 };
 
 }  // namespace swarm::core

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The `swarm` binary as a user meets it: exit status and the first words of each message.
+# Usage: exit_codes.sh PATH_TO_SWARM SOURCE_DIR
+set -u
+swarm="$1"
+src="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+expect() {  # expect CODE PATTERN -- ARGS...
+  local code="$1" pattern="$2"
+  shift 3
+  local out status
+  out="$("$swarm" "$@" 2>&1)"
+  status=$?
+  if [ "$status" -eq "$code" ] && grep -qE -- "$pattern" <<<"$out"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: swarm $* -> exit $status (want $code), output:"
+    echo "$out" | head -5
+  fi
+}
+
+printf 'agents: 3\nmap: "%s/maps/circle.pgm"\ndvf { speed: -0.5 }\n' "$src" >"$work/neg.textproto"
+printf 'agents: 3\nmap: "%s/maps/circle.pgm"\nbogus: 1\n' "$src" >"$work/unknown.textproto"
+
+expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50
+expect 0 "wrote $work/run" -- sim circle --agents 5 --max-ticks 50 --out "$work/run"
+expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- sim "$work/neg.textproto"
+expect 2 "unknown.textproto:3:[0-9]+: .*bogus" -- sim "$work/unknown.textproto"
+expect 2 "nope.textproto: cannot open the scenario file" -- sim "$work/nope.textproto"
+expect 2 "--agents" -- sim circle --agents 0
+expect 2 "nothing.pgm: cannot open the map file" -- sim circle --map "$work/nothing.pgm"
+expect 2 "subcommand" --
+expect 0 "Usage" -- sim --help
+
+[ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
