@@ -28,7 +28,10 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(cli)
 

@@ -1,0 +1,99 @@
+#pragma once
+/// One DDS participant per process, owning every entity it creates (RAII): deleting the Node deletes
+/// its publishers, subscribers, readers, writers and topics, then the participant, in that order.
+/// The transport and discovery settings of the run are in NetworkOptions; the QoS of the endpoints
+/// come from the XML profile file (common/dds/swarm_qos.xml).
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/core/result.hpp"
+
+namespace swarm::dds {
+
+enum class Transport { Shm, Udp };
+
+/// How a process joins the run's DDS network.
+struct NetworkOptions {
+    int domain = 0;                          ///< 0..232; each run has its own
+    Transport transport = Transport::Shm;    ///< exactly one data transport (never both: samples would go twice)
+    std::optional<std::string> discoveryServer;  ///< "IP:PORT" of a Fast DDS Discovery Server; else SIMPLE
+    std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP: the only interfaces used
+    std::string qosFile;                     ///< the XML profile file
+};
+
+/// Largest DDS domain id accepted; Fast DDS 2.9 exits the process for ids >= 233.
+inline constexpr int kMaxDomainId = 232;
+
+/// Checks options before anything is created: domain range, server address, transport combination.
+core::Result<bool> validate(const NetworkOptions& options);
+
+class Node {
+public:
+    /// Creates the participant `name`. Fails with a message (bad options, unreadable QoS file, or a
+    /// participant Fast DDS refused to create).
+    static core::Result<std::unique_ptr<Node>> create(const NetworkOptions& options, const std::string& name);
+    ~Node();
+    Node(const Node&) = delete;
+    Node& operator=(const Node&) = delete;
+
+    /// The topic `name` of type T (a fastddsgen PubSubType), registering the type on first use.
+    template <typename PubSubType>
+    eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+        return topic(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+    }
+
+    /// A publisher or subscriber in `partitions` (none: the default partition).
+    eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions = {});
+    eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions = {});
+    /// Moves a publisher or subscriber to other partitions (matching follows through discovery).
+    bool setPartitions(eprosima::fastdds::dds::Publisher* publisher, const std::vector<std::string>& partitions);
+    bool setPartitions(eprosima::fastdds::dds::Subscriber* subscriber, const std::vector<std::string>& partitions);
+
+    /// A writer/reader with an XML profile; nullptr (and a message in lastError()) on failure.
+    eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Publisher* publisher,
+                                               eprosima::fastdds::dds::Topic* topic, const std::string& profile);
+    eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Subscriber* subscriber,
+                                               eprosima::fastdds::dds::Topic* topic, const std::string& profile,
+                                               eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+
+    eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
+    const std::string& lastError() const { return lastError_; }
+
+private:
+    explicit Node(eprosima::fastdds::dds::DomainParticipant* participant) : participant_(participant) {}
+    eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+
+    eprosima::fastdds::dds::DomainParticipant* participant_;
+    std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+    std::string lastError_;
+};
+
+/// Takes every available sample of `reader`, calling visit(sample, info) for each valid one.
+template <typename T, typename Visit>
+void takeAll(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {
+            visit(sample, info);
+        }
+    }
+}
+
+/// Nanoseconds of CLOCK_REALTIME: the clock beacon stamps and the run start use, comparable across
+/// the processes and hosts of a run.
+long long wallClockNs();
+
+}  // namespace swarm::dds

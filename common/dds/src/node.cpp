@@ -1,0 +1,231 @@
+#include "swarm/dds/node.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <mutex>
+
+#include "swarm/dds/topics.hpp"
+
+namespace swarm::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+namespace {
+
+// UDP socket buffers: the 212 KB default overflows at about 100 agents (docs/dds.md).
+constexpr std::uint32_t kSocketBufferBytes = 2 * 1024 * 1024;
+
+struct ServerAddress {
+    std::string ip;
+    std::uint32_t port = 0;
+};
+
+std::optional<ServerAddress> parseServer(const std::string& text) {
+    const auto colon = text.rfind(':');
+    if (colon == std::string::npos || colon == 0) {
+        return std::nullopt;
+    }
+    ServerAddress address{text.substr(0, colon), 0};
+    try {
+        const long port = std::stol(text.substr(colon + 1));
+        if (port < 1 || port > 65535) {
+            return std::nullopt;
+        }
+        address.port = static_cast<std::uint32_t>(port);
+    } catch (...) {
+        return std::nullopt;
+    }
+    if (!rtps::IPLocator::isIPv4(address.ip)) {
+        return std::nullopt;
+    }
+    return address;
+}
+
+/// Loads the XML profiles once per process, never a DEFAULT_FASTRTPS_PROFILES.xml lying in the
+/// working directory (it would silently change QoS).
+core::Result<bool> loadProfiles(const std::string& file) {
+    static std::mutex mutex;
+    static std::string loaded;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (loaded == file) {
+        return true;
+    }
+    ::setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+        return core::Error{file + ": cannot load the DDS QoS profiles (missing file or invalid XML)"};
+    }
+    loaded = file;
+    return true;
+}
+
+}  // namespace
+
+core::Result<bool> validate(const NetworkOptions& options) {
+    if (options.domain < 0 || options.domain > kMaxDomainId) {
+        return core::Error{"DDS domain " + std::to_string(options.domain) + " is not allowed: use 0.." +
+                           std::to_string(kMaxDomainId)};
+    }
+    if (options.discoveryServer) {
+        if (!parseServer(*options.discoveryServer)) {
+            return core::Error{"discovery server \"" + *options.discoveryServer +
+                               "\" is not allowed: give IPv4:PORT, e.g. 127.0.0.1:11811"};
+        }
+        if (options.transport == Transport::Shm) {
+            return core::Error{"a discovery server is reached over UDP: use it with the udp transport"};
+        }
+    }
+    if (options.transport == Transport::Udp && options.interfaces.empty()) {
+        return core::Error{"the udp transport needs at least one interface address"};
+    }
+    return true;
+}
+
+core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, const std::string& name) {
+    if (auto valid = validate(options); !valid) {
+        return core::Error{valid.error()};
+    }
+    if (auto profiles = loadProfiles(options.qosFile); !profiles) {
+        return core::Error{profiles.error()};
+    }
+    fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
+    qos.name(name);
+    // Exactly one data transport: with the built-in shared memory + UDP pair every sample is sent twice.
+    qos.transport().use_builtin_transports = false;
+    if (options.transport == Transport::Udp) {
+        auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+        udp->interfaceWhiteList = options.interfaces;
+        udp->sendBufferSize = kSocketBufferBytes;
+        udp->receiveBufferSize = kSocketBufferBytes;
+        qos.transport().user_transports.push_back(udp);
+        qos.transport().send_socket_buffer_size = kSocketBufferBytes;
+        qos.transport().listen_socket_buffer_size = kSocketBufferBytes;
+    } else {
+        qos.transport().user_transports.push_back(
+            std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    }
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    // A dead process's participant is dropped after the lease; the monitor detects dead agents faster
+    // through beacon deadlines, so this only bounds how long a dead participant is remembered.
+    discovery.leaseDuration = {5, 0};
+    discovery.leaseDuration_announcementperiod = {1, 0};
+    if (options.discoveryServer) {
+        const ServerAddress address = *parseServer(*options.discoveryServer);
+        eprosima::fastdds::rtps::RemoteServerAttributes server;
+        eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
+        rtps::Locator_t locator;
+        rtps::IPLocator::setIPv4(locator, address.ip);
+        locator.port = address.port;
+        server.metatrafficUnicastLocatorList.push_back(locator);
+        discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+        discovery.m_DiscoveryServers.push_back(server);
+    }
+    fdds::DomainParticipant* participant =
+        fdds::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+    if (participant == nullptr) {
+        return core::Error{"Fast DDS could not create participant \"" + name + "\" on domain " +
+                           std::to_string(options.domain)};
+    }
+    return std::unique_ptr<Node>(new Node(participant));
+}
+
+Node::~Node() {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
+    if (const auto it = topics_.find(name); it != topics_.end()) {
+        return it->second;
+    }
+    if (participant_->register_type(type) != ReturnCode_t::RETCODE_OK) {
+        lastError_ = "cannot register type " + type.get_type_name();
+        return nullptr;
+    }
+    fdds::Topic* created = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    if (created == nullptr) {
+        lastError_ = "cannot create topic " + name;
+        return nullptr;
+    }
+    topics_[name] = created;
+    return created;
+}
+
+fdds::Publisher* Node::publisher(const std::vector<std::string>& partitions) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& p : partitions) {
+        qos.partition().push_back(p.c_str());
+    }
+    return participant_->create_publisher(qos);
+}
+
+fdds::Subscriber* Node::subscriber(const std::vector<std::string>& partitions) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& p : partitions) {
+        qos.partition().push_back(p.c_str());
+    }
+    return participant_->create_subscriber(qos);
+}
+
+bool Node::setPartitions(fdds::Publisher* publisher, const std::vector<std::string>& partitions) {
+    fdds::PublisherQos qos = publisher->get_qos();
+    qos.partition().clear();
+    for (const auto& p : partitions) {
+        qos.partition().push_back(p.c_str());
+    }
+    return publisher->set_qos(qos) == ReturnCode_t::RETCODE_OK;
+}
+
+bool Node::setPartitions(fdds::Subscriber* subscriber, const std::vector<std::string>& partitions) {
+    fdds::SubscriberQos qos = subscriber->get_qos();
+    qos.partition().clear();
+    for (const auto& p : partitions) {
+        qos.partition().push_back(p.c_str());
+    }
+    return subscriber->set_qos(qos) == ReturnCode_t::RETCODE_OK;
+}
+
+fdds::DataWriter* Node::writer(fdds::Publisher* publisher, fdds::Topic* topic, const std::string& profile) {
+    fdds::DataWriter* w = publisher->create_datawriter_with_profile(topic, profile);
+    if (w == nullptr) {
+        lastError_ = "cannot create a writer on " + topic->get_name() + " with profile " + profile;
+    }
+    return w;
+}
+
+fdds::DataReader* Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic, const std::string& profile,
+                               fdds::DataReaderListener* listener) {
+    fdds::DataReader* r = subscriber->create_datareader_with_profile(topic, profile, listener);
+    if (r == nullptr) {
+        lastError_ = "cannot create a reader on " + topic->get_name() + " with profile " + profile;
+    }
+    return r;
+}
+
+std::string cellPartition(int cellX, int cellY) {
+    return "cell." + std::to_string(cellX) + "." + std::to_string(cellY);
+}
+
+std::vector<std::string> neighbourhoodPartitions(int cellX, int cellY) {
+    std::vector<std::string> names;
+    for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+            names.push_back(cellPartition(cellX + dx, cellY + dy));
+        }
+    }
+    return names;
+}
+
+long long wallClockNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+}  // namespace swarm::dds
