@@ -33,6 +33,9 @@ find_package(fastrtps REQUIRED)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(agent)
+add_subdirectory(world)
+add_subdirectory(monitor)
 add_subdirectory(cli)
 
 if(SWARM_BUILD_TESTS)

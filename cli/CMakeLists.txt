@@ -2,15 +2,18 @@
 add_library(swarm_commands
   src/bench_paper.cpp
   src/paper_reference.cpp
+  src/run_command.cpp
   src/sim_command.cpp
   src/stats.cpp
+  src/supervisor.cpp
 )
 add_library(swarm::commands ALIAS swarm_commands)
 target_include_directories(swarm_commands PUBLIC include)
 target_compile_features(swarm_commands PUBLIC cxx_std_20)
 target_compile_definitions(swarm_commands PRIVATE SWARM_DEFAULT_DATA_DIR="${SWARM_DATA_DIR}")
-target_link_libraries(swarm_commands PUBLIC swarm::config PRIVATE swarm::sim swarm::warnings Threads::Threads)
+target_link_libraries(swarm_commands PUBLIC swarm::config swarm::dds PRIVATE swarm::app swarm::sim swarm::warnings Threads::Threads)
 
 add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm::commands CLI11::CLI11 swarm::warnings)
+add_dependencies(swarm swarm-world swarm-agent swarm-monitor)
 set_target_properties(swarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

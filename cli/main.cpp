@@ -31,6 +31,26 @@ int main(int argc, char** argv) {
     auto* outOpt =
         simCmd->add_option("--out", outDir, "Write summary.json, final_positions.csv, metrics.csv here");
 
+    swarm::cli::RunOptions run;
+    run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
+    int runAgents = 0;
+    std::uint64_t runSeed = 0;
+    int runDomain = 0;
+    std::string runOut;
+    CLI::App* runCmd = app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
+    runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
+    auto* runAgentsOpt = runCmd->add_option("--agents", runAgents, "Number of robot processes")->check(CLI::Range(1, 1000));
+    auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
+    auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
+                             ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
+    auto* runOutOpt = runCmd->add_option("--out", runOut, "Run directory (default runs/NAME-TIME)");
+    runCmd->add_option("--transport", run.network.transport, "Data transport: shm (default) or udp")
+        ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
+            {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
+    runCmd->add_flag("--discovery-server", run.discoveryServer, "Start a Fast DDS Discovery Server (needs udp)");
+    runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")->check(CLI::PositiveNumber);
+    runCmd->add_flag("--quiet", run.quiet, "No progress lines");
+
     swarm::cli::BenchPaperOptions bench;
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
     benchCmd->require_subcommand(1);
@@ -63,6 +83,13 @@ int main(int argc, char** argv) {
         if (*outOpt)
             sim.outDir = outDir;
         return swarm::cli::runSim(sim);
+    }
+    if (runCmd->parsed()) {
+        if (*runAgentsOpt) run.overrides.agents = runAgents;
+        if (*runSeedOpt) run.overrides.seed = runSeed;
+        if (*runDomainOpt) run.domain = runDomain;
+        if (*runOutOpt) run.outDir = runOut;
+        return swarm::cli::runDistributed(run);
     }
     return swarm::cli::runBenchPaper(bench);
 }

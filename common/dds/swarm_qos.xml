@@ -23,13 +23,15 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
     </data_writer>
+    <!-- The reader keeps the last 4 per robot, so that two beacons arriving between two polls of the
+         agent are both counted (only the newest is used); a sequence gap is then a real loss. -->
     <data_reader profile_name="swarm.beacon.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>100000</max_samples>
+          <max_samples>400000</max_samples>
           <max_instances>100000</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples_per_instance>4</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>

@@ -171,7 +171,7 @@ int ScenarioSpec::lastScheduledChangeTick() const {
 }
 
 core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
-                                         const Overrides& overrides) {
+                                         const Overrides& overrides, MapSource mapSource) {
     proto::Scenario scenario;
     pb::TextFormat::Parser parser;
     CollectErrors syntaxErrors(path);
@@ -258,7 +258,9 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     }
 
     // The map: an override is relative to the working directory, the scenario's own is relative to it.
-    if (overrides.mapPath) {
+    if (mapSource == MapSource::External) {
+        spec.mapPath = scenario.map();
+    } else if (overrides.mapPath) {
         spec.mapPath = *overrides.mapPath;
     } else if (scenario.has_map()) {
         const std::filesystem::path mapPath(scenario.map());
@@ -269,7 +271,7 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     } else {
         check.fail("map is missing: set `map: \"FILE.pgm\"` (a path relative to the scenario file)");
     }
-    if (!spec.mapPath.empty()) {
+    if (mapSource == MapSource::File && !spec.mapPath.empty()) {
         core::Result<core::AreaGrid> map = core::loadPgm(spec.mapPath);
         if (map) {
             spec.map = std::move(map).value();

@@ -83,7 +83,20 @@ std::string summaryJson(const RunSummary& s) {
     for (std::size_t k = 0; k < m.robotsPerLevel.size(); ++k) {
         out << (k ? ", " : "") << m.robotsPerLevel[k];
     }
-    out << "]\n}\n";
+    out << "]";
+    if (s.network) {
+        const NetworkSummary& n = *s.network;
+        out << ",\n  \"network\": {\n"
+            << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
+            << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
+            << "    \"agent_loss_rate\": " << number(n.agentLossRate) << ",\n"
+            << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
+            << "    \"beacon_age_p50_ms\": " << number(n.beaconAgeP50Ms) << ",\n"
+            << "    \"beacon_age_p99_ms\": " << number(n.beaconAgeP99Ms) << ",\n"
+            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? number(*n.allJoinedSeconds) : "null") << ",\n"
+            << "    \"loop_overruns\": " << n.loopOverruns << "\n  }";
+    }
+    out << "\n}\n";
     return out.str();
 }
 
@@ -133,7 +146,17 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
     for (const TickSample& t : record.series) {
         series << metricsCsvRow(t) << '\n';
     }
-    return write("metrics.csv", series.str());
+    if (auto r = write("metrics.csv", series.str()); !r) {
+        return r;
+    }
+    if (record.events.empty()) {
+        return true;
+    }
+    std::ostringstream events;
+    for (const std::string& line : record.events) {
+        events << line << '\n';
+    }
+    return write("events.log", events.str());
 }
 
 }  // namespace swarm::record

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "swarm/config/scenario.hpp"
+#include "swarm/dds/node.hpp"
 
 namespace swarm::cli {
 
@@ -27,6 +28,19 @@ struct SimOptions {
     std::optional<std::string> outDir;
 };
 int runSim(const SimOptions& options);
+
+struct RunOptions {
+    std::string scenario;
+    config::Overrides overrides;
+    std::optional<int> domain;  ///< default: a free one
+    dds::NetworkOptions network;
+    bool discoveryServer = false;  ///< start a Fast DDS Discovery Server for the run
+    std::optional<std::string> outDir;
+    double maxSeconds = 600;
+    bool quiet = false;
+};
+/// `swarm run`: world, monitor and one agent process per robot.
+int runDistributed(const RunOptions& options);
 
 struct BenchPaperOptions {
     int reps = 30;

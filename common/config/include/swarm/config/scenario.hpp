@@ -81,9 +81,15 @@ struct Overrides {
 /// a semantic one names the field, its value and what is allowed. Nothing is started on failure.
 core::Result<ScenarioSpec> loadScenario(const std::string& path, const Overrides& overrides = {});
 
+/// Where the map of a parsed scenario comes from.
+enum class MapSource {
+    File,      ///< load the scenario's `map` file (relative to the scenario's path)
+    External,  ///< leave `map` empty: the caller fills it (an agent gets it from the world over DDS)
+};
+
 /// Parses scenario text as if it were the file `path` (which only anchors the relative map path and
 /// the messages).
 core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
-                                         const Overrides& overrides = {});
+                                         const Overrides& overrides = {}, MapSource mapSource = MapSource::File);
 
 }  // namespace swarm::config

@@ -26,6 +26,18 @@ struct RobotPosition {
     core::Vec2 pos = core::Vec2::Zero();
 };
 
+/// What the network did during a distributed run, as the monitor and the agents measured it.
+struct NetworkSummary {
+    std::uint64_t beaconsReceivedByAgents = 0;  ///< from agent telemetry
+    std::uint64_t beaconsLostByAgents = 0;      ///< sequence gaps seen by agents
+    double agentLossRate = 0.0;                 ///< lost / (received + lost)
+    std::uint64_t beaconsAtMonitor = 0;
+    double beaconAgeP50Ms = 0.0;  ///< send stamp to monitor receipt
+    double beaconAgeP99Ms = 0.0;
+    std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
+    std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
+};
+
 struct RunSummary {
     std::string scenario;
     std::string mode;  ///< "sim" for swarm sim
@@ -38,12 +50,14 @@ struct RunSummary {
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
     core::PlacementMetrics final;  ///< measured on the final positions
+    std::optional<NetworkSummary> network;  ///< distributed runs only
 };
 
 struct RunRecord {
     RunSummary summary;
     std::vector<RobotPosition> finalPositions;
     std::vector<TickSample> series;  ///< empty when the run did not record one
+    std::vector<std::string> events;  ///< events.log lines (distributed runs); none: no file
 };
 
 /// Writes DIR/summary.json, DIR/final_positions.csv (id,x,y) and DIR/metrics.csv (one row per tick),

@@ -1,0 +1,30 @@
+#pragma once
+/// swarm-agent: one robot as one OS process. It hears its neighbours' beacons over DDS, runs the core's
+/// DvfRobot at the run's tick period, and publishes its own beacon and telemetry.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "swarm/dds/node.hpp"
+
+namespace swarm::agent {
+
+struct AgentOptions {
+    dds::NetworkOptions network;
+    std::optional<std::uint32_t> id;  ///< none: ask the world for one
+    double maxSeconds = 3600;         ///< hard bound on the process's life
+};
+
+class AgentApp {
+public:
+    explicit AgentApp(AgentOptions options) : options_(std::move(options)) {}
+    /// Runs until the world stops the run, the scenario fails this robot, a stop signal, or maxSeconds.
+    /// Returns the exit code: 0 normal end (also when failed by the scenario), 1 error.
+    int run();
+
+private:
+    AgentOptions options_;
+};
+
+}  // namespace swarm::agent

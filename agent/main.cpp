@@ -1,0 +1,28 @@
+// swarm-agent: one robot of a distributed swarm run (normally started by `swarm run`).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "swarm/agent/agent_app.hpp"
+#include "swarm/app/network_flags.hpp"
+#include "swarm/app/process.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App cli{"swarm-agent: one DVF robot as one process, talking DDS"};
+    swarm::agent::AgentOptions options;
+    swarm::app::addNetworkFlags(cli, options.network);
+    std::uint32_t id = 0;
+    auto* idOpt = cli.add_option("--id", id, "Robot id (default: ask the world for one)");
+    cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
+        ->check(CLI::PositiveNumber);
+    CLI11_PARSE(cli, argc, argv);
+    if (*idOpt) {
+        options.id = id;
+    }
+    if (auto valid = swarm::dds::validate(options.network); !valid) {
+        spdlog::error("{}", valid.error());
+        return 2;
+    }
+    swarm::app::installStopHandlers();
+    swarm::agent::AgentApp app(options);
+    return app.run();
+}

@@ -1,0 +1,272 @@
+#include "swarm/agent/agent_app.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <map>
+
+#include "swarm/app/process.hpp"
+#include "swarm/config/scenario.hpp"
+#include "swarm/core/boundary.hpp"
+#include "swarm/core/dvf.hpp"
+#include "swarm/core/noise.hpp"
+#include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "swarm_msgsPubSubTypes.h"
+
+namespace swarm::agent {
+
+namespace fdds = eprosima::fastdds::dds;
+using core::Vec2;
+
+namespace {
+
+constexpr long long kPollNs = 10'000'000;
+constexpr long long kLossWindowTicks = 10;
+
+/// The latest beacon of each neighbour, as this robot heard it.
+struct Heard {
+    Vec2 pos;
+    std::uint64_t seq = 0;
+    long long tick = 0;  // our tick when it arrived
+};
+
+struct Counters {
+    std::uint64_t received = 0;
+    std::uint64_t lost = 0;  // sequence gaps
+    std::uint32_t overruns = 0;
+};
+
+std::string processToken() {
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    return std::string(host) + ":" + std::to_string(getpid()) + ":" + std::to_string(dds::wallClockNs());
+}
+
+/// This robot's starting point: the world's placement for ids within the scenario's count (the same
+/// positions the simulator uses), a random inside point from the robot's own stream beyond it.
+Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id) {
+    if (id < static_cast<std::uint32_t>(spec.agents)) {
+        core::Rng worldRng(spec.seed, sim::kWorldStream);
+        return sim::initialPositions(spec, worldRng)[id];
+    }
+    core::Rng rng(spec.seed, id);
+    const auto cells = spec.map.insideCells();
+    const core::Cell c = cells[rng.below(cells.size())];
+    return {c.col + rng.uniform01(), c.row + rng.uniform01()};
+}
+
+std::pair<int, int> cellOf(const Vec2& pos, double cellSize) {
+    return {static_cast<int>(std::floor(pos.x() / cellSize)), static_cast<int>(std::floor(pos.y() / cellSize))};
+}
+
+}  // namespace
+
+int AgentApp::run() {
+    const long long deadlineNs = dds::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
+    const auto timeLeft = [&] { return !app::stopRequested() && dds::wallClockNs() < deadlineNs; };
+
+    const std::string name = options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
+    auto created = dds::Node::create(options_.network, name);
+    if (!created) {
+        spdlog::error("{}", created.error());
+        return 1;
+    }
+    dds::Node& node = *created.value();
+    auto* beaconTopic = node.topic<msg::BeaconPubSubType>(dds::kBeaconTopic);
+    auto* tileTopic = node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic);
+    auto* controlTopic = node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic);
+    auto* telemetryTopic = node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic);
+    auto* joinTopic = node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic);
+    auto* assignmentTopic = node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic);
+    auto* stateSubscriber = node.subscriber();
+    auto* eventPublisher = node.publisher();
+    fdds::DataReader* controlReader = node.reader(stateSubscriber, controlTopic, dds::kStateReaderProfile);
+    fdds::DataReader* tileReader = node.reader(stateSubscriber, tileTopic, dds::kStateReaderProfile);
+    fdds::DataReader* assignmentReader = node.reader(stateSubscriber, assignmentTopic, dds::kStateReaderProfile);
+    fdds::DataWriter* joinWriter = node.writer(eventPublisher, joinTopic, dds::kStateWriterProfile);
+    fdds::DataWriter* telemetryWriter = node.writer(eventPublisher, telemetryTopic, dds::kEventWriterProfile);
+    if (!controlReader || !tileReader || !assignmentReader || !joinWriter || !telemetryWriter) {
+        spdlog::error("{}", node.lastError());
+        return 1;
+    }
+
+    // Announce ourselves (and ask for an id when we have none); the world answers with an assignment.
+    msg::JoinRequest join;
+    join.token(processToken());
+    join.requested_id(options_.id ? static_cast<std::int32_t>(*options_.id) : -1);
+    joinWriter->write(&join);
+
+    std::optional<msg::RunControl> control;
+    std::optional<std::uint32_t> id = options_.id;
+    dds::AreaAssembler area;
+    const auto pollState = [&] {
+        dds::takeAll<msg::RunControl>(controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
+        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        dds::takeAll<msg::Assignment>(assignmentReader, [&](const msg::Assignment& a, const fdds::SampleInfo&) {
+            if (a.token() == join.token()) {
+                id = a.agent_id();
+            }
+        });
+    };
+    while (timeLeft() && !(control && control->state() == msg::RunState::RUNNING && area.complete() && id)) {
+        pollState();
+        if (control && control->state() == msg::RunState::STOPPED) {
+            return 0;
+        }
+        app::sleepUntil(dds::wallClockNs() + kPollNs);
+    }
+    if (!timeLeft()) {
+        return 0;
+    }
+
+    auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(), {},
+                                        config::MapSource::External);
+    if (!parsed) {
+        spdlog::error("the world's scenario does not parse: {}", parsed.error());
+        return 1;
+    }
+    config::ScenarioSpec spec = std::move(parsed).value();
+    spec.map = area.grid();
+    spec.seed = control->seed();
+    spec.agents = static_cast<int>(control->agents());
+    const std::uint32_t self = *id;
+    spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self, control->run_id(), spec.agents,
+                 app::nsToMs(control->tick_ns()));
+
+    const core::ForceLaw law(spec.dvf);
+    core::BoundaryField boundary(spec.map);
+    core::DvfRobot robot(self, startPosition(spec, self), spec.dvf);
+    core::Rng rng(spec.seed, self);
+    core::ActuatorDelay actuator(spec.noise.actuatorDelayTicks);
+    const double sigma = spec.noise.rangeNoiseFactor * spec.dvf.perceptionCells;
+    area.takeChanges();
+
+    // Beacons in one partition per map cell of side d_max: we listen to our cell and the 8 around it,
+    // which holds everyone within d_max, and nobody farther than 2 d_max away.
+    const double cellSize = spec.dvf.perceptionCells;
+    auto cell = cellOf(robot.position(), cellSize);
+    auto* beaconPublisher = node.publisher({dds::cellPartition(cell.first, cell.second)});
+    auto* beaconSubscriber = node.subscriber(dds::neighbourhoodPartitions(cell.first, cell.second));
+    fdds::DataWriter* beaconWriter = node.writer(beaconPublisher, beaconTopic, dds::kBeaconWriterProfile);
+    fdds::DataReader* beaconReader = node.reader(beaconSubscriber, beaconTopic, dds::kBeaconReaderProfile);
+    if (!beaconWriter || !beaconReader) {
+        spdlog::error("{}", node.lastError());
+        return 1;
+    }
+
+    const app::RunClock clock{control->start_ns(), control->tick_ns()};
+    std::map<std::uint32_t, Heard> heard;
+    Counters counters;
+    std::uint64_t seq = 0;
+    Vec2 lastMove = Vec2::Zero();
+    std::vector<core::Perceived> perceived;
+    long long tick = std::max<long long>(1, clock.tickAt(dds::wallClockNs()) + 1);
+    long long lastTelemetryTick = 0;
+
+    while (timeLeft()) {
+        app::sleepUntil(clock.tickStartNs(tick));
+        if (!timeLeft()) {
+            break;
+        }
+        pollState();
+        if (control->state() == msg::RunState::STOPPED) {
+            break;
+        }
+        const auto& failed = control->failed_agents();
+        if (std::find(failed.begin(), failed.end(), self) != failed.end()) {
+            spdlog::info("agent {}: failed by the scenario at tick {}", self, tick);
+            break;
+        }
+        bool areaChangedNearby = false;
+        for (const auto& rect : area.takeChanges()) {
+            areaChangedNearby = areaChangedNearby || dds::distanceToRect(robot.position(), rect) <= spec.dvf.perceptionCells;
+        }
+        if (areaChangedNearby || area.grid().insideCount() != spec.map.insideCount()) {
+            spec.map = area.grid();
+            boundary = core::BoundaryField(spec.map);
+        }
+
+        // Hear: the latest beacon of every neighbour; a beacon lost on the link (Table 4's
+        // communication noise, drawn from our own stream) leaves the older one in place.
+        dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo&) {
+            if (b.agent_id() == self) {
+                return;  // our own participant's writer
+            }
+            if (spec.noise.dropProbability > 0 && rng.bernoulli(spec.noise.dropProbability)) {
+                return;
+            }
+            ++counters.received;
+            auto [it, fresh] = heard.try_emplace(b.agent_id());
+            if (!fresh && b.seq() <= it->second.seq) {
+                return;  // older than what we hold
+            }
+            // A gap right after hearing the sender is loss; a long silence is the sender having been
+            // out of our partitions (or out of the run), not loss.
+            if (!fresh && b.seq() > it->second.seq + 1 && tick - it->second.tick <= kLossWindowTicks) {
+                counters.lost += b.seq() - it->second.seq - 1;
+            }
+            it->second = {Vec2(b.x(), b.y()), b.seq(), tick};
+        });
+        perceived.clear();
+        for (auto it = heard.begin(); it != heard.end();) {
+            if (tick - it->second.tick > std::max(1, spec.noise.staleTicks)) {
+                it = heard.erase(it);  // silent for too long: gone (failed, or out of range)
+                continue;
+            }
+            const Vec2 seen = sigma > 0 ? core::perturbRange(robot.position(), it->second.pos, sigma, rng)
+                                        : it->second.pos;
+            if ((seen - robot.position()).norm() <= spec.dvf.perceptionCells) {
+                perceived.push_back({it->first, seen});
+            }
+            ++it;
+        }
+
+        // Decide and move (Eq. 11), through the actuator's delay.
+        const Vec2 heading = robot.decide(perceived, spec.map, boundary, law, areaChangedNearby, rng);
+        lastMove = spec.dvf.speedCellsPerTick * actuator.execute(heading);
+        robot.move(lastMove);
+
+        msg::Beacon beacon;
+        beacon.agent_id(self);
+        beacon.seq(++seq);
+        beacon.stamp_ns(dds::wallClockNs());
+        beacon.tick(static_cast<std::uint32_t>(tick));
+        beacon.x(robot.position().x());
+        beacon.y(robot.position().y());
+        beacon.vx(lastMove.x());
+        beacon.vy(lastMove.y());
+        beacon.d_alpha(robot.dAlpha());
+        beacon.converged(robot.converged());
+        beaconWriter->write(&beacon);
+
+        if (const auto now = cellOf(robot.position(), cellSize); now != cell) {
+            cell = now;
+            node.setPartitions(beaconPublisher, {dds::cellPartition(cell.first, cell.second)});
+            node.setPartitions(beaconSubscriber, dds::neighbourhoodPartitions(cell.first, cell.second));
+        }
+        if (tick - lastTelemetryTick >= 10) {
+            lastTelemetryTick = tick;
+            msg::Telemetry t;
+            t.agent_id(self);
+            t.tick(static_cast<std::uint32_t>(tick));
+            t.distance(robot.distanceMoved());
+            t.neighbours_heard(static_cast<std::uint32_t>(heard.size()));
+            t.beacons_received(counters.received);
+            t.beacons_lost(counters.lost);
+            t.loop_overruns(counters.overruns);
+            telemetryWriter->write(&t);
+        }
+        // The next tick; ticks whose start has already passed are skipped and counted.
+        const long long due = clock.tickAt(dds::wallClockNs()) + 1;
+        if (due > tick + 1) {
+            counters.overruns += static_cast<std::uint32_t>(due - tick - 1);
+        }
+        tick = std::max(tick + 1, due);
+    }
+    return 0;
+}
+
+}  // namespace swarm::agent

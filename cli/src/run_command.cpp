@@ -1,0 +1,237 @@
+// `swarm run`: a distributed run on this host. World, monitor and one agent per robot as separate
+// processes talking Fast DDS on the run's own domain; this process only starts, watches and stops them.
+#include <netinet/in.h>
+#include <sys/file.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "swarm/app/process.hpp"
+#include "swarm/cli/commands.hpp"
+#include "swarm/cli/supervisor.hpp"
+
+namespace swarm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kDiscoveryServerBinary = "/usr/bin/fast-discovery-server";
+constexpr int kStopGraceMs = 3000;
+
+std::string selfDir() {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? std::string(".") : exe.parent_path().string();
+}
+
+/// Holds an exclusive lock on one DDS domain id for this host while the run lasts, so that parallel
+/// runs never share a domain.
+class DomainLock {
+public:
+    ~DomainLock() {
+        if (fd_ >= 0) {
+            close(fd_);
+        }
+    }
+    bool lock(int domain) {
+        const fs::path dir = fs::temp_directory_path() / "swarm-dvf-domains";
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        const std::string path = (dir / (std::to_string(domain) + ".lock")).string();
+        const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0666);
+        if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            if (fd >= 0) {
+                close(fd);
+            }
+            return false;
+        }
+        fd_ = fd;
+        return true;
+    }
+
+private:
+    int fd_ = -1;
+};
+
+int freeUdpPort() {
+    const int s = socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    address.sin_port = 0;
+    socklen_t length = sizeof address;
+    int port = -1;
+    if (s >= 0 && bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+        getsockname(s, reinterpret_cast<sockaddr*>(&address), &length) == 0) {
+        port = ntohs(address.sin_port);
+    }
+    if (s >= 0) {
+        close(s);
+    }
+    return port;
+}
+
+std::string defaultRunDir(const std::string& name) {
+    const std::time_t now = std::time(nullptr);
+    char stamp[32];
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    return (fs::path("runs") / (name + "-" + stamp)).string();
+}
+
+}  // namespace
+
+int runDistributed(const RunOptions& options) {
+    const std::string scenarioPath = fs::absolute(resolveScenarioPath(options.scenario)).string();
+    auto loaded = config::loadScenario(scenarioPath, options.overrides);
+    if (!loaded) {
+        std::cerr << loaded.error() << "\n";
+        return kExitBadInput;
+    }
+    const config::ScenarioSpec& spec = loaded.value();
+    dds::NetworkOptions network = options.network;
+    if (options.discoveryServer && network.transport == dds::Transport::Shm) {
+        std::cerr << "--discovery-server needs --transport udp (the server is reached over UDP)\n";
+        return kExitBadInput;
+    }
+
+    DomainLock domainLock;
+    if (options.domain) {
+        if (!domainLock.lock(*options.domain)) {
+            std::cerr << "DDS domain " << *options.domain << " is in use by another swarm run on this host\n";
+            return kExitBadInput;
+        }
+        network.domain = *options.domain;
+    } else {
+        // Start the search at a pid-derived id so that simultaneous runs rarely race for the same one.
+        bool found = false;
+        for (int k = 0; k < dds::kMaxDomainId && !found; ++k) {
+            const int domain = 1 + (getpid() + k) % dds::kMaxDomainId;
+            if (domainLock.lock(domain)) {
+                network.domain = domain;
+                found = true;
+            }
+        }
+        if (!found) {
+            std::cerr << "no free DDS domain id (1.." << dds::kMaxDomainId << ") on this host\n";
+            return kExitFailure;
+        }
+    }
+
+    const fs::path runDir = fs::absolute(options.outDir.value_or(defaultRunDir(spec.name)));
+    const fs::path logDir = runDir / "logs";
+    std::error_code ec;
+    fs::create_directories(logDir, ec);
+    if (ec) {
+        std::cerr << runDir.string() << ": cannot create the run directory: " << ec.message() << "\n";
+        return kExitFailure;
+    }
+    const std::string bin = selfDir();
+    for (const char* program : {"swarm-world", "swarm-agent", "swarm-monitor"}) {
+        if (!fs::exists(fs::path(bin) / program)) {
+            std::cerr << (fs::path(bin) / program).string() << " is missing: build all targets\n";
+            return kExitFailure;
+        }
+    }
+
+    app::installStopHandlers();
+    Supervisor supervisor(logDir.string());
+    std::vector<std::string> common = {"--domain", std::to_string(network.domain), "--transport",
+                                       network.transport == dds::Transport::Udp ? "udp" : "shm", "--qos",
+                                       network.qosFile, "--max-seconds", std::to_string(options.maxSeconds + 30)};
+    if (options.discoveryServer) {
+        const int port = freeUdpPort();
+        const int server = supervisor.start("discovery-server",
+                                            {kDiscoveryServerBinary, "-i", "0", "-l", "127.0.0.1", "-p",
+                                             std::to_string(port)},
+                                            (logDir / "discovery-server.log").string());
+        if (port < 0 || server < 0) {
+            std::cerr << "cannot start " << kDiscoveryServerBinary << "\n";
+            return kExitFailure;
+        }
+        common.push_back("--discovery-server");
+        common.push_back("127.0.0.1:" + std::to_string(port));
+    }
+    const auto with = [&](std::vector<std::string> argv) {
+        argv.insert(argv.begin() + 1, common.begin(), common.end());
+        return argv;
+    };
+    std::printf("swarm run: %s: %d agent processes + world + monitor on DDS domain %d (%s%s), run directory %s\n",
+                spec.name.c_str(), spec.agents, network.domain,
+                network.transport == dds::Transport::Udp ? "udp" : "shared memory",
+                options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
+    std::fflush(stdout);
+
+    std::vector<std::string> worldArgs = {bin + "/swarm-world", scenarioPath, "--agents",
+                                          std::to_string(spec.agents), "--seed", std::to_string(spec.seed)};
+    const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());
+    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string()};
+    if (options.quiet) {
+        monitorArgs.push_back("--quiet");
+    }
+    const int monitor = supervisor.start("monitor", with(monitorArgs), "");
+    for (int i = 0; i < spec.agents; ++i) {
+        supervisor.start("agent-" + std::to_string(i),
+                         with({bin + "/swarm-agent", "--id", std::to_string(i)}),
+                         (logDir / ("agent-" + std::to_string(i) + ".log")).string());
+    }
+
+    // Watch: the run ends when the monitor has written the record, on a stop request, or when a
+    // process the run cannot do without (world, monitor) dies.
+    int exitCode = kExitOk;
+    const auto started = std::chrono::steady_clock::now();
+    auto lastScan = started - std::chrono::seconds(1);
+    bool done = false;
+    while (!done) {
+        for (const int index : supervisor.reap()) {
+            const Supervisor::Child& c = supervisor.children()[static_cast<std::size_t>(index)];
+            if (index == monitor) {
+                done = true;
+                exitCode = c.status == 0 ? kExitOk : kExitFailure;
+            } else if (index == world && c.status != 0) {
+                std::cerr << "swarm run: the world process ended with status " << c.status << " (see "
+                          << (logDir / "world.log").string() << ")\n";
+                done = true;
+                exitCode = kExitFailure;
+            }
+        }
+        if (app::stopRequested()) {
+            std::printf("swarm run: stopping (the monitor writes what it has)\n");
+            supervisor.signal(monitor, SIGTERM);
+            const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(kStopGraceMs);
+            while (supervisor.children()[static_cast<std::size_t>(monitor)].running &&
+                   std::chrono::steady_clock::now() < until) {
+                supervisor.reap();
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            }
+            done = true;
+            exitCode = kExitFailure;
+        }
+        if (std::chrono::steady_clock::now() - started > std::chrono::duration<double>(options.maxSeconds)) {
+            std::cerr << "swarm run: the run took longer than --max-seconds " << options.maxSeconds << "\n";
+            done = true;
+            exitCode = kExitFailure;
+        }
+        if (std::chrono::steady_clock::now() - lastScan > std::chrono::milliseconds(500)) {
+            lastScan = std::chrono::steady_clock::now();
+            supervisor.scanSharedMemory();
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // World first: it tells the agents the run is over, so they leave DDS cleanly.
+    supervisor.signal(world, SIGTERM);
+    supervisor.stopAll(kStopGraceMs);
+    if (network.transport == dds::Transport::Shm) {
+        supervisor.removeSharedMemory(network.domain);
+    }
+    std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped", runDir.string().c_str());
+    return exitCode;
+}
+
+}  // namespace swarm::cli

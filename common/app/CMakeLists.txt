@@ -1,0 +1,6 @@
+# Process plumbing shared by world, agent and monitor: stop signals, run clock.
+add_library(swarm_app src/process.cpp)
+add_library(swarm::app ALIAS swarm_app)
+target_include_directories(swarm_app PUBLIC include)
+target_compile_features(swarm_app PUBLIC cxx_std_20)
+target_link_libraries(swarm_app PUBLIC swarm::dds CLI11::CLI11 PRIVATE swarm::warnings)

@@ -1,0 +1,47 @@
+#pragma once
+/// The area map as DDS tiles: the world cuts its grid into square tiles and republishes only the
+/// tiles a change touched; readers (agents, monitor) assemble their own copy.
+
+#include <optional>
+#include <vector>
+
+#include "swarm/core/area_grid.hpp"
+#include "swarm_msgs.h"
+
+namespace swarm::dds {
+
+inline constexpr int kTileCells = 32;
+
+/// Tiles of `grid` for `version`: all of them, or only those containing a cell of `changed`.
+std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
+                                    const std::vector<core::Cell>* changed = nullptr);
+
+/// Rebuilds a grid from tiles arriving in any order, keeping the newest version of each tile.
+class AreaAssembler {
+public:
+    /// Applies a tile; returns true when it changed the grid. Tiles older than the one held are ignored.
+    bool apply(const msg::AreaTile& tile);
+    /// True once every tile of the map has arrived at least once.
+    bool complete() const { return haveTiles_ > 0 && haveTiles_ == tileVersions_.size(); }
+    const core::AreaGrid& grid() const { return grid_; }
+    /// Highest map version applied so far.
+    std::uint32_t version() const { return version_; }
+    /// Cell rectangles (inclusive) changed since the last call, then forgets them.
+    struct Rect {
+        core::Cell first;
+        core::Cell last;
+    };
+    std::vector<Rect> takeChanges();
+
+private:
+    core::AreaGrid grid_;
+    std::vector<std::optional<std::uint32_t>> tileVersions_;
+    std::size_t haveTiles_ = 0;
+    std::uint32_t version_ = 0;
+    std::vector<Rect> changes_;
+};
+
+/// Distance from `pos` to the nearest point of a cell rectangle, cells.
+double distanceToRect(const core::Vec2& pos, const AreaAssembler::Rect& rect);
+
+}  // namespace swarm::dds

@@ -1,0 +1,107 @@
+#include "swarm/dds/area_tiles.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm::dds {
+
+std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
+                                    const std::vector<core::Cell>* changed) {
+    const int tileCols = (grid.width() + kTileCells - 1) / kTileCells;
+    const int tileRows = (grid.height() + kTileCells - 1) / kTileCells;
+    std::vector<bool> wanted(static_cast<std::size_t>(tileCols) * tileRows, changed == nullptr);
+    if (changed != nullptr) {
+        for (const core::Cell& c : *changed) {
+            wanted[static_cast<std::size_t>(c.row / kTileCells) * tileCols + c.col / kTileCells] = true;
+        }
+    }
+    const auto count = static_cast<std::uint32_t>(std::count(wanted.begin(), wanted.end(), true));
+    std::vector<msg::AreaTile> tiles;
+    for (int ty = 0; ty < tileRows; ++ty) {
+        for (int tx = 0; tx < tileCols; ++tx) {
+            const std::size_t id = static_cast<std::size_t>(ty) * tileCols + tx;
+            if (!wanted[id]) {
+                continue;
+            }
+            msg::AreaTile tile;
+            tile.tile_id(static_cast<std::uint32_t>(id));
+            tile.map_version(version);
+            tile.map_width(static_cast<std::uint32_t>(grid.width()));
+            tile.map_height(static_cast<std::uint32_t>(grid.height()));
+            tile.tile_size(kTileCells);
+            tile.tiles_in_version(count);
+            const int col0 = tx * kTileCells;
+            const int row0 = ty * kTileCells;
+            const int cols = std::min(kTileCells, grid.width() - col0);
+            const int rows = std::min(kTileCells, grid.height() - row0);
+            tile.origin_col(static_cast<std::uint32_t>(col0));
+            tile.origin_row(static_cast<std::uint32_t>(row0));
+            tile.cols(static_cast<std::uint32_t>(cols));
+            tile.rows(static_cast<std::uint32_t>(rows));
+            std::vector<std::uint8_t> levels;
+            levels.reserve(static_cast<std::size_t>(cols) * rows);
+            for (int r = row0; r < row0 + rows; ++r) {
+                for (int c = col0; c < col0 + cols; ++c) {
+                    levels.push_back(grid.level({r, c}));
+                }
+            }
+            tile.levels(std::move(levels));
+            tiles.push_back(std::move(tile));
+        }
+    }
+    return tiles;
+}
+
+bool AreaAssembler::apply(const msg::AreaTile& tile) {
+    const int width = static_cast<int>(tile.map_width());
+    const int height = static_cast<int>(tile.map_height());
+    const int size = static_cast<int>(tile.tile_size());
+    if (width < 1 || height < 1 || size < 1 ||
+        tile.levels().size() != static_cast<std::size_t>(tile.cols()) * tile.rows()) {
+        return false;  // malformed: never from our world, ignore rather than crash
+    }
+    if (grid_.width() != width || grid_.height() != height) {
+        grid_ = core::AreaGrid(width, height);
+        const std::size_t tiles =
+            static_cast<std::size_t>((width + size - 1) / size) * static_cast<std::size_t>((height + size - 1) / size);
+        tileVersions_.assign(tiles, std::nullopt);
+        haveTiles_ = 0;
+    }
+    if (tile.tile_id() >= tileVersions_.size()) {
+        return false;
+    }
+    auto& held = tileVersions_[tile.tile_id()];
+    if (held && *held >= tile.map_version()) {
+        return false;
+    }
+    haveTiles_ += held ? 0 : 1;
+    held = tile.map_version();
+    version_ = std::max(version_, tile.map_version());
+    const int col0 = static_cast<int>(tile.origin_col());
+    const int row0 = static_cast<int>(tile.origin_row());
+    std::size_t k = 0;
+    for (int r = row0; r < row0 + static_cast<int>(tile.rows()); ++r) {
+        for (int c = col0; c < col0 + static_cast<int>(tile.cols()); ++c) {
+            if (grid_.contains({r, c})) {
+                grid_.setLevel({r, c}, tile.levels()[k]);
+            }
+            ++k;
+        }
+    }
+    changes_.push_back({{row0, col0}, {row0 + static_cast<int>(tile.rows()) - 1, col0 + static_cast<int>(tile.cols()) - 1}});
+    return true;
+}
+
+std::vector<AreaAssembler::Rect> AreaAssembler::takeChanges() {
+    std::vector<Rect> out;
+    out.swap(changes_);
+    return out;
+}
+
+double distanceToRect(const core::Vec2& pos, const AreaAssembler::Rect& rect) {
+    const double dx = std::max({rect.first.col - pos.x(), 0.0, pos.x() - (rect.last.col + 1)});
+    const double dy = std::max({rect.first.row - pos.y(), 0.0, pos.y() - (rect.last.row + 1)});
+    return std::hypot(dx, dy);
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,31 @@
+#pragma once
+/// swarm-monitor: hears every beacon, the area and the agents' telemetry; computes the core's metrics
+/// once per run tick; notices agents that join, die (beacon deadline missed, or silent) and come back;
+/// ends the run at convergence or at the tick limit; writes the run directory.
+
+#include <string>
+
+#include "swarm/dds/node.hpp"
+
+namespace swarm::monitor {
+
+struct MonitorOptions {
+    dds::NetworkOptions network;
+    std::string outDir = "run";
+    double lostAfterMs = 1000;  ///< an agent silent for this long is reported lost
+    bool progress = true;       ///< a progress line every second on stdout
+    double maxSeconds = 3600;   ///< hard bound on the process's life
+};
+
+class MonitorApp {
+public:
+    explicit MonitorApp(MonitorOptions options) : options_(std::move(options)) {}
+    /// 0 when the run ended (converged or tick limit) and the run directory was written; 1 on a DDS or
+    /// write failure; 3 when stopped before the run started (nothing to write).
+    int run();
+
+private:
+    MonitorOptions options_;
+};
+
+}  // namespace swarm::monitor

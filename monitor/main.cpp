@@ -1,0 +1,29 @@
+// swarm-monitor: measures a distributed swarm run and writes its run directory.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "swarm/app/network_flags.hpp"
+#include "swarm/app/process.hpp"
+#include "swarm/monitor/monitor_app.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App cli{"swarm-monitor: live metrics, liveness and the run record of a swarm run"};
+    swarm::monitor::MonitorOptions options;
+    swarm::app::addNetworkFlags(cli, options.network);
+    cli.add_option("--out", options.outDir, "Run directory to write");
+    cli.add_option("--lost-after-ms", options.lostAfterMs, "Report an agent lost after this long silent")
+        ->check(CLI::PositiveNumber);
+    bool quiet = false;
+    cli.add_flag("--quiet", quiet, "No progress lines");
+    cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
+        ->check(CLI::PositiveNumber);
+    CLI11_PARSE(cli, argc, argv);
+    options.progress = !quiet;
+    if (auto valid = swarm::dds::validate(options.network); !valid) {
+        spdlog::error("{}", valid.error());
+        return 2;
+    }
+    swarm::app::installStopHandlers();
+    swarm::monitor::MonitorApp app(options);
+    return app.run();
+}

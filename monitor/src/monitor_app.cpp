@@ -1,0 +1,277 @@
+#include "swarm/monitor/monitor_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "swarm/app/process.hpp"
+#include "swarm/config/scenario.hpp"
+#include "swarm/core/metrics.hpp"
+#include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm/record/run_record.hpp"
+#include "swarm_msgsPubSubTypes.h"
+
+namespace swarm::monitor {
+
+namespace fdds = eprosima::fastdds::dds;
+using core::Vec2;
+
+namespace {
+
+constexpr long long kPollNs = 20'000'000;
+
+struct Track {
+    Vec2 pos = Vec2::Zero();
+    bool converged = false;
+    bool alive = true;
+    std::uint64_t seq = 0;
+    long long lastHeardNs = 0;
+    double distance = 0.0;  // integrated from beacons
+    fdds::InstanceHandle_t instance;
+};
+
+/// Collects deadline misses from the middleware thread; the main loop drains them.
+class DeadlineListener : public fdds::DataReaderListener {
+public:
+    void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
+        std::lock_guard<std::mutex> lock(mutex_);
+        missed_.push_back(status.last_instance_handle);
+    }
+    std::vector<fdds::InstanceHandle_t> drain() {
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::vector<fdds::InstanceHandle_t> out;
+        out.swap(missed_);
+        return out;
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<fdds::InstanceHandle_t> missed_;
+};
+
+double percentile(std::vector<double> values, double q) {
+    if (values.empty()) {
+        return 0.0;
+    }
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+    return values[k];
+}
+
+}  // namespace
+
+int MonitorApp::run() {
+    const long long bootNs = dds::wallClockNs();
+    const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
+    auto created = dds::Node::create(options_.network, "monitor");
+    if (!created) {
+        spdlog::error("{}", created.error());
+        return 1;
+    }
+    dds::Node& node = *created.value();
+    auto* stateSubscriber = node.subscriber();
+    auto* beaconSubscriber = node.subscriber({dds::kAllCellsPartition});
+    DeadlineListener deadlines;
+    fdds::DataReader* controlReader = node.reader(
+        stateSubscriber, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateReaderProfile);
+    fdds::DataReader* tileReader = node.reader(
+        stateSubscriber, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateReaderProfile);
+    fdds::DataReader* telemetryReader = node.reader(
+        stateSubscriber, node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic), dds::kEventReaderProfile);
+    fdds::DataReader* beaconReader = node.reader(
+        beaconSubscriber, node.topic<msg::BeaconPubSubType>(dds::kBeaconTopic), dds::kBeaconReaderProfile, &deadlines);
+    if (!controlReader || !tileReader || !telemetryReader || !beaconReader) {
+        spdlog::error("{}", node.lastError());
+        return 1;
+    }
+
+    record::RunRecord run;
+    // Every event goes to events.log; on the terminal, the initial joins would only be noise.
+    const auto event = [&](long long tick, const std::string& what, bool show = true) {
+        const long long now = dds::wallClockNs();
+        std::ostringstream line;
+        line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - bootNs) << " tick=" << tick << " " << what;
+        run.events.push_back(line.str());
+        if (options_.progress && show) {
+            std::printf("  %s\n", line.str().c_str());
+            std::fflush(stdout);
+        }
+    };
+
+    std::optional<msg::RunControl> control;
+    dds::AreaAssembler area;
+    std::map<std::uint32_t, Track> tracks;
+    std::map<std::uint32_t, msg::Telemetry> telemetry;
+    std::vector<double> agesMs;
+    std::uint64_t beaconsAtMonitor = 0;
+    std::optional<config::ScenarioSpec> spec;
+    std::optional<double> allJoinedSeconds;
+    long long sampledTick = -1;
+    long long lastProgressNs = 0;
+    std::uint32_t mapVersionSeen = 0;
+    bool ended = false;
+
+    while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
+        const long long now = dds::wallClockNs();
+        dds::takeAll<msg::RunControl>(controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
+        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        if (!spec && control) {
+            auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(), {},
+                                                config::MapSource::External);
+            if (!parsed) {
+                spdlog::error("the world's scenario does not parse: {}", parsed.error());
+                return 1;
+            }
+            spec = std::move(parsed).value();
+            spec->agents = static_cast<int>(control->agents());
+            spec->seed = control->seed();
+            spec->rCovCells = control->r_cov();
+            spec->maxTicks = static_cast<int>(control->max_ticks());
+            event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
+        }
+        const app::RunClock clock{control ? control->start_ns() : 0, control ? control->tick_ns() : 1};
+        const bool running = control && control->state() == msg::RunState::RUNNING;
+        const long long tick = running ? std::max(0LL, clock.tickAt(now)) : 0;
+        if (area.version() != mapVersionSeen) {
+            mapVersionSeen = area.version();
+            event(tick, "map version=" + std::to_string(mapVersionSeen) +
+                            " area_cells=" + std::to_string(area.grid().insideCount()));
+        }
+
+        dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            ++beaconsAtMonitor;
+            agesMs.push_back(app::nsToMs(now - b.stamp_ns()));
+            auto [it, fresh] = tracks.try_emplace(b.agent_id());
+            Track& t = it->second;
+            const Vec2 pos(b.x(), b.y());
+            if (fresh) {
+                event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""), tick > 0);
+            } else {
+                // A beacon carries its own last move; over a gap, the straight chord is our best guess.
+                t.distance += b.seq() == t.seq + 1 ? Vec2(b.vx(), b.vy()).norm() : (pos - t.pos).norm();
+                if (!t.alive) {
+                    event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
+                }
+            }
+            t.pos = pos;
+            t.converged = b.converged();
+            t.seq = b.seq();
+            t.lastHeardNs = now;
+            t.alive = true;
+            t.instance = info.instance_handle;
+        });
+        dds::takeAll<msg::Telemetry>(telemetryReader,
+                                     [&](const msg::Telemetry& t, const fdds::SampleInfo&) { telemetry[t.agent_id()] = t; });
+        for (const auto& handle : deadlines.drain()) {
+            for (auto& [id, t] : tracks) {
+                if (t.alive && t.instance == handle) {
+                    t.alive = false;
+                    event(tick, "lost agent=" + std::to_string(id) + " reason=deadline");
+                }
+            }
+        }
+        for (auto& [id, t] : tracks) {
+            if (t.alive && now - t.lastHeardNs > static_cast<long long>(options_.lostAfterMs * 1e6)) {
+                t.alive = false;
+                event(tick, "lost agent=" + std::to_string(id) + " reason=silent");
+            }
+        }
+        if (spec && !allJoinedSeconds && static_cast<int>(tracks.size()) >= spec->agents) {
+            allJoinedSeconds = app::nsToSeconds(now - bootNs);
+            event(tick, "all_joined agents=" + std::to_string(tracks.size()));
+        }
+
+        // One sample per run tick, on the latest state of every alive agent.
+        if (running && area.complete() && tick > sampledTick) {
+            sampledTick = tick;
+            std::vector<Vec2> positions;
+            int converged = 0;
+            double distance = 0.0;
+            for (const auto& [id, t] : tracks) {
+                distance += t.distance;
+                if (t.alive) {
+                    positions.push_back(t.pos);
+                    converged += t.converged ? 1 : 0;
+                }
+            }
+            record::TickSample sample{static_cast<int>(tick), core::measurePlacement(area.grid(), positions, spec->rCovCells),
+                                      distance, converged, static_cast<int>(positions.size()),
+                                      static_cast<int>(area.version())};
+            run.series.push_back(sample);
+            const bool allHere = static_cast<int>(tracks.size()) >= spec->agents;
+            const bool swarmConverged = allHere && !positions.empty() && converged == static_cast<int>(positions.size()) &&
+                                        tick >= control->last_change_tick();
+            if (!swarmConverged) {
+                run.summary.convergenceTick.reset();
+            } else if (!run.summary.convergenceTick) {
+                run.summary.convergenceTick = static_cast<int>(tick);
+                event(tick, "converged alive=" + std::to_string(positions.size()));
+            }
+            ended = (run.summary.convergenceTick && spec->stopAtConvergence) || tick >= spec->maxTicks;
+            if (options_.progress && now - lastProgressNs >= 1'000'000'000) {
+                lastProgressNs = now;
+                std::printf("tick %5lld  agents %3zu alive / %d  converged %3d  coverage %6.2f %%  map v%u\n", tick,
+                            positions.size(), spec->agents, converged, 100.0 * sample.placement.coverageRate,
+                            area.version());
+                std::fflush(stdout);
+            }
+        }
+        if (control && control->state() == msg::RunState::STOPPED && sampledTick >= 0) {
+            event(tick, "world stopped the run");
+            ended = true;
+        }
+        app::sleepUntil(now + kPollNs);
+    }
+    if (!spec || run.series.empty()) {
+        spdlog::warn("monitor: stopped before the run started; no run directory written");
+        return 3;
+    }
+
+    record::RunSummary& s = run.summary;
+    s.scenario = spec->name;
+    s.mode = "distributed";
+    s.seed = spec->seed;
+    s.agents = spec->agents;
+    s.rCovCells = spec->rCovCells;
+    s.tickMs = app::nsToMs(control->tick_ns());
+    s.ticks = run.series.back().tick;
+    s.totalDistance = run.series.back().totalDistance;
+    s.final = run.series.back().placement;
+    s.alive = run.series.back().alive;
+    record::NetworkSummary net;
+    for (const auto& [id, t] : telemetry) {
+        net.beaconsReceivedByAgents += t.beacons_received();
+        net.beaconsLostByAgents += t.beacons_lost();
+        net.loopOverruns += t.loop_overruns();
+    }
+    const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
+    net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;
+    net.beaconsAtMonitor = beaconsAtMonitor;
+    net.beaconAgeP50Ms = percentile(agesMs, 0.50);
+    net.beaconAgeP99Ms = percentile(agesMs, 0.99);
+    net.allJoinedSeconds = allJoinedSeconds;
+    s.network = net;
+    for (const auto& [id, t] : tracks) {
+        if (t.alive) {
+            run.finalPositions.push_back({id, t.pos});
+        }
+    }
+    event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
+    if (auto written = record::writeRunDirectory(run, options_.outDir); !written) {
+        spdlog::error("{}", written.error());
+        return 1;
+    }
+    if (options_.progress) {
+        std::printf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
+                    s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive, s.agents,
+                    options_.outDir.c_str());
+    }
+    return 0;
+}
+
+}  // namespace swarm::monitor

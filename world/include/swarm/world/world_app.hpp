@@ -1,0 +1,34 @@
+#pragma once
+/// swarm-world: owns the run. It publishes the scenario and the run clock (RunControl) and the area
+/// map as tiles (both transient-local, so late joiners get the current state), gives ids to agents
+/// that ask, starts the clock when the swarm has joined, runs the dynamic-area and failure schedule on
+/// that clock and republishes only the tiles that changed.
+
+#include <string>
+
+#include "swarm/config/scenario.hpp"
+#include "swarm/dds/node.hpp"
+
+namespace swarm::world {
+
+struct WorldOptions {
+    dds::NetworkOptions network;
+    std::string scenarioPath;
+    config::Overrides overrides;
+    std::string runId;             ///< default: derived from the domain and the start time
+    double joinTimeoutSeconds = 60;  ///< start anyway after this long if not every agent has joined
+    double startDelaySeconds = 1;    ///< between the last join and tick 0
+    double maxSeconds = 3600;        ///< hard bound on the process's life
+};
+
+class WorldApp {
+public:
+    explicit WorldApp(WorldOptions options) : options_(std::move(options)) {}
+    /// 0 after a normal end, 1 on a DDS failure, 2 on a bad scenario (nothing started).
+    int run();
+
+private:
+    WorldOptions options_;
+};
+
+}  // namespace swarm::world

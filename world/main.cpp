@@ -1,0 +1,33 @@
+// swarm-world: the world process of a distributed swarm run (normally started by `swarm run`).
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "swarm/app/network_flags.hpp"
+#include "swarm/app/process.hpp"
+#include "swarm/world/world_app.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App cli{"swarm-world: owns the area, the run clock and the agents' ids"};
+    swarm::world::WorldOptions options;
+    swarm::app::addNetworkFlags(cli, options.network);
+    cli.add_option("scenario", options.scenarioPath, "Scenario file")->required();
+    int agents = 0;
+    std::uint64_t seed = 0;
+    auto* agentsOpt = cli.add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, 100000));
+    auto* seedOpt = cli.add_option("--seed", seed, "Random seed");
+    cli.add_option("--run-id", options.runId, "Name of the run");
+    cli.add_option("--join-timeout", options.joinTimeoutSeconds, "Seconds to wait for every agent")
+        ->check(CLI::PositiveNumber);
+    cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
+        ->check(CLI::PositiveNumber);
+    CLI11_PARSE(cli, argc, argv);
+    if (*agentsOpt) options.overrides.agents = agents;
+    if (*seedOpt) options.overrides.seed = seed;
+    if (auto valid = swarm::dds::validate(options.network); !valid) {
+        spdlog::error("{}", valid.error());
+        return 2;
+    }
+    swarm::app::installStopHandlers();
+    swarm::world::WorldApp app(options);
+    return app.run();
+}

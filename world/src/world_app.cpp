@@ -1,0 +1,179 @@
+#include "swarm/world/world_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "swarm/app/process.hpp"
+#include "swarm/core/dynamics.hpp"
+#include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm/sim/simulation.hpp"
+#include "swarm_msgsPubSubTypes.h"
+
+namespace swarm::world {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+constexpr long long kPollNs = 10'000'000;
+constexpr long long kLingerNs = 1'000'000'000;  // time for reliable samples to reach everyone before exit
+}  // namespace
+
+int WorldApp::run() {
+    auto loaded = config::loadScenario(options_.scenarioPath, options_.overrides);
+    if (!loaded) {
+        spdlog::error("{}", loaded.error());
+        return 2;
+    }
+    const config::ScenarioSpec spec = std::move(loaded).value();
+    std::ifstream in(options_.scenarioPath);
+    const std::string scenarioText((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const long long bootNs = dds::wallClockNs();
+    const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
+
+    auto created = dds::Node::create(options_.network, "world");
+    if (!created) {
+        spdlog::error("{}", created.error());
+        return 1;
+    }
+    dds::Node& node = *created.value();
+    auto* statePublisher = node.publisher();
+    auto* eventSubscriber = node.subscriber();
+    fdds::DataWriter* controlWriter = node.writer(
+        statePublisher, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateWriterProfile);
+    fdds::DataWriter* tileWriter = node.writer(
+        statePublisher, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateWriterProfile);
+    fdds::DataWriter* assignmentWriter = node.writer(
+        statePublisher, node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic), dds::kStateWriterProfile);
+    fdds::DataReader* joinReader = node.reader(
+        eventSubscriber, node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic), dds::kStateReaderProfile);
+    if (!controlWriter || !tileWriter || !assignmentWriter || !joinReader) {
+        spdlog::error("{}", node.lastError());
+        return 1;
+    }
+
+    // The world's random stream advances exactly as in the simulator: placement first, then each
+    // scheduled change in tick order, so the area evolves identically in both.
+    core::AreaGrid area = spec.map;
+    core::Rng worldRng(spec.seed, sim::kWorldStream);
+    sim::initialPositions(spec, worldRng);
+    std::uint32_t mapVersion = 0;
+    for (auto& tile : dds::cutTiles(area, mapVersion)) {
+        tileWriter->write(&tile);
+    }
+
+    msg::RunControl control;
+    control.run_key(0);
+    control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
+                                                std::to_string(bootNs / 1'000'000)
+                                          : options_.runId);
+    control.scenario_text(scenarioText);
+    control.agents(static_cast<std::uint32_t>(spec.agents));
+    control.seed(spec.seed);
+    control.tick_ns(static_cast<long long>(spec.tickMs * 1e6));
+    control.max_ticks(static_cast<std::uint32_t>(spec.maxTicks));
+    control.r_cov(spec.rCovCells);
+    control.last_change_tick(spec.lastScheduledChangeTick());
+    control.state(msg::RunState::WAITING);
+    controlWriter->write(&control);
+    spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control.run_id(),
+                 options_.network.domain, spec.agents, area.insideCount());
+
+    std::set<std::uint32_t> joined;
+    std::set<std::uint32_t> failed;
+    std::uint32_t nextFreeId = 0;
+    long long appliedTick = 0;
+    while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
+        dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo&) {
+            std::uint32_t id;
+            if (j.requested_id() >= 0) {
+                id = static_cast<std::uint32_t>(j.requested_id());
+            } else {
+                while (joined.count(nextFreeId) > 0) {
+                    ++nextFreeId;
+                }
+                id = nextFreeId;
+            }
+            joined.insert(id);
+            msg::Assignment a;
+            a.token(j.token());
+            a.agent_id(id);
+            assignmentWriter->write(&a);
+        });
+        const long long now = dds::wallClockNs();
+        if (control.state() == msg::RunState::WAITING &&
+            (static_cast<int>(joined.size()) >= spec.agents ||
+             now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9))) {
+            control.start_ns(now + static_cast<long long>(options_.startDelaySeconds * 1e9));
+            control.state(msg::RunState::RUNNING);
+            controlWriter->write(&control);
+            spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joined.size(), spec.agents,
+                         options_.startDelaySeconds);
+        }
+        if (control.state() == msg::RunState::RUNNING) {
+            const app::RunClock clock{control.start_ns(), control.tick_ns()};
+            const long long tick = clock.tickAt(now);
+            bool controlChanged = false;
+            for (long long t = appliedTick + 1; t <= tick; ++t) {
+                appliedTick = t;
+                if (spec.dynamics.isEventTick(static_cast<int>(t))) {
+                    std::vector<core::Cell> changed;
+                    for (int s = 0; s < spec.dynamics.stepsPerEvent; ++s) {
+                        const auto step = core::spreadArea(area, spec.dynamics.growProbability,
+                                                           spec.dynamics.shrinkProbability, worldRng);
+                        changed.insert(changed.end(), step.begin(), step.end());
+                    }
+                    if (!changed.empty()) {
+                        ++mapVersion;
+                        for (auto& tile : dds::cutTiles(area, mapVersion, &changed)) {
+                            tileWriter->write(&tile);
+                        }
+                        spdlog::info("world: tick {}: area version {}, {} cells changed, {} area cells", t,
+                                     mapVersion, changed.size(), area.insideCount());
+                    }
+                }
+                for (const config::Failure& f : spec.failures) {
+                    if (f.tick != t) {
+                        continue;
+                    }
+                    failed.insert(f.ids.begin(), f.ids.end());
+                    for (int k = 0; k < f.count; ++k) {
+                        std::vector<std::uint32_t> living;
+                        for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(spec.agents); ++i) {
+                            if (failed.count(i) == 0) {
+                                living.push_back(i);
+                            }
+                        }
+                        if (living.empty()) {
+                            break;
+                        }
+                        failed.insert(living[worldRng.below(living.size())]);
+                    }
+                    controlChanged = true;
+                }
+            }
+            if (controlChanged) {
+                control.failed_agents(std::vector<std::uint32_t>(failed.begin(), failed.end()));
+                controlWriter->write(&control);
+                spdlog::info("world: tick {}: {} robots failed so far", tick, failed.size());
+            }
+            if (tick >= static_cast<long long>(spec.maxTicks)) {
+                break;
+            }
+        }
+        app::sleepUntil(now + kPollNs);
+    }
+    control.state(msg::RunState::STOPPED);
+    controlWriter->write(&control);
+    const long long lingerUntil = dds::wallClockNs() + kLingerNs;
+    while (dds::wallClockNs() < lingerUntil) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    spdlog::info("world: run {} stopped", control.run_id());
+    return 0;
+}
+
+}  // namespace swarm::world
