@@ -227,9 +227,8 @@ int runDistributed(const RunOptions& options) {
     // World first: it tells the agents the run is over, so they leave DDS cleanly.
     supervisor.signal(world, SIGTERM);
     supervisor.stopAll(kStopGraceMs);
-    if (network.transport == dds::Transport::Shm) {
-        supervisor.removeSharedMemory(network.domain);
-    }
+    // Also after UDP runs: the discovery server uses shared memory of its own.
+    supervisor.removeSharedMemory(network.domain);
     std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped", runDir.string().c_str());
     return exitCode;
 }

@@ -129,6 +129,10 @@ int Supervisor::removeSharedMemory(int domain) {
     std::set<std::string> doomed = shmFiles_;
     for (const std::string& path : shmFiles_) {
         doomed.insert(path + "_el");  // the segment's lock file
+        const std::string base = std::filesystem::path(path).filename().string();
+        if (base.rfind("fastrtps_port", 0) == 0) {
+            doomed.insert("/dev/shm/sem." + base + "_mutex");  // a port's mutex, mapped only briefly
+        }
     }
     // Port files are named after RTPS ports: 7400 + 250 * domain + offset, offset < 250.
     for (int port = 7400 + 250 * domain; port < 7400 + 250 * (domain + 1); ++port) {

@@ -145,7 +145,7 @@ int MonitorApp::run() {
 
         dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
             ++beaconsAtMonitor;
-            agesMs.push_back(app::nsToMs(now - b.stamp_ns()));
+            agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
             auto [it, fresh] = tracks.try_emplace(b.agent_id());
             Track& t = it->second;
             const Vec2 pos(b.x(), b.y());
