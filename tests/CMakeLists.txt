@@ -23,3 +23,12 @@ gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 # The command line as a user meets it: exit codes and messages of the real binary.
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:swarm> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
+
+# Real processes over real Fast DDS. One at a time: they check the whole host for leftovers.
+add_executable(swarm_integration_tests integration/swarm_run_test.cpp)
+target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                           SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::warnings GTest::gtest_main)
+add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-monitor)
+gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
+                     DISCOVERY_TIMEOUT 60)

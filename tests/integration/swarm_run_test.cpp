@@ -1,0 +1,268 @@
+// Real processes over real Fast DDS: `swarm run`, and world/monitor/agents started by hand.
+// Each test uses its own DDS domain; they run one at a time (RUN_SERIAL) because the /dev/shm and
+// process checks look at the whole host.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "swarm/cli/supervisor.hpp"
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kBin = SWARM_BIN_DIR;
+const std::string kSource = SWARM_SOURCE_DIR;
+
+fs::path scratch(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / ("swarm-it-" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string readAll(const fs::path& path) {
+    std::ifstream in(path);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+}
+
+/// The number after "key": in a flat JSON text, or NaN when it is null or absent.
+double jsonNumber(const std::string& json, const std::string& key) {
+    const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
+    std::smatch m;
+    return std::regex_search(json, m, pattern) ? std::stod(m[1]) : std::nan("");
+}
+
+long long wallNs() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+/// PIDs of processes whose command line contains every one of `words`.
+std::vector<pid_t> processesWith(const std::vector<std::string>& words) {
+    std::vector<pid_t> pids;
+    for (const auto& entry : fs::directory_iterator("/proc")) {
+        const std::string name = entry.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == getpid()) {
+            continue;
+        }
+        std::string cmdline = readAll(entry.path() / "cmdline");
+        std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+        bool all = !cmdline.empty();
+        for (const auto& w : words) {
+            all = all && cmdline.find(w) != std::string::npos;
+        }
+        if (all) {
+            pids.push_back(std::stoi(name));
+        }
+    }
+    return pids;
+}
+
+std::set<std::string> sharedMemoryFiles() {
+    std::set<std::string> files;
+    for (const auto& entry : fs::directory_iterator("/dev/shm")) {
+        files.insert(entry.path().filename().string());
+    }
+    return files;
+}
+
+/// Starts `swarm ARGS...`, returns its pid.
+pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& log) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        std::vector<std::string> argv = {kBin + "/swarm"};
+        argv.insert(argv.end(), args.begin(), args.end());
+        std::vector<char*> raw;
+        for (auto& a : argv) raw.push_back(a.data());
+        raw.push_back(nullptr);
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fd, 1);
+        dup2(fd, 2);
+        execv(raw[0], raw.data());
+        _exit(127);
+    }
+    return pid;
+}
+
+/// Waits for `pid` for at most `limit`; kills it and returns -1 if it does not end.
+int waitFor(pid_t pid, std::chrono::seconds limit) {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    int status = 0;
+    while (std::chrono::steady_clock::now() < until) {
+        if (waitpid(pid, &status, WNOHANG) == pid) {
+            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        }
+        std::this_thread::sleep_for(50ms);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+}
+
+/// Polls `file` until `pattern` appears or `limit` passes; returns the first match.
+std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern, std::chrono::seconds limit,
+                                       std::string& text) {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < until) {
+        text = readAll(file);
+        std::smatch m;
+        if (std::regex_search(text, m, pattern)) {
+            return m;
+        }
+        std::this_thread::sleep_for(50ms);
+    }
+    return std::nullopt;
+}
+
+std::vector<std::string> netArgs(int domain) {
+    return {"--domain", std::to_string(domain), "--qos", kSource + "/common/dds/swarm_qos.xml", "--max-seconds", "120"};
+}
+
+std::vector<std::string> join(std::vector<std::string> a, const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
+}  // namespace
+
+TEST(SwarmRun, TwentyAgentProcessesCoverTheCircleAndConverge) {
+    const fs::path dir = scratch("twenty");
+    const auto shmBefore = sharedMemoryFiles();
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--domain", "61", "--out", (dir / "run").string(),
+                                  "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    // The simulator gives 58.2 % for this scenario (seed 1); the distributed run must be close.
+    EXPECT_GE(jsonNumber(summary, "coverage_rate"), 0.52) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 20);
+    EXPECT_NE(summary.find("\"mode\": \"distributed\""), std::string::npos);
+    EXPECT_TRUE(fs::exists(dir / "run" / "metrics.csv"));
+    EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=20"), std::string::npos);
+    EXPECT_TRUE(processesWith({"--domain 61"}).empty());
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
+    const fs::path dir = scratch("late");
+    const int domain = 62;
+    swarm::cli::Supervisor processes(dir.string());
+    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "10"},
+                                  netArgs(domain)),
+                    (dir / "world.log").string());
+    for (int i = 0; i < 10; ++i) {
+        processes.start("agent", join({kBin + "/swarm-agent", "--id", std::to_string(i)}, netArgs(domain)),
+                        (dir / ("agent" + std::to_string(i) + ".log")).string());
+    }
+    std::string worldLog;
+    ASSERT_TRUE(waitForLine(dir / "world.log", std::regex("tick 0 in"), 30s, worldLog)) << worldLog;
+    std::this_thread::sleep_for(3s);  // the run is under way: tick ~20
+    const int monitor = processes.start(
+        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
+        (dir / "monitor.log").string());
+    const auto until = std::chrono::steady_clock::now() + 90s;
+    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
+        processes.reap();
+        std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
+    EXPECT_EQ(processes.children()[monitor].status, 0);
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "area_cells"), 6376) << summary;  // the whole circle arrived
+    EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_NE(events.find("all_joined agents=10"), std::string::npos) << events;
+    EXPECT_NE(events.find("late=1"), std::string::npos) << "the monitor should see the agents as already running";
+    processes.stopAll(3000);
+}
+
+TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
+    const fs::path dir = scratch("kill");
+    const int domain = 63;
+    swarm::cli::Supervisor processes(dir.string());
+    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "12"},
+                                  netArgs(domain)),
+                    (dir / "world.log").string());
+    const int monitor = processes.start(
+        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
+        (dir / "monitor.log").string());
+    std::vector<int> agents;
+    for (int i = 0; i < 12; ++i) {
+        agents.push_back(processes.start("agent", join({kBin + "/swarm-agent", "--id", std::to_string(i)}, netArgs(domain)),
+                                         (dir / ("agent" + std::to_string(i) + ".log")).string()));
+    }
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "monitor.log", std::regex("tick +2[0-9] "), 40s, log)) << log;
+    const long long killedAt = wallNs();
+    processes.signal(agents[3], SIGKILL);
+    processes.signal(agents[7], SIGKILL);
+    for (const int victim : {3, 7}) {
+        const auto m = waitForLine(dir / "monitor.log",
+                                   std::regex("wall_ns=([0-9]+) [^\\n]* lost agent=" + std::to_string(victim) + " "),
+                                   10s, log);
+        ASSERT_TRUE(m.has_value()) << log;
+        const double delaySeconds = static_cast<double>(std::stoll((*m)[1]) - killedAt) / 1e9;
+        EXPECT_LT(delaySeconds, 2.0) << "agent " << victim;
+    }
+    // The survivors go on to converge and the monitor ends the run with 10 alive.
+    const auto until = std::chrono::steady_clock::now() + 90s;
+    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
+        processes.reap();
+        std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    processes.stopAll(3000);
+}
+
+TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {
+    const fs::path dir = scratch("ctrlc");
+    const auto shmBefore = sharedMemoryFiles();
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "10", "--domain", "64", "--out", (dir / "run").string(),
+                                  "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
+    ASSERT_FALSE(processesWith({"swarm-agent", "--domain 64"}).empty());
+    kill(pid, SIGINT);
+    EXPECT_NE(waitFor(pid, 20s), -1);
+    EXPECT_TRUE(processesWith({"--domain 64"}).empty());
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+    EXPECT_TRUE(fs::exists(dir / "run" / "summary.json")) << "the monitor writes what it has on a stop";
+}
+
+TEST(SwarmRun, AKilledChildLeavesNoSharedMemoryBehind) {
+    const fs::path dir = scratch("killed-child");
+    const auto shmBefore = sharedMemoryFiles();
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "65", "--out", (dir / "run").string(),
+                                  "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
+    const auto victims = processesWith({"swarm-agent", "--domain 65", "--id 2"});
+    ASSERT_EQ(victims.size(), 1u);
+    kill(victims[0], SIGKILL);
+    EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
+    EXPECT_TRUE(processesWith({"--domain 65"}).empty());
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+    EXPECT_EQ(jsonNumber(readAll(dir / "run" / "summary.json"), "alive"), 5);
+}
