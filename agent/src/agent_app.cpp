@@ -254,6 +254,11 @@ int AgentApp::run() {
             t.tick(static_cast<std::uint32_t>(tick));
             t.distance(robot.distanceMoved());
             t.neighbours_heard(static_cast<std::uint32_t>(heard.size()));
+            std::uint32_t fresh = 0;
+            for (const auto& [other, h] : heard) {
+                fresh += tick - h.tick <= 1 && (h.pos - robot.position()).norm() <= spec.dvf.perceptionCells ? 1 : 0;
+            }
+            t.in_range_fresh(fresh);
             t.beacons_received(counters.received);
             t.beacons_lost(counters.lost);
             t.loop_overruns(counters.overruns);

@@ -109,6 +109,8 @@ int MonitorApp::run() {
     std::map<std::uint32_t, msg::Telemetry> telemetry;
     std::vector<double> agesMs;
     std::uint64_t beaconsAtMonitor = 0;
+    std::uint64_t inRangeExpected = 0;
+    std::uint64_t inRangeHeard = 0;
     std::optional<config::ScenarioSpec> spec;
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
@@ -165,8 +167,20 @@ int MonitorApp::run() {
             t.alive = true;
             t.instance = info.instance_handle;
         });
-        dds::takeAll<msg::Telemetry>(telemetryReader,
-                                     [&](const msg::Telemetry& t, const fdds::SampleInfo&) { telemetry[t.agent_id()] = t; });
+        dds::takeAll<msg::Telemetry>(telemetryReader, [&](const msg::Telemetry& t, const fdds::SampleInfo&) {
+            telemetry[t.agent_id()] = t;
+            // Ground truth for delivery: who the monitor sees within d_max of this agent right now.
+            const auto self = tracks.find(t.agent_id());
+            if (spec && self != tracks.end() && running) {
+                std::uint64_t expected = 0;
+                for (const auto& [id, other] : tracks) {
+                    expected += id != t.agent_id() && other.alive &&
+                                (other.pos - self->second.pos).norm() <= spec->dvf.perceptionCells;
+                }
+                inRangeExpected += expected;
+                inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), expected);
+            }
+        });
         for (const auto& handle : deadlines.drain()) {
             for (auto& [id, t] : tracks) {
                 if (t.alive && t.instance == handle) {
@@ -255,6 +269,9 @@ int MonitorApp::run() {
     net.beaconAgeP50Ms = percentile(agesMs, 0.50);
     net.beaconAgeP99Ms = percentile(agesMs, 0.99);
     net.allJoinedSeconds = allJoinedSeconds;
+    if (inRangeExpected > 0) {
+        net.inRangeDelivery = static_cast<double>(inRangeHeard) / static_cast<double>(inRangeExpected);
+    }
     s.network = net;
     for (const auto& [id, t] : tracks) {
         if (t.alive) {

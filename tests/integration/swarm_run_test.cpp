@@ -12,6 +12,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <cstdio>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -219,6 +220,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
                                    10s, log);
         ASSERT_TRUE(m.has_value()) << log;
         const double delaySeconds = static_cast<double>(std::stoll((*m)[1]) - killedAt) / 1e9;
+        std::printf("agent %d reported lost %.2f s after its SIGKILL\n", victim, delaySeconds);
         EXPECT_LT(delaySeconds, 2.0) << "agent " << victim;
     }
     // The survivors go on to converge and the monitor ends the run with 10 alive.

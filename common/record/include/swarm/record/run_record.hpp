@@ -36,6 +36,9 @@ struct NetworkSummary {
     double beaconAgeP99Ms = 0.0;
     std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
     std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
+    /// Neighbours within d_max whose beacon of this or the last tick an agent held, over all the
+    /// neighbours within d_max the monitor saw (sampled with each telemetry message).
+    std::optional<double> inRangeDelivery;
 };
 
 struct RunSummary {
