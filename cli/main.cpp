@@ -44,6 +44,8 @@ int main(int argc, char** argv) {
     auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
                              ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
     auto* runOutOpt = runCmd->add_option("--out", runOut, "Run directory (default runs/NAME-TIME)");
+    int runMaxTicks = 0;
+    auto* runTicksOpt = runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
     runCmd->add_option("--transport", run.network.transport, "Data transport: shm (default) or udp")
         ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
             {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
@@ -89,6 +91,7 @@ int main(int argc, char** argv) {
         if (*runSeedOpt) run.overrides.seed = runSeed;
         if (*runDomainOpt) run.domain = runDomain;
         if (*runOutOpt) run.outDir = runOut;
+        if (*runTicksOpt) run.overrides.maxTicks = runMaxTicks;
         return swarm::cli::runDistributed(run);
     }
     return swarm::cli::runBenchPaper(bench);

@@ -56,11 +56,11 @@ def minus(shape, *holes):
     return lambda x, y: shape(x, y) and not any(h(x, y) for h in holes)
 
 
-def render(levels):
+def render(levels, size=SIZE):
     """levels: list of (shape, level), later entries drawn over earlier ones."""
-    grid = [[0] * SIZE for _ in range(SIZE)]
-    for r in range(SIZE):
-        for c in range(SIZE):
+    grid = [[0] * size for _ in range(size)]
+    for r in range(size):
+        for c in range(size):
             x, y = c + 0.5, r + 0.5
             for shape, level in levels:
                 if shape(x, y):
@@ -73,7 +73,7 @@ def write(name, grid, comment):
     maxval = max(1, max(max(row) for row in grid))
     with open(path, "w") as f:
         f.write("P2\n# %s\n# 0 = outside/obstacle, k >= 1 = inside at density level k\n" % comment)
-        f.write("%d %d\n%d\n" % (SIZE, SIZE, maxval))
+        f.write("%d %d\n%d\n" % (len(grid[0]), len(grid), maxval))
         for row in grid:
             f.write(" ".join(str(v) for v in row) + "\n")
     inside = sum(1 for row in grid for v in row if v > 0)
@@ -125,6 +125,14 @@ MAPS = {
     ),
 }
 
+# Not from the paper: a larger circle for the scale benchmark (bench/distributed_scale.sh), so that
+# 200 robots keep about the density of benchmark No. 1 (47 robots on 6376 cells).
+LARGE_MAPS = {
+    "circle_large": ("Circle of radius 95 on 200 x 200 cells (scale benchmark)", [(disc(100, 100, 95), 1)], 200),
+}
+
 if __name__ == "__main__":
     for name, (comment, levels) in MAPS.items():
         write(name, render(levels), comment)
+    for name, (comment, levels, size) in LARGE_MAPS.items():
+        write(name, render(levels, size), comment)

@@ -15,14 +15,19 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 0;
     auto* agentsOpt = cli.add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, 100000));
     auto* seedOpt = cli.add_option("--seed", seed, "Random seed");
+    int maxTicks = 0;
+    auto* ticksOpt = cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
     cli.add_option("--run-id", options.runId, "Name of the run");
     cli.add_option("--join-timeout", options.joinTimeoutSeconds, "Seconds to wait for every agent")
         ->check(CLI::PositiveNumber);
+    cli.add_option("--start-delay", options.startDelaySeconds, "Seconds between the last join and tick 0")
+        ->check(CLI::NonNegativeNumber);
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
     CLI11_PARSE(cli, argc, argv);
     if (*agentsOpt) options.overrides.agents = agents;
     if (*seedOpt) options.overrides.seed = seed;
+    if (*ticksOpt) options.overrides.maxTicks = maxTicks;
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

@@ -111,7 +111,7 @@ int AgentApp::run() {
             }
         });
     };
-    while (timeLeft() && !(control && control->state() == msg::RunState::RUNNING && area.complete() && id)) {
+    while (timeLeft() && !(control && area.complete() && id)) {
         pollState();
         if (control && control->state() == msg::RunState::STOPPED) {
             return 0;
@@ -157,11 +157,36 @@ int AgentApp::run() {
         return 1;
     }
 
+    std::uint64_t seq = 0;
+    Vec2 lastMove = Vec2::Zero();
+    const auto publishBeacon = [&](long long tick) {
+        msg::Beacon beacon;
+        beacon.agent_id(self);
+        beacon.seq(++seq);
+        beacon.stamp_ns(dds::wallClockNs());
+        beacon.tick(static_cast<std::uint32_t>(tick));
+        beacon.x(robot.position().x());
+        beacon.y(robot.position().y());
+        beacon.vx(lastMove.x());
+        beacon.vy(lastMove.y());
+        beacon.d_alpha(robot.dAlpha());
+        beacon.converged(robot.converged());
+        beaconWriter->write(&beacon);
+    };
+    // Until the world starts the clock, beacon where we stand: neighbours and the monitor discover and
+    // match us while the swarm is still assembling, not during the first ticks.
+    while (timeLeft() && control->state() == msg::RunState::WAITING) {
+        publishBeacon(0);
+        app::sleepUntil(dds::wallClockNs() + control->tick_ns());
+        pollState();
+    }
+    if (!timeLeft() || control->state() == msg::RunState::STOPPED) {
+        return 0;
+    }
+
     const app::RunClock clock{control->start_ns(), control->tick_ns()};
     std::map<std::uint32_t, Heard> heard;
     Counters counters;
-    std::uint64_t seq = 0;
-    Vec2 lastMove = Vec2::Zero();
     std::vector<core::Perceived> perceived;
     long long tick = std::max<long long>(1, clock.tickAt(dds::wallClockNs()) + 1);
     long long lastTelemetryTick = 0;
@@ -229,18 +254,7 @@ int AgentApp::run() {
         lastMove = spec.dvf.speedCellsPerTick * actuator.execute(heading);
         robot.move(lastMove);
 
-        msg::Beacon beacon;
-        beacon.agent_id(self);
-        beacon.seq(++seq);
-        beacon.stamp_ns(dds::wallClockNs());
-        beacon.tick(static_cast<std::uint32_t>(tick));
-        beacon.x(robot.position().x());
-        beacon.y(robot.position().y());
-        beacon.vx(lastMove.x());
-        beacon.vy(lastMove.y());
-        beacon.d_alpha(robot.dAlpha());
-        beacon.converged(robot.converged());
-        beaconWriter->write(&beacon);
+        publishBeacon(tick);
 
         if (const auto now = cellOf(robot.position(), cellSize); now != cell) {
             cell = now;

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 #include "swarm/app/process.hpp"
@@ -101,10 +102,30 @@ int runDistributed(const RunOptions& options) {
         return kExitBadInput;
     }
 
-    DomainLock domainLock;
+    // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
+    // 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
+    const int processes = spec.agents + 2;
+    const int domainsSpanned = (processes + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
+    std::vector<std::unique_ptr<DomainLock>> domainLocks;
+    const auto lockDomains = [&](int first) {
+        domainLocks.clear();
+        if (first + domainsSpanned - 1 > dds::kMaxDomainId) {
+            return false;
+        }
+        for (int d = first; d < first + domainsSpanned; ++d) {
+            domainLocks.push_back(std::make_unique<DomainLock>());
+            if (!domainLocks.back()->lock(d)) {
+                domainLocks.clear();
+                return false;
+            }
+        }
+        return true;
+    };
     if (options.domain) {
-        if (!domainLock.lock(*options.domain)) {
-            std::cerr << "DDS domain " << *options.domain << " is in use by another swarm run on this host\n";
+        if (!lockDomains(*options.domain)) {
+            std::cerr << "DDS domain " << *options.domain
+                      << (domainsSpanned > 1 ? " (and the next " + std::to_string(domainsSpanned - 1) + ")" : "")
+                      << " is in use by another swarm run on this host, or beyond " << dds::kMaxDomainId << "\n";
             return kExitBadInput;
         }
         network.domain = *options.domain;
@@ -113,7 +134,7 @@ int runDistributed(const RunOptions& options) {
         bool found = false;
         for (int k = 0; k < dds::kMaxDomainId && !found; ++k) {
             const int domain = 1 + (getpid() + k) % dds::kMaxDomainId;
-            if (domainLock.lock(domain)) {
+            if (lockDomains(domain)) {
                 network.domain = domain;
                 found = true;
             }
@@ -168,17 +189,23 @@ int runDistributed(const RunOptions& options) {
                 options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
     std::fflush(stdout);
 
-    std::vector<std::string> worldArgs = {bin + "/swarm-world", scenarioPath, "--agents",
-                                          std::to_string(spec.agents), "--seed", std::to_string(spec.seed)};
+    std::vector<std::string> worldArgs = {bin + "/swarm-world", scenarioPath, "--agents", std::to_string(spec.agents),
+                                          "--seed", std::to_string(spec.seed), "--max-ticks",
+                                          std::to_string(spec.maxTicks)};
+    // Agents beacon while they wait for tick 0; the delay gives discovery time to settle, which takes
+    // longer the more participants there are (docs/dds.md).
+    const double startDelaySeconds = 1.0 + 0.05 * spec.agents;
+    worldArgs.insert(worldArgs.end(), {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
     const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());
-    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string()};
+    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(), "--participant-id", "1"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
     }
     const int monitor = supervisor.start("monitor", with(monitorArgs), "");
     for (int i = 0; i < spec.agents; ++i) {
         supervisor.start("agent-" + std::to_string(i),
-                         with({bin + "/swarm-agent", "--id", std::to_string(i)}),
+                         with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id",
+                               std::to_string(i + 2)}),
                          (logDir / ("agent-" + std::to_string(i) + ".log")).string());
     }
 
@@ -228,7 +255,9 @@ int runDistributed(const RunOptions& options) {
     supervisor.signal(world, SIGTERM);
     supervisor.stopAll(kStopGraceMs);
     // Also after UDP runs: the discovery server uses shared memory of its own.
-    supervisor.removeSharedMemory(network.domain);
+    for (int d = network.domain; d < network.domain + domainsSpanned; ++d) {
+        supervisor.removeSharedMemory(d);
+    }
     std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped", runDir.string().c_str());
     return exitCode;
 }

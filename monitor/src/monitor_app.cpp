@@ -171,7 +171,10 @@ int MonitorApp::run() {
             telemetry[t.agent_id()] = t;
             // Ground truth for delivery: who the monitor sees within d_max of this agent right now.
             const auto self = tracks.find(t.agent_id());
-            if (spec && self != tracks.end() && running) {
+            // Counted from 5 s after every agent was heard: the delivery of a settled swarm, not of
+            // discovery still under way (discovery has its own figure, all_joined_seconds).
+            const bool settled = allJoinedSeconds && app::nsToSeconds(now - bootNs) > *allJoinedSeconds + 5.0;
+            if (spec && self != tracks.end() && running && settled) {
                 std::uint64_t expected = 0;
                 for (const auto& [id, other] : tracks) {
                     expected += id != t.agent_id() && other.alive &&

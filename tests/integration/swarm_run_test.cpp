@@ -181,6 +181,7 @@ TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     const auto until = std::chrono::steady_clock::now() + 90s;
     while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
         processes.reap();
+        processes.scanSharedMemory();
         std::this_thread::sleep_for(100ms);
     }
     ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
@@ -192,6 +193,7 @@ TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     EXPECT_NE(events.find("all_joined agents=10"), std::string::npos) << events;
     EXPECT_NE(events.find("late=1"), std::string::npos) << "the monitor should see the agents as already running";
     processes.stopAll(3000);
+    processes.removeSharedMemory(domain);
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
@@ -227,6 +229,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     const auto until = std::chrono::steady_clock::now() + 90s;
     while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
         processes.reap();
+        processes.scanSharedMemory();
         std::this_thread::sleep_for(100ms);
     }
     ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
@@ -234,6 +237,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
     processes.stopAll(3000);
+    processes.removeSharedMemory(domain);
 }
 
 TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {

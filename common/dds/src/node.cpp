@@ -82,6 +82,9 @@ core::Result<bool> validate(const NetworkOptions& options) {
             return core::Error{"a discovery server is reached over UDP: use it with the udp transport"};
         }
     }
+    if (options.participantId && (*options.participantId < 0 || *options.participantId > 10000)) {
+        return core::Error{"participant id " + std::to_string(*options.participantId) + " is not allowed: use 0..10000"};
+    }
     if (options.transport == Transport::Udp && options.interfaces.empty()) {
         return core::Error{"the udp transport needs at least one interface address"};
     }
@@ -110,6 +113,9 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
     } else {
         qos.transport().user_transports.push_back(
             std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>());
+    }
+    if (options.participantId) {
+        qos.wire_protocol().participant_id = *options.participantId;
     }
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     // A dead process's participant is dropped after the lease; the monitor detects dead agents faster

@@ -18,6 +18,8 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     cli.add_option("--discovery-server", network.discoveryServer, "Use the Discovery Server at IP:PORT");
     cli.add_option("--interface", network.interfaces, "UDP: interface address(es) to use (default 127.0.0.1)");
     cli.add_option("--qos", network.qosFile, "Fast DDS XML QoS profiles")->check(CLI::ExistingFile);
+    cli.add_option("--participant-id", network.participantId, "RTPS participant id (default: automatic)")
+        ->check(CLI::Range(0, 10000));
 }
 
 }  // namespace swarm::app

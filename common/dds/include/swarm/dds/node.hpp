@@ -31,7 +31,13 @@ struct NetworkOptions {
     std::optional<std::string> discoveryServer;  ///< "IP:PORT" of a Fast DDS Discovery Server; else SIMPLE
     std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP: the only interfaces used
     std::string qosFile;                     ///< the XML profile file
+    /// RTPS participant id (sets the ports: 7410 + 250 * domain + 2 * id). Automatic ids probe ports
+    /// and give up after 100 tries, so runs of more than ~100 processes per host give explicit ids.
+    std::optional<int> participantId;
 };
+
+/// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
+inline constexpr int kParticipantIdsPerDomain = 120;
 
 /// Largest DDS domain id accepted; Fast DDS 2.9 exits the process for ids >= 233.
 inline constexpr int kMaxDomainId = 232;
