@@ -3,6 +3,7 @@ include(GoogleTest)
 # Unit tests of the core, config, record, simulator and CLI layers: no DDS, no sleeps.
 add_executable(swarm_unit_tests
   unit/area_grid_test.cpp
+  unit/area_tiles_test.cpp
   unit/boundary_test.cpp
   unit/cli_test.cpp
   unit/dvf_test.cpp
@@ -16,7 +17,7 @@ add_executable(swarm_unit_tests
   unit/spatial_index_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::sim swarm::commands
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::sim swarm::commands swarm::dds
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

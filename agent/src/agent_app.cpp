@@ -58,9 +58,65 @@ Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id) {
     return {c.col + rng.uniform01(), c.row + rng.uniform01()};
 }
 
-std::pair<int, int> cellOf(const Vec2& pos, double cellSize) {
-    return {static_cast<int>(std::floor(pos.x() / cellSize)), static_cast<int>(std::floor(pos.y() / cellSize))};
-}
+/// The agent's beacon endpoints: a writer on the topic of the cell it stands in, readers on the topics
+/// of that cell and the eight around it. Moving to another cell replaces only what changed.
+class BeaconLinks {
+public:
+    BeaconLinks(dds::Node& node, double cellSize)
+        : node_(node), cellSize_(cellSize), publisher_(node.publisher()), subscriber_(node.subscriber()) {}
+
+    /// Follows the robot to `pos`; false (node.lastError() says why) if an endpoint could not be made.
+    bool moveTo(const Vec2& pos) {
+        const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
+        if (writer_ != nullptr && cell == cell_) {
+            return true;
+        }
+        cell_ = cell;
+        if (writer_ != nullptr) {
+            node_.remove(publisher_, writer_);
+        }
+        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)), dds::kBeaconWriterProfile);
+        const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell.first, cell.second);
+        for (auto it = readers_.begin(); it != readers_.end();) {
+            if (std::find(wanted.begin(), wanted.end(), it->first) == wanted.end()) {
+                node_.remove(subscriber_, it->second);
+                it = readers_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        for (const std::string& name : wanted) {
+            if (readers_.count(name) == 0) {
+                fdds::DataReader* reader = node_.reader(subscriber_, topic(name), dds::kBeaconReaderProfile);
+                if (reader == nullptr) {
+                    return false;
+                }
+                readers_[name] = reader;
+            }
+        }
+        return writer_ != nullptr;
+    }
+
+    void write(msg::Beacon& beacon) { writer_->write(&beacon); }
+
+    template <typename Visit>
+    void takeAll(Visit&& visit) {
+        for (auto& [name, reader] : readers_) {
+            dds::takeAll<msg::Beacon>(reader, [&](const msg::Beacon& b, const fdds::SampleInfo&) { visit(b); });
+        }
+    }
+
+private:
+    fdds::Topic* topic(const std::string& name) { return node_.topic<msg::BeaconPubSubType>(name); }
+
+    dds::Node& node_;
+    double cellSize_;
+    fdds::Publisher* publisher_;
+    fdds::Subscriber* subscriber_;
+    std::pair<int, int> cell_{0, 0};
+    fdds::DataWriter* writer_ = nullptr;
+    std::map<std::string, fdds::DataReader*> readers_;
+};
 
 }  // namespace
 
@@ -75,7 +131,6 @@ int AgentApp::run() {
         return 1;
     }
     dds::Node& node = *created.value();
-    auto* beaconTopic = node.topic<msg::BeaconPubSubType>(dds::kBeaconTopic);
     auto* tileTopic = node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic);
     auto* controlTopic = node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic);
     auto* telemetryTopic = node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic);
@@ -144,15 +199,8 @@ int AgentApp::run() {
     const double sigma = spec.noise.rangeNoiseFactor * spec.dvf.perceptionCells;
     area.takeChanges();
 
-    // Beacons in one partition per map cell of side d_max: we listen to our cell and the 8 around it,
-    // which holds everyone within d_max, and nobody farther than 2 d_max away.
-    const double cellSize = spec.dvf.perceptionCells;
-    auto cell = cellOf(robot.position(), cellSize);
-    auto* beaconPublisher = node.publisher({dds::cellPartition(cell.first, cell.second)});
-    auto* beaconSubscriber = node.subscriber(dds::neighbourhoodPartitions(cell.first, cell.second));
-    fdds::DataWriter* beaconWriter = node.writer(beaconPublisher, beaconTopic, dds::kBeaconWriterProfile);
-    fdds::DataReader* beaconReader = node.reader(beaconSubscriber, beaconTopic, dds::kBeaconReaderProfile);
-    if (!beaconWriter || !beaconReader) {
+    BeaconLinks beacons(node, spec.dvf.perceptionCells);
+    if (!beacons.moveTo(robot.position())) {
         spdlog::error("{}", node.lastError());
         return 1;
     }
@@ -171,7 +219,7 @@ int AgentApp::run() {
         beacon.vy(lastMove.y());
         beacon.d_alpha(robot.dAlpha());
         beacon.converged(robot.converged());
-        beaconWriter->write(&beacon);
+        beacons.write(beacon);
     };
     // Until the world starts the clock, beacon where we stand: neighbours and the monitor discover and
     // match us while the swarm is still assembling, not during the first ticks.
@@ -216,7 +264,7 @@ int AgentApp::run() {
 
         // Hear: the latest beacon of every neighbour; a beacon lost on the link (Table 4's
         // communication noise, drawn from our own stream) leaves the older one in place.
-        dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo&) {
+        beacons.takeAll([&](const msg::Beacon& b) {
             if (b.agent_id() == self) {
                 return;  // our own participant's writer
             }
@@ -256,10 +304,9 @@ int AgentApp::run() {
 
         publishBeacon(tick);
 
-        if (const auto now = cellOf(robot.position(), cellSize); now != cell) {
-            cell = now;
-            node.setPartitions(beaconPublisher, {dds::cellPartition(cell.first, cell.second)});
-            node.setPartitions(beaconSubscriber, dds::neighbourhoodPartitions(cell.first, cell.second));
+        if (!beacons.moveTo(robot.position())) {
+            spdlog::error("{}", node.lastError());
+            return 1;
         }
         if (tick - lastTelemetryTick >= 10) {
             lastTelemetryTick = tick;

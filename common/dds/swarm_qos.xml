@@ -18,7 +18,7 @@
         <liveliness>
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>2</sec></lease_duration>
-          <announcement_period><nanosec>500000000</nanosec></announcement_period>
+          <announcement_period><sec>1</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>

@@ -24,6 +24,7 @@ using core::Vec2;
 namespace {
 
 constexpr long long kPollNs = 20'000'000;
+constexpr long long kDeadlineSilenceNs = 900'000'000;  // the beacon deadline (1 s) less a poll or two
 
 struct Track {
     Vec2 pos = Vec2::Zero();
@@ -75,7 +76,7 @@ int MonitorApp::run() {
     }
     dds::Node& node = *created.value();
     auto* stateSubscriber = node.subscriber();
-    auto* beaconSubscriber = node.subscriber({dds::kAllCellsPartition});
+    auto* beaconSubscriber = node.subscriber();
     DeadlineListener deadlines;
     fdds::DataReader* controlReader = node.reader(
         stateSubscriber, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateReaderProfile);
@@ -83,9 +84,7 @@ int MonitorApp::run() {
         stateSubscriber, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateReaderProfile);
     fdds::DataReader* telemetryReader = node.reader(
         stateSubscriber, node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic), dds::kEventReaderProfile);
-    fdds::DataReader* beaconReader = node.reader(
-        beaconSubscriber, node.topic<msg::BeaconPubSubType>(dds::kBeaconTopic), dds::kBeaconReaderProfile, &deadlines);
-    if (!controlReader || !tileReader || !telemetryReader || !beaconReader) {
+    if (!controlReader || !tileReader || !telemetryReader) {
         spdlog::error("{}", node.lastError());
         return 1;
     }
@@ -112,6 +111,7 @@ int MonitorApp::run() {
     std::uint64_t inRangeExpected = 0;
     std::uint64_t inRangeHeard = 0;
     std::optional<config::ScenarioSpec> spec;
+    std::vector<fdds::DataReader*> beaconReaders;
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
     long long lastProgressNs = 0;
@@ -145,7 +145,25 @@ int MonitorApp::run() {
                             " area_cells=" + std::to_string(area.grid().insideCount()));
         }
 
-        dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+        // One beacon reader per map cell (and the ring of cells around the map), made once the map size
+        // is known.
+        if (beaconReaders.empty() && spec && area.complete()) {
+            const auto [maxX, maxY] = dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
+            for (int cy = -1; cy <= maxY; ++cy) {
+                for (int cx = -1; cx <= maxX; ++cx) {
+                    fdds::DataReader* r = node.reader(beaconSubscriber,
+                                                      node.topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
+                                                      dds::kBeaconReaderProfile, &deadlines);
+                    if (r == nullptr) {
+                        spdlog::error("{}", node.lastError());
+                        return 1;
+                    }
+                    beaconReaders.push_back(r);
+                }
+            }
+        }
+        for (fdds::DataReader* beaconReader : beaconReaders) {
+        dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
             ++beaconsAtMonitor;
             agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
             auto [it, fresh] = tracks.try_emplace(b.agent_id());
@@ -167,6 +185,7 @@ int MonitorApp::run() {
             t.alive = true;
             t.instance = info.instance_handle;
         });
+        }
         dds::takeAll<msg::Telemetry>(telemetryReader, [&](const msg::Telemetry& t, const fdds::SampleInfo&) {
             telemetry[t.agent_id()] = t;
             // Ground truth for delivery: who the monitor sees within d_max of this agent right now.
@@ -184,9 +203,11 @@ int MonitorApp::run() {
                 inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), expected);
             }
         });
+        // A robot that moved to another cell also misses the deadline on its old cell's reader, so a
+        // miss only counts when the robot is silent on every reader.
         for (const auto& handle : deadlines.drain()) {
             for (auto& [id, t] : tracks) {
-                if (t.alive && t.instance == handle) {
+                if (t.alive && t.instance == handle && now - t.lastHeardNs > kDeadlineSilenceNs) {
                     t.alive = false;
                     event(tick, "lost agent=" + std::to_string(id) + " reason=deadline");
                 }

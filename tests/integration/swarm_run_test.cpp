@@ -164,6 +164,7 @@ TEST(SwarmRun, TwentyAgentProcessesCoverTheCircleAndConverge) {
 TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     const fs::path dir = scratch("late");
     const int domain = 62;
+    const auto shmBefore = sharedMemoryFiles();
     swarm::cli::Supervisor processes(dir.string());
     processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "10"},
                                   netArgs(domain)),
@@ -194,11 +195,13 @@ TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     EXPECT_NE(events.find("late=1"), std::string::npos) << "the monitor should see the agents as already running";
     processes.stopAll(3000);
     processes.removeSharedMemory(domain);
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     const fs::path dir = scratch("kill");
     const int domain = 63;
+    const auto shmBefore = sharedMemoryFiles();
     swarm::cli::Supervisor processes(dir.string());
     processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "12"},
                                   netArgs(domain)),
@@ -213,6 +216,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     }
     std::string log;
     ASSERT_TRUE(waitForLine(dir / "monitor.log", std::regex("tick +2[0-9] "), 40s, log)) << log;
+    processes.scanSharedMemory();  // what the victims mapped, to clean up after them
     const long long killedAt = wallNs();
     processes.signal(agents[3], SIGKILL);
     processes.signal(agents[7], SIGKILL);
@@ -238,6 +242,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
     processes.stopAll(3000);
     processes.removeSharedMemory(domain);
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
 TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {
@@ -271,4 +276,35 @@ TEST(SwarmRun, AKilledChildLeavesNoSharedMemoryBehind) {
     EXPECT_TRUE(processesWith({"--domain 65"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
     EXPECT_EQ(jsonNumber(readAll(dir / "run" / "summary.json"), "alive"), 5);
+}
+
+TEST(SwarmRun, AgentsStartedWithoutAnIdAreGivenDistinctIdsByTheWorld) {
+    const fs::path dir = scratch("no-id");
+    const int domain = 66;
+    const auto shmBefore = sharedMemoryFiles();
+    swarm::cli::Supervisor processes(dir.string());
+    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "4"},
+                                  netArgs(domain)),
+                    (dir / "world.log").string());
+    const int monitor = processes.start(
+        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
+        (dir / "monitor.log").string());
+    for (int i = 0; i < 4; ++i) {
+        processes.start("agent", join({kBin + "/swarm-agent"}, netArgs(domain)),
+                        (dir / ("agent" + std::to_string(i) + ".log")).string());
+    }
+    const auto until = std::chrono::steady_clock::now() + 90s;
+    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
+        processes.reap();
+        processes.scanSharedMemory();
+        std::this_thread::sleep_for(100ms);
+    }
+    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
+    const std::string positions = readAll(dir / "run" / "final_positions.csv");
+    for (const char* row : {"\n0,", "\n1,", "\n2,", "\n3,"}) {
+        EXPECT_NE(positions.find(row), std::string::npos) << positions;
+    }
+    processes.stopAll(3000);
+    processes.removeSharedMemory(domain);
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }

@@ -7,6 +7,7 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 
@@ -164,39 +165,9 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
     return created;
 }
 
-fdds::Publisher* Node::publisher(const std::vector<std::string>& partitions) {
-    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
-    for (const auto& p : partitions) {
-        qos.partition().push_back(p.c_str());
-    }
-    return participant_->create_publisher(qos);
-}
+fdds::Publisher* Node::publisher() { return participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT); }
 
-fdds::Subscriber* Node::subscriber(const std::vector<std::string>& partitions) {
-    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-    for (const auto& p : partitions) {
-        qos.partition().push_back(p.c_str());
-    }
-    return participant_->create_subscriber(qos);
-}
-
-bool Node::setPartitions(fdds::Publisher* publisher, const std::vector<std::string>& partitions) {
-    fdds::PublisherQos qos = publisher->get_qos();
-    qos.partition().clear();
-    for (const auto& p : partitions) {
-        qos.partition().push_back(p.c_str());
-    }
-    return publisher->set_qos(qos) == ReturnCode_t::RETCODE_OK;
-}
-
-bool Node::setPartitions(fdds::Subscriber* subscriber, const std::vector<std::string>& partitions) {
-    fdds::SubscriberQos qos = subscriber->get_qos();
-    qos.partition().clear();
-    for (const auto& p : partitions) {
-        qos.partition().push_back(p.c_str());
-    }
-    return subscriber->set_qos(qos) == ReturnCode_t::RETCODE_OK;
-}
+fdds::Subscriber* Node::subscriber() { return participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT); }
 
 fdds::DataWriter* Node::writer(fdds::Publisher* publisher, fdds::Topic* topic, const std::string& profile) {
     fdds::DataWriter* w = publisher->create_datawriter_with_profile(topic, profile);
@@ -215,18 +186,28 @@ fdds::DataReader* Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic,
     return r;
 }
 
-std::string cellPartition(int cellX, int cellY) {
-    return "cell." + std::to_string(cellX) + "." + std::to_string(cellY);
+void Node::remove(fdds::Publisher* publisher, fdds::DataWriter* writer) { publisher->delete_datawriter(writer); }
+
+void Node::remove(fdds::Subscriber* subscriber, fdds::DataReader* reader) {
+    subscriber->delete_datareader(reader);
 }
 
-std::vector<std::string> neighbourhoodPartitions(int cellX, int cellY) {
+std::string beaconTopic(int cellX, int cellY) {
+    return "swarm/beacon/cell." + std::to_string(cellX) + "." + std::to_string(cellY);
+}
+
+std::vector<std::string> neighbourhoodBeaconTopics(int cellX, int cellY) {
     std::vector<std::string> names;
     for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
-            names.push_back(cellPartition(cellX + dx, cellY + dy));
+            names.push_back(beaconTopic(cellX + dx, cellY + dy));
         }
     }
     return names;
+}
+
+std::pair<int, int> beaconCell(double x, double y, double cellSize) {
+    return {static_cast<int>(std::floor(x / cellSize)), static_cast<int>(std::floor(y / cellSize))};
 }
 
 long long wallClockNs() {

@@ -60,12 +60,8 @@ public:
         return topic(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     }
 
-    /// A publisher or subscriber in `partitions` (none: the default partition).
-    eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions = {});
-    eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions = {});
-    /// Moves a publisher or subscriber to other partitions (matching follows through discovery).
-    bool setPartitions(eprosima::fastdds::dds::Publisher* publisher, const std::vector<std::string>& partitions);
-    bool setPartitions(eprosima::fastdds::dds::Subscriber* subscriber, const std::vector<std::string>& partitions);
+    eprosima::fastdds::dds::Publisher* publisher();
+    eprosima::fastdds::dds::Subscriber* subscriber();
 
     /// A writer/reader with an XML profile; nullptr (and a message in lastError()) on failure.
     eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Publisher* publisher,
@@ -73,6 +69,10 @@ public:
     eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Subscriber* subscriber,
                                                eprosima::fastdds::dds::Topic* topic, const std::string& profile,
                                                eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+
+    /// Deletes a writer or reader made by writer()/reader() before the Node ends (the Node deletes the rest).
+    void remove(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer);
+    void remove(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader);
 
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     const std::string& lastError() const { return lastError_; }
@@ -92,6 +92,19 @@ void takeAll(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) {
+            visit(sample, info);
+        }
+    }
+}
+
+/// Reads every sample not read before, leaving it in the reader's history (so that the instance stays
+/// known to the reader, which its deadline bookkeeping needs), calling visit(sample, info) for each.
+template <typename T, typename Visit>
+void readNew(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->read_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
         if (info.valid_data) {
             visit(sample, info);
         }

@@ -1,13 +1,13 @@
 #pragma once
-/// Every DDS topic name, QoS profile name and partition name of swarm-dvf, in one place.
+/// Every DDS topic name and QoS profile name of swarm-dvf, in one place.
 /// The QoS behind the profile names is in common/dds/swarm_qos.xml (docs/dds.md).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace swarm::dds {
 
-inline constexpr const char* kBeaconTopic = "swarm/beacon";
 inline constexpr const char* kAreaTileTopic = "swarm/area_tile";
 inline constexpr const char* kRunControlTopic = "swarm/run_control";
 inline constexpr const char* kTelemetryTopic = "swarm/telemetry";
@@ -21,12 +21,13 @@ inline constexpr const char* kStateReaderProfile = "swarm.state.reader";
 inline constexpr const char* kEventWriterProfile = "swarm.event.writer";
 inline constexpr const char* kEventReaderProfile = "swarm.event.reader";
 
-/// Beacons travel in one partition per square cell of the map (side = the perception range), so that
-/// an agent only matches the writers of the cells it can perceive into (docs/dds.md).
-std::string cellPartition(int cellX, int cellY);
-/// The partitions an agent at cell (cellX, cellY) listens to: its cell and the eight around it.
-std::vector<std::string> neighbourhoodPartitions(int cellX, int cellY);
-/// A partition pattern that matches every cell: the monitor hears all beacons.
-inline constexpr const char* kAllCellsPartition = "cell*";
+/// Beacons travel on one topic per square cell of the map (side = the perception range): an agent writes
+/// on its cell's topic and reads the topics of its cell and the eight around it, so it matches, and
+/// with a Discovery Server even discovers, only agents that can be within its range (docs/dds.md).
+std::string beaconTopic(int cellX, int cellY);
+/// The beacon topics an agent in cell (cellX, cellY) reads: its cell and the eight around it.
+std::vector<std::string> neighbourhoodBeaconTopics(int cellX, int cellY);
+/// The cell a position (cells) falls in, for cells of side `cellSize`.
+std::pair<int, int> beaconCell(double x, double y, double cellSize);
 
 }  // namespace swarm::dds

@@ -1,0 +1,86 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "swarm/core/pgm.hpp"
+#include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/node.hpp"
+#include "swarm/dds/topics.hpp"
+#include "test_support.hpp"
+
+using swarm::core::AreaGrid;
+using swarm::core::Cell;
+
+TEST(AreaTiles, AllTilesInAnyOrderRebuildTheMapExactly) {
+    const auto map = swarm::core::loadPgm(swarm::test::sourcePath("maps/star_density.pgm"));
+    ASSERT_TRUE(map) << map.error();
+    auto tiles = swarm::dds::cutTiles(map.value(), 0);
+    EXPECT_EQ(tiles.size(), 16u);  // 100 x 100 in 32-cell tiles: 4 x 4, the last row and column smaller
+    std::reverse(tiles.begin(), tiles.end());
+    swarm::dds::AreaAssembler assembler;
+    for (std::size_t i = 0; i < tiles.size(); ++i) {
+        EXPECT_FALSE(assembler.complete());
+        EXPECT_TRUE(assembler.apply(tiles[i]));
+    }
+    ASSERT_TRUE(assembler.complete());
+    EXPECT_EQ(assembler.grid(), map.value());
+}
+
+TEST(AreaTiles, AChangeRepublishesOnlyTheTilesItTouchesAndOldVersionsAreIgnored) {
+    swarm::core::AreaGrid grid(100, 100, 1);
+    swarm::dds::AreaAssembler assembler;
+    for (const auto& t : swarm::dds::cutTiles(grid, 0)) {
+        assembler.apply(t);
+    }
+    assembler.takeChanges();
+    const std::vector<swarm::core::Cell> changed = {{5, 5}, {6, 6}, {70, 90}};
+    for (const swarm::core::Cell& c : changed) {
+        grid.setLevel(c, 0);
+    }
+    const auto update = swarm::dds::cutTiles(grid, 1, &changed);
+    ASSERT_EQ(update.size(), 2u);
+    EXPECT_EQ(update[0].tiles_in_version(), 2u);
+    for (const auto& t : update) {
+        EXPECT_TRUE(assembler.apply(t));
+    }
+    EXPECT_EQ(assembler.grid(), grid);
+    EXPECT_EQ(assembler.version(), 1u);
+    EXPECT_EQ(assembler.takeChanges().size(), 2u);
+    // A late copy of version 0 must not undo the change.
+    EXPECT_FALSE(assembler.apply(swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 1), 0)[0]));
+    EXPECT_EQ(assembler.grid(), grid);
+}
+
+TEST(AreaTiles, DistanceToARectangleOfCells) {
+    const swarm::dds::AreaAssembler::Rect rect{{10, 10}, {19, 19}};  // covers [10, 20) x [10, 20)
+    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({15, 15}, rect), 0.0);
+    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({25, 15}, rect), 5.0);
+    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({23, 24}, rect), 5.0);
+}
+
+TEST(BeaconTopics, AnAgentReadsItsCellAndTheEightAround) {
+    const auto names = swarm::dds::neighbourhoodBeaconTopics(2, 3);
+    ASSERT_EQ(names.size(), 9u);
+    EXPECT_NE(std::find(names.begin(), names.end(), swarm::dds::beaconTopic(2, 3)), names.end());
+    EXPECT_NE(std::find(names.begin(), names.end(), swarm::dds::beaconTopic(1, 4)), names.end());
+    EXPECT_EQ(std::find(names.begin(), names.end(), swarm::dds::beaconTopic(4, 3)), names.end());
+}
+
+TEST(BeaconTopics, CellsAreSquaresOfThePerceptionRangeAndNegativeOnesExist) {
+    EXPECT_EQ(swarm::dds::beaconCell(39.9, 0.0, 20.0), std::make_pair(1, 0));
+    EXPECT_EQ(swarm::dds::beaconCell(-0.1, 45.0, 20.0), std::make_pair(-1, 2));
+}
+
+TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingStarts) {
+    swarm::dds::NetworkOptions o;
+    o.domain = 233;
+    EXPECT_NE(swarm::dds::validate(o).error().find("0..232"), std::string::npos);
+    o.domain = 5;
+    o.transport = swarm::dds::Transport::Udp;
+    o.discoveryServer = "localhost";
+    EXPECT_NE(swarm::dds::validate(o).error().find("IPv4:PORT"), std::string::npos);
+    o.discoveryServer = "127.0.0.1:11811";
+    EXPECT_TRUE(swarm::dds::validate(o));
+    o.transport = swarm::dds::Transport::Shm;
+    EXPECT_NE(swarm::dds::validate(o).error().find("udp"), std::string::npos);
+}
