@@ -28,7 +28,7 @@ work="$(mktemp -d /tmp/swarm-scale.XXXXXX)"
 
 count_packets=0
 if [ "$transport" = udp ] && [ "$(id -u)" -eq 0 ] && command -v iptables >/dev/null; then count_packets=1; fi
-cleanup_rules() { { iptables -S INPUT 2>/dev/null | grep -- "swarm-scale" || true; } | sed "s/^-A/-D/" | while read -r r; do eval iptables "$r"; done; }
+cleanup_rules() { { iptables -w -S INPUT 2>/dev/null | grep -- "swarm-scale" || true; } | sed "s/^-A/-D/" | while read -r r; do eval iptables -w "$r" 2>/dev/null; done; }
 [ $count_packets -eq 1 ] && trap cleanup_rules EXIT
 
 cpu_busy() { awk '/^cpu /{print $2+$3+$4+$7+$8, $2+$3+$4+$5+$6+$7+$8}' /proc/stat; }
@@ -44,8 +44,8 @@ for n in "${sizes[@]}"; do
     cleanup_rules
     # RTPS user-data ports are odd (7411 + 2 id), metatraffic ports even; everything else on loopback
     # UDP during the run is the discovery server's.
-    iptables -I INPUT 1 -i lo -p udp -m comment --comment swarm-scale-all
-    iptables -I INPUT 1 -i lo -p udp --dport "$lo:$hi" -m u32 --u32 "0>>22&0x3C@0&0x1=1" -m comment --comment swarm-scale-data
+    iptables -w -I INPUT 1 -i lo -p udp -m comment --comment swarm-scale-all 2>/dev/null
+    iptables -w -I INPUT 1 -i lo -p udp --dport "$lo:$hi" -m u32 --u32 "0>>22&0x3C@0&0x1=1" -m comment --comment swarm-scale-data 2>/dev/null
   fi
   read -r busy0 total0 < <(cpu_busy)
   "$swarm" run "$root/bench/scale.textproto" --agents "$n" --domain "$domain" --transport "$transport" "${ds[@]}" \
@@ -66,8 +66,8 @@ for n in "${sizes[@]}"; do
   read -r busy1 total1 < <(cpu_busy)
   disc="-"; data="-"
   if [ $count_packets -eq 1 ]; then
-    all=$(iptables -L INPUT -v -x -n | awk '/swarm-scale-all/{print $1}')
-    data=$(iptables -L INPUT -v -x -n | awk '/swarm-scale-data/{print $1}')
+    all=$(iptables -w -L INPUT -v -x -n 2>/dev/null | awk '/swarm-scale-all/{print $1}')
+    data=$(iptables -w -L INPUT -v -x -n 2>/dev/null | awk '/swarm-scale-data/{print $1}')
     disc=$((all - data))
   fi
   python3 - "$out/summary.json" "$n" "$busy0" "$total0" "$busy1" "$total1" "${pss:--}" "$disc" "$data" <<'PY'

@@ -69,6 +69,8 @@ double percentile(std::vector<double> values, double q) {
 int MonitorApp::run() {
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
+    // Declared before the Node: readers use it until the Node has deleted them.
+    DeadlineListener deadlines;
     auto created = dds::Node::create(options_.network, "monitor");
     if (!created) {
         spdlog::error("{}", created.error());
@@ -77,7 +79,6 @@ int MonitorApp::run() {
     dds::Node& node = *created.value();
     auto* stateSubscriber = node.subscriber();
     auto* beaconSubscriber = node.subscriber();
-    DeadlineListener deadlines;
     fdds::DataReader* controlReader = node.reader(
         stateSubscriber, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateReaderProfile);
     fdds::DataReader* tileReader = node.reader(
