@@ -1,6 +1,7 @@
 // swarm-agent: one robot of a distributed swarm run (normally started by `swarm run`).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "swarm/agent/agent_app.hpp"
 #include "swarm/app/network_flags.hpp"

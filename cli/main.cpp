@@ -37,20 +37,25 @@ int main(int argc, char** argv) {
     std::uint64_t runSeed = 0;
     int runDomain = 0;
     std::string runOut;
-    CLI::App* runCmd = app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
+    CLI::App* runCmd =
+        app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
     runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
-    auto* runAgentsOpt = runCmd->add_option("--agents", runAgents, "Number of robot processes")->check(CLI::Range(1, 1000));
+    auto* runAgentsOpt =
+        runCmd->add_option("--agents", runAgents, "Number of robot processes")->check(CLI::Range(1, 1000));
     auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
     auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
                              ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
     auto* runOutOpt = runCmd->add_option("--out", runOut, "Run directory (default runs/NAME-TIME)");
     int runMaxTicks = 0;
-    auto* runTicksOpt = runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
+    auto* runTicksOpt =
+        runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
     runCmd->add_option("--transport", run.network.transport, "Data transport: shm (default) or udp")
         ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
             {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
-    runCmd->add_flag("--discovery-server", run.discoveryServer, "Start a Fast DDS Discovery Server (needs udp)");
-    runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")->check(CLI::PositiveNumber);
+    runCmd->add_flag("--discovery-server", run.discoveryServer,
+                     "Start a Fast DDS Discovery Server (needs udp)");
+    runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
+        ->check(CLI::PositiveNumber);
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
 
     swarm::cli::BenchPaperOptions bench;
@@ -87,11 +92,16 @@ int main(int argc, char** argv) {
         return swarm::cli::runSim(sim);
     }
     if (runCmd->parsed()) {
-        if (*runAgentsOpt) run.overrides.agents = runAgents;
-        if (*runSeedOpt) run.overrides.seed = runSeed;
-        if (*runDomainOpt) run.domain = runDomain;
-        if (*runOutOpt) run.outDir = runOut;
-        if (*runTicksOpt) run.overrides.maxTicks = runMaxTicks;
+        if (*runAgentsOpt)
+            run.overrides.agents = runAgents;
+        if (*runSeedOpt)
+            run.overrides.seed = runSeed;
+        if (*runDomainOpt)
+            run.domain = runDomain;
+        if (*runOutOpt)
+            run.outDir = runOut;
+        if (*runTicksOpt)
+            run.overrides.maxTicks = runMaxTicks;
         return swarm::cli::runDistributed(run);
     }
     return swarm::cli::runBenchPaper(bench);

@@ -1,6 +1,7 @@
 // swarm-monitor: measures a distributed swarm run and writes its run directory.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"

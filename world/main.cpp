@@ -1,6 +1,7 @@
 // swarm-world: the world process of a distributed swarm run (normally started by `swarm run`).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
@@ -25,9 +26,12 @@ int main(int argc, char** argv) {
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
     CLI11_PARSE(cli, argc, argv);
-    if (*agentsOpt) options.overrides.agents = agents;
-    if (*seedOpt) options.overrides.seed = seed;
-    if (*ticksOpt) options.overrides.maxTicks = maxTicks;
+    if (*agentsOpt)
+        options.overrides.agents = agents;
+    if (*seedOpt)
+        options.overrides.seed = seed;
+    if (*ticksOpt)
+        options.overrides.maxTicks = maxTicks;
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

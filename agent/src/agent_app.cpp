@@ -61,7 +61,7 @@ Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id) {
 /// The agent's beacon endpoints: a writer on the topic of the cell it stands in, readers on the topics
 /// of that cell and the eight around it. Moving to another cell replaces only what changed.
 class BeaconLinks {
-public:
+  public:
     BeaconLinks(dds::Node& node, double cellSize)
         : node_(node), cellSize_(cellSize), publisher_(node.publisher()), subscriber_(node.subscriber()) {}
 
@@ -75,7 +75,8 @@ public:
         if (writer_ != nullptr) {
             node_.remove(publisher_, writer_);
         }
-        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)), dds::kBeaconWriterProfile);
+        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)),
+                               dds::kBeaconWriterProfile);
         const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell.first, cell.second);
         for (auto it = readers_.begin(); it != readers_.end();) {
             if (std::find(wanted.begin(), wanted.end(), it->first) == wanted.end()) {
@@ -102,11 +103,12 @@ public:
     template <typename Visit>
     void takeAll(Visit&& visit) {
         for (auto& [name, reader] : readers_) {
-            dds::takeAll<msg::Beacon>(reader, [&](const msg::Beacon& b, const fdds::SampleInfo&) { visit(b); });
+            dds::takeAll<msg::Beacon>(reader,
+                                      [&](const msg::Beacon& b, const fdds::SampleInfo&) { visit(b); });
         }
     }
 
-private:
+  private:
     fdds::Topic* topic(const std::string& name) { return node_.topic<msg::BeaconPubSubType>(name); }
 
     dds::Node& node_;
@@ -124,7 +126,8 @@ int AgentApp::run() {
     const long long deadlineNs = dds::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
     const auto timeLeft = [&] { return !app::stopRequested() && dds::wallClockNs() < deadlineNs; };
 
-    const std::string name = options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
+    const std::string name =
+        options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
     auto created = dds::Node::create(options_.network, name);
     if (!created) {
         spdlog::error("{}", created.error());
@@ -140,7 +143,8 @@ int AgentApp::run() {
     auto* eventPublisher = node.publisher();
     fdds::DataReader* controlReader = node.reader(stateSubscriber, controlTopic, dds::kStateReaderProfile);
     fdds::DataReader* tileReader = node.reader(stateSubscriber, tileTopic, dds::kStateReaderProfile);
-    fdds::DataReader* assignmentReader = node.reader(stateSubscriber, assignmentTopic, dds::kStateReaderProfile);
+    fdds::DataReader* assignmentReader =
+        node.reader(stateSubscriber, assignmentTopic, dds::kStateReaderProfile);
     fdds::DataWriter* joinWriter = node.writer(eventPublisher, joinTopic, dds::kStateWriterProfile);
     fdds::DataWriter* telemetryWriter = node.writer(eventPublisher, telemetryTopic, dds::kEventWriterProfile);
     if (!controlReader || !tileReader || !assignmentReader || !joinWriter || !telemetryWriter) {
@@ -158,13 +162,16 @@ int AgentApp::run() {
     std::optional<std::uint32_t> id = options_.id;
     dds::AreaAssembler area;
     const auto pollState = [&] {
-        dds::takeAll<msg::RunControl>(controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
-        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
-        dds::takeAll<msg::Assignment>(assignmentReader, [&](const msg::Assignment& a, const fdds::SampleInfo&) {
-            if (a.token() == join.token()) {
-                id = a.agent_id();
-            }
-        });
+        dds::takeAll<msg::RunControl>(
+            controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
+        dds::takeAll<msg::AreaTile>(tileReader,
+                                    [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        dds::takeAll<msg::Assignment>(assignmentReader,
+                                      [&](const msg::Assignment& a, const fdds::SampleInfo&) {
+                                          if (a.token() == join.token()) {
+                                              id = a.agent_id();
+                                          }
+                                      });
     };
     while (timeLeft() && !(control && area.complete() && id)) {
         pollState();
@@ -255,7 +262,8 @@ int AgentApp::run() {
         }
         bool areaChangedNearby = false;
         for (const auto& rect : area.takeChanges()) {
-            areaChangedNearby = areaChangedNearby || dds::distanceToRect(robot.position(), rect) <= spec.dvf.perceptionCells;
+            areaChangedNearby =
+                areaChangedNearby || dds::distanceToRect(robot.position(), rect) <= spec.dvf.perceptionCells;
         }
         if (areaChangedNearby || area.grid().insideCount() != spec.map.insideCount()) {
             spec.map = area.grid();
@@ -289,8 +297,8 @@ int AgentApp::run() {
                 it = heard.erase(it);  // silent for too long: gone (failed, or out of range)
                 continue;
             }
-            const Vec2 seen = sigma > 0 ? core::perturbRange(robot.position(), it->second.pos, sigma, rng)
-                                        : it->second.pos;
+            const Vec2 seen =
+                sigma > 0 ? core::perturbRange(robot.position(), it->second.pos, sigma, rng) : it->second.pos;
             if ((seen - robot.position()).norm() <= spec.dvf.perceptionCells) {
                 perceived.push_back({it->first, seen});
             }
@@ -317,7 +325,9 @@ int AgentApp::run() {
             t.neighbours_heard(static_cast<std::uint32_t>(heard.size()));
             std::uint32_t fresh = 0;
             for (const auto& [other, h] : heard) {
-                fresh += tick - h.tick <= 1 && (h.pos - robot.position()).norm() <= spec.dvf.perceptionCells ? 1 : 0;
+                fresh += tick - h.tick <= 1 && (h.pos - robot.position()).norm() <= spec.dvf.perceptionCells
+                             ? 1
+                             : 0;
             }
             t.in_range_fresh(fresh);
             t.beacons_received(counters.received);

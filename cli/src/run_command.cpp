@@ -35,7 +35,7 @@ std::string selfDir() {
 /// Holds an exclusive lock on one DDS domain id for this host while the run lasts, so that parallel
 /// runs never share a domain.
 class DomainLock {
-public:
+  public:
     ~DomainLock() {
         if (fd_ >= 0) {
             close(fd_);
@@ -57,7 +57,7 @@ public:
         return true;
     }
 
-private:
+  private:
     int fd_ = -1;
 };
 
@@ -105,7 +105,8 @@ int runDistributed(const RunOptions& options) {
     // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
     // 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
     const int processes = spec.agents + 2;
-    const int domainsSpanned = (processes + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
+    const int domainsSpanned =
+        (processes + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
     std::vector<std::unique_ptr<DomainLock>> domainLocks;
     const auto lockDomains = [&](int first) {
         domainLocks.clear();
@@ -124,8 +125,10 @@ int runDistributed(const RunOptions& options) {
     if (options.domain) {
         if (!lockDomains(*options.domain)) {
             std::cerr << "DDS domain " << *options.domain
-                      << (domainsSpanned > 1 ? " (and the next " + std::to_string(domainsSpanned - 1) + ")" : "")
-                      << " is in use by another swarm run on this host, or beyond " << dds::kMaxDomainId << "\n";
+                      << (domainsSpanned > 1 ? " (and the next " + std::to_string(domainsSpanned - 1) + ")"
+                                             : "")
+                      << " is in use by another swarm run on this host, or beyond " << dds::kMaxDomainId
+                      << "\n";
             return kExitBadInput;
         }
         network.domain = *options.domain;
@@ -163,15 +166,17 @@ int runDistributed(const RunOptions& options) {
 
     app::installStopHandlers();
     Supervisor supervisor(logDir.string());
-    std::vector<std::string> common = {"--domain", std::to_string(network.domain), "--transport",
-                                       network.transport == dds::Transport::Udp ? "udp" : "shm", "--qos",
-                                       network.qosFile, "--max-seconds", std::to_string(options.maxSeconds + 30)};
+    std::vector<std::string> common = {
+        "--domain",      std::to_string(network.domain),
+        "--transport",   network.transport == dds::Transport::Udp ? "udp" : "shm",
+        "--qos",         network.qosFile,
+        "--max-seconds", std::to_string(options.maxSeconds + 30)};
     if (options.discoveryServer) {
         const int port = freeUdpPort();
-        const int server = supervisor.start("discovery-server",
-                                            {kDiscoveryServerBinary, "-i", "0", "-l", "127.0.0.1", "-p",
-                                             std::to_string(port)},
-                                            (logDir / "discovery-server.log").string());
+        const int server = supervisor.start(
+            "discovery-server",
+            {kDiscoveryServerBinary, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
+            (logDir / "discovery-server.log").string());
         if (port < 0 || server < 0) {
             std::cerr << "cannot start " << kDiscoveryServerBinary << "\n";
             return kExitFailure;
@@ -183,21 +188,29 @@ int runDistributed(const RunOptions& options) {
         argv.insert(argv.begin() + 1, common.begin(), common.end());
         return argv;
     };
-    std::printf("swarm run: %s: %d agent processes + world + monitor on DDS domain %d (%s%s), run directory %s\n",
-                spec.name.c_str(), spec.agents, network.domain,
-                network.transport == dds::Transport::Udp ? "udp" : "shared memory",
-                options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
+    std::printf(
+        "swarm run: %s: %d agent processes + world + monitor on DDS domain %d (%s%s), run directory %s\n",
+        spec.name.c_str(), spec.agents, network.domain,
+        network.transport == dds::Transport::Udp ? "udp" : "shared memory",
+        options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
     std::fflush(stdout);
 
-    std::vector<std::string> worldArgs = {bin + "/swarm-world", scenarioPath, "--agents", std::to_string(spec.agents),
-                                          "--seed", std::to_string(spec.seed), "--max-ticks",
+    std::vector<std::string> worldArgs = {bin + "/swarm-world",
+                                          scenarioPath,
+                                          "--agents",
+                                          std::to_string(spec.agents),
+                                          "--seed",
+                                          std::to_string(spec.seed),
+                                          "--max-ticks",
                                           std::to_string(spec.maxTicks)};
     // Agents beacon while they wait for tick 0; the delay gives discovery time to settle, which takes
     // longer the more participants there are (docs/dds.md).
     const double startDelaySeconds = 1.0 + 0.05 * spec.agents;
-    worldArgs.insert(worldArgs.end(), {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
+    worldArgs.insert(worldArgs.end(),
+                     {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
     const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());
-    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(), "--participant-id", "1"};
+    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
+                                            "--participant-id", "1"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
     }
@@ -258,7 +271,8 @@ int runDistributed(const RunOptions& options) {
     for (int d = network.domain; d < network.domain + domainsSpanned; ++d) {
         supervisor.removeSharedMemory(d);
     }
-    std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped", runDir.string().c_str());
+    std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped",
+                runDir.string().c_str());
     return exitCode;
 }
 

@@ -13,9 +13,12 @@
 
 namespace swarm::cli {
 
-Supervisor::~Supervisor() { stopAll(2000); }
+Supervisor::~Supervisor() {
+    stopAll(2000);
+}
 
-int Supervisor::start(const std::string& name, const std::vector<std::string>& argv, const std::string& logFile) {
+int Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
+                      const std::string& logFile) {
     std::vector<char*> args;
     for (const std::string& a : argv) {
         args.push_back(const_cast<char*>(a.c_str()));

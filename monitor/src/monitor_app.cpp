@@ -38,8 +38,9 @@ struct Track {
 
 /// Collects deadline misses from the middleware thread; the main loop drains them.
 class DeadlineListener : public fdds::DataReaderListener {
-public:
-    void on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) override {
+  public:
+    void on_requested_deadline_missed(fdds::DataReader*,
+                                      const fdds::RequestedDeadlineMissedStatus& status) override {
         std::lock_guard<std::mutex> lock(mutex_);
         missed_.push_back(status.last_instance_handle);
     }
@@ -50,7 +51,7 @@ public:
         return out;
     }
 
-private:
+  private:
     std::mutex mutex_;
     std::vector<fdds::InstanceHandle_t> missed_;
 };
@@ -79,12 +80,14 @@ int MonitorApp::run() {
     dds::Node& node = *created.value();
     auto* stateSubscriber = node.subscriber();
     auto* beaconSubscriber = node.subscriber();
-    fdds::DataReader* controlReader = node.reader(
-        stateSubscriber, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateReaderProfile);
+    fdds::DataReader* controlReader =
+        node.reader(stateSubscriber, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic),
+                    dds::kStateReaderProfile);
     fdds::DataReader* tileReader = node.reader(
         stateSubscriber, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateReaderProfile);
-    fdds::DataReader* telemetryReader = node.reader(
-        stateSubscriber, node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic), dds::kEventReaderProfile);
+    fdds::DataReader* telemetryReader =
+        node.reader(stateSubscriber, node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic),
+                    dds::kEventReaderProfile);
     if (!controlReader || !tileReader || !telemetryReader) {
         spdlog::error("{}", node.lastError());
         return 1;
@@ -95,7 +98,8 @@ int MonitorApp::run() {
     const auto event = [&](long long tick, const std::string& what, bool show = true) {
         const long long now = dds::wallClockNs();
         std::ostringstream line;
-        line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - bootNs) << " tick=" << tick << " " << what;
+        line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - bootNs) << " tick=" << tick << " "
+             << what;
         run.events.push_back(line.str());
         if (options_.progress && show) {
             std::printf("  %s\n", line.str().c_str());
@@ -121,11 +125,13 @@ int MonitorApp::run() {
 
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
         const long long now = dds::wallClockNs();
-        dds::takeAll<msg::RunControl>(controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
-        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        dds::takeAll<msg::RunControl>(
+            controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
+        dds::takeAll<msg::AreaTile>(tileReader,
+                                    [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
         if (!spec && control) {
-            auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(), {},
-                                                config::MapSource::External);
+            auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
+                                                {}, config::MapSource::External);
             if (!parsed) {
                 spdlog::error("the world's scenario does not parse: {}", parsed.error());
                 return 1;
@@ -149,12 +155,13 @@ int MonitorApp::run() {
         // One beacon reader per map cell (and the ring of cells around the map), made once the map size
         // is known.
         if (beaconReaders.empty() && spec && area.complete()) {
-            const auto [maxX, maxY] = dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
+            const auto [maxX, maxY] =
+                dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
             for (int cy = -1; cy <= maxY; ++cy) {
                 for (int cx = -1; cx <= maxX; ++cx) {
-                    fdds::DataReader* r = node.reader(beaconSubscriber,
-                                                      node.topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
-                                                      dds::kBeaconReaderProfile, &deadlines);
+                    fdds::DataReader* r = node.reader(
+                        beaconSubscriber, node.topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
+                        dds::kBeaconReaderProfile, &deadlines);
                     if (r == nullptr) {
                         spdlog::error("{}", node.lastError());
                         return 1;
@@ -164,28 +171,29 @@ int MonitorApp::run() {
             }
         }
         for (fdds::DataReader* beaconReader : beaconReaders) {
-        dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-            ++beaconsAtMonitor;
-            agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
-            auto [it, fresh] = tracks.try_emplace(b.agent_id());
-            Track& t = it->second;
-            const Vec2 pos(b.x(), b.y());
-            if (fresh) {
-                event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""), tick > 0);
-            } else {
-                // A beacon carries its own last move; over a gap, the straight chord is our best guess.
-                t.distance += b.seq() == t.seq + 1 ? Vec2(b.vx(), b.vy()).norm() : (pos - t.pos).norm();
-                if (!t.alive) {
-                    event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
+            dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+                ++beaconsAtMonitor;
+                agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
+                auto [it, fresh] = tracks.try_emplace(b.agent_id());
+                Track& t = it->second;
+                const Vec2 pos(b.x(), b.y());
+                if (fresh) {
+                    event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
+                          tick > 0);
+                } else {
+                    // A beacon carries its own last move; over a gap, the straight chord is our best guess.
+                    t.distance += b.seq() == t.seq + 1 ? Vec2(b.vx(), b.vy()).norm() : (pos - t.pos).norm();
+                    if (!t.alive) {
+                        event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
+                    }
                 }
-            }
-            t.pos = pos;
-            t.converged = b.converged();
-            t.seq = b.seq();
-            t.lastHeardNs = now;
-            t.alive = true;
-            t.instance = info.instance_handle;
-        });
+                t.pos = pos;
+                t.converged = b.converged();
+                t.seq = b.seq();
+                t.lastHeardNs = now;
+                t.alive = true;
+                t.instance = info.instance_handle;
+            });
         }
         dds::takeAll<msg::Telemetry>(telemetryReader, [&](const msg::Telemetry& t, const fdds::SampleInfo&) {
             telemetry[t.agent_id()] = t;
@@ -238,12 +246,16 @@ int MonitorApp::run() {
                     converged += t.converged ? 1 : 0;
                 }
             }
-            record::TickSample sample{static_cast<int>(tick), core::measurePlacement(area.grid(), positions, spec->rCovCells),
-                                      distance, converged, static_cast<int>(positions.size()),
+            record::TickSample sample{static_cast<int>(tick),
+                                      core::measurePlacement(area.grid(), positions, spec->rCovCells),
+                                      distance,
+                                      converged,
+                                      static_cast<int>(positions.size()),
                                       static_cast<int>(area.version())};
             run.series.push_back(sample);
             const bool allHere = static_cast<int>(tracks.size()) >= spec->agents;
-            const bool swarmConverged = allHere && !positions.empty() && converged == static_cast<int>(positions.size()) &&
+            const bool swarmConverged = allHere && !positions.empty() &&
+                                        converged == static_cast<int>(positions.size()) &&
                                         tick >= control->last_change_tick();
             if (!swarmConverged) {
                 run.summary.convergenceTick.reset();
@@ -254,9 +266,9 @@ int MonitorApp::run() {
             ended = (run.summary.convergenceTick && spec->stopAtConvergence) || tick >= spec->maxTicks;
             if (options_.progress && now - lastProgressNs >= 1'000'000'000) {
                 lastProgressNs = now;
-                std::printf("tick %5lld  agents %3zu alive / %d  converged %3d  coverage %6.2f %%  map v%u\n", tick,
-                            positions.size(), spec->agents, converged, 100.0 * sample.placement.coverageRate,
-                            area.version());
+                std::printf("tick %5lld  agents %3zu alive / %d  converged %3d  coverage %6.2f %%  map v%u\n",
+                            tick, positions.size(), spec->agents, converged,
+                            100.0 * sample.placement.coverageRate, area.version());
                 std::fflush(stdout);
             }
         }
@@ -310,8 +322,8 @@ int MonitorApp::run() {
     }
     if (options_.progress) {
         std::printf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
-                    s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive, s.agents,
-                    options_.outDir.c_str());
+                    s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive,
+                    s.agents, options_.outDir.c_str());
     }
     return 0;
 }

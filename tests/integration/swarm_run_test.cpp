@@ -1,8 +1,8 @@
 // Real processes over real Fast DDS: `swarm run`, and world/monitor/agents started by hand.
 // Each test uses its own DDS domain; they run one at a time (RUN_SERIAL) because the /dev/shm and
 // process checks look at the whole host.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,9 +10,9 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -50,7 +50,8 @@ double jsonNumber(const std::string& json, const std::string& key) {
 }
 
 long long wallNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
         .count();
 }
 
@@ -90,7 +91,8 @@ pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& log) {
         std::vector<std::string> argv = {kBin + "/swarm"};
         argv.insert(argv.end(), args.begin(), args.end());
         std::vector<char*> raw;
-        for (auto& a : argv) raw.push_back(a.data());
+        for (auto& a : argv)
+            raw.push_back(a.data());
         raw.push_back(nullptr);
         const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         dup2(fd, 1);
@@ -117,8 +119,8 @@ int waitFor(pid_t pid, std::chrono::seconds limit) {
 }
 
 /// Polls `file` until `pattern` appears or `limit` passes; returns the first match.
-std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern, std::chrono::seconds limit,
-                                       std::string& text) {
+std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern,
+                                       std::chrono::seconds limit, std::string& text) {
     const auto until = std::chrono::steady_clock::now() + limit;
     while (std::chrono::steady_clock::now() < until) {
         text = readAll(file);
@@ -132,7 +134,9 @@ std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& p
 }
 
 std::vector<std::string> netArgs(int domain) {
-    return {"--domain", std::to_string(domain), "--qos", kSource + "/common/dds/swarm_qos.xml", "--max-seconds", "120"};
+    return {"--domain",      std::to_string(domain),
+            "--qos",         kSource + "/common/dds/swarm_qos.xml",
+            "--max-seconds", "120"};
 }
 
 std::vector<std::string> join(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -140,13 +144,66 @@ std::vector<std::string> join(std::vector<std::string> a, const std::vector<std:
     return a;
 }
 
+/// World, monitor and agents started one by one (not through `swarm run`) on `domain`, with their logs in
+/// `dir`; the destructor stops them and removes their shared memory.
+class HandStartedRun {
+  public:
+    HandStartedRun(const fs::path& dir, int domain) : dir_(dir), domain_(domain), processes_(dir.string()) {}
+    ~HandStartedRun() {
+        processes_.stopAll(3000);
+        processes_.removeSharedMemory(domain_);
+    }
+
+    void startWorld(int agents) {
+        processes_.start("world",
+                         join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents",
+                               std::to_string(agents)},
+                              netArgs(domain_)),
+                         (dir_ / "world.log").string());
+    }
+    void startMonitor() {
+        monitor_ = processes_.start(
+            "monitor", join({kBin + "/swarm-monitor", "--out", (dir_ / "run").string()}, netArgs(domain_)),
+            (dir_ / "monitor.log").string());
+    }
+    /// Agent number k; with `withId` it is started with --id k, else it asks the world for an id.
+    int startAgent(int k, bool withId = true) {
+        std::vector<std::string> argv = {kBin + "/swarm-agent"};
+        if (withId) {
+            argv.insert(argv.end(), {"--id", std::to_string(k)});
+        }
+        return processes_.start("agent", join(argv, netArgs(domain_)),
+                                (dir_ / ("agent" + std::to_string(k) + ".log")).string());
+    }
+    /// Waits for the monitor to end the run; true if it did within `limit`.
+    bool waitForMonitor(std::chrono::seconds limit) {
+        const auto until = std::chrono::steady_clock::now() + limit;
+        while (monitorRunning() && std::chrono::steady_clock::now() < until) {
+            processes_.reap();
+            processes_.scanSharedMemory();
+            std::this_thread::sleep_for(100ms);
+        }
+        return !monitorRunning();
+    }
+    int monitorStatus() const { return processes_.children()[monitor_].status; }
+    swarm::cli::Supervisor& processes() { return processes_; }
+
+  private:
+    bool monitorRunning() const { return processes_.children()[monitor_].running; }
+
+    fs::path dir_;
+    int domain_;
+    swarm::cli::Supervisor processes_;
+    int monitor_ = -1;
+};
+
 }  // namespace
 
 TEST(SwarmRun, TwentyAgentProcessesCoverTheCircleAndConverge) {
     const fs::path dir = scratch("twenty");
     const auto shmBefore = sharedMemoryFiles();
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--domain", "61", "--out", (dir / "run").string(),
-                                  "--quiet", "--max-seconds", "120"},
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--domain", "61", "--out",
+                                  (dir / "run").string(), "--quiet", "--max-seconds", "120"},
                                  dir / "swarm.log");
     ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
     const std::string summary = readAll(dir / "run" / "summary.json");
@@ -163,93 +220,70 @@ TEST(SwarmRun, TwentyAgentProcessesCoverTheCircleAndConverge) {
 
 TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     const fs::path dir = scratch("late");
-    const int domain = 62;
     const auto shmBefore = sharedMemoryFiles();
-    swarm::cli::Supervisor processes(dir.string());
-    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "10"},
-                                  netArgs(domain)),
-                    (dir / "world.log").string());
-    for (int i = 0; i < 10; ++i) {
-        processes.start("agent", join({kBin + "/swarm-agent", "--id", std::to_string(i)}, netArgs(domain)),
-                        (dir / ("agent" + std::to_string(i) + ".log")).string());
+    {
+        HandStartedRun run(dir, 62);
+        run.startWorld(10);
+        for (int i = 0; i < 10; ++i) {
+            run.startAgent(i);
+        }
+        std::string worldLog;
+        ASSERT_TRUE(waitForLine(dir / "world.log", std::regex("tick 0 in"), 30s, worldLog)) << worldLog;
+        std::this_thread::sleep_for(3s);  // the run is under way: tick ~20
+        run.startMonitor();
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
+        EXPECT_EQ(run.monitorStatus(), 0);
     }
-    std::string worldLog;
-    ASSERT_TRUE(waitForLine(dir / "world.log", std::regex("tick 0 in"), 30s, worldLog)) << worldLog;
-    std::this_thread::sleep_for(3s);  // the run is under way: tick ~20
-    const int monitor = processes.start(
-        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
-        (dir / "monitor.log").string());
-    const auto until = std::chrono::steady_clock::now() + 90s;
-    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
-        processes.reap();
-        processes.scanSharedMemory();
-        std::this_thread::sleep_for(100ms);
-    }
-    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
-    EXPECT_EQ(processes.children()[monitor].status, 0);
     const std::string summary = readAll(dir / "run" / "summary.json");
     EXPECT_EQ(jsonNumber(summary, "area_cells"), 6376) << summary;  // the whole circle arrived
     EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
     const std::string events = readAll(dir / "run" / "events.log");
     EXPECT_NE(events.find("all_joined agents=10"), std::string::npos) << events;
-    EXPECT_NE(events.find("late=1"), std::string::npos) << "the monitor should see the agents as already running";
-    processes.stopAll(3000);
-    processes.removeSharedMemory(domain);
+    EXPECT_NE(events.find("late=1"), std::string::npos)
+        << "the monitor should see the agents as already running";
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     const fs::path dir = scratch("kill");
-    const int domain = 63;
     const auto shmBefore = sharedMemoryFiles();
-    swarm::cli::Supervisor processes(dir.string());
-    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "12"},
-                                  netArgs(domain)),
-                    (dir / "world.log").string());
-    const int monitor = processes.start(
-        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
-        (dir / "monitor.log").string());
-    std::vector<int> agents;
-    for (int i = 0; i < 12; ++i) {
-        agents.push_back(processes.start("agent", join({kBin + "/swarm-agent", "--id", std::to_string(i)}, netArgs(domain)),
-                                         (dir / ("agent" + std::to_string(i) + ".log")).string()));
+    {
+        HandStartedRun run(dir, 63);
+        run.startWorld(12);
+        run.startMonitor();
+        std::vector<int> agents;
+        for (int i = 0; i < 12; ++i) {
+            agents.push_back(run.startAgent(i));
+        }
+        std::string log;
+        ASSERT_TRUE(waitForLine(dir / "monitor.log", std::regex("tick +2[0-9] "), 40s, log)) << log;
+        run.processes().scanSharedMemory();  // what the victims mapped, to clean up after them
+        const long long killedAt = wallNs();
+        run.processes().signal(agents[3], SIGKILL);
+        run.processes().signal(agents[7], SIGKILL);
+        for (const int victim : {3, 7}) {
+            const auto m = waitForLine(
+                dir / "monitor.log",
+                std::regex("wall_ns=([0-9]+) [^\\n]* lost agent=" + std::to_string(victim) + " "), 10s, log);
+            ASSERT_TRUE(m.has_value()) << log;
+            const double delaySeconds = static_cast<double>(std::stoll((*m)[1]) - killedAt) / 1e9;
+            std::printf("agent %d reported lost %.2f s after its SIGKILL\n", victim, delaySeconds);
+            EXPECT_LT(delaySeconds, 2.0) << "agent " << victim;
+        }
+        // The survivors go on to converge and the monitor ends the run with 10 alive.
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
     }
-    std::string log;
-    ASSERT_TRUE(waitForLine(dir / "monitor.log", std::regex("tick +2[0-9] "), 40s, log)) << log;
-    processes.scanSharedMemory();  // what the victims mapped, to clean up after them
-    const long long killedAt = wallNs();
-    processes.signal(agents[3], SIGKILL);
-    processes.signal(agents[7], SIGKILL);
-    for (const int victim : {3, 7}) {
-        const auto m = waitForLine(dir / "monitor.log",
-                                   std::regex("wall_ns=([0-9]+) [^\\n]* lost agent=" + std::to_string(victim) + " "),
-                                   10s, log);
-        ASSERT_TRUE(m.has_value()) << log;
-        const double delaySeconds = static_cast<double>(std::stoll((*m)[1]) - killedAt) / 1e9;
-        std::printf("agent %d reported lost %.2f s after its SIGKILL\n", victim, delaySeconds);
-        EXPECT_LT(delaySeconds, 2.0) << "agent " << victim;
-    }
-    // The survivors go on to converge and the monitor ends the run with 10 alive.
-    const auto until = std::chrono::steady_clock::now() + 90s;
-    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
-        processes.reap();
-        processes.scanSharedMemory();
-        std::this_thread::sleep_for(100ms);
-    }
-    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
     const std::string summary = readAll(dir / "run" / "summary.json");
     EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
-    processes.stopAll(3000);
-    processes.removeSharedMemory(domain);
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
 TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {
     const fs::path dir = scratch("ctrlc");
     const auto shmBefore = sharedMemoryFiles();
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "10", "--domain", "64", "--out", (dir / "run").string(),
-                                  "--max-seconds", "120"},
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "10", "--domain", "64", "--out",
+                                  (dir / "run").string(), "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string log;
     ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
@@ -264,8 +298,8 @@ TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {
 TEST(SwarmRun, AKilledChildLeavesNoSharedMemoryBehind) {
     const fs::path dir = scratch("killed-child");
     const auto shmBefore = sharedMemoryFiles();
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "65", "--out", (dir / "run").string(),
-                                  "--max-seconds", "120"},
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "65", "--out",
+                                  (dir / "run").string(), "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string log;
     ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
@@ -280,31 +314,19 @@ TEST(SwarmRun, AKilledChildLeavesNoSharedMemoryBehind) {
 
 TEST(SwarmRun, AgentsStartedWithoutAnIdAreGivenDistinctIdsByTheWorld) {
     const fs::path dir = scratch("no-id");
-    const int domain = 66;
     const auto shmBefore = sharedMemoryFiles();
-    swarm::cli::Supervisor processes(dir.string());
-    processes.start("world", join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents", "4"},
-                                  netArgs(domain)),
-                    (dir / "world.log").string());
-    const int monitor = processes.start(
-        "monitor", join({kBin + "/swarm-monitor", "--out", (dir / "run").string()}, netArgs(domain)),
-        (dir / "monitor.log").string());
-    for (int i = 0; i < 4; ++i) {
-        processes.start("agent", join({kBin + "/swarm-agent"}, netArgs(domain)),
-                        (dir / ("agent" + std::to_string(i) + ".log")).string());
+    {
+        HandStartedRun run(dir, 66);
+        run.startWorld(4);
+        run.startMonitor();
+        for (int i = 0; i < 4; ++i) {
+            run.startAgent(i, false);
+        }
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
     }
-    const auto until = std::chrono::steady_clock::now() + 90s;
-    while (processes.children()[monitor].running && std::chrono::steady_clock::now() < until) {
-        processes.reap();
-        processes.scanSharedMemory();
-        std::this_thread::sleep_for(100ms);
-    }
-    ASSERT_FALSE(processes.children()[monitor].running) << readAll(dir / "monitor.log");
     const std::string positions = readAll(dir / "run" / "final_positions.csv");
     for (const char* row : {"\n0,", "\n1,", "\n2,", "\n3,"}) {
         EXPECT_NE(positions.find(row), std::string::npos) << positions;
     }
-    processes.stopAll(3000);
-    processes.removeSharedMemory(domain);
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }

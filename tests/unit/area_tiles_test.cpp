@@ -1,9 +1,10 @@
+#include "swarm/dds/area_tiles.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "swarm/core/pgm.hpp"
-#include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/dds/topics.hpp"
 #include "test_support.hpp"

@@ -42,14 +42,17 @@ int WorldApp::run() {
     dds::Node& node = *created.value();
     auto* statePublisher = node.publisher();
     auto* eventSubscriber = node.subscriber();
-    fdds::DataWriter* controlWriter = node.writer(
-        statePublisher, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic), dds::kStateWriterProfile);
+    fdds::DataWriter* controlWriter =
+        node.writer(statePublisher, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic),
+                    dds::kStateWriterProfile);
     fdds::DataWriter* tileWriter = node.writer(
         statePublisher, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateWriterProfile);
-    fdds::DataWriter* assignmentWriter = node.writer(
-        statePublisher, node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic), dds::kStateWriterProfile);
-    fdds::DataReader* joinReader = node.reader(
-        eventSubscriber, node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic), dds::kStateReaderProfile);
+    fdds::DataWriter* assignmentWriter =
+        node.writer(statePublisher, node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic),
+                    dds::kStateWriterProfile);
+    fdds::DataReader* joinReader =
+        node.reader(eventSubscriber, node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
+                    dds::kStateReaderProfile);
     if (!controlWriter || !tileWriter || !assignmentWriter || !joinReader) {
         spdlog::error("{}", node.lastError());
         return 1;

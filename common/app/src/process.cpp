@@ -7,7 +7,9 @@
 namespace swarm::app {
 namespace {
 std::atomic<bool> gStop{false};
-extern "C" void onStopSignal(int) { gStop.store(true); }
+extern "C" void onStopSignal(int) {
+    gStop.store(true);
+}
 }  // namespace
 
 void installStopHandlers() {
@@ -18,8 +20,12 @@ void installStopHandlers() {
     sigaction(SIGTERM, &action, nullptr);
 }
 
-bool stopRequested() { return gStop.load(); }
-void requestStop() { gStop.store(true); }
+bool stopRequested() {
+    return gStop.load();
+}
+void requestStop() {
+    gStop.store(true);
+}
 
 void sleepUntil(long long wallNs, long long maxSleepNs) {
     using namespace std::chrono;

@@ -62,8 +62,8 @@ bool AreaAssembler::apply(const msg::AreaTile& tile) {
     }
     if (grid_.width() != width || grid_.height() != height) {
         grid_ = core::AreaGrid(width, height);
-        const std::size_t tiles =
-            static_cast<std::size_t>((width + size - 1) / size) * static_cast<std::size_t>((height + size - 1) / size);
+        const std::size_t tiles = static_cast<std::size_t>((width + size - 1) / size) *
+                                  static_cast<std::size_t>((height + size - 1) / size);
         tileVersions_.assign(tiles, std::nullopt);
         haveTiles_ = 0;
     }
@@ -88,7 +88,8 @@ bool AreaAssembler::apply(const msg::AreaTile& tile) {
             ++k;
         }
     }
-    changes_.push_back({{row0, col0}, {row0 + static_cast<int>(tile.rows()) - 1, col0 + static_cast<int>(tile.cols()) - 1}});
+    changes_.push_back(
+        {{row0, col0}, {row0 + static_cast<int>(tile.rows()) - 1, col0 + static_cast<int>(tile.cols()) - 1}});
     return true;
 }
 

@@ -1,6 +1,5 @@
 #include "swarm/dds/node.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -9,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <mutex>
 
 #include "swarm/dds/topics.hpp"
@@ -84,7 +84,8 @@ core::Result<bool> validate(const NetworkOptions& options) {
         }
     }
     if (options.participantId && (*options.participantId < 0 || *options.participantId > 10000)) {
-        return core::Error{"participant id " + std::to_string(*options.participantId) + " is not allowed: use 0..10000"};
+        return core::Error{"participant id " + std::to_string(*options.participantId) +
+                           " is not allowed: use 0..10000"};
     }
     if (options.transport == Transport::Udp && options.interfaces.empty()) {
         return core::Error{"the udp transport needs at least one interface address"};
@@ -165,9 +166,13 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
     return created;
 }
 
-fdds::Publisher* Node::publisher() { return participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT); }
+fdds::Publisher* Node::publisher() {
+    return participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+}
 
-fdds::Subscriber* Node::subscriber() { return participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT); }
+fdds::Subscriber* Node::subscriber() {
+    return participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+}
 
 fdds::DataWriter* Node::writer(fdds::Publisher* publisher, fdds::Topic* topic, const std::string& profile) {
     fdds::DataWriter* w = publisher->create_datawriter_with_profile(topic, profile);
@@ -186,7 +191,9 @@ fdds::DataReader* Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic,
     return r;
 }
 
-void Node::remove(fdds::Publisher* publisher, fdds::DataWriter* writer) { publisher->delete_datawriter(writer); }
+void Node::remove(fdds::Publisher* publisher, fdds::DataWriter* writer) {
+    publisher->delete_datawriter(writer);
+}
 
 void Node::remove(fdds::Subscriber* subscriber, fdds::DataReader* reader) {
     subscriber->delete_datareader(reader);
@@ -211,7 +218,8 @@ std::pair<int, int> beaconCell(double x, double y, double cellSize) {
 }
 
 long long wallClockNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
         .count();
 }
 

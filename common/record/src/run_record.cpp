@@ -93,8 +93,10 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
             << "    \"beacon_age_p50_ms\": " << number(n.beaconAgeP50Ms) << ",\n"
             << "    \"beacon_age_p99_ms\": " << number(n.beaconAgeP99Ms) << ",\n"
-            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? number(*n.allJoinedSeconds) : "null") << ",\n"
-            << "    \"in_range_delivery\": " << (n.inRangeDelivery ? number(*n.inRangeDelivery) : "null") << ",\n"
+            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? number(*n.allJoinedSeconds) : "null")
+            << ",\n"
+            << "    \"in_range_delivery\": " << (n.inRangeDelivery ? number(*n.inRangeDelivery) : "null")
+            << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << "\n  }";
     }
     out << "\n}\n";

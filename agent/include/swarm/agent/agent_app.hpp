@@ -17,13 +17,13 @@ struct AgentOptions {
 };
 
 class AgentApp {
-public:
+  public:
     explicit AgentApp(AgentOptions options) : options_(std::move(options)) {}
     /// Runs until the world stops the run, the scenario fails this robot, a stop signal, or maxSeconds.
     /// Returns the exit code: 0 normal end (also when failed by the scenario), 1 error.
     int run();
 
-private:
+  private:
     AgentOptions options_;
 };
 

@@ -13,7 +13,7 @@
 namespace swarm::cli {
 
 class Supervisor {
-public:
+  public:
     struct Child {
         std::string name;
         pid_t pid = -1;
@@ -45,7 +45,7 @@ public:
     const std::vector<Child>& children() const { return children_; }
     bool anyRunning() const;
 
-private:
+  private:
     std::string workDir_;
     std::vector<Child> children_;
     std::set<std::string> shmFiles_;

@@ -18,13 +18,13 @@ struct MonitorOptions {
 };
 
 class MonitorApp {
-public:
+  public:
     explicit MonitorApp(MonitorOptions options) : options_(std::move(options)) {}
     /// 0 when the run ended (converged or tick limit) and the run directory was written; 1 on a DDS or
     /// write failure; 3 when stopped before the run started (nothing to write).
     int run();
 
-private:
+  private:
     MonitorOptions options_;
 };
 

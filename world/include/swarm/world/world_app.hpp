@@ -15,19 +15,19 @@ struct WorldOptions {
     dds::NetworkOptions network;
     std::string scenarioPath;
     config::Overrides overrides;
-    std::string runId;             ///< default: derived from the domain and the start time
+    std::string runId;               ///< default: derived from the domain and the start time
     double joinTimeoutSeconds = 60;  ///< start anyway after this long if not every agent has joined
     double startDelaySeconds = 1;    ///< between the last join and tick 0
     double maxSeconds = 3600;        ///< hard bound on the process's life
 };
 
 class WorldApp {
-public:
+  public:
     explicit WorldApp(WorldOptions options) : options_(std::move(options)) {}
     /// 0 after a normal end, 1 on a DDS failure, 2 on a bad scenario (nothing started).
     int run();
 
-private:
+  private:
     WorldOptions options_;
 };
 

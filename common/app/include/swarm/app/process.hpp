@@ -26,8 +26,12 @@ struct RunClock {
     long long tickStartNs(long long tick) const { return startNs + tick * tickNs; }
 };
 
-inline double nsToMs(long long ns) { return static_cast<double>(ns) / 1e6; }
-inline double nsToSeconds(long long ns) { return static_cast<double>(ns) / 1e9; }
+inline double nsToMs(long long ns) {
+    return static_cast<double>(ns) / 1e6;
+}
+inline double nsToSeconds(long long ns) {
+    return static_cast<double>(ns) / 1e9;
+}
 
 /// Sleeps until CLOCK_REALTIME reaches `wallNs`, or at most `maxSleepNs`, waking early on a stop request.
 void sleepUntil(long long wallNs, long long maxSleepNs = 200'000'000);

@@ -90,6 +90,7 @@ enum class MapSource {
 /// Parses scenario text as if it were the file `path` (which only anchors the relative map path and
 /// the messages).
 core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
-                                         const Overrides& overrides = {}, MapSource mapSource = MapSource::File);
+                                         const Overrides& overrides = {},
+                                         MapSource mapSource = MapSource::File);
 
 }  // namespace swarm::config

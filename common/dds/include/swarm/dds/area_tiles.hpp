@@ -18,7 +18,7 @@ std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t ve
 
 /// Rebuilds a grid from tiles arriving in any order, keeping the newest version of each tile.
 class AreaAssembler {
-public:
+  public:
     /// Applies a tile; returns true when it changed the grid. Tiles older than the one held are ignored.
     bool apply(const msg::AreaTile& tile);
     /// True once every tile of the map has arrived at least once.
@@ -33,7 +33,7 @@ public:
     };
     std::vector<Rect> takeChanges();
 
-private:
+  private:
     core::AreaGrid grid_;
     std::vector<std::optional<std::uint32_t>> tileVersions_;
     std::size_t haveTiles_ = 0;

@@ -26,11 +26,12 @@ enum class Transport { Shm, Udp };
 
 /// How a process joins the run's DDS network.
 struct NetworkOptions {
-    int domain = 0;                          ///< 0..232; each run has its own
-    Transport transport = Transport::Shm;    ///< exactly one data transport (never both: samples would go twice)
+    int domain = 0;  ///< 0..232; each run has its own
+    Transport transport =
+        Transport::Shm;  ///< exactly one data transport (never both: samples would go twice)
     std::optional<std::string> discoveryServer;  ///< "IP:PORT" of a Fast DDS Discovery Server; else SIMPLE
     std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP: the only interfaces used
-    std::string qosFile;                     ///< the XML profile file
+    std::string qosFile;                               ///< the XML profile file
     /// RTPS participant id (sets the ports: 7410 + 250 * domain + 2 * id). Automatic ids probe ports
     /// and give up after 100 tries, so runs of more than ~100 processes per host give explicit ids.
     std::optional<int> participantId;
@@ -46,7 +47,7 @@ inline constexpr int kMaxDomainId = 232;
 core::Result<bool> validate(const NetworkOptions& options);
 
 class Node {
-public:
+  public:
     /// Creates the participant `name`. Fails with a message (bad options, unreadable QoS file, or a
     /// participant Fast DDS refused to create).
     static core::Result<std::unique_ptr<Node>> create(const NetworkOptions& options, const std::string& name);
@@ -65,10 +66,11 @@ public:
 
     /// A writer/reader with an XML profile; nullptr (and a message in lastError()) on failure.
     eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Publisher* publisher,
-                                               eprosima::fastdds::dds::Topic* topic, const std::string& profile);
-    eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Subscriber* subscriber,
-                                               eprosima::fastdds::dds::Topic* topic, const std::string& profile,
-                                               eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
+                                               eprosima::fastdds::dds::Topic* topic,
+                                               const std::string& profile);
+    eprosima::fastdds::dds::DataReader* reader(
+        eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::Topic* topic,
+        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
     /// Deletes a writer or reader made by writer()/reader() before the Node ends (the Node deletes the rest).
     void remove(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer);
@@ -77,7 +79,7 @@ public:
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     const std::string& lastError() const { return lastError_; }
 
-private:
+  private:
     explicit Node(eprosima::fastdds::dds::DomainParticipant* participant) : participant_(participant) {}
     eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 

@@ -52,14 +52,14 @@ struct RunSummary {
     int ticks = 0;  ///< ticks run
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
-    core::PlacementMetrics final;  ///< measured on the final positions
+    core::PlacementMetrics final;           ///< measured on the final positions
     std::optional<NetworkSummary> network;  ///< distributed runs only
 };
 
 struct RunRecord {
     RunSummary summary;
     std::vector<RobotPosition> finalPositions;
-    std::vector<TickSample> series;  ///< empty when the run did not record one
+    std::vector<TickSample> series;   ///< empty when the run did not record one
     std::vector<std::string> events;  ///< events.log lines (distributed runs); none: no file
 };
 
