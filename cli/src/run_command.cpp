@@ -165,6 +165,9 @@ int runDistributed(const RunOptions& options) {
     }
 
     app::installStopHandlers();
+    // A closed output pipe (`swarm run ... | head`) must not kill us before we clean up; the children
+    // inherit the setting, so the monitor's progress lines cannot kill it either.
+    std::signal(SIGPIPE, SIG_IGN);
     Supervisor supervisor(logDir.string());
     std::vector<std::string> common = {
         "--domain",      std::to_string(network.domain),
