@@ -1,5 +1,6 @@
 #include "swarm/app/process.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <thread>
@@ -27,16 +28,15 @@ void requestStop() {
     gStop.store(true);
 }
 
-void sleepUntil(long long wallNs, long long maxSleepNs) {
+void sleepUntil(long long wallNs) {
     using namespace std::chrono;
-    const long long now = duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
-    const long long wait = std::min(wallNs - now, maxSleepNs);
-    // Sleep in short slices so that a stop request is seen within 20 ms.
-    long long left = wait;
-    while (left > 0 && !stopRequested()) {
-        const long long slice = std::min<long long>(left, 20'000'000);
-        std::this_thread::sleep_for(nanoseconds(slice));
-        left -= slice;
+    // Short slices so that a stop request is seen within 20 ms; the clock is read again after each.
+    while (!stopRequested()) {
+        const long long left = wallNs - duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
+        if (left <= 0) {
+            return;
+        }
+        std::this_thread::sleep_for(nanoseconds(std::min<long long>(left, 20'000'000)));
     }
 }
 
