@@ -228,9 +228,13 @@ int AgentApp::run() {
         beacon.converged(robot.converged());
         beacons.write(beacon);
     };
-    // Until the world starts the clock, beacon where we stand: neighbours and the monitor discover and
-    // match us while the swarm is still assembling, not during the first ticks.
-    while (timeLeft() && control->state() == msg::RunState::WAITING) {
+    // Until tick 0 begins, beacon where we stand: neighbours and the monitor discover and match us while
+    // the swarm is still assembling (not during the first ticks), and nobody takes us for dead.
+    const auto beforeStart = [&] {
+        return control->state() == msg::RunState::WAITING ||
+               (control->state() == msg::RunState::RUNNING && dds::wallClockNs() < control->start_ns());
+    };
+    while (timeLeft() && beforeStart()) {
         publishBeacon(0);
         app::sleepUntil(dds::wallClockNs() + control->tick_ns());
         pollState();

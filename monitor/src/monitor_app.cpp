@@ -145,7 +145,10 @@ int MonitorApp::run() {
         }
         const app::RunClock clock{control ? control->start_ns() : 0, control ? control->tick_ns() : 1};
         const bool running = control && control->state() == msg::RunState::RUNNING;
-        const long long tick = running ? std::max(0LL, clock.tickAt(now)) : 0;
+        // Agents move and beacon at the start of each tick; half a tick later every beacon of tick t has
+        // arrived, so that is when the state after tick t is sampled (as swarm sim samples after a tick).
+        const long long sampleTick = running ? clock.tickAt(now - clock.tickNs / 2) : -1;
+        const long long tick = std::max(0LL, sampleTick);
         if (area.version() != mapVersionSeen) {
             mapVersionSeen = area.version();
             event(tick, "map version=" + std::to_string(mapVersionSeen) +
@@ -234,7 +237,7 @@ int MonitorApp::run() {
         }
 
         // One sample per run tick, on the latest state of every alive agent.
-        if (running && area.complete() && tick > sampledTick) {
+        if (running && area.complete() && sampleTick > sampledTick) {
             sampledTick = tick;
             std::vector<Vec2> positions;
             int converged = 0;
