@@ -29,7 +29,7 @@ set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
 add_executable(swarm_integration_tests integration/swarm_run_test.cpp)
 target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                            SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::warnings GTest::gtest_main)
+target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim swarm::config swarm::warnings GTest::gtest_main)
 add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-monitor)
 gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
                      DISCOVERY_TIMEOUT 60)

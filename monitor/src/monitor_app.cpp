@@ -215,6 +215,15 @@ int MonitorApp::run() {
                 inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), expected);
             }
         });
+        // Robots the scenario fails are gone at once, without waiting for their deadline.
+        if (control) {
+            for (const std::uint32_t id : control->failed_agents()) {
+                if (auto it = tracks.find(id); it != tracks.end() && it->second.alive) {
+                    it->second.alive = false;
+                    event(tick, "lost agent=" + std::to_string(id) + " reason=failed_by_scenario");
+                }
+            }
+        }
         // A robot that moved to another cell also misses the deadline on its old cell's reader, so a
         // miss only counts when the robot is silent on every reader.
         for (const auto& handle : deadlines.drain()) {
@@ -259,7 +268,9 @@ int MonitorApp::run() {
             const bool allHere = static_cast<int>(tracks.size()) >= spec->agents;
             const bool swarmConverged = allHere && !positions.empty() &&
                                         converged == static_cast<int>(positions.size()) &&
-                                        tick >= control->last_change_tick();
+                                        // Agents apply a change the tick after the world made it,
+                                        // so converged flags only count from then.
+                                        tick > control->last_change_tick();
             if (!swarmConverged) {
                 run.summary.convergenceTick.reset();
             } else if (!run.summary.convergenceTick) {

@@ -19,6 +19,8 @@
 #include <thread>
 
 #include "swarm/cli/supervisor.hpp"
+#include "swarm/config/scenario.hpp"
+#include "swarm/sim/simulation.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -329,4 +331,34 @@ TEST(SwarmRun, AgentsStartedWithoutAnIdAreGivenDistinctIdsByTheWorld) {
         EXPECT_NE(positions.find(row), std::string::npos) << positions;
     }
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+TEST(SwarmRun, TheWorldRunsTheAreaAndFailureScheduleExactlyAsTheSimulator) {
+    const fs::path dir = scratch("schedule");
+    std::ofstream(dir / "schedule.textproto")
+        << "name: \"schedule\"\nmap: \"" << kSource
+        << "/maps/star.pgm\"\nagents: 12\nseed: 4\nmax_ticks: 400\n"
+        << "dynamics { events: 2 first_tick: 20 every_ticks: 20 grow_probability: 0.5 }\n"
+        << "failure { tick: 30 count: 2 }\n";
+    const auto spec = swarm::config::loadScenario((dir / "schedule.textproto").string());
+    ASSERT_TRUE(spec) << spec.error();
+    const auto simulated = swarm::sim::runScenario(spec.value(), false);
+
+    const pid_t pid = spawnSwarm({"run", (dir / "schedule.textproto").string(), "--domain", "67", "--out",
+                                  (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    const std::string events = readAll(dir / "run" / "events.log");
+    // Same seed, same random stream: the area grows into exactly the same cells.
+    EXPECT_EQ(jsonNumber(summary, "area_cells"), simulated.summary.final.areaCells) << summary;
+    EXPECT_NE(events.find("map version=2"), std::string::npos) << events;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
+    std::size_t failed = 0;
+    for (std::size_t at = events.find("reason=failed_by_scenario"); at != std::string::npos;
+         at = events.find("reason=failed_by_scenario", at + 1)) {
+        ++failed;
+    }
+    EXPECT_EQ(failed, 2u) << events;
+    EXPECT_GE(jsonNumber(summary, "convergence_tick"), 41) << "convergence counts only after the last change";
 }

@@ -32,7 +32,8 @@ void sleepUntil(long long wallNs) {
     using namespace std::chrono;
     // Short slices so that a stop request is seen within 20 ms; the clock is read again after each.
     while (!stopRequested()) {
-        const long long left = wallNs - duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
+        const long long left =
+            wallNs - duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
         if (left <= 0) {
             return;
         }
