@@ -14,6 +14,6 @@ target_compile_definitions(swarm_commands PRIVATE SWARM_DEFAULT_DATA_DIR="${SWAR
 target_link_libraries(swarm_commands PUBLIC swarm::config swarm::dds PRIVATE swarm::app swarm::sim swarm::warnings Threads::Threads)
 
 add_executable(swarm main.cpp)
-target_link_libraries(swarm PRIVATE swarm::commands CLI11::CLI11 swarm::warnings)
+target_link_libraries(swarm PRIVATE swarm::commands swarm::app CLI11::CLI11 swarm::warnings)
 add_dependencies(swarm swarm-world swarm-agent swarm-monitor)
 set_target_properties(swarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,6 +8,7 @@ add_executable(swarm_unit_tests
   unit/cli_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
+  unit/link_model_test.cpp
   unit/metrics_test.cpp
   unit/noise_test.cpp
   unit/pgm_test.cpp

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <map>
+#include <unordered_map>
 
 #include "swarm/app/process.hpp"
 #include "swarm/config/scenario.hpp"
@@ -12,6 +13,7 @@
 #include "swarm/core/dvf.hpp"
 #include "swarm/core/noise.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -194,6 +196,7 @@ int AgentApp::run() {
     spec.map = area.grid();
     spec.seed = control->seed();
     spec.agents = static_cast<int>(control->agents());
+    spec.link = dds::fromMessage(control->link());  // the world's, with the command line's overrides
     const std::uint32_t self = *id;
     spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self, control->run_id(), spec.agents,
                  app::nsToMs(control->tick_ns()));
@@ -245,6 +248,12 @@ int AgentApp::run() {
 
     const app::RunClock clock{control->start_ns(), control->tick_ns()};
     std::map<std::uint32_t, Heard> heard;
+    std::unordered_map<std::uint32_t, core::Link> links;  // one per sender, with its burst state
+    struct InFlight {
+        msg::Beacon beacon;
+        long long releaseNs;
+    };
+    std::vector<InFlight> inFlight;
     Counters counters;
     std::vector<core::Perceived> perceived;
     long long tick = std::max<long long>(1, clock.tickAt(dds::wallClockNs()) + 1);
@@ -274,15 +283,10 @@ int AgentApp::run() {
             boundary = core::BoundaryField(spec.map);
         }
 
-        // Hear: the latest beacon of every neighbour; a beacon lost on the link (Table 4's
-        // communication noise, drawn from our own stream) leaves the older one in place.
-        beacons.takeAll([&](const msg::Beacon& b) {
-            if (b.agent_id() == self) {
-                return;  // our own participant's writer
-            }
-            if (spec.noise.dropProbability > 0 && rng.bernoulli(spec.noise.dropProbability)) {
-                return;
-            }
+        // Hear: the latest beacon of every neighbour. The scenario's link model (drawn from our own
+        // stream, as in swarm sim) may lose a beacon, which leaves the older one in place, or hold it
+        // back for its latency.
+        const auto hear = [&](const msg::Beacon& b) {
             ++counters.received;
             auto [it, fresh] = heard.try_emplace(b.agent_id());
             if (!fresh && b.seq() <= it->second.seq) {
@@ -294,7 +298,34 @@ int AgentApp::run() {
                 counters.lost += b.seq() - it->second.seq - 1;
             }
             it->second = {Vec2(b.x(), b.y()), b.seq(), tick};
+        };
+        const long long nowNs = dds::wallClockNs();
+        beacons.takeAll([&](const msg::Beacon& b) {
+            if (b.agent_id() == self) {
+                return;  // our own participant's writer
+            }
+            if (spec.link.any()) {
+                const double distance = (Vec2(b.x(), b.y()) - robot.position()).norm();
+                const auto sent = links[b.agent_id()].transmit(distance, spec.link, rng);
+                if (!sent.delivered) {
+                    return;
+                }
+                if (sent.delayMs > 0) {
+                    inFlight.push_back({b, nowNs + static_cast<long long>(sent.delayMs * 1e6)});
+                    return;
+                }
+            }
+            hear(b);
         });
+        std::size_t kept = 0;
+        for (const InFlight& f : inFlight) {
+            if (f.releaseNs <= nowNs) {
+                hear(f.beacon);
+            } else {
+                inFlight[kept++] = f;
+            }
+        }
+        inFlight.resize(kept);
         perceived.clear();
         for (auto it = heard.begin(); it != heard.end();) {
             if (tick - it->second.tick > std::max(1, spec.noise.staleTicks)) {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <thread>
 
+#include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/supervisor.hpp"
@@ -211,6 +212,12 @@ int runDistributed(const RunOptions& options) {
     const double startDelaySeconds = 1.0 + 0.05 * spec.agents;
     worldArgs.insert(worldArgs.end(),
                      {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
+    // The world publishes the link model (with these overrides) to every agent in the run control.
+    const app::LinkFlags link{options.overrides.lossProbability, options.overrides.latencyMs,
+                              options.overrides.jitterMs};
+    for (const std::string& a : link.arguments()) {
+        worldArgs.push_back(a);
+    }
     const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());
     std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
                                             "--participant-id", "1"};

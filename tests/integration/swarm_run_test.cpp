@@ -362,3 +362,15 @@ TEST(SwarmRun, TheWorldRunsTheAreaAndFailureScheduleExactlyAsTheSimulator) {
     EXPECT_EQ(failed, 2u) << events;
     EXPECT_GE(jsonNumber(summary, "convergence_tick"), 41) << "convergence counts only after the last change";
 }
+
+TEST(SwarmRun, ConfiguredBeaconLossIsWhatTheAgentsMeasure) {
+    const fs::path dir = scratch("loss");
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "12", "--loss", "20%", "--domain", "68",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    // About 4000 beacons are heard or lost: the standard error of the measured rate is under 1 point.
+    EXPECT_NEAR(jsonNumber(summary, "agent_loss_rate"), 0.20, 0.03) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+}

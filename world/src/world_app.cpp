@@ -9,6 +9,7 @@
 #include "swarm/app/process.hpp"
 #include "swarm/core/dynamics.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -79,6 +80,7 @@ int WorldApp::run() {
     control.tick_ns(static_cast<long long>(spec.tickMs * 1e6));
     control.max_ticks(static_cast<std::uint32_t>(spec.maxTicks));
     control.r_cov(spec.rCovCells);
+    control.link(dds::toMessage(spec.link));
     control.last_change_tick(spec.lastScheduledChangeTick());
     control.state(msg::RunState::WAITING);
     controlWriter->write(&control);

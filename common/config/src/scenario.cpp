@@ -132,15 +132,41 @@ void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree
     check.check(in.range_noise_factor() >= 0 && in.range_noise_factor() <= 1, tree, in, "range_noise_factor",
                 "noise.range_noise_factor", show(in.range_noise_factor()),
                 "the range noise factor a (sigma = a * d_max) must be in [0, 1]");
-    check.check(in.drop_probability() >= 0 && in.drop_probability() <= 1, tree, in, "drop_probability",
-                "noise.drop_probability", show(in.drop_probability()), "a probability must be in [0, 1]");
     check.check(in.actuator_delay_ms() >= 0 && in.actuator_delay_ms() <= 60000, tree, in, "actuator_delay_ms",
                 "noise.actuator_delay_ms", show(in.actuator_delay_ms()),
                 "the actuator delay must be in [0, 60000] ms");
     out.rangeNoiseFactor = in.range_noise_factor();
-    out.dropProbability = in.drop_probability();
     out.staleTicks = static_cast<int>(in.stale_ticks());
     out.actuatorDelayTicks = in.actuator_delay_ms() / tickMs;
+}
+
+void readLink(const proto::Link& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
+              const Overrides& overrides, core::LinkParams& out) {
+    const auto probability = [&](double v, const char* field) {
+        check.check(v >= 0 && v <= 1, tree, in, field, std::string("link.") + field, show(v),
+                    "a probability must be in [0, 1]");
+    };
+    out.lossProbability = overrides.lossProbability.value_or(in.loss());
+    out.burstStart = in.burst_start();
+    out.burstEnd = in.burst_end();
+    out.lossInBurst = in.loss_in_burst();
+    out.latencyMs = overrides.latencyMs.value_or(in.latency_ms());
+    out.jitterMs = overrides.jitterMs.value_or(in.jitter_ms());
+    out.rangeCells = in.range_cells();
+    out.rangeSoftnessCells = in.range_softness_cells();
+    probability(out.lossProbability, "loss");
+    probability(out.burstStart, "burst_start");
+    probability(out.lossInBurst, "loss_in_burst");
+    check.check(out.burstEnd > 0 && out.burstEnd <= 1, tree, in, "burst_end", "link.burst_end",
+                show(out.burstEnd), "must be in (0, 1]: 1 / the mean burst length in beacons");
+    check.check(out.latencyMs >= 0 && out.latencyMs <= 60000, tree, in, "latency_ms", "link.latency_ms",
+                show(out.latencyMs), "the latency must be in [0, 60000] ms");
+    check.check(out.jitterMs >= 0 && out.jitterMs <= 60000, tree, in, "jitter_ms", "link.jitter_ms",
+                show(out.jitterMs), "the jitter must be in [0, 60000] ms");
+    check.check(out.rangeCells >= 0, tree, in, "range_cells", "link.range_cells", show(out.rangeCells),
+                "the radio range must be >= 0 cells (0: off)");
+    check.check(out.rangeSoftnessCells > 0, tree, in, "range_softness_cells", "link.range_softness_cells",
+                show(out.rangeSoftnessCells), "the range softness must be > 0 cells");
 }
 
 void readDynamics(const proto::Dynamics& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
@@ -218,6 +244,7 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     readDvf(scenario.dvf(), nested(tree, scenario, "dvf"), check, spec.dvf);
     readNoise(scenario.noise(), nested(tree, scenario, "noise"), check, spec.tickMs, spec.noise);
     readDynamics(scenario.dynamics(), nested(tree, scenario, "dynamics"), check, spec.dynamics);
+    readLink(scenario.link(), nested(tree, scenario, "link"), check, overrides, spec.link);
 
     const proto::Placement& placement = scenario.placement();
     const auto* placementTree = nested(tree, scenario, "placement");

@@ -71,7 +71,11 @@ Simulation::Simulation(const config::ScenarioSpec& spec)
     }
     alive_.assign(n, true);
     areaChangedNearby_.assign(n, false);
-    heard_.resize(spec.noise.dropProbability > 0 ? n : 0);
+    if (spec.link.any()) {
+        links_.resize(n);
+        inFlight_.resize(n);
+        heard_.resize(n);
+    }
     headings_.assign(n, Vec2::Zero());
     finished_ = n == 0;
 }
@@ -124,43 +128,55 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     const Vec2& self = positions_[i];
     const double sigma = spec_.noise.rangeNoiseFactor * spec_.dvf.perceptionCells;
     core::Rng& rng = robotRngs_[i];
-    const bool lossy = spec_.noise.dropProbability > 0;
-    std::vector<Heard> fresh;
+    const auto perceive = [&](std::uint32_t id, const Vec2& pos) {
+        const Vec2 seen = sigma > 0 ? core::perturbRange(self, pos, sigma, rng) : pos;
+        if ((seen - self).norm() <= spec_.dvf.perceptionCells) {
+            out.push_back({id, seen});
+        }
+    };
+    if (!spec_.link.any()) {
+        index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
+            if (j != i && alive_[j]) {
+                perceive(j, positions_[j]);
+            }
+        });
+        return;
+    }
+    // Every neighbour in range sends this tick's beacon to us over its own link, as the agents do.
+    const double nowMs = now * spec_.tickMs;
     index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
         if (j == i || !alive_[j]) {
             return;
         }
-        if (lossy && rng.bernoulli(spec_.noise.dropProbability)) {
-            return;
-        }
-        const Vec2 seen = sigma > 0 ? core::perturbRange(self, positions_[j], sigma, rng) : positions_[j];
-        out.push_back({j, seen});
-        if (lossy) {
-            fresh.push_back({j, seen, now});
+        const auto sent = links_[i][j].transmit((positions_[j] - self).norm(), spec_.link, rng);
+        if (sent.delivered) {
+            inFlight_[i].push_back({j, positions_[j], now, nowMs + sent.delayMs});
         }
     });
-    if (!lossy) {
-        return;
-    }
-    // A lost observation falls back on the neighbour's last heard position while it is recent enough,
-    // as an agent keeps the latest beacon of each neighbour.
-    std::sort(fresh.begin(), fresh.end(), [](const Heard& a, const Heard& b) { return a.id < b.id; });
-    std::vector<Heard> merged;
-    auto f = fresh.begin();
-    for (const Heard& old : heard_[i]) {
-        while (f != fresh.end() && f->id < old.id) {
-            merged.push_back(*f++);
+    // What has arrived by now replaces what we held, unless an older beacon overtook a newer one.
+    auto& held = heard_[i];
+    auto& flight = inFlight_[i];
+    std::size_t kept = 0;
+    for (const InFlight& beacon : flight) {
+        if (beacon.arrivalMs > nowMs) {
+            flight[kept++] = beacon;
+            continue;
         }
-        if (f != fresh.end() && f->id == old.id) {
-            merged.push_back(*f++);
-        } else if (now - old.tick <= spec_.noise.staleTicks && alive_[old.id] &&
-                   (old.pos - self).norm() <= spec_.dvf.perceptionCells) {
-            merged.push_back(old);
-            out.push_back({old.id, old.pos});
+        auto [it, fresh] = held.try_emplace(beacon.from);
+        if (fresh || beacon.sentTick > it->second.sentTick) {
+            it->second = {beacon.pos, beacon.sentTick, now};
         }
     }
-    merged.insert(merged.end(), f, fresh.end());
-    heard_[i] = std::move(merged);
+    flight.resize(kept);
+    // A neighbour silent for longer than stale_ticks is forgotten, like an agent forgets it.
+    for (auto it = held.begin(); it != held.end();) {
+        if (now - it->second.heardTick > spec_.noise.staleTicks) {
+            it = held.erase(it);
+        } else {
+            perceive(it->first, it->second.pos);
+            ++it;
+        }
+    }
 }
 
 bool Simulation::step() {

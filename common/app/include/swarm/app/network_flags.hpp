@@ -3,6 +3,9 @@
 /// swarm-agent, swarm-monitor and `swarm run` so that they read the same way everywhere.
 
 #include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "swarm/dds/node.hpp"
 
@@ -22,5 +25,81 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     cli.add_option("--participant-id", network.participantId, "RTPS participant id (default: automatic)")
         ->check(CLI::Range(0, 10000));
 }
+
+}  // namespace swarm::app
+
+namespace swarm::app {
+
+/// "20%" or "0.2" → 0.2; throws CLI::ValidationError outside [0, 1] or on junk.
+inline double parseProbability(const std::string& text) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (...) {
+        throw CLI::ValidationError(text + ": not a probability (give 20% or 0.2)");
+    }
+    const std::string rest = text.substr(used);
+    if (rest == "%") {
+        value /= 100.0;
+    } else if (!rest.empty()) {
+        throw CLI::ValidationError(text + ": not a probability (give 20% or 0.2)");
+    }
+    if (value < 0 || value > 1) {
+        throw CLI::ValidationError(text + ": a probability must be in 0..100%");
+    }
+    return value;
+}
+
+/// "100ms", "0.1s" or "100" (milliseconds) → 100; throws CLI::ValidationError when negative or junk.
+inline double parseMilliseconds(const std::string& text) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (...) {
+        throw CLI::ValidationError(text + ": not a duration (give 100ms, 0.1s or 100)");
+    }
+    const std::string unit = text.substr(used);
+    if (unit == "s") {
+        value *= 1000.0;
+    } else if (!unit.empty() && unit != "ms") {
+        throw CLI::ValidationError(text + ": not a duration (give 100ms, 0.1s or 100)");
+    }
+    if (value < 0) {
+        throw CLI::ValidationError(text + ": a duration must be >= 0");
+    }
+    return value;
+}
+
+/// --loss, --latency and --jitter: the link model's main knobs, replacing the scenario's `link` values.
+struct LinkFlags {
+    std::optional<double> loss;
+    std::optional<double> latencyMs;
+    std::optional<double> jitterMs;
+
+    void add(CLI::App& cli) {
+        cli.add_option_function<std::string>(
+            "--loss", [this](const std::string& v) { loss = parseProbability(v); },
+            "Beacon loss per link, e.g. 20% or 0.2");
+        cli.add_option_function<std::string>(
+            "--latency", [this](const std::string& v) { latencyMs = parseMilliseconds(v); },
+            "Beacon latency, e.g. 100ms");
+        cli.add_option_function<std::string>(
+            "--jitter", [this](const std::string& v) { jitterMs = parseMilliseconds(v); },
+            "Latency jitter (standard deviation), e.g. 20ms");
+    }
+    /// The flags as arguments for another process's command line.
+    std::vector<std::string> arguments() const {
+        std::vector<std::string> args;
+        if (loss)
+            args.insert(args.end(), {"--loss", std::to_string(*loss)});
+        if (latencyMs)
+            args.insert(args.end(), {"--latency", std::to_string(*latencyMs)});
+        if (jitterMs)
+            args.insert(args.end(), {"--jitter", std::to_string(*jitterMs)});
+        return args;
+    }
+};
 
 }  // namespace swarm::app

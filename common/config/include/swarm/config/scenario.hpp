@@ -9,6 +9,7 @@
 
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/dvf.hpp"
+#include "swarm/core/link_model.hpp"
 #include "swarm/core/noise.hpp"
 #include "swarm/core/result.hpp"
 
@@ -55,6 +56,7 @@ struct ScenarioSpec {
     Placement placement;
     core::DvfParams dvf;
     core::NoiseParams noise;  ///< actuatorDelayTicks already converted from ms with tickMs
+    core::LinkParams link;
     Dynamics dynamics;
     std::vector<Failure> failures;
     std::uint64_t seed = 1;
@@ -75,6 +77,9 @@ struct Overrides {
     std::optional<std::uint64_t> seed;
     std::optional<double> rCovCells;
     std::optional<int> maxTicks;
+    std::optional<double> lossProbability;
+    std::optional<double> latencyMs;
+    std::optional<double> jitterMs;
 };
 
 /// Reads, defaults and validates a scenario file. A syntax error reads "FILE:LINE:COLUMN: message";

@@ -11,15 +11,11 @@ namespace swarm::core {
 struct NoiseParams {
     /// Table 4's a: range noise σ = a · d_max (cells). 0 disables it.
     double rangeNoiseFactor = 0.0;
-    /// Probability that one robot's observation of one neighbour is lost in one tick.
-    double dropProbability = 0.0;
-    /// For how many ticks a robot keeps using a neighbour's last heard position after losing it
-    /// (like an agent that keeps the latest beacon). 0: a lost observation is simply missing.
+    /// For how many ticks a robot keeps using a neighbour's last heard position when no newer beacon
+    /// arrives (lost or late on the link, docs/network.md). 0: only this tick's beacons count.
     int staleTicks = 10;
     /// Actuator delay, in ticks (fractions allowed: 50 ms at 100 ms per tick is 0.5).
     double actuatorDelayTicks = 0.0;
-
-    bool any() const { return rangeNoiseFactor > 0 || dropProbability > 0 || actuatorDelayTicks > 0; }
 };
 
 /// A neighbour's position as a range sensor with Gaussian error σ (cells) reports it: the bearing is

@@ -4,12 +4,15 @@
 /// delay) that the agent processes apply to real beacons. Same scenario and seed, same result, bit
 /// for bit.
 
+#include <map>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/dvf.hpp"
+#include "swarm/core/link_model.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/core/noise.hpp"
 #include "swarm/core/rng.hpp"
@@ -51,10 +54,18 @@ class Simulation {
     record::TickSample sample() const;
 
   private:
+    /// The newest beacon a robot holds of one neighbour (only with a link model).
     struct Heard {
-        std::uint32_t id;
         core::Vec2 pos;
-        int tick;
+        int sentTick;
+        int heardTick;
+    };
+    /// A beacon on its way over a link with latency.
+    struct InFlight {
+        std::uint32_t from;
+        core::Vec2 pos;
+        int sentTick;
+        double arrivalMs;
     };
 
     void applyScheduledChanges(int now);
@@ -71,9 +82,12 @@ class Simulation {
     std::vector<core::ActuatorDelay> actuators_;
     std::vector<bool> alive_;
     std::vector<bool> areaChangedNearby_;
-    std::vector<std::vector<Heard>> heard_;  // per robot, sorted by id; only with observation loss
-    std::vector<core::Vec2> positions_;      // scratch: positions at the start of the tick
-    std::vector<core::Vec2> headings_;       // scratch: this tick's commands
+    // Per receiving robot, only with a link model: its links, the beacons in flight to it, what it holds.
+    std::vector<std::unordered_map<std::uint32_t, core::Link>> links_;
+    std::vector<std::vector<InFlight>> inFlight_;
+    std::vector<std::map<std::uint32_t, Heard>> heard_;
+    std::vector<core::Vec2> positions_;  // scratch: positions at the start of the tick
+    std::vector<core::Vec2> headings_;   // scratch: this tick's commands
     core::SpatialIndex index_;
     int tick_ = 0;
     bool finished_ = false;
