@@ -1,10 +1,10 @@
+#include "swarm/core/link_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
-
-#include "swarm/core/link_model.hpp"
 
 using namespace swarm::core;
 
@@ -68,7 +68,8 @@ TEST(LinkModel, LatencyHasTheConfiguredMeanAndSpreadAndIsBounded) {
     }
     const double mean = sum / kSamples;
     EXPECT_NEAR(mean, 100.0, 0.5);
-    EXPECT_NEAR(std::sqrt(sumSq / kSamples - mean * mean), 20.0, 0.5);  // clipping at 3 sigma barely narrows it
+    EXPECT_NEAR(std::sqrt(sumSq / kSamples - mean * mean), 20.0,
+                0.5);  // clipping at 3 sigma barely narrows it
     EXPECT_GE(low, 100.0 - kJitterClip * 20 - 1e-9);
     EXPECT_LE(high, 100.0 + kJitterClip * 20 + 1e-9);
 }

@@ -32,7 +32,7 @@ inline constexpr double kJitterClip = 3.0;
 
 /// The state of one directed link (Gilbert–Elliott's Good/Bad).
 class Link {
-public:
+  public:
     struct Outcome {
         bool delivered = false;
         double delayMs = 0.0;
@@ -41,7 +41,7 @@ public:
     Outcome transmit(double distanceCells, const LinkParams& params, Rng& rng);
     bool inBurst() const { return bad_; }
 
-private:
+  private:
     bool bad_ = false;
 };
 
