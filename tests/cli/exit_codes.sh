@@ -35,6 +35,10 @@ expect 2 "nope.textproto: cannot open the scenario file" -- sim "$work/nope.text
 expect 2 "--agents" -- sim circle --agents 0
 expect 2 "nothing.pgm: cannot open the map file" -- sim circle --map "$work/nothing.pgm"
 expect 2 "subcommand" --
+expect 2 "20x: not a probability" -- sim circle --loss 20x
+expect 2 "150%: a probability must be in 0..100%" -- sim circle --loss 150%
+expect 2 "-5ms: a duration must be >= 0" -- sim circle --latency -5ms
+expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50 --loss 20% --latency 100ms --jitter 20ms
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }

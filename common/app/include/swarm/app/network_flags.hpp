@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swarm/dds/node.hpp"
@@ -30,19 +31,24 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
 
 namespace swarm::app {
 
+/// A number followed by an optional unit ("20%", "100ms"): the number and the unit, or a
+/// CLI::ValidationError that repeats `text` and shows `example`.
+inline std::pair<double, std::string> numberWithUnit(const std::string& text, const std::string& example) {
+    std::size_t used = 0;
+    try {
+        const double value = std::stod(text, &used);
+        return {value, text.substr(used)};
+    } catch (...) {
+        throw CLI::ValidationError(text + ": not a number (give " + example + ")");
+    }
+}
+
 /// "20%" or "0.2" → 0.2; throws CLI::ValidationError outside [0, 1] or on junk.
 inline double parseProbability(const std::string& text) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(text, &used);
-    } catch (...) {
-        throw CLI::ValidationError(text + ": not a probability (give 20% or 0.2)");
-    }
-    const std::string rest = text.substr(used);
-    if (rest == "%") {
+    auto [value, unit] = numberWithUnit(text, "20% or 0.2");
+    if (unit == "%") {
         value /= 100.0;
-    } else if (!rest.empty()) {
+    } else if (!unit.empty()) {
         throw CLI::ValidationError(text + ": not a probability (give 20% or 0.2)");
     }
     if (value < 0 || value > 1) {
@@ -53,14 +59,7 @@ inline double parseProbability(const std::string& text) {
 
 /// "100ms", "0.1s" or "100" (milliseconds) → 100; throws CLI::ValidationError when negative or junk.
 inline double parseMilliseconds(const std::string& text) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(text, &used);
-    } catch (...) {
-        throw CLI::ValidationError(text + ": not a duration (give 100ms, 0.1s or 100)");
-    }
-    const std::string unit = text.substr(used);
+    auto [value, unit] = numberWithUnit(text, "100ms, 0.1s or 100");
     if (unit == "s") {
         value *= 1000.0;
     } else if (!unit.empty() && unit != "ms") {
