@@ -27,6 +27,7 @@ namespace {
 
 constexpr long long kPollNs = 10'000'000;
 constexpr long long kLossWindowTicks = 10;
+constexpr long long kReleaseSlackNs = 20'000'000;
 
 /// The latest beacon of each neighbour, as this robot heard it.
 struct Heard {
@@ -37,6 +38,7 @@ struct Heard {
 
 struct Counters {
     std::uint64_t received = 0;
+    double ageSumMs = 0.0;   // latency the received beacons had when used
     std::uint64_t lost = 0;  // sequence gaps
     std::uint32_t overruns = 0;
 };
@@ -286,8 +288,10 @@ int AgentApp::run() {
         // Hear: the latest beacon of every neighbour. The scenario's link model (drawn from our own
         // stream, as in swarm sim) may lose a beacon, which leaves the older one in place, or hold it
         // back for its latency.
+        const long long nowNs = dds::wallClockNs();
         const auto hear = [&](const msg::Beacon& b) {
             ++counters.received;
+            counters.ageSumMs += app::nsToMs(nowNs - b.stamp_ns());
             auto [it, fresh] = heard.try_emplace(b.agent_id());
             if (!fresh && b.seq() <= it->second.seq) {
                 return;  // older than what we hold
@@ -299,7 +303,6 @@ int AgentApp::run() {
             }
             it->second = {Vec2(b.x(), b.y()), b.seq(), tick};
         };
-        const long long nowNs = dds::wallClockNs();
         beacons.takeAll([&](const msg::Beacon& b) {
             if (b.agent_id() == self) {
                 return;  // our own participant's writer
@@ -311,15 +314,19 @@ int AgentApp::run() {
                     return;
                 }
                 if (sent.delayMs > 0) {
-                    inFlight.push_back({b, nowNs + static_cast<long long>(sent.delayMs * 1e6)});
+                    // A beacon of tick k carries the state swarm sim shows at the start of tick k + 1, so
+                    // that is when its latency starts, as in the simulator.
+                    inFlight.push_back({b, clock.tickStartNs(static_cast<long long>(b.tick()) + 1) +
+                                               static_cast<long long>(sent.delayMs * 1e6)});
                     return;
                 }
             }
             hear(b);
         });
         std::size_t kept = 0;
+        // Due at this tick's start means usable now; the slack absorbs the few ms our wake-up is late.
         for (const InFlight& f : inFlight) {
-            if (f.releaseNs <= nowNs) {
+            if (f.releaseNs <= nowNs + kReleaseSlackNs) {
                 hear(f.beacon);
             } else {
                 inFlight[kept++] = f;
@@ -368,6 +375,8 @@ int AgentApp::run() {
             t.beacons_received(counters.received);
             t.beacons_lost(counters.lost);
             t.loop_overruns(counters.overruns);
+            t.beacon_age_sum_ms(counters.ageSumMs);
+            t.beacon_ages(counters.received);
             telemetryWriter->write(&t);
         }
         // The next tick; ticks whose start has already passed are skipped and counted.

@@ -12,6 +12,7 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -309,7 +310,11 @@ int MonitorApp::run() {
     s.final = run.series.back().placement;
     s.alive = run.series.back().alive;
     record::NetworkSummary net;
+    double ageSumMs = 0.0;
+    std::uint64_t ages = 0;
     for (const auto& [id, t] : telemetry) {
+        ageSumMs += t.beacon_age_sum_ms();
+        ages += t.beacon_ages();
         net.beaconsReceivedByAgents += t.beacons_received();
         net.beaconsLostByAgents += t.beacons_lost();
         net.loopOverruns += t.loop_overruns();
@@ -317,6 +322,8 @@ int MonitorApp::run() {
     const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
     net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;
     net.beaconsAtMonitor = beaconsAtMonitor;
+    net.agentBeaconAgeMeanMs = ages > 0 ? ageSumMs / static_cast<double>(ages) : 0.0;
+    s.link = dds::fromMessage(control->link());
     net.beaconAgeP50Ms = percentile(agesMs, 0.50);
     net.beaconAgeP99Ms = percentile(agesMs, 0.99);
     net.allJoinedSeconds = allJoinedSeconds;

@@ -363,14 +363,21 @@ TEST(SwarmRun, TheWorldRunsTheAreaAndFailureScheduleExactlyAsTheSimulator) {
     EXPECT_GE(jsonNumber(summary, "convergence_tick"), 41) << "convergence counts only after the last change";
 }
 
-TEST(SwarmRun, ConfiguredBeaconLossIsWhatTheAgentsMeasure) {
+TEST(SwarmRun, ConfiguredBeaconLossAndLatencyAreWhatTheAgentsMeasure) {
     const fs::path dir = scratch("loss");
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "12", "--loss", "20%", "--domain", "68",
-                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
-                                 dir / "swarm.log");
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", "12", "--loss", "20%", "--latency", "100ms", "--domain",
+                    "68", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                   dir / "swarm.log");
     ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
     const std::string summary = readAll(dir / "run" / "summary.json");
     // About 4000 beacons are heard or lost: the standard error of the measured rate is under 1 point.
     EXPECT_NEAR(jsonNumber(summary, "agent_loss_rate"), 0.20, 0.03) << summary;
+    // One tick (100 ms) of beacon period plus the configured 100 ms, tick-quantized (measured ~220 ms);
+    // without the latency it is ~105 ms.
+    const double age = jsonNumber(summary, "agent_beacon_age_mean_ms");
+    EXPECT_GT(age, 170.0) << summary;
+    EXPECT_LT(age, 330.0) << summary;
+    EXPECT_NE(summary.find("\"link_configured\": {\"loss\": 0.2,"), std::string::npos) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
 }

@@ -83,13 +83,19 @@ std::string summaryJson(const RunSummary& s) {
     for (std::size_t k = 0; k < m.robotsPerLevel.size(); ++k) {
         out << (k ? ", " : "") << m.robotsPerLevel[k];
     }
-    out << "]";
+    out << "],\n"
+        << "  \"link_configured\": {\"loss\": " << number(s.link.lossProbability)
+        << ", \"burst_start\": " << number(s.link.burstStart)
+        << ", \"burst_end\": " << number(s.link.burstEnd) << ", \"latency_ms\": " << number(s.link.latencyMs)
+        << ", \"jitter_ms\": " << number(s.link.jitterMs)
+        << ", \"range_cells\": " << number(s.link.rangeCells) << "}";
     if (s.network) {
         const NetworkSummary& n = *s.network;
         out << ",\n  \"network\": {\n"
             << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
             << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
             << "    \"agent_loss_rate\": " << number(n.agentLossRate) << ",\n"
+            << "    \"agent_beacon_age_mean_ms\": " << number(n.agentBeaconAgeMeanMs) << ",\n"
             << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
             << "    \"beacon_age_p50_ms\": " << number(n.beaconAgeP50Ms) << ",\n"
             << "    \"beacon_age_p99_ms\": " << number(n.beaconAgeP99Ms) << ",\n"

@@ -285,6 +285,7 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSerie
     s.convergenceTick = sim.convergenceTick();
     s.totalDistance = sim.totalDistance();
     s.final = sim.measure();
+    s.link = spec.link;
     for (std::size_t i = 0; i < sim.robots().size(); ++i) {
         if (sim.alive(i)) {
             record.finalPositions.push_back({sim.robots()[i].id(), sim.robots()[i].position()});

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/core/link_model.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/core/result.hpp"
 
@@ -36,6 +37,8 @@ struct NetworkSummary {
     double beaconAgeP99Ms = 0.0;
     std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
     std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
+    /// Mean latency of the beacons agents used: send stamp to the tick of use, link model included.
+    double agentBeaconAgeMeanMs = 0.0;
     /// Neighbours within d_max whose beacon of this or the last tick an agent held, over all the
     /// neighbours within d_max the monitor saw (sampled with each telemetry message).
     std::optional<double> inRangeDelivery;
@@ -53,6 +56,7 @@ struct RunSummary {
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
     core::PlacementMetrics final;           ///< measured on the final positions
+    core::LinkParams link;                  ///< the link model configured for the run
     std::optional<NetworkSummary> network;  ///< distributed runs only
 };
 
