@@ -1,6 +1,8 @@
 # The `swarm` command line: subcommands live in a library so that tests can call them.
 add_library(swarm_commands
+  src/bench_loss.cpp
   src/bench_paper.cpp
+  src/bench_runner.cpp
   src/paper_reference.cpp
   src/run_command.cpp
   src/sim_command.cpp

@@ -75,6 +75,15 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 256));
     paperCmd->add_option("--results", bench.resultsDir, "Where to write the tables (default: docs/results)");
 
+    swarm::cli::BenchLossOptions loss;
+    CLI::App* lossCmd =
+        benchCmd->add_subcommand("loss", "Coverage and convergence as beacon loss and latency grow");
+    lossCmd->add_option("scenario", loss.scenario, "Scenario (default paper/p03)");
+    lossCmd->add_option("--reps", loss.reps, "Seeds per condition")->check(CLI::Range(1, 10000));
+    lossCmd->add_option("--threads", loss.threads, "Worker threads (default: one per core)")
+        ->check(CLI::Range(0, 256));
+    lossCmd->add_option("--results", loss.resultsDir, "Where to write the tables (default: docs/results)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -114,6 +123,9 @@ int main(int argc, char** argv) {
         run.overrides.latencyMs = runLink.latencyMs;
         run.overrides.jitterMs = runLink.jitterMs;
         return swarm::cli::runDistributed(run);
+    }
+    if (lossCmd->parsed()) {
+        return swarm::cli::runBenchLoss(loss);
     }
     return swarm::cli::runBenchPaper(bench);
 }

@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "swarm/cli/bench_runner.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/paper_reference.hpp"
 #include "swarm/cli/stats.hpp"
@@ -19,92 +20,10 @@
 namespace swarm::cli {
 namespace {
 
-struct Outcome {
-    double coverage = 0.0;
-    double entropy = 0.0;
-    double entropyNormalized = 0.0;
-    double distance = 0.0;
-    std::optional<int> convergenceTick;
-};
-
-struct Job {
-    const config::ScenarioSpec* spec;
-    std::uint64_t seed;
-    Outcome* out;
-};
-
-/// Runs every job on `threads` workers. Each job writes only its own Outcome, so results do not
-/// depend on scheduling.
-void runJobs(std::vector<Job>& jobs, int threads) {
-    std::atomic<std::size_t> next{0};
-    const auto worker = [&] {
-        for (std::size_t k = next++; k < jobs.size(); k = next++) {
-            config::ScenarioSpec spec = *jobs[k].spec;
-            spec.seed = jobs[k].seed;
-            const record::RunRecord run = sim::runScenario(spec, false);
-            *jobs[k].out = {run.summary.final.coverageRate, run.summary.final.entropy,
-                            run.summary.final.entropyNormalized, run.summary.totalDistance,
-                            run.summary.convergenceTick};
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-        pool.emplace_back(worker);
-    }
-    worker();
-    for (std::thread& t : pool) {
-        t.join();
-    }
-}
-
-struct Column {
-    Describe coverage, entropy, entropyNormalized, distance, convergence;
-    int converged = 0;
-};
-
-Column summarise(const std::vector<Outcome>& outcomes) {
-    std::vector<double> coverage, entropy, normalized, distance, convergence;
-    for (const Outcome& o : outcomes) {
-        coverage.push_back(100.0 * o.coverage);
-        entropy.push_back(o.entropy);
-        normalized.push_back(o.entropyNormalized);
-        distance.push_back(o.distance);
-        if (o.convergenceTick) {
-            convergence.push_back(*o.convergenceTick);
-        }
-    }
-    return {describe(coverage), describe(entropy),     describe(normalized),
-            describe(distance), describe(convergence), static_cast<int>(convergence.size())};
-}
-
 std::string problemPath(int problem) {
     char name[32];
     std::snprintf(name, sizeof name, "p%02d.textproto", problem);
     return (std::filesystem::path(dataDir()) / "scenarios" / "paper" / name).string();
-}
-
-std::string fmt(const char* format, double a, double b = 0, double c = 0) {
-    char buffer[96];
-    std::snprintf(buffer, sizeof buffer, format, a, b, c);
-    return buffer;
-}
-
-std::string convergenceText(const Column& c, int reps) {
-    if (c.converged == 0) {
-        return "none of " + std::to_string(reps);
-    }
-    return fmt("%.0f", c.convergence.mean) +
-           (c.converged < reps ? " (" + std::to_string(c.converged) + "/" + std::to_string(reps) + ")" : "");
-}
-
-bool writeFile(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream out(path);
-    out << text;
-    if (!out) {
-        std::cerr << path.string() << ": write failed\n";
-        return false;
-    }
-    return true;
 }
 
 std::string commandLine(const BenchPaperOptions& o) {
@@ -115,9 +34,7 @@ std::string commandLine(const BenchPaperOptions& o) {
 
 int runBenchPaper(const BenchPaperOptions& options) {
     const auto started = std::chrono::steady_clock::now();
-    const int threads = options.threads > 0
-                            ? options.threads
-                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = workerCount(options.threads);
     std::vector<config::ScenarioSpec> problems;
     for (const PaperTable3Row& row : kPaperTable3) {
         auto spec = config::loadScenario(problemPath(row.problem));
@@ -156,13 +73,8 @@ int runBenchPaper(const BenchPaperOptions& options) {
     runJobs(jobs, threads);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-    const std::filesystem::path results = options.resultsDir.empty()
-                                              ? std::filesystem::path(dataDir()) / "docs" / "results"
-                                              : std::filesystem::path(options.resultsDir);
-    std::error_code ec;
-    std::filesystem::create_directories(results, ec);
-    if (ec) {
-        std::cerr << results.string() << ": cannot create the results directory: " << ec.message() << "\n";
+    const auto results = resultsDirectory(options.resultsDir);
+    if (!results) {
         return kExitFailure;
     }
 
@@ -198,7 +110,7 @@ int runBenchPaper(const BenchPaperOptions& options) {
             << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance) << ','
             << fmt("%.0f", paper.time) << '\n';
     }
-    if (!writeFile(results / "table3.md", md.str()) || !writeFile(results / "table3.csv", csv.str())) {
+    if (!writeFile(*results / "table3.md", md.str()) || !writeFile(*results / "table3.csv", csv.str())) {
         return kExitFailure;
     }
     std::cout << md.str() << "\n";
@@ -239,12 +151,12 @@ int runBenchPaper(const BenchPaperOptions& options) {
             }
             nmd << "\n";
         }
-        if (!writeFile(results / "noise.md", nmd.str()) || !writeFile(results / "noise.csv", ncsv.str())) {
+        if (!writeFile(*results / "noise.md", nmd.str()) || !writeFile(*results / "noise.csv", ncsv.str())) {
             return kExitFailure;
         }
         std::cout << nmd.str();
     }
-    std::printf("wall time %.3f s for %zu runs; wrote %s\n", seconds, jobs.size(), results.string().c_str());
+    std::printf("wall time %.3f s for %zu runs; wrote %s\n", seconds, jobs.size(), results->string().c_str());
     return kExitOk;
 }
 

@@ -39,6 +39,8 @@ expect 2 "20x: not a probability" -- sim circle --loss 20x
 expect 2 "150%: a probability must be in 0..100%" -- sim circle --loss 150%
 expect 2 "-5ms: a duration must be >= 0" -- sim circle --latency -5ms
 expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50 --loss 20% --latency 100ms --jitter 20ms
+expect 2 "nope.textproto: cannot open the scenario file" -- bench loss "$work/nope.textproto" --reps 1
+expect 0 "wrote $work/results" -- bench loss circle --reps 1 --results "$work/results"
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }

@@ -50,4 +50,13 @@ struct BenchPaperOptions {
 };
 int runBenchPaper(const BenchPaperOptions& options);
 
+struct BenchLossOptions {
+    std::string scenario = "paper/p03";
+    int reps = 30;
+    int threads = 0;         ///< 0: one per core
+    std::string resultsDir;  ///< default DATA/docs/results
+};
+/// `swarm bench loss`: the loss 0-50 % and latency 0-500 ms sweeps in the simulator.
+int runBenchLoss(const BenchLossOptions& options);
+
 }  // namespace swarm::cli

@@ -1,0 +1,92 @@
+#include "swarm/cli/bench_runner.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "swarm/cli/commands.hpp"
+#include "swarm/sim/simulation.hpp"
+
+namespace swarm::cli {
+
+void runJobs(std::vector<Job>& jobs, int threads) {
+    std::atomic<std::size_t> next{0};
+    const auto worker = [&] {
+        for (std::size_t k = next++; k < jobs.size(); k = next++) {
+            config::ScenarioSpec spec = *jobs[k].spec;
+            spec.seed = jobs[k].seed;
+            const record::RunRecord run = sim::runScenario(spec, false);
+            *jobs[k].out = {run.summary.final.coverageRate, run.summary.final.entropy,
+                            run.summary.final.entropyNormalized, run.summary.totalDistance,
+                            run.summary.convergenceTick};
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+        pool.emplace_back(worker);
+    }
+    worker();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+}
+
+Column summarise(const std::vector<Outcome>& outcomes) {
+    std::vector<double> coverage, entropy, normalized, distance, convergence;
+    for (const Outcome& o : outcomes) {
+        coverage.push_back(100.0 * o.coverage);
+        entropy.push_back(o.entropy);
+        normalized.push_back(o.entropyNormalized);
+        distance.push_back(o.distance);
+        if (o.convergenceTick) {
+            convergence.push_back(*o.convergenceTick);
+        }
+    }
+    return {describe(coverage), describe(entropy),     describe(normalized),
+            describe(distance), describe(convergence), static_cast<int>(convergence.size())};
+}
+
+std::string fmt(const char* format, double a, double b, double c) {
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, format, a, b, c);
+    return buffer;
+}
+
+std::string convergenceText(const Column& c, int reps) {
+    if (c.converged == 0) {
+        return "none of " + std::to_string(reps);
+    }
+    return fmt("%.0f", c.convergence.mean) +
+           (c.converged < reps ? " (" + std::to_string(c.converged) + "/" + std::to_string(reps) + ")" : "");
+}
+
+bool writeFile(const std::filesystem::path& path, const std::string& text) {
+    std::ofstream out(path);
+    out << text;
+    if (!out) {
+        std::cerr << path.string() << ": write failed\n";
+        return false;
+    }
+    return true;
+}
+
+std::optional<std::filesystem::path> resultsDirectory(const std::string& requested) {
+    const std::filesystem::path dir = requested.empty() ? std::filesystem::path(dataDir()) / "docs" / "results"
+                                                        : std::filesystem::path(requested);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+        std::cerr << dir.string() << ": cannot create the results directory: " << ec.message() << "\n";
+        return std::nullopt;
+    }
+    return dir;
+}
+
+int workerCount(int requested) {
+    return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace swarm::cli
