@@ -41,8 +41,12 @@ expect 2 "-5ms: a duration must be >= 0" -- sim circle --latency -5ms
 expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50 --loss 20% --latency 100ms --jitter 20ms
 expect 2 "nope.textproto: cannot open the scenario file" -- bench loss "$work/nope.textproto" --reps 1
 expect 0 "wrote $work/results" -- bench loss circle --reps 1 --results "$work/results"
+expect 2 "nope.textproto: cannot open the scenario file" -- run "$work/nope.textproto"
+expect 2 "needs --transport udp" -- run circle --discovery-server
+expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work/neg.textproto"
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
+[ -e runs ] && [ -z "$(ls -A runs 2>/dev/null)" ] && rmdir runs
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
