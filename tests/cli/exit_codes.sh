@@ -47,6 +47,5 @@ expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
-[ -e runs ] && [ -z "$(ls -A runs 2>/dev/null)" ] && rmdir runs
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
