@@ -88,7 +88,7 @@ int WorldApp::run() {
                  options_.network.domain, spec.agents, area.insideCount());
 
     std::set<std::uint32_t> joined;
-    std::set<std::uint32_t> failed;
+    std::vector<bool> alive(static_cast<std::size_t>(spec.agents), true);  // the scenario's failures
     std::uint32_t nextFreeId = 0;
     long long appliedTick = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
@@ -124,46 +124,28 @@ int WorldApp::run() {
             bool controlChanged = false;
             for (long long t = appliedTick + 1; t <= tick; ++t) {
                 appliedTick = t;
-                if (spec.dynamics.isEventTick(static_cast<int>(t))) {
-                    std::vector<core::Cell> changed;
-                    for (int s = 0; s < spec.dynamics.stepsPerEvent; ++s) {
-                        const auto step = core::spreadArea(area, spec.dynamics.growProbability,
-                                                           spec.dynamics.shrinkProbability, worldRng);
-                        changed.insert(changed.end(), step.begin(), step.end());
+                const sim::ScheduledChanges changes =
+                    sim::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng);
+                if (!changes.changedCells.empty()) {
+                    ++mapVersion;
+                    for (auto& tile : dds::cutTiles(area, mapVersion, &changes.changedCells)) {
+                        tileWriter->write(&tile);
                     }
-                    if (!changed.empty()) {
-                        ++mapVersion;
-                        for (auto& tile : dds::cutTiles(area, mapVersion, &changed)) {
-                            tileWriter->write(&tile);
-                        }
-                        spdlog::info("world: tick {}: area version {}, {} cells changed, {} area cells", t,
-                                     mapVersion, changed.size(), area.insideCount());
-                    }
+                    spdlog::info("world: tick {}: area version {}, {} cells changed, {} area cells", t,
+                                 mapVersion, changes.changedCells.size(), area.insideCount());
                 }
-                for (const config::Failure& f : spec.failures) {
-                    if (f.tick != t) {
-                        continue;
-                    }
-                    failed.insert(f.ids.begin(), f.ids.end());
-                    for (int k = 0; k < f.count; ++k) {
-                        std::vector<std::uint32_t> living;
-                        for (std::uint32_t i = 0; i < static_cast<std::uint32_t>(spec.agents); ++i) {
-                            if (failed.count(i) == 0) {
-                                living.push_back(i);
-                            }
-                        }
-                        if (living.empty()) {
-                            break;
-                        }
-                        failed.insert(living[worldRng.below(living.size())]);
-                    }
-                    controlChanged = true;
-                }
+                controlChanged = controlChanged || changes.failuresApplied;
             }
             if (controlChanged) {
-                control.failed_agents(std::vector<std::uint32_t>(failed.begin(), failed.end()));
+                std::vector<std::uint32_t> failed;
+                for (std::uint32_t i = 0; i < alive.size(); ++i) {
+                    if (!alive[i]) {
+                        failed.push_back(i);
+                    }
+                }
+                control.failed_agents(failed);
                 controlWriter->write(&control);
-                spdlog::info("world: tick {}: {} robots failed so far", tick, failed.size());
+                spdlog::info("world: tick {}: {} robots failed so far", tick, control.failed_agents().size());
             }
             if (tick >= static_cast<long long>(spec.maxTicks)) {
                 break;

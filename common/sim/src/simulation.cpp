@@ -80,46 +80,55 @@ Simulation::Simulation(const config::ScenarioSpec& spec)
     finished_ = n == 0;
 }
 
-void Simulation::applyScheduledChanges(int now) {
-    std::fill(areaChangedNearby_.begin(), areaChangedNearby_.end(), false);
-    if (spec_.dynamics.isEventTick(now)) {
-        std::vector<core::Cell> changed;
-        for (int s = 0; s < spec_.dynamics.stepsPerEvent; ++s) {
-            const auto step = core::spreadArea(area_, spec_.dynamics.growProbability,
-                                               spec_.dynamics.shrinkProbability, worldRng_);
-            changed.insert(changed.end(), step.begin(), step.end());
-        }
-        if (!changed.empty()) {
-            boundary_ = core::BoundaryField(area_);
-            ++areaVersion_;
-            const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
-            for (std::size_t i = 0; i < robots_.size(); ++i) {
-                const Vec2& p = robots_[i].position();
-                areaChangedNearby_[i] = std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
-                    return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
-                });
-            }
+ScheduledChanges applyScheduledChanges(const config::ScenarioSpec& spec, int now, core::AreaGrid& area,
+                                       std::vector<bool>& alive, core::Rng& worldRng) {
+    ScheduledChanges changes;
+    if (spec.dynamics.isEventTick(now)) {
+        for (int s = 0; s < spec.dynamics.stepsPerEvent; ++s) {
+            const auto step = core::spreadArea(area, spec.dynamics.growProbability,
+                                               spec.dynamics.shrinkProbability, worldRng);
+            changes.changedCells.insert(changes.changedCells.end(), step.begin(), step.end());
         }
     }
-    for (const config::Failure& failure : spec_.failures) {
+    for (const config::Failure& failure : spec.failures) {
         if (failure.tick != now) {
             continue;
         }
+        changes.failuresApplied = true;
         for (const std::uint32_t id : failure.ids) {
-            alive_[id] = false;
+            alive[id] = false;
         }
         for (int k = 0; k < failure.count; ++k) {
             std::vector<std::size_t> living;
-            for (std::size_t i = 0; i < alive_.size(); ++i) {
-                if (alive_[i]) {
+            for (std::size_t i = 0; i < alive.size(); ++i) {
+                if (alive[i]) {
                     living.push_back(i);
                 }
             }
             if (living.empty()) {
                 break;
             }
-            alive_[living[worldRng_.below(living.size())]] = false;
+            alive[living[worldRng.below(living.size())]] = false;
         }
+    }
+    return changes;
+}
+
+void Simulation::applySchedule(int now) {
+    std::fill(areaChangedNearby_.begin(), areaChangedNearby_.end(), false);
+    const ScheduledChanges changes = applyScheduledChanges(spec_, now, area_, alive_, worldRng_);
+    const std::vector<core::Cell>& changed = changes.changedCells;
+    if (changed.empty()) {
+        return;
+    }
+    boundary_ = core::BoundaryField(area_);
+    ++areaVersion_;
+    const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        const Vec2& p = robots_[i].position();
+        areaChangedNearby_[i] = std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
+            return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
+        });
     }
 }
 
@@ -184,7 +193,7 @@ bool Simulation::step() {
         return false;
     }
     const int now = tick_ + 1;
-    applyScheduledChanges(now);
+    applySchedule(now);
 
     // Everyone decides from the positions at the start of the tick, then everyone moves.
     positions_.resize(robots_.size());

@@ -27,6 +27,18 @@ inline constexpr std::uint64_t kWorldStream = 1ULL << 40;
 /// Initial positions for a scenario's placement (Table 2's Random, Concentrate, or an explicit list).
 std::vector<core::Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& worldRng);
 
+/// What the scenario's schedule changed at one tick.
+struct ScheduledChanges {
+    std::vector<core::Cell> changedCells;  ///< area cells that joined or left (Sec. 3.3)
+    bool failuresApplied = false;          ///< a failure entry fired at this tick (Sec. 4.3)
+};
+
+/// Applies tick `now`'s area spreading to `area` and its failures to `alive` (robot id -> alive),
+/// drawing from `worldRng`. The simulator and swarm-world both call this, so that the world evolves
+/// identically in both.
+ScheduledChanges applyScheduledChanges(const config::ScenarioSpec& spec, int now, core::AreaGrid& area,
+                                       std::vector<bool>& alive, core::Rng& worldRng);
+
 class Simulation {
   public:
     explicit Simulation(const config::ScenarioSpec& spec);
@@ -68,7 +80,7 @@ class Simulation {
         double arrivalMs;
     };
 
-    void applyScheduledChanges(int now);
+    void applySchedule(int now);
     void observe(std::size_t i, int now, std::vector<core::Perceived>& out);
 
     config::ScenarioSpec spec_;
