@@ -275,12 +275,12 @@ int AgentApp::run() {
             spdlog::info("agent {}: failed by the scenario at tick {}", self, tick);
             break;
         }
-        bool areaChangedNearby = false;
-        for (const auto& rect : area.takeChanges()) {
-            areaChangedNearby =
-                areaChangedNearby || dds::distanceToRect(robot.position(), rect) <= spec.dvf.perceptionCells;
-        }
-        if (areaChangedNearby || area.grid().insideCount() != spec.map.insideCount()) {
+        // Any map change updates our copy; only one within d_max releases a converged robot.
+        const auto changes = area.takeChanges();
+        const bool areaChangedNearby = std::any_of(changes.begin(), changes.end(), [&](const auto& rect) {
+            return dds::distanceToRect(robot.position(), rect) <= spec.dvf.perceptionCells;
+        });
+        if (!changes.empty()) {
             spec.map = area.grid();
             boundary = core::BoundaryField(spec.map);
         }
