@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
         simCmd->add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
     auto* outOpt =
         simCmd->add_option("--out", outDir, "Write summary.json, final_positions.csv, metrics.csv here");
-    swarm::app::LinkFlags simLink;
-    simLink.add(*simCmd);
+    swarm::app::addLinkFlags(*simCmd, sim.overrides.lossProbability, sim.overrides.latencyMs,
+                             sim.overrides.jitterMs);
 
     swarm::cli::RunOptions run;
     run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
@@ -60,8 +60,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
         ->check(CLI::PositiveNumber);
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
-    swarm::app::LinkFlags runLink;
-    runLink.add(*runCmd);
+    swarm::app::addLinkFlags(*runCmd, run.overrides.lossProbability, run.overrides.latencyMs,
+                             run.overrides.jitterMs);
 
     swarm::cli::BenchPaperOptions bench;
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
@@ -103,9 +103,6 @@ int main(int argc, char** argv) {
             sim.overrides.maxTicks = maxTicks;
         if (*outOpt)
             sim.outDir = outDir;
-        sim.overrides.lossProbability = simLink.loss;
-        sim.overrides.latencyMs = simLink.latencyMs;
-        sim.overrides.jitterMs = simLink.jitterMs;
         return swarm::cli::runSim(sim);
     }
     if (runCmd->parsed()) {
@@ -119,9 +116,6 @@ int main(int argc, char** argv) {
             run.outDir = runOut;
         if (*runTicksOpt)
             run.overrides.maxTicks = runMaxTicks;
-        run.overrides.lossProbability = runLink.loss;
-        run.overrides.latencyMs = runLink.latencyMs;
-        run.overrides.jitterMs = runLink.jitterMs;
         return swarm::cli::runDistributed(run);
     }
     if (lossCmd->parsed()) {

@@ -25,12 +25,9 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
-    swarm::app::LinkFlags link;
-    link.add(cli);
+    swarm::app::addLinkFlags(cli, options.overrides.lossProbability, options.overrides.latencyMs,
+                             options.overrides.jitterMs);
     CLI11_PARSE(cli, argc, argv);
-    options.overrides.lossProbability = link.loss;
-    options.overrides.latencyMs = link.latencyMs;
-    options.overrides.jitterMs = link.jitterMs;
     if (*agentsOpt)
         options.overrides.agents = agents;
     if (*seedOpt)

@@ -74,8 +74,9 @@ bool writeFile(const std::filesystem::path& path, const std::string& text) {
 }
 
 std::optional<std::filesystem::path> resultsDirectory(const std::string& requested) {
-    const std::filesystem::path dir = requested.empty() ? std::filesystem::path(dataDir()) / "docs" / "results"
-                                                        : std::filesystem::path(requested);
+    const std::filesystem::path dir = requested.empty()
+                                          ? std::filesystem::path(dataDir()) / "docs" / "results"
+                                          : std::filesystem::path(requested);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) {

@@ -213,9 +213,8 @@ int runDistributed(const RunOptions& options) {
     worldArgs.insert(worldArgs.end(),
                      {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
     // The world publishes the link model (with these overrides) to every agent in the run control.
-    const app::LinkFlags link{options.overrides.lossProbability, options.overrides.latencyMs,
-                              options.overrides.jitterMs};
-    for (const std::string& a : link.arguments()) {
+    for (const std::string& a : app::linkArguments(options.overrides.lossProbability,
+                                                   options.overrides.latencyMs, options.overrides.jitterMs)) {
         worldArgs.push_back(a);
     }
     const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());

@@ -71,34 +71,33 @@ inline double parseMilliseconds(const std::string& text) {
     return value;
 }
 
-/// --loss, --latency and --jitter: the link model's main knobs, replacing the scenario's `link` values.
-struct LinkFlags {
-    std::optional<double> loss;
-    std::optional<double> latencyMs;
-    std::optional<double> jitterMs;
+/// --loss, --latency and --jitter: the link model's main knobs, written into the given optionals (the
+/// scenario overrides' fields) and replacing the scenario's `link` values.
+inline void addLinkFlags(CLI::App& cli, std::optional<double>& loss, std::optional<double>& latencyMs,
+                         std::optional<double>& jitterMs) {
+    cli.add_option_function<std::string>(
+        "--loss", [&loss](const std::string& v) { loss = parseProbability(v); },
+        "Beacon loss per link, e.g. 20% or 0.2");
+    cli.add_option_function<std::string>(
+        "--latency", [&latencyMs](const std::string& v) { latencyMs = parseMilliseconds(v); },
+        "Beacon latency, e.g. 100ms");
+    cli.add_option_function<std::string>(
+        "--jitter", [&jitterMs](const std::string& v) { jitterMs = parseMilliseconds(v); },
+        "Latency jitter (standard deviation), e.g. 20ms");
+}
 
-    void add(CLI::App& cli) {
-        cli.add_option_function<std::string>(
-            "--loss", [this](const std::string& v) { loss = parseProbability(v); },
-            "Beacon loss per link, e.g. 20% or 0.2");
-        cli.add_option_function<std::string>(
-            "--latency", [this](const std::string& v) { latencyMs = parseMilliseconds(v); },
-            "Beacon latency, e.g. 100ms");
-        cli.add_option_function<std::string>(
-            "--jitter", [this](const std::string& v) { jitterMs = parseMilliseconds(v); },
-            "Latency jitter (standard deviation), e.g. 20ms");
-    }
-    /// The flags as arguments for another process's command line.
-    std::vector<std::string> arguments() const {
-        std::vector<std::string> args;
-        if (loss)
-            args.insert(args.end(), {"--loss", std::to_string(*loss)});
-        if (latencyMs)
-            args.insert(args.end(), {"--latency", std::to_string(*latencyMs)});
-        if (jitterMs)
-            args.insert(args.end(), {"--jitter", std::to_string(*jitterMs)});
-        return args;
-    }
-};
+/// The same three settings as arguments for another process's command line.
+inline std::vector<std::string> linkArguments(const std::optional<double>& loss,
+                                              const std::optional<double>& latencyMs,
+                                              const std::optional<double>& jitterMs) {
+    std::vector<std::string> args;
+    if (loss)
+        args.insert(args.end(), {"--loss", std::to_string(*loss)});
+    if (latencyMs)
+        args.insert(args.end(), {"--latency", std::to_string(*latencyMs)});
+    if (jitterMs)
+        args.insert(args.end(), {"--jitter", std::to_string(*jitterMs)});
+    return args;
+}
 
 }  // namespace swarm::app
