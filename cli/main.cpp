@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
     int runMaxTicks = 0;
     auto* runTicksOpt =
         runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
-    runCmd->add_option("--transport", run.network.transport, "Data transport: shm (default) or udp")
+    auto* transportOpt = runCmd->add_option("--transport", run.network.transport,
+                                            "Data transport: shm (default) or udp (always with --netns)")
         ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
             {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
     runCmd->add_flag("--discovery-server", run.discoveryServer,
@@ -62,6 +63,12 @@ int main(int argc, char** argv) {
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
     swarm::app::addLinkFlags(*runCmd, run.overrides.lossProbability, run.overrides.latencyMs,
                              run.overrides.jitterMs);
+    auto* netnsFlag = runCmd->add_flag(
+        "--netns", run.netns,
+        "Each process in its own network namespace on a bridge, over UDP (needs root; docs/network.md)");
+    for (CLI::Option* kernelFlag : swarm::app::addKernelImpairmentFlags(*runCmd, run.kernel)) {
+        kernelFlag->needs(netnsFlag);
+    }
 
     swarm::cli::BenchPaperOptions bench;
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
@@ -116,6 +123,10 @@ int main(int argc, char** argv) {
             run.outDir = runOut;
         if (*runTicksOpt)
             run.overrides.maxTicks = runMaxTicks;
+        if (run.netns && *transportOpt && run.network.transport == swarm::dds::Transport::Shm) {
+            std::cerr << "--netns needs --transport udp: shared memory would bypass the kernel's network\n";
+            return swarm::cli::kExitBadInput;
+        }
         return swarm::cli::runDistributed(run);
     }
     if (lossCmd->parsed()) {

@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
@@ -18,8 +19,16 @@ int main(int argc, char** argv) {
     cli.add_flag("--quiet", quiet, "No progress lines");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
+    swarm::record::KernelImpairment kernel;
+    const auto kernelFlags = swarm::app::addKernelImpairmentFlags(cli, kernel);
+    bool netem = false;
+    cli.add_flag("--kernel-netem", netem, "Record that the kernel has tc netem");
     CLI11_PARSE(cli, argc, argv);
     options.progress = !quiet;
+    if (std::any_of(kernelFlags.begin(), kernelFlags.end(), [](const CLI::Option* o) { return o->count() > 0; })) {
+        kernel.netemInKernel = netem;
+        options.kernel = kernel;
+    }
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

@@ -17,6 +17,7 @@
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
+#include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/supervisor.hpp"
 
 namespace swarm::cli {
@@ -98,6 +99,13 @@ int runDistributed(const RunOptions& options) {
     }
     const config::ScenarioSpec& spec = loaded.value();
     dds::NetworkOptions network = options.network;
+    if (options.netns) {
+        if (const std::string why = NetnsLab::unavailableReason(); !why.empty()) {
+            std::cerr << "swarm run --netns " << why << "\n";
+            return kExitBadInput;
+        }
+        network.transport = dds::Transport::Udp;  // shared memory would bypass the kernel
+    }
     if (options.discoveryServer && network.transport == dds::Transport::Shm) {
         std::cerr << "--discovery-server needs --transport udp (the server is reached over UDP)\n";
         return kExitBadInput;
@@ -165,6 +173,32 @@ int runDistributed(const RunOptions& options) {
         }
     }
 
+    // The lab is made before any process starts and removed after the last has ended (it outlives the
+    // supervisor below). Namespaces left by a run that was SIGKILLed are removed first.
+    NetnsLab lab;
+    record::KernelImpairment kernel = options.kernel;
+    if (options.netns) {
+        NetnsLab::removeStale();
+        kernel.netemInKernel = NetnsLab::kernelHasNetem();
+        if (auto made = NetnsLab::create(lab, {"world", "monitor"}, spec.agents, kernel); !made) {
+            std::cerr << made.error() << "\n";
+            return kExitFailure;
+        }
+    }
+    constexpr int kWorldHost = 0;
+    constexpr int kMonitorHost = 1;
+    // Where a process runs: its namespace (empty: this one) and the one interface Fast DDS may use.
+    struct Host {
+        std::string netnsPath;
+        std::string address = "127.0.0.1";
+    };
+    const auto infrastructureHost = [&](int index) {
+        return options.netns ? Host{lab.infrastructurePath(index), lab.infrastructureAddress(index)} : Host{};
+    };
+    const auto agentHost = [&](int agent) {
+        return options.netns ? Host{lab.agentPath(agent), lab.agentAddress(agent)} : Host{};
+    };
+
     app::installStopHandlers();
     // A closed output pipe (`swarm run ... | head`) must not kill us before we clean up; the children
     // inherit the setting, so the monitor's progress lines cannot kill it either.
@@ -176,20 +210,22 @@ int runDistributed(const RunOptions& options) {
         "--qos",         network.qosFile,
         "--max-seconds", std::to_string(options.maxSeconds + 30)};
     if (options.discoveryServer) {
+        // On the world's host: it is there from the start to the end of the run.
+        const Host host = infrastructureHost(kWorldHost);
         const int port = freeUdpPort();
         const int server = supervisor.start(
-            "discovery-server",
-            {kDiscoveryServerBinary, "-i", "0", "-l", "127.0.0.1", "-p", std::to_string(port)},
-            (logDir / "discovery-server.log").string());
+            "discovery-server", {kDiscoveryServerBinary, "-i", "0", "-l", host.address, "-p", std::to_string(port)},
+            (logDir / "discovery-server.log").string(), host.netnsPath);
         if (port < 0 || server < 0) {
             std::cerr << "cannot start " << kDiscoveryServerBinary << "\n";
             return kExitFailure;
         }
         common.push_back("--discovery-server");
-        common.push_back("127.0.0.1:" + std::to_string(port));
+        common.push_back(host.address + ":" + std::to_string(port));
     }
-    const auto with = [&](std::vector<std::string> argv) {
+    const auto with = [&](std::vector<std::string> argv, const Host& host) {
         argv.insert(argv.begin() + 1, common.begin(), common.end());
+        argv.insert(argv.begin() + 1, {"--interface", host.address});
         return argv;
     };
     std::printf(
@@ -197,6 +233,14 @@ int runDistributed(const RunOptions& options) {
         spec.name.c_str(), spec.agents, network.domain,
         network.transport == dds::Transport::Udp ? "udp" : "shared memory",
         options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
+    if (options.netns) {
+        std::printf("swarm run: every process in its own network namespace on one bridge (10.77.0.0/16); "
+                    "between agent hosts the kernel drops %.1f %% of packets (iptables) and delays them "
+                    "%.1f ms ± %.1f ms (%s); tc netem is %s in this kernel\n",
+                    100.0 * kernel.lossProbability, kernel.delayMs, kernel.jitterMs,
+                    kernel.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer",
+                    kernel.netemInKernel ? "available" : "absent");
+    }
     std::fflush(stdout);
 
     std::vector<std::string> worldArgs = {bin + "/swarm-world",
@@ -217,18 +261,49 @@ int runDistributed(const RunOptions& options) {
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
         worldArgs.push_back(a);
     }
-    const int world = supervisor.start("world", with(worldArgs), (logDir / "world.log").string());
+    const int world = supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
+                                       (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
     std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
                                             "--participant-id", "1"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
     }
-    const int monitor = supervisor.start("monitor", with(monitorArgs), "");
+    if (options.netns) {
+        for (const std::string& a : app::kernelImpairmentArguments(kernel)) {
+            monitorArgs.push_back(a);
+        }
+        if (kernel.netemInKernel) {
+            monitorArgs.push_back("--kernel-netem");
+        }
+    }
+    const int monitor = supervisor.start("monitor", with(monitorArgs, infrastructureHost(kMonitorHost)), "",
+                                         infrastructureHost(kMonitorHost).netnsPath);
     for (int i = 0; i < spec.agents; ++i) {
         supervisor.start("agent-" + std::to_string(i),
                          with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id",
-                               std::to_string(i + 2)}),
-                         (logDir / ("agent-" + std::to_string(i) + ".log")).string());
+                               std::to_string(i + 2)},
+                              agentHost(i)),
+                         (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath);
+    }
+    // The delayer serves every agent namespace; without it their queued packets would be dropped.
+    int delayer = -1;
+    if (options.netns && kernel.delays()) {
+        std::vector<std::string> delayArgs = {bin + "/swarm-netdelay",
+                                              "--queue",
+                                              std::to_string(NetnsLab::kDelayQueue),
+                                              "--delay",
+                                              std::to_string(kernel.delayMs),
+                                              "--jitter",
+                                              std::to_string(kernel.jitterMs),
+                                              "--seed",
+                                              std::to_string(spec.seed),
+                                              "--max-seconds",
+                                              std::to_string(options.maxSeconds + 30),
+                                              "--netns"};
+        for (const std::string& path : lab.agentPaths()) {
+            delayArgs.push_back(path);
+        }
+        delayer = supervisor.start("netdelay", delayArgs, (logDir / "netdelay.log").string());
     }
 
     // Watch: the run ends when the monitor has written the record, on a stop request, or when a
@@ -243,9 +318,9 @@ int runDistributed(const RunOptions& options) {
             if (index == monitor) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;
-            } else if (index == world && c.status != 0) {
-                std::cerr << "swarm run: the world process ended with status " << c.status << " (see "
-                          << (logDir / "world.log").string() << ")\n";
+            } else if ((index == world && c.status != 0) || index == delayer) {
+                std::cerr << "swarm run: the " << c.name << " process ended with status " << c.status << " (see "
+                          << (logDir / (c.name + ".log")).string() << ")\n";
                 done = true;
                 exitCode = kExitFailure;
             }
@@ -279,6 +354,10 @@ int runDistributed(const RunOptions& options) {
     // Also after UDP runs: the discovery server uses shared memory of its own.
     for (int d = network.domain; d < network.domain + domainsSpanned; ++d) {
         supervisor.removeSharedMemory(d);
+    }
+    if (options.netns && lab.tearDown() != 0) {
+        std::cerr << "swarm run: some network namespaces could not be deleted (ip netns list)\n";
+        exitCode = kExitFailure;
     }
     std::printf("swarm run: %s; run directory %s\n", exitCode == kExitOk ? "done" : "stopped",
                 runDir.string().c_str());

@@ -1,11 +1,15 @@
 #include "swarm/cli/supervisor.hpp"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -18,7 +22,7 @@ Supervisor::~Supervisor() {
 }
 
 int Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                      const std::string& logFile) {
+                      const std::string& logFile, const std::string& netnsPath) {
     std::vector<char*> args;
     for (const std::string& a : argv) {
         args.push_back(const_cast<char*>(a.c_str()));
@@ -49,6 +53,15 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
                 dup2(fd, STDERR_FILENO);
                 close(fd);
             }
+        }
+        if (!netnsPath.empty()) {
+            const int ns = open(netnsPath.c_str(), O_RDONLY | O_CLOEXEC);
+            if (ns < 0 || setns(ns, CLONE_NEWNET) != 0) {
+                std::fprintf(stderr, "cannot enter network namespace %s: %s\n", netnsPath.c_str(),
+                             std::strerror(errno));
+                _exit(127);
+            }
+            close(ns);
         }
         execv(args[0], args.data());
         _exit(127);

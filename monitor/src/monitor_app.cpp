@@ -324,6 +324,7 @@ int MonitorApp::run() {
     net.beaconsAtMonitor = beaconsAtMonitor;
     net.agentBeaconAgeMeanMs = ages > 0 ? ageSumMs / static_cast<double>(ages) : 0.0;
     s.link = dds::fromMessage(control->link());
+    s.kernel = options_.kernel;
     net.beaconAgeP50Ms = percentile(agesMs, 0.50);
     net.beaconAgeP99Ms = percentile(agesMs, 0.99);
     net.allJoinedSeconds = allJoinedSeconds;

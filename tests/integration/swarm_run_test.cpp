@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/supervisor.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/sim/simulation.hpp"
@@ -380,4 +381,52 @@ TEST(SwarmRun, ConfiguredBeaconLossAndLatencyAreWhatTheAgentsMeasure) {
     EXPECT_LT(age, 330.0) << summary;
     EXPECT_NE(summary.find("\"link_configured\": {\"loss\": 0.2,"), std::string::npos) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+}
+
+/// Network namespaces whose name holds `part` (`ip netns` keeps them in /run/netns).
+std::vector<std::string> namespacesWith(const std::string& part) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator("/run/netns", ec)) {
+        if (entry.path().filename().string().find(part) != std::string::npos) {
+            names.push_back(entry.path().filename().string());
+        }
+    }
+    return names;
+}
+
+TEST(SwarmRunNetns, KernelLossBetweenAgentHostsIsWhatTheAgentsMeasureAndTheSwarmConverges) {
+    if (const std::string why = swarm::cli::NetnsLab::unavailableReason(); !why.empty()) {
+        GTEST_SKIP() << "swarm run --netns " << why;
+    }
+    const fs::path dir = scratch("netns");
+    // A lab left by a run that was SIGKILLed (its pid is gone) must be removed by the next run.
+    const pid_t gone = fork();
+    if (gone == 0) {
+        _exit(0);
+    }
+    waitpid(gone, nullptr, 0);
+    const std::string stale = "swarm-" + std::to_string(gone) + "-agent-0";
+    ASSERT_EQ(std::system(("ip netns add " + stale).c_str()), 0);
+
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--netns", "--kernel-loss", "20%",
+                                  "--kernel-delay", "100ms", "--domain", "69", "--out", (dir / "run").string(),
+                                  "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    const int status = waitFor(pid, 150s);
+    const std::vector<std::string> left = namespacesWith("swarm-" + std::to_string(pid) + "-");
+    ASSERT_EQ(status, 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    // About 10 000 beacons are heard or lost between agent hosts: the standard error is under 0.5 point.
+    EXPECT_NEAR(jsonNumber(summary, "agent_loss_rate"), 0.20, 0.03) << summary;
+    // Held 100 ms in the kernel, then used at the next tick: ~165 ms against ~100 ms without the delay.
+    EXPECT_GT(jsonNumber(summary, "agent_beacon_age_mean_ms"), 140.0) << summary;
+    EXPECT_NE(summary.find("\"kernel_configured\": {\"loss\": 0.2, \"delay_ms\": 100,"), std::string::npos)
+        << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 20) << summary;
+    EXPECT_GE(jsonNumber(summary, "coverage_rate"), 0.52) << summary;
+    EXPECT_TRUE(left.empty()) << "namespaces left: " << left.front();
+    EXPECT_TRUE(namespacesWith(stale).empty()) << "the stale lab was not removed";
+    EXPECT_TRUE(processesWith({"--domain 69"}).empty());
 }

@@ -105,6 +105,12 @@ std::string summaryJson(const RunSummary& s) {
             << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << "\n  }";
     }
+    if (s.kernel) {
+        const KernelImpairment& k = *s.kernel;
+        out << ",\n  \"kernel_configured\": {\"loss\": " << number(k.lossProbability)
+            << ", \"delay_ms\": " << number(k.delayMs) << ", \"jitter_ms\": " << number(k.jitterMs)
+            << ", \"tc_netem_in_kernel\": " << (k.netemInKernel ? "true" : "false") << "}";
+    }
     out << "\n}\n";
     return out.str();
 }

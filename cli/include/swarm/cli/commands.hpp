@@ -8,6 +8,7 @@
 
 #include "swarm/config/scenario.hpp"
 #include "swarm/dds/node.hpp"
+#include "swarm/record/run_record.hpp"
 
 namespace swarm::cli {
 
@@ -38,6 +39,10 @@ struct RunOptions {
     std::optional<std::string> outDir;
     double maxSeconds = 600;
     bool quiet = false;
+    /// Every process in its own network namespace on one bridge, UDP only, with `kernel` impairment
+    /// between agent hosts (docs/network.md).
+    bool netns = false;
+    record::KernelImpairment kernel;
 };
 /// `swarm run`: world, monitor and one agent process per robot.
 int runDistributed(const RunOptions& options);

@@ -27,9 +27,11 @@ class Supervisor {
     Supervisor(const Supervisor&) = delete;
     Supervisor& operator=(const Supervisor&) = delete;
 
-    /// Starts `argv` (argv[0] is the program path); output goes to `logFile`, or ours when empty.
+    /// Starts `argv` (argv[0] is the program path); output goes to `logFile`, or ours when empty. With
+    /// `netnsPath` (/run/netns/NAME) the child runs in that network namespace.
     /// Returns the child's index, or -1 when it could not be started.
-    int start(const std::string& name, const std::vector<std::string>& argv, const std::string& logFile);
+    int start(const std::string& name, const std::vector<std::string>& argv, const std::string& logFile,
+              const std::string& netnsPath = "");
     /// Reaps children that ended; returns the indices of those that ended now.
     std::vector<int> reap();
     /// Notes which /dev/shm files the running children have mapped (call now and then).

@@ -3,9 +3,11 @@
 /// once per run tick; notices agents that join, die (beacon deadline missed, or silent) and come back;
 /// ends the run at convergence or at the tick limit; writes the run directory.
 
+#include <optional>
 #include <string>
 
 #include "swarm/dds/node.hpp"
+#include "swarm/record/run_record.hpp"
 
 namespace swarm::monitor {
 
@@ -15,6 +17,8 @@ struct MonitorOptions {
     double lostAfterMs = 1000;  ///< an agent silent for this long is reported lost
     bool progress = true;       ///< a progress line every second on stdout
     double maxSeconds = 3600;   ///< hard bound on the process's life
+    /// What `swarm run --netns` set in the kernel, for the record (the monitor's own links are clean).
+    std::optional<record::KernelImpairment> kernel;
 };
 
 class MonitorApp {

@@ -44,6 +44,16 @@ struct NetworkSummary {
     std::optional<double> inRangeDelivery;
 };
 
+/// What the kernel did to packets between agent hosts in a `swarm run --netns` (docs/network.md).
+struct KernelImpairment {
+    double lossProbability = 0.0;  ///< iptables `-m statistic --mode random` drop at the receiving host
+    double delayMs = 0.0;          ///< NFQUEUE hold by swarm-netdelay
+    double jitterMs = 0.0;         ///< normal, clipped at ±3σ, as in the link model
+    bool netemInKernel = false;    ///< whether tc netem was there (the delay uses NFQUEUE either way)
+
+    bool delays() const { return delayMs > 0 || jitterMs > 0; }
+};
+
 struct RunSummary {
     std::string scenario;
     std::string mode;  ///< "sim" for swarm sim
@@ -58,6 +68,7 @@ struct RunSummary {
     core::PlacementMetrics final;           ///< measured on the final positions
     core::LinkParams link;                  ///< the link model configured for the run
     std::optional<NetworkSummary> network;  ///< distributed runs only
+    std::optional<KernelImpairment> kernel;  ///< runs in network namespaces only
 };
 
 struct RunRecord {

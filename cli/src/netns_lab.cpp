@@ -1,0 +1,277 @@
+#include "swarm/cli/netns_lab.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace swarm::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kNetnsDir = "/run/netns";
+constexpr const char* kNamePrefix = "swarm-";
+constexpr const char* kBridge = "br0";
+constexpr const char* kAgentSubnet = "10.77.128.0/17";
+
+struct ToolResult {
+    int status = -1;
+    std::string output;  // stdout and stderr together
+};
+
+/// Runs a tool (found on PATH) with `input` on its stdin; never throws.
+ToolResult runTool(const std::vector<std::string>& argv, const std::string& input = "") {
+    int toChild[2];
+    int fromChild[2];
+    if (pipe(toChild) != 0) {
+        return {};
+    }
+    if (pipe(fromChild) != 0) {
+        close(toChild[0]);
+        close(toChild[1]);
+        return {};
+    }
+    const pid_t pid = fork();
+    if (pid == 0) {
+        dup2(toChild[0], STDIN_FILENO);
+        dup2(fromChild[1], STDOUT_FILENO);
+        dup2(fromChild[1], STDERR_FILENO);
+        close(toChild[0]);
+        close(toChild[1]);
+        close(fromChild[0]);
+        close(fromChild[1]);
+        std::vector<char*> args;
+        for (const std::string& a : argv) {
+            args.push_back(const_cast<char*>(a.c_str()));
+        }
+        args.push_back(nullptr);
+        execvp(args[0], args.data());
+        std::fprintf(stderr, "%s: not found\n", args[0]);
+        _exit(127);
+    }
+    close(toChild[0]);
+    close(fromChild[1]);
+    ToolResult result;
+    if (pid < 0) {
+        close(toChild[1]);
+        close(fromChild[0]);
+        return result;
+    }
+    // The tools read all their input before they answer, and inputs are a few kB: no deadlock.
+    const auto ignored = write(toChild[1], input.data(), input.size());
+    (void)ignored;
+    close(toChild[1]);
+    char buffer[4096];
+    ssize_t n = 0;
+    while ((n = read(fromChild[0], buffer, sizeof buffer)) > 0) {
+        result.output.append(buffer, static_cast<std::size_t>(n));
+    }
+    close(fromChild[0]);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return result;
+}
+
+std::string commandLine(const std::vector<std::string>& argv) {
+    std::string line;
+    for (const std::string& a : argv) {
+        line += (line.empty() ? "" : " ") + a;
+    }
+    return line;
+}
+
+/// Runs a setup step; a failure becomes a message with the command and what it printed.
+core::Result<bool> step(const std::vector<std::string>& argv, const std::string& input = "") {
+    const ToolResult r = runTool(argv, input);
+    if (r.status == 0) {
+        return true;
+    }
+    std::string message = "swarm run --netns: `" + commandLine(argv) + "` failed";
+    if (!input.empty()) {
+        message += " on input:\n" + input;
+    }
+    if (!r.output.empty()) {
+        message += ": " + r.output;
+    }
+    return core::Error{message};
+}
+
+bool deleteNamespace(const std::string& name) {
+    return runTool({"ip", "netns", "delete", name}).status == 0 || !fs::exists(fs::path(kNetnsDir) / name);
+}
+
+std::string decimal(double value) {
+    std::ostringstream s;
+    s.precision(6);
+    s << value;
+    return s.str();
+}
+
+}  // namespace
+
+std::string NetnsLab::unavailableReason() {
+    if (geteuid() != 0) {
+        return "needs root: it creates network namespaces, veth pairs and iptables rules";
+    }
+    for (const char* tool : {"ip", "iptables-restore"}) {
+        if (runTool({"sh", "-c", std::string("command -v ") + tool}).status != 0) {
+            return std::string("needs `") + tool + "` (Debian: iproute2, iptables; scripts/setup.sh installs them)";
+        }
+    }
+    const std::string probe = kNamePrefix + std::to_string(getpid()) + "-probe";
+    const ToolResult made = runTool({"ip", "netns", "add", probe});
+    if (made.status != 0) {
+        return "cannot create a network namespace here: " + made.output;
+    }
+    deleteNamespace(probe);
+    return "";
+}
+
+bool NetnsLab::kernelHasNetem() {
+    const std::string probe = kNamePrefix + std::to_string(getpid()) + "-netem";
+    if (runTool({"ip", "netns", "add", probe}).status != 0) {
+        return false;
+    }
+    const bool has = runTool({"ip", "-n", probe, "link", "set", "lo", "up"}).status == 0 &&
+                     runTool({"tc", "-n", probe, "qdisc", "add", "dev", "lo", "root", "netem", "delay", "1ms"})
+                             .status == 0;
+    deleteNamespace(probe);
+    return has;
+}
+
+int NetnsLab::removeStale() {
+    int removed = 0;
+    std::error_code ec;
+    for (const auto& entry : fs::directory_iterator(kNetnsDir, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.rfind(kNamePrefix, 0) != 0) {
+            continue;
+        }
+        const std::string rest = name.substr(std::char_traits<char>::length(kNamePrefix));
+        const auto dash = rest.find('-');
+        pid_t owner = 0;
+        try {
+            owner = static_cast<pid_t>(std::stol(rest.substr(0, dash)));
+        } catch (...) {
+            continue;
+        }
+        if (owner > 0 && kill(owner, 0) != 0 && errno == ESRCH && deleteNamespace(name)) {
+            ++removed;
+        }
+    }
+    return removed;
+}
+
+core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts,
+                                    int agents, const record::KernelImpairment& impairment) {
+    lab.tearDown();
+    lab.prefix_ = kNamePrefix + std::to_string(getpid()) + "-";
+    lab.infrastructure_ = static_cast<int>(infrastructureHosts.size());
+    std::vector<std::string> names = {lab.prefix_ + "hub"};
+    for (const std::string& host : infrastructureHosts) {
+        names.push_back(lab.prefix_ + host);
+    }
+    for (int i = 0; i < agents; ++i) {
+        names.push_back(lab.prefix_ + "agent-" + std::to_string(i));
+    }
+    const auto fail = [&lab](core::Result<bool> r) {
+        lab.tearDown();
+        return r;
+    };
+    // Batches keep the process count low: one `ip` for every namespace, one for every bridge port.
+    std::string addAll;
+    for (const std::string& n : names) {
+        addAll += "netns add " + n + "\n";
+    }
+    lab.namespaces_ = names;  // from here on, tearDown() removes whatever exists
+    if (auto r = step({"ip", "-batch", "-"}, addAll); !r) {
+        return fail(r);
+    }
+    const std::string& hub = names.front();
+    std::string ports = "link add " + std::string(kBridge) + " type bridge\nlink set " + kBridge + " up\n";
+    for (std::size_t k = 1; k < names.size(); ++k) {
+        const std::string port = "v" + std::to_string(k);
+        ports += "link add " + port + " type veth peer name eth0 netns " + names[k] + "\n";
+        ports += "link set " + port + " master " + kBridge + " up\n";
+    }
+    if (auto r = step({"ip", "-n", hub, "-batch", "-"}, ports); !r) {
+        return fail(r);
+    }
+    for (std::size_t k = 1; k < names.size(); ++k) {
+        const int index = static_cast<int>(k) - 1;
+        const std::string address = index < lab.infrastructure_
+                                        ? lab.infrastructureAddress(index)
+                                        : lab.agentAddress(index - lab.infrastructure_);
+        // The multicast route lets SIMPLE discovery leave through eth0 (there is no default route).
+        const std::string host = "link set lo up\naddr add " + address + "/16 dev eth0\nlink set eth0 up\n" +
+                                 "route add 224.0.0.0/4 dev eth0\n";
+        if (auto r = step({"ip", "-n", names[k], "-batch", "-"}, host); !r) {
+            return fail(r);
+        }
+    }
+    if (impairment.lossProbability > 0 || impairment.delays()) {
+        // At the receiving agent, on everything from another agent: the drop first, so a lost packet
+        // is not also delayed; without a delayer running, NFQUEUE drops (a dead delayer cannot hide).
+        std::string rules = "*filter\n:INPUT ACCEPT [0:0]\n";
+        if (impairment.lossProbability > 0) {
+            rules += std::string("-A INPUT -s ") + kAgentSubnet +
+                     " -p udp -m statistic --mode random --probability " +
+                     decimal(impairment.lossProbability) + " -j DROP\n";
+        }
+        if (impairment.delays()) {
+            rules += std::string("-A INPUT -s ") + kAgentSubnet + " -p udp -j NFQUEUE --queue-num " +
+                     std::to_string(kDelayQueue) + "\n";
+        }
+        rules += "COMMIT\n";
+        for (int i = 0; i < agents; ++i) {
+            const std::string& ns = names[static_cast<std::size_t>(1 + lab.infrastructure_ + i)];
+            if (auto r = step({"ip", "netns", "exec", ns, "iptables-restore"}, rules); !r) {
+                return fail(r);
+            }
+        }
+    }
+    return true;
+}
+
+int NetnsLab::tearDown() {
+    int left = 0;
+    // Hosts first: deleting a host namespace deletes its veth end, and with it the bridge port.
+    for (auto it = namespaces_.rbegin(); it != namespaces_.rend(); ++it) {
+        left += deleteNamespace(*it) ? 0 : 1;
+    }
+    namespaces_.clear();
+    return left;
+}
+
+std::string NetnsLab::infrastructurePath(int index) const {
+    return std::string(kNetnsDir) + "/" + namespaces_.at(static_cast<std::size_t>(1 + index));
+}
+
+std::string NetnsLab::agentPath(int agent) const {
+    return std::string(kNetnsDir) + "/" + namespaces_.at(static_cast<std::size_t>(1 + infrastructure_ + agent));
+}
+
+std::string NetnsLab::infrastructureAddress(int index) const {
+    return "10.77.0." + std::to_string(2 + index);
+}
+
+std::string NetnsLab::agentAddress(int agent) const {
+    // 250 hosts per /24, so that no address ends in 0 or 255.
+    return "10.77." + std::to_string(128 + agent / 250) + "." + std::to_string(1 + agent % 250);
+}
+
+std::vector<std::string> NetnsLab::agentPaths() const {
+    std::vector<std::string> paths;
+    for (std::size_t k = 1 + static_cast<std::size_t>(infrastructure_); k < namespaces_.size(); ++k) {
+        paths.push_back(std::string(kNetnsDir) + "/" + namespaces_[k]);
+    }
+    return paths;
+}
+
+}  // namespace swarm::cli
