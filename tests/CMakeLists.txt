@@ -6,6 +6,7 @@ add_executable(swarm_unit_tests
   unit/area_tiles_test.cpp
   unit/boundary_test.cpp
   unit/cli_test.cpp
+  unit/delay_line_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
   unit/link_model_test.cpp

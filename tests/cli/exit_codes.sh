@@ -44,6 +44,9 @@ expect 0 "wrote $work/results" -- bench loss circle --reps 1 --results "$work/re
 expect 2 "nope.textproto: cannot open the scenario file" -- run "$work/nope.textproto"
 expect 2 "needs --transport udp" -- run circle --discovery-server
 expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work/neg.textproto"
+expect 2 "--kernel-loss requires --netns" -- run circle --kernel-loss 20%
+expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
+expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
