@@ -307,6 +307,9 @@ int AgentApp::run() {
             if (b.agent_id() == self) {
                 return;  // our own participant's writer
             }
+            if (core::anyCuts(spec.partitions, static_cast<int>(tick), b.agent_id(), self)) {
+                return;  // a scenario partition stands between us
+            }
             if (spec.link.any()) {
                 const double distance = (Vec2(b.x(), b.y()) - robot.position()).norm();
                 const auto sent = links[b.agent_id()].transmit(distance, spec.link, rng);
@@ -348,7 +351,8 @@ int AgentApp::run() {
         }
 
         // Decide and move (Eq. 11), through the actuator's delay.
-        const Vec2 heading = robot.decide(perceived, spec.map, boundary, law, areaChangedNearby, rng);
+        const Vec2 heading = robot.decide(perceived, spec.map, boundary, law,
+                                         areaChangedNearby || core::anyHeals(spec.partitions, static_cast<int>(tick)), rng);
         lastMove = spec.dvf.speedCellsPerTick * actuator.execute(heading);
         robot.move(lastMove);
 

@@ -248,6 +248,15 @@ int MonitorApp::run() {
 
         // One sample per run tick, on the latest state of every alive agent.
         if (running && area.complete() && sampleTick > sampledTick) {
+            for (const core::Partition& p : spec->partitions) {
+                if (sampledTick < p.startTick && tick >= p.startTick) {
+                    event(p.startTick, "partition cut agents=" + std::to_string(p.group.size()) + " until_tick=" +
+                                           std::to_string(p.endTick));
+                }
+                if (sampledTick < p.endTick && tick >= p.endTick) {
+                    event(p.endTick, "partition healed agents=" + std::to_string(p.group.size()));
+                }
+            }
             sampledTick = tick;
             std::vector<Vec2> positions;
             int converged = 0;
@@ -325,6 +334,7 @@ int MonitorApp::run() {
     net.agentBeaconAgeMeanMs = ages > 0 ? ageSumMs / static_cast<double>(ages) : 0.0;
     s.link = dds::fromMessage(control->link());
     s.kernel = options_.kernel;
+    s.partitions = record::partitionEffects(run.series, spec->partitions);
     net.beaconAgeP50Ms = percentile(agesMs, 0.50);
     net.beaconAgeP99Ms = percentile(agesMs, 0.99);
     net.allJoinedSeconds = allJoinedSeconds;

@@ -383,6 +383,38 @@ TEST(SwarmRun, ConfiguredBeaconLossAndLatencyAreWhatTheAgentsMeasure) {
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
 }
 
+TEST(SwarmRun, APartitionCutsTheAgentsAsInTheSimulatorAndTheMonitorRecordsItAndTheHeal) {
+    const fs::path dir = scratch("partition");
+    const std::string scenario = "name: \"cut\"\nmap: \"" + kSource +
+                                 "/maps/circle.pgm\"\nagents: 12\nseed: 2\nplacement { kind: CONCENTRATED radius: 5 }\n";
+    std::ofstream(dir / "uncut.textproto") << scenario;
+    std::ofstream(dir / "cut.textproto")
+        << scenario << "partition { start_tick: 10 end_tick: 100 agent_id: [0, 1, 2, 3, 4, 5] }\n";
+    const auto cutSpec = swarm::config::loadScenario((dir / "cut.textproto").string());
+    const auto uncutSpec = swarm::config::loadScenario((dir / "uncut.textproto").string());
+    ASSERT_TRUE(cutSpec && uncutSpec);
+    const auto cutSim = swarm::sim::runScenario(cutSpec.value(), true);
+    const auto uncutSim = swarm::sim::runScenario(uncutSpec.value(), true);
+    const double simAtHeal = cutSim.summary.partitions.at(0).coverageAtHeal;
+    const double uncutAtHeal = uncutSim.series.at(100).placement.coverageRate;
+    ASSERT_LT(simAtHeal, uncutAtHeal - 0.05) << "the scenario must show the cut (sim: 20.5 % against 27.8 %)";
+
+    const pid_t pid = spawnSwarm({"run", (dir / "cut.textproto").string(), "--domain", "70", "--out",
+                                  (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_NE(events.find("tick=10 partition cut agents=6 until_tick=100"), std::string::npos) << events;
+    EXPECT_NE(events.find("tick=100 partition healed agents=6"), std::string::npos) << events;
+    // The agents cut the same links as the simulator: the coverage at the heal is the simulator's, not
+    // the uncut swarm's; afterwards it recovers.
+    EXPECT_NEAR(jsonNumber(summary, "coverage_at_heal"), simAtHeal, 0.03) << summary;
+    EXPECT_GT(jsonNumber(summary, "coverage_final"), jsonNumber(summary, "coverage_at_heal") + 0.1) << summary;
+    EXPECT_GT(jsonNumber(summary, "recovered_tick"), 100) << summary;
+    EXPECT_GT(jsonNumber(summary, "convergence_tick"), 100) << summary;
+}
+
 /// Network namespaces whose name holds `part` (`ip netns` keeps them in /run/netns).
 std::vector<std::string> namespacesWith(const std::string& part) {
     std::vector<std::string> names;

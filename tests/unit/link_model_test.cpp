@@ -103,3 +103,17 @@ TEST(LinkModel, NoSettingsDeliversEverythingAtOnce) {
         ASSERT_EQ(out.delayMs, 0.0);
     }
 }
+
+TEST(Partition, CutsOnlyLinksAcrossTheGroupAndOnlyWhileActive) {
+    const Partition p{10, 20, {1, 3}};
+    EXPECT_TRUE(p.cuts(10, 1, 2));
+    EXPECT_TRUE(p.cuts(19, 2, 3));  // both directions
+    EXPECT_FALSE(p.cuts(15, 1, 3));  // same side
+    EXPECT_FALSE(p.cuts(15, 0, 2));  // same side
+    EXPECT_FALSE(p.cuts(9, 1, 2));
+    EXPECT_FALSE(p.cuts(20, 1, 2));  // healed at end_tick
+    EXPECT_TRUE(anyHeals({p}, 20));
+    EXPECT_FALSE(anyHeals({p}, 19));
+    EXPECT_TRUE(anyCuts({{0, 5, {0}}, p}, 12, 3, 4));
+    EXPECT_FALSE(anyCuts({{0, 5, {0}}, p}, 12, 0, 2));
+}

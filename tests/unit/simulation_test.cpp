@@ -91,6 +91,31 @@ TEST(Simulation, FailedRobotsLeaveTheSwarmAtTheirTick) {
     EXPECT_GE(sim.aliveCount(), 42);
 }
 
+TEST(Simulation, APartitionLowersCoverageWhileItLastsAndCoverageRecoversAfterTheHeal) {
+    const config::ScenarioSpec cut = load("partition");  // robots 0-9 cut off for ticks 20-200
+    ASSERT_EQ(cut.partitions.size(), 1U);
+    config::ScenarioSpec whole = cut;
+    whole.partitions.clear();
+    const record::RunRecord withCut = sim::runScenario(cut, true);
+    const record::RunRecord without = sim::runScenario(whole, true);
+    const auto coverageAt = [](const record::RunRecord& r, int tick) {
+        return r.series.at(static_cast<std::size_t>(tick)).placement.coverageRate;
+    };
+    // Identical until the cut, since nothing differs before it.
+    EXPECT_DOUBLE_EQ(coverageAt(withCut, 19), coverageAt(without, 19));
+    // The two halves overlap while they cannot hear each other.
+    EXPECT_LT(coverageAt(withCut, 199), coverageAt(without, 199) - 0.03);
+    // After the heal they repel again: the final coverage is that of the uncut swarm, within 3 points.
+    EXPECT_NEAR(withCut.summary.final.coverageRate, without.summary.final.coverageRate, 0.03);
+    ASSERT_TRUE(withCut.summary.convergenceTick.has_value());
+    EXPECT_GT(*withCut.summary.convergenceTick, 200);
+    ASSERT_EQ(withCut.summary.partitions.size(), 1U);
+    const record::PartitionEffect& effect = withCut.summary.partitions[0];
+    EXPECT_DOUBLE_EQ(effect.coverageAtHeal, coverageAt(withCut, 200));
+    ASSERT_TRUE(effect.recoveredTick.has_value());
+    EXPECT_GT(*effect.recoveredTick, 200);
+}
+
 TEST(Simulation, ConvergenceIsOnlyCountedAfterTheLastScheduledChange) {
     config::ScenarioSpec spec = load("paper/p05");  // the area spreads at ticks 50, 100, 150
     const int startCells = spec.map.insideCount();

@@ -193,6 +193,9 @@ int ScenarioSpec::lastScheduledChangeTick() const {
     for (const Failure& f : failures) {
         last = std::max(last, f.tick);
     }
+    for (const core::Partition& p : partitions) {
+        last = std::max(last, p.endTick);
+    }
     return last;
 }
 
@@ -282,6 +285,24 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
             failure.ids.push_back(id);
         }
         spec.failures.push_back(std::move(failure));
+    }
+
+    for (int i = 0; i < scenario.partition_size(); ++i) {
+        const proto::Partition& p = scenario.partition(i);
+        const auto* partitionTree = nested(tree, scenario, "partition", i);
+        check.check(p.end_tick() > p.start_tick(), partitionTree, p, "end_tick", "partition.end_tick",
+                    std::to_string(p.end_tick()), "a partition must end after its start_tick (" +
+                                                      std::to_string(p.start_tick()) + ")");
+        check.check(p.agent_id_size() > 0, partitionTree, p, "agent_id", "partition.agent_id", "(none)",
+                    "list the agents cut off from the others");
+        core::Partition partition{static_cast<int>(p.start_tick()), static_cast<int>(p.end_tick()), {}};
+        for (const std::uint32_t id : p.agent_id()) {
+            check.check(id < agents, partitionTree, p, "agent_id", "partition.agent_id", std::to_string(id),
+                        "agent ids are 0.." + std::to_string(agents > 0 ? agents - 1 : 0));
+            partition.group.push_back(id);
+        }
+        std::sort(partition.group.begin(), partition.group.end());
+        spec.partitions.push_back(std::move(partition));
     }
 
     // The map: an override is relative to the working directory, the scenario's own is relative to it.

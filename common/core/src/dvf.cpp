@@ -145,13 +145,13 @@ DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
       history_(params.historyMoves) {}
 
 Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid,
-                      const BoundaryField& boundary, const ForceLaw& law, bool areaChangedNearby, Rng& rng) {
+                      const BoundaryField& boundary, const ForceLaw& law, bool surroundingsChanged, Rng& rng) {
     if (converged_ && params_.holdWhenConverged) {
         // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
         // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).
         // Neighbours that merely come and go at the edge of d_max must not release it, or robots
         // oscillating there would wake each other for ever.
-        const bool released = areaChangedNearby || !grid.insideAt(position_) ||
+        const bool released = surroundingsChanged || !grid.insideAt(position_) ||
                               !allStillPerceived(repellersAtConvergence_, neighbours, position_, params_);
         if (!released) {
             return Vec2::Zero();

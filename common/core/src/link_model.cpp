@@ -28,4 +28,22 @@ Link::Outcome Link::transmit(double distanceCells, const LinkParams& p, Rng& rng
     return out;
 }
 
+bool Partition::cuts(int tick, std::uint32_t a, std::uint32_t b) const {
+    if (!active(tick)) {
+        return false;
+    }
+    const bool aInside = std::binary_search(group.begin(), group.end(), a);
+    const bool bInside = std::binary_search(group.begin(), group.end(), b);
+    return aInside != bInside;
+}
+
+bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a, std::uint32_t b) {
+    return std::any_of(partitions.begin(), partitions.end(),
+                       [&](const Partition& p) { return p.cuts(tick, a, b); });
+}
+
+bool anyHeals(const std::vector<Partition>& partitions, int tick) {
+    return std::any_of(partitions.begin(), partitions.end(), [&](const Partition& p) { return p.endTick == tick; });
+}
+
 }  // namespace swarm::core

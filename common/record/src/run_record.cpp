@@ -1,5 +1,6 @@
 #include "swarm/record/run_record.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -105,6 +106,22 @@ std::string summaryJson(const RunSummary& s) {
             << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << "\n  }";
     }
+    if (!s.partitions.empty()) {
+        out << ",\n  \"partitions\": [";
+        for (std::size_t k = 0; k < s.partitions.size(); ++k) {
+            const PartitionEffect& e = s.partitions[k];
+            out << (k ? ",\n    " : "\n    ") << "{\"start_tick\": " << e.partition.startTick
+                << ", \"end_tick\": " << e.partition.endTick << ", \"agents\": [";
+            for (std::size_t i = 0; i < e.partition.group.size(); ++i) {
+                out << (i ? ", " : "") << e.partition.group[i];
+            }
+            out << "], \"coverage_at_start\": " << number(e.coverageAtStart)
+                << ", \"coverage_at_heal\": " << number(e.coverageAtHeal)
+                << ", \"coverage_final\": " << number(e.coverageFinal)
+                << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null") << "}";
+        }
+        out << "\n  ]";
+    }
     if (s.kernel) {
         const KernelImpairment& k = *s.kernel;
         out << ",\n  \"kernel_configured\": {\"loss\": " << number(k.lossProbability)
@@ -113,6 +130,35 @@ std::string summaryJson(const RunSummary& s) {
     }
     out << "\n}\n";
     return out.str();
+}
+
+std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& series,
+                                              const std::vector<core::Partition>& partitions) {
+    std::vector<PartitionEffect> effects;
+    if (series.empty()) {
+        return effects;
+    }
+    const auto firstAtOrAfter = [&](int tick) {
+        return std::find_if(series.begin(), series.end(), [&](const TickSample& t) { return t.tick >= tick; });
+    };
+    const double final = series.back().placement.coverageRate;
+    for (const core::Partition& p : partitions) {
+        const auto start = firstAtOrAfter(p.startTick);
+        if (start == series.end()) {
+            continue;  // the run ended before the partition began
+        }
+        PartitionEffect e{p, start->placement.coverageRate, 0.0, final, std::nullopt};
+        const auto heal = firstAtOrAfter(p.endTick);
+        e.coverageAtHeal = (heal == series.end() ? series.back() : *heal).placement.coverageRate;
+        const auto recovered = std::find_if(heal, series.end(), [&](const TickSample& t) {
+            return t.placement.coverageRate >= final - 0.01;
+        });
+        if (recovered != series.end()) {
+            e.recoveredTick = recovered->tick;
+        }
+        effects.push_back(std::move(e));
+    }
+    return effects;
 }
 
 std::string metricsCsvHeader() {

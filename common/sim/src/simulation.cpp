@@ -70,7 +70,7 @@ Simulation::Simulation(const config::ScenarioSpec& spec)
         actuators_.emplace_back(spec.noise.actuatorDelayTicks);
     }
     alive_.assign(n, true);
-    areaChangedNearby_.assign(n, false);
+    surroundingsChanged_.assign(n, false);
     if (spec.link.any()) {
         links_.resize(n);
         inFlight_.resize(n);
@@ -115,7 +115,8 @@ ScheduledChanges applyScheduledChanges(const config::ScenarioSpec& spec, int now
 }
 
 void Simulation::applySchedule(int now) {
-    std::fill(areaChangedNearby_.begin(), areaChangedNearby_.end(), false);
+    // A healed partition concerns everyone: robots may now hear neighbours they could not.
+    std::fill(surroundingsChanged_.begin(), surroundingsChanged_.end(), core::anyHeals(spec_.partitions, now));
     const ScheduledChanges changes = applyScheduledChanges(spec_, now, area_, alive_, worldRng_);
     const std::vector<core::Cell>& changed = changes.changedCells;
     if (changed.empty()) {
@@ -126,7 +127,7 @@ void Simulation::applySchedule(int now) {
     const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         const Vec2& p = robots_[i].position();
-        areaChangedNearby_[i] = std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
+        surroundingsChanged_[i] = surroundingsChanged_[i] || std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
             return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
         });
     }
@@ -137,6 +138,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     const Vec2& self = positions_[i];
     const double sigma = spec_.noise.rangeNoiseFactor * spec_.dvf.perceptionCells;
     core::Rng& rng = robotRngs_[i];
+    const auto id = static_cast<std::uint32_t>(i);
     const auto perceive = [&](std::uint32_t id, const Vec2& pos) {
         const Vec2 seen = sigma > 0 ? core::perturbRange(self, pos, sigma, rng) : pos;
         if ((seen - self).norm() <= spec_.dvf.perceptionCells) {
@@ -145,7 +147,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     };
     if (!spec_.link.any()) {
         index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
-            if (j != i && alive_[j]) {
+            if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, id, j)) {
                 perceive(j, positions_[j]);
             }
         });
@@ -154,7 +156,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     // Every neighbour in range sends this tick's beacon to us over its own link, as the agents do.
     const double nowMs = now * spec_.tickMs;
     index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
-        if (j == i || !alive_[j]) {
+        if (j == i || !alive_[j] || core::anyCuts(spec_.partitions, now, id, j)) {
             return;
         }
         const auto sent = links_[i][j].transmit((positions_[j] - self).norm(), spec_.link, rng);
@@ -206,7 +208,7 @@ bool Simulation::step() {
         if (alive_[i]) {
             observe(i, now, perceived);
             headings_[i] =
-                robots_[i].decide(perceived, area_, boundary_, law_, areaChangedNearby_[i], robotRngs_[i]);
+                robots_[i].decide(perceived, area_, boundary_, law_, surroundingsChanged_[i], robotRngs_[i]);
         }
     }
     bool allConverged = true;
@@ -295,6 +297,7 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSerie
     s.totalDistance = sim.totalDistance();
     s.final = sim.measure();
     s.link = spec.link;
+    s.partitions = record::partitionEffects(record.series, spec.partitions);
     for (std::size_t i = 0; i < sim.robots().size(); ++i) {
         if (sim.alive(i)) {
             record.finalPositions.push_back({sim.robots()[i].id(), sim.robots()[i].position()});

@@ -57,6 +57,7 @@ struct ScenarioSpec {
     core::DvfParams dvf;
     core::NoiseParams noise;  ///< actuatorDelayTicks already converted from ms with tickMs
     core::LinkParams link;
+    std::vector<core::Partition> partitions;
     Dynamics dynamics;
     std::vector<Failure> failures;
     std::uint64_t seed = 1;
@@ -65,8 +66,8 @@ struct ScenarioSpec {
     double tickMs = 100.0;
     bool stopAtConvergence = true;
 
-    /// The last tick at which the scenario changes the world by itself (area spreading or failures),
-    /// or -1. The swarm counts as converged only after it.
+    /// The last tick at which the scenario changes the world by itself (area spreading, failures, a
+    /// partition healing), or -1. The swarm counts as converged only after it.
     int lastScheduledChangeTick() const;
 };
 

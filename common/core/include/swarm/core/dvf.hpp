@@ -97,11 +97,12 @@ class DvfRobot {
   public:
     DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params);
 
-    /// One control tick: the commanded unit heading (or zero). `areaChangedNearby` tells a held
-    /// (converged) robot that the area within its d_max changed since the last tick. A held robot is
+    /// One control tick: the commanded unit heading (or zero). `surroundingsChanged` tells a held
+    /// (converged) robot that the area within its d_max changed since the last tick, or that a network
+    /// partition healed (it may now hear robots it could not). A held robot is
     /// also released when a robot that repelled it at convergence is no longer perceived at all.
     Vec2 decide(std::span<const Perceived> neighbours, const AreaGrid& grid, const BoundaryField& boundary,
-                const ForceLaw& law, bool areaChangedNearby, Rng& rng);
+                const ForceLaw& law, bool surroundingsChanged, Rng& rng);
     /// Applies the displacement the actuator really made (cells) and updates convergence.
     void move(const Vec2& displacement);
 

@@ -3,6 +3,9 @@
 /// latency with jitter (bounded, so reordering is bounded), and reception that falls with distance like a
 /// radio's. The simulator and the agents' receive path draw from the same model (docs/network.md).
 
+#include <cstdint>
+#include <vector>
+
 #include "swarm/core/rng.hpp"
 
 namespace swarm::core {
@@ -44,5 +47,22 @@ class Link {
   private:
     bool bad_ = false;
 };
+
+/// A network partition: from startTick until endTick (exclusive) no beacon crosses between the robots in
+/// `group` and the others, in either direction (100 % loss between the two sets); at endTick it heals.
+struct Partition {
+    int startTick = 0;
+    int endTick = 0;
+    std::vector<std::uint32_t> group;  ///< sorted robot ids
+
+    bool active(int tick) const { return tick >= startTick && tick < endTick; }
+    /// Whether a beacon between robots a and b is cut at `tick`.
+    bool cuts(int tick, std::uint32_t a, std::uint32_t b) const;
+};
+
+/// Whether any of `partitions` cuts the link between a and b at `tick`.
+bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a, std::uint32_t b);
+/// Whether a partition heals at exactly `tick` (robots then meet neighbours they could not hear).
+bool anyHeals(const std::vector<Partition>& partitions, int tick);
 
 }  // namespace swarm::core

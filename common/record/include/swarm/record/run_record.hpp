@@ -54,6 +54,20 @@ struct KernelImpairment {
     bool delays() const { return delayMs > 0 || jitterMs > 0; }
 };
 
+/// How a network partition showed in the coverage (docs/network.md).
+struct PartitionEffect {
+    core::Partition partition;
+    double coverageAtStart = 0.0;  ///< at the first sample at or after start_tick
+    double coverageAtHeal = 0.0;   ///< at the first sample at or after end_tick
+    double coverageFinal = 0.0;
+    /// The first tick after the heal at which coverage is within 1 point of the final coverage.
+    std::optional<int> recoveredTick;
+};
+
+/// The effect of each partition that started within the series (empty series: none).
+std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& series,
+                                              const std::vector<core::Partition>& partitions);
+
 struct RunSummary {
     std::string scenario;
     std::string mode;  ///< "sim" for swarm sim
@@ -69,6 +83,7 @@ struct RunSummary {
     core::LinkParams link;                  ///< the link model configured for the run
     std::optional<NetworkSummary> network;  ///< distributed runs only
     std::optional<KernelImpairment> kernel;  ///< runs in network namespaces only
+    std::vector<PartitionEffect> partitions;
 };
 
 struct RunRecord {

@@ -93,7 +93,7 @@ class Simulation {
     std::vector<core::Rng> robotRngs_;
     std::vector<core::ActuatorDelay> actuators_;
     std::vector<bool> alive_;
-    std::vector<bool> areaChangedNearby_;
+    std::vector<bool> surroundingsChanged_;
     // Per receiving robot, only with a link model: its links, the beacons in flight to it, what it holds.
     std::vector<std::unordered_map<std::uint32_t, core::Link>> links_;
     std::vector<std::vector<InFlight>> inFlight_;
