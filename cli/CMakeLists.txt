@@ -1,6 +1,7 @@
 # The `swarm` command line: subcommands live in a library so that tests can call them.
 add_library(swarm_commands
   src/bench_loss.cpp
+  src/bench_noise.cpp
   src/bench_paper.cpp
   src/bench_runner.cpp
   src/delay_line.cpp

@@ -74,13 +74,26 @@ int main(int argc, char** argv) {
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
     benchCmd->require_subcommand(1);
     CLI::App* paperCmd =
-        benchCmd->add_subcommand("paper", "The paper's 20 benchmark problems (Tables 2, 3, 5-7)");
+        benchCmd->add_subcommand("paper", "The paper's 20 benchmark problems (Tables 2 and 3)");
     paperCmd->add_option("--reps", bench.reps, "Repetitions per problem")->check(CLI::Range(1, 10000));
-    paperCmd->add_flag("--noise", bench.noise,
-                       "Also run the Table 5-7 noise conditions for problems 3, 5, 20");
     paperCmd->add_option("--threads", bench.threads, "Worker threads (default: one per core)")
         ->check(CLI::Range(0, 256));
     paperCmd->add_option("--results", bench.resultsDir, "Where to write the tables (default: docs/results)");
+
+    swarm::cli::BenchNoiseOptions noise;
+    CLI::App* noiseCmd = benchCmd->add_subcommand(
+        "noise", "Table 4's noise on problems 3, 5, 20 (the paper's Tables 5-7): simulated and distributed");
+    noiseCmd->add_option("--reps", noise.reps, "Simulated runs per condition")->check(CLI::Range(1, 10000));
+    noiseCmd
+        ->add_option("--distributed-reps", noise.distributedReps,
+                     "Distributed runs per condition, one process per robot (0: simulator only)")
+        ->check(CLI::Range(0, 1000));
+    noiseCmd->add_flag("--kernel", noise.kernel,
+                       "Distributed beacon loss by the kernel between network namespaces (needs root)");
+    noiseCmd->add_option("--threads", noise.threads, "Simulator threads (default: one per core)")
+        ->check(CLI::Range(0, 256));
+    noiseCmd->add_option("--results", noise.resultsDir, "Where to write the tables (default: docs/results)");
+    noiseCmd->add_option("--runs", noise.runsDir, "Distributed run directories (default: runs/bench-noise)");
 
     swarm::cli::BenchLossOptions loss;
     CLI::App* lossCmd =
@@ -128,6 +141,9 @@ int main(int argc, char** argv) {
             return swarm::cli::kExitBadInput;
         }
         return swarm::cli::runDistributed(run);
+    }
+    if (noiseCmd->parsed()) {
+        return swarm::cli::runBenchNoise(noise);
     }
     if (lossCmd->parsed()) {
         return swarm::cli::runBenchLoss(loss);

@@ -86,6 +86,12 @@ std::optional<std::filesystem::path> resultsDirectory(const std::string& request
     return dir;
 }
 
+std::string paperProblemPath(int problem) {
+    char name[32];
+    std::snprintf(name, sizeof name, "p%02d.textproto", problem);
+    return (std::filesystem::path(dataDir()) / "scenarios" / "paper" / name).string();
+}
+
 int workerCount(int requested) {
     return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }

@@ -357,4 +357,24 @@ core::Result<ScenarioSpec> loadScenario(const std::string& path, const Overrides
     return parseScenario(text, path, overrides);
 }
 
+core::Result<std::string> scenarioTextWithNoise(const std::string& path, const NoiseEdit& edit) {
+    const auto valid = loadScenario(path);
+    if (!valid) {
+        return core::Error{valid.error()};
+    }
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    proto::Scenario scenario;
+    if (!pb::TextFormat::ParseFromString(text, &scenario)) {
+        return core::Error{path + ": changed while being read"};
+    }
+    scenario.set_map(std::filesystem::absolute(valid.value().mapPath).string());
+    scenario.mutable_noise()->set_range_noise_factor(edit.rangeNoiseFactor);
+    scenario.mutable_noise()->set_actuator_delay_ms(edit.actuatorDelayMs);
+    scenario.mutable_link()->set_loss(edit.linkLoss);
+    std::string out;
+    pb::TextFormat::PrintToString(scenario, &out);
+    return out;
+}
+
 }  // namespace swarm::config

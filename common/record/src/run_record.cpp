@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -159,6 +160,21 @@ std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& ser
         effects.push_back(std::move(e));
     }
     return effects;
+}
+
+std::optional<double> summaryNumber(const std::string& summaryJson, const std::string& key) {
+    const std::string needle = "\"" + key + "\": ";
+    const auto at = summaryJson.find(needle);
+    if (at == std::string::npos) {
+        return std::nullopt;
+    }
+    const char* begin = summaryJson.c_str() + at + needle.size();
+    char* end = nullptr;
+    const double value = std::strtod(begin, &end);
+    if (end == begin) {
+        return std::nullopt;  // null, or not a number
+    }
+    return value;
 }
 
 std::string metricsCsvHeader() {

@@ -48,6 +48,8 @@ bool writeFile(const std::filesystem::path& path, const std::string& text);
 /// The folder result tables go to (`requested`, or DATA/docs/results), created; nothing (and a message on
 /// stderr) when it cannot be created.
 std::optional<std::filesystem::path> resultsDirectory(const std::string& requested);
+/// DATA/scenarios/paper/pNN.textproto: the paper's benchmark problem No. `problem` (Table 2).
+std::string paperProblemPath(int problem);
 /// The worker count: `requested`, or one per core when 0.
 int workerCount(int requested);
 

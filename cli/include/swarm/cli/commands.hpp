@@ -49,7 +49,6 @@ int runDistributed(const RunOptions& options);
 
 struct BenchPaperOptions {
     int reps = 30;
-    bool noise = false;
     int threads = 0;         ///< 0: one per core
     std::string resultsDir;  ///< default DATA/docs/results
 };
@@ -63,5 +62,16 @@ struct BenchLossOptions {
 };
 /// `swarm bench loss`: the loss 0-50 % and latency 0-500 ms sweeps in the simulator.
 int runBenchLoss(const BenchLossOptions& options);
+
+struct BenchNoiseOptions {
+    int reps = 30;             ///< simulated runs per condition
+    int distributedReps = 2;   ///< distributed runs per condition (0: simulator only)
+    bool kernel = false;       ///< distributed loss by the kernel between network namespaces (root)
+    int threads = 0;           ///< simulator workers; 0: one per core
+    std::string resultsDir;    ///< default DATA/docs/results
+    std::string runsDir;       ///< distributed run directories; default runs/bench-noise
+};
+/// `swarm bench noise`: Table 4's conditions on problems 3, 5, 20 (Tables 5-7), simulated and distributed.
+int runBenchNoise(const BenchNoiseOptions& options);
 
 }  // namespace swarm::cli

@@ -99,4 +99,16 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
                                          const Overrides& overrides = {},
                                          MapSource mapSource = MapSource::File);
 
+/// Table 4's noise knobs (Sec. 4.4), as `swarm bench noise` sets them on a scenario.
+struct NoiseEdit {
+    double rangeNoiseFactor = 0.0;  ///< noise.range_noise_factor
+    double linkLoss = 0.0;          ///< link.loss
+    double actuatorDelayMs = 0.0;   ///< noise.actuator_delay_ms
+};
+
+/// The scenario file at `path` as text that stands on its own (the map path made absolute), with
+/// `edit` applied: one scenario both for the simulator and for a distributed run. Fails as
+/// loadScenario does.
+core::Result<std::string> scenarioTextWithNoise(const std::string& path, const NoiseEdit& edit);
+
 }  // namespace swarm::config

@@ -100,6 +100,9 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
 /// The summary as a JSON object (the content of summary.json).
 std::string summaryJson(const RunSummary& summary);
 
+/// The number after `"key": ` in summary.json text (its first occurrence); nothing when absent or null.
+std::optional<double> summaryNumber(const std::string& summaryJson, const std::string& key);
+
 /// The header of metrics.csv, and one row of it.
 std::string metricsCsvHeader();
 std::string metricsCsvRow(const TickSample& sample);
