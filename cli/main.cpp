@@ -52,10 +52,11 @@ int main(int argc, char** argv) {
     int runMaxTicks = 0;
     auto* runTicksOpt =
         runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
-    auto* transportOpt = runCmd->add_option("--transport", run.network.transport,
-                                            "Data transport: shm (default) or udp (always with --netns)")
-        ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
-            {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
+    auto* transportOpt = runCmd
+                             ->add_option("--transport", run.network.transport,
+                                          "Data transport: shm (default) or udp (always with --netns)")
+                             ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
+                                 {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
     runCmd->add_flag("--discovery-server", run.discoveryServer,
                      "Start a Fast DDS Discovery Server (needs udp)");
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     cli.add_flag("--kernel-netem", netem, "Record that the kernel has tc netem");
     CLI11_PARSE(cli, argc, argv);
     options.progress = !quiet;
-    if (std::any_of(kernelFlags.begin(), kernelFlags.end(), [](const CLI::Option* o) { return o->count() > 0; })) {
+    if (std::any_of(kernelFlags.begin(), kernelFlags.end(),
+                    [](const CLI::Option* o) { return o->count() > 0; })) {
         kernel.netemInKernel = netem;
         options.kernel = kernel;
     }

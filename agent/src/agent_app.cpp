@@ -351,8 +351,9 @@ int AgentApp::run() {
         }
 
         // Decide and move (Eq. 11), through the actuator's delay.
-        const Vec2 heading = robot.decide(perceived, spec.map, boundary, law,
-                                         areaChangedNearby || core::anyHeals(spec.partitions, static_cast<int>(tick)), rng);
+        const Vec2 heading =
+            robot.decide(perceived, spec.map, boundary, law,
+                         areaChangedNearby || core::anyHeals(spec.partitions, static_cast<int>(tick)), rng);
         lastMove = spec.dvf.speedCellsPerTick * actuator.execute(heading);
         robot.move(lastMove);
 

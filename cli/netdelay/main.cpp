@@ -7,8 +7,8 @@
 #include <libnetfilter_queue/libnetfilter_queue.h>
 #include <linux/netfilter.h>
 #include <poll.h>
-#include <sys/socket.h>
 #include <sched.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -54,7 +54,8 @@ int onPacket(nfq_q_handle* /*queue*/, nfgenmsg* /*message*/, nfq_data* packet, v
 bool openQueue(const std::string& netnsPath, int number, Context* context, Queue& out, int ownNamespace) {
     const int target = open(netnsPath.c_str(), O_RDONLY | O_CLOEXEC);
     if (target < 0 || setns(target, CLONE_NEWNET) != 0) {
-        std::fprintf(stderr, "swarm-netdelay: cannot enter %s: %s\n", netnsPath.c_str(), std::strerror(errno));
+        std::fprintf(stderr, "swarm-netdelay: cannot enter %s: %s\n", netnsPath.c_str(),
+                     std::strerror(errno));
         return false;
     }
     close(target);
@@ -71,8 +72,8 @@ bool openQueue(const std::string& netnsPath, int number, Context* context, Queue
         out.fd = nfq_fd(out.handle);
     }
     if (!ok) {
-        std::fprintf(stderr, "swarm-netdelay: cannot open NFQUEUE %d in %s (root, nfnetlink_queue?)\n", number,
-                     netnsPath.c_str());
+        std::fprintf(stderr, "swarm-netdelay: cannot open NFQUEUE %d in %s (root, nfnetlink_queue?)\n",
+                     number, netnsPath.c_str());
     }
     setns(ownNamespace, CLONE_NEWNET);
     return ok;
@@ -91,7 +92,8 @@ int main(int argc, char** argv) {
     cli.add_option("--netns", namespaces, "Network namespace paths (/run/netns/NAME) to serve")->required();
     cli.add_option("--queue", queueNumber, "NFQUEUE number")->check(CLI::Range(0, 65535));
     cli.add_option_function<std::string>(
-        "--delay", [&](const std::string& v) { delayMs = swarm::app::parseMilliseconds(v); }, "Delay, e.g. 100ms");
+        "--delay", [&](const std::string& v) { delayMs = swarm::app::parseMilliseconds(v); },
+        "Delay, e.g. 100ms");
     cli.add_option_function<std::string>(
         "--jitter", [&](const std::string& v) { jitterMs = swarm::app::parseMilliseconds(v); },
         "Jitter (standard deviation), e.g. 20ms");
@@ -112,8 +114,8 @@ int main(int argc, char** argv) {
         }
         polls.push_back({queues[i].fd, POLLIN, 0});
     }
-    std::printf("swarm-netdelay: %zu namespaces, queue %d, delay %.1f ms, jitter %.1f ms\n", namespaces.size(),
-                queueNumber, delayMs, jitterMs);
+    std::printf("swarm-netdelay: %zu namespaces, queue %d, delay %.1f ms, jitter %.1f ms\n",
+                namespaces.size(), queueNumber, delayMs, jitterMs);
     std::fflush(stdout);
 
     const auto accept = [&](const swarm::cli::DelayLine::Packet& p) {

@@ -31,8 +31,8 @@ config::NoiseEdit editFor(const NoiseCondition& c, bool lossInKernel) {
 }
 
 /// One distributed run of `scenarioText` with `seed`; its figures, or nothing when the run failed.
-std::optional<Outcome> runDistributedOnce(const std::string& scenarioText, std::uint64_t seed, double kernelLoss,
-                                          bool kernel, const fs::path& dir) {
+std::optional<Outcome> runDistributedOnce(const std::string& scenarioText, std::uint64_t seed,
+                                          double kernelLoss, bool kernel, const fs::path& dir) {
     fs::create_directories(dir);
     const fs::path scenario = dir / "scenario.textproto";
     std::ofstream(scenario) << scenarioText;
@@ -102,8 +102,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         }
     }
     const int threads = workerCount(options.threads);
-    std::printf("swarm bench noise: %zu simulated runs (%zu conditions x %d seeds) on %d threads\n", jobs.size(),
-                specs.size(), options.reps, threads);
+    std::printf("swarm bench noise: %zu simulated runs (%zu conditions x %d seeds) on %d threads\n",
+                jobs.size(), specs.size(), options.reps, threads);
     std::fflush(stdout);
     runJobs(jobs, threads);
 
@@ -115,24 +115,26 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                                                                    : fs::path(options.runsDir));
         const std::size_t total = specs.size() * static_cast<std::size_t>(options.distributedReps);
         std::printf("swarm bench noise: %zu distributed runs (%s), one at a time, run directories under %s\n",
-                    total, options.kernel ? "loss by the kernel between network namespaces"
-                                          : "loss at each agent's DDS receive path",
+                    total,
+                    options.kernel ? "loss by the kernel between network namespaces"
+                                   : "loss at each agent's DDS receive path",
                     root.string().c_str());
         std::size_t done = 0;
         for (std::size_t k = 0; k < specs.size(); ++k) {
             const NoiseCondition& condition = kNoiseConditions[k % conditions];
             // With --kernel the loss moves from the link model into the kernel.
-            const std::string text =
-                options.kernel ? config::scenarioTextWithNoise(paperProblemPath(kNoiseProblems[k / conditions]),
-                                                               editFor(condition, true))
-                                     .value()
-                               : texts[k];
+            const std::string text = options.kernel ? config::scenarioTextWithNoise(
+                                                          paperProblemPath(kNoiseProblems[k / conditions]),
+                                                          editFor(condition, true))
+                                                          .value()
+                                                    : texts[k];
             for (int r = 1; r <= options.distributedReps; ++r) {
                 char name[64];
                 std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", kNoiseProblems[k / conditions],
                               k % conditions, r);
-                const auto outcome = runDistributedOnce(text, static_cast<std::uint64_t>(r),
-                                                        condition.dropProbability, options.kernel, root / name);
+                const auto outcome =
+                    runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
+                                       options.kernel, root / name);
                 ++done;
                 const double elapsed =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -193,14 +195,16 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                << " | " << fmt("%.2f", paper.uniformity) << " | " << fmt("%.1f", sim.distance.mean) << " | "
                << (haveDistributed ? fmt("%.1f", dist.distance.mean) : none) << " | "
                << fmt("%.1f", paper.distance) << " | " << sim.converged << "/" << options.reps << " | "
-               << (haveDistributed ? std::to_string(dist.converged) + "/" + std::to_string(options.distributedReps)
-                                   : none)
+               << (haveDistributed
+                       ? std::to_string(dist.converged) + "/" + std::to_string(options.distributedReps)
+                       : none)
                << " |\n";
             const auto row = [&](const char* mode, const Column& c, std::size_t runs) {
                 csv << kNoiseProblems[t] << ",\"" << kNoiseConditions[k].label << "\"," << mode << ',' << runs
                     << ',' << fmt("%.4f,%.4f,%.4f", c.coverage.mean, c.coverage.sd, c.entropy.mean) << ','
-                    << fmt("%.4f,%.3f", c.entropyNormalized.mean, c.distance.mean) << ',' << c.converged << ','
-                    << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance) << '\n';
+                    << fmt("%.4f,%.3f", c.entropyNormalized.mean, c.distance.mean) << ',' << c.converged
+                    << ',' << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance)
+                    << '\n';
             };
             row("sim", sim, reps);
             if (haveDistributed) {

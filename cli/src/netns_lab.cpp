@@ -121,7 +121,8 @@ std::string NetnsLab::unavailableReason() {
     }
     for (const char* tool : {"ip", "iptables-restore"}) {
         if (runTool({"sh", "-c", std::string("command -v ") + tool}).status != 0) {
-            return std::string("needs `") + tool + "` (Debian: iproute2, iptables; scripts/setup.sh installs them)";
+            return std::string("needs `") + tool +
+                   "` (Debian: iproute2, iptables; scripts/setup.sh installs them)";
         }
     }
     const std::string probe = kNamePrefix + std::to_string(getpid()) + "-probe";
@@ -138,9 +139,10 @@ bool NetnsLab::kernelHasNetem() {
     if (runTool({"ip", "netns", "add", probe}).status != 0) {
         return false;
     }
-    const bool has = runTool({"ip", "-n", probe, "link", "set", "lo", "up"}).status == 0 &&
-                     runTool({"tc", "-n", probe, "qdisc", "add", "dev", "lo", "root", "netem", "delay", "1ms"})
-                             .status == 0;
+    const bool has =
+        runTool({"ip", "-n", probe, "link", "set", "lo", "up"}).status == 0 &&
+        runTool({"tc", "-n", probe, "qdisc", "add", "dev", "lo", "root", "netem", "delay", "1ms"}).status ==
+            0;
     deleteNamespace(probe);
     return has;
 }
@@ -254,7 +256,8 @@ std::string NetnsLab::infrastructurePath(int index) const {
 }
 
 std::string NetnsLab::agentPath(int agent) const {
-    return std::string(kNetnsDir) + "/" + namespaces_.at(static_cast<std::size_t>(1 + infrastructure_ + agent));
+    return std::string(kNetnsDir) + "/" +
+           namespaces_.at(static_cast<std::size_t>(1 + infrastructure_ + agent));
 }
 
 std::string NetnsLab::infrastructureAddress(int index) const {

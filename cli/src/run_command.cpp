@@ -214,7 +214,8 @@ int runDistributed(const RunOptions& options) {
         const Host host = infrastructureHost(kWorldHost);
         const int port = freeUdpPort();
         const int server = supervisor.start(
-            "discovery-server", {kDiscoveryServerBinary, "-i", "0", "-l", host.address, "-p", std::to_string(port)},
+            "discovery-server",
+            {kDiscoveryServerBinary, "-i", "0", "-l", host.address, "-p", std::to_string(port)},
             (logDir / "discovery-server.log").string(), host.netnsPath);
         if (port < 0 || server < 0) {
             std::cerr << "cannot start " << kDiscoveryServerBinary << "\n";
@@ -234,12 +235,13 @@ int runDistributed(const RunOptions& options) {
         network.transport == dds::Transport::Udp ? "udp" : "shared memory",
         options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
     if (options.netns) {
-        std::printf("swarm run: every process in its own network namespace on one bridge (10.77.0.0/16); "
-                    "between agent hosts the kernel drops %.1f %% of packets (iptables) and delays them "
-                    "%.1f ms ± %.1f ms (%s); tc netem is %s in this kernel\n",
-                    100.0 * kernel.lossProbability, kernel.delayMs, kernel.jitterMs,
-                    kernel.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer",
-                    kernel.netemInKernel ? "available" : "absent");
+        std::printf(
+            "swarm run: every process in its own network namespace on one bridge (10.77.0.0/16); "
+            "between agent hosts the kernel drops %.1f %% of packets (iptables) and delays them "
+            "%.1f ms ± %.1f ms (%s); tc netem is %s in this kernel\n",
+            100.0 * kernel.lossProbability, kernel.delayMs, kernel.jitterMs,
+            kernel.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer",
+            kernel.netemInKernel ? "available" : "absent");
     }
     std::fflush(stdout);
 
@@ -261,8 +263,9 @@ int runDistributed(const RunOptions& options) {
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
         worldArgs.push_back(a);
     }
-    const int world = supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
-                                       (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
+    const int world =
+        supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
+                         (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
     std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
                                             "--participant-id", "1"};
     if (options.quiet) {
@@ -279,11 +282,11 @@ int runDistributed(const RunOptions& options) {
     const int monitor = supervisor.start("monitor", with(monitorArgs, infrastructureHost(kMonitorHost)), "",
                                          infrastructureHost(kMonitorHost).netnsPath);
     for (int i = 0; i < spec.agents; ++i) {
-        supervisor.start("agent-" + std::to_string(i),
-                         with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id",
-                               std::to_string(i + 2)},
-                              agentHost(i)),
-                         (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath);
+        supervisor.start(
+            "agent-" + std::to_string(i),
+            with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2)},
+                 agentHost(i)),
+            (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath);
     }
     // The delayer serves every agent namespace; without it their queued packets would be dropped.
     int delayer = -1;
@@ -319,8 +322,8 @@ int runDistributed(const RunOptions& options) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;
             } else if ((index == world && c.status != 0) || index == delayer) {
-                std::cerr << "swarm run: the " << c.name << " process ended with status " << c.status << " (see "
-                          << (logDir / (c.name + ".log")).string() << ")\n";
+                std::cerr << "swarm run: the " << c.name << " process ended with status " << c.status
+                          << " (see " << (logDir / (c.name + ".log")).string() << ")\n";
                 done = true;
                 exitCode = kExitFailure;
             }

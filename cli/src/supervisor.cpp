@@ -8,9 +8,9 @@
 
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <thread>

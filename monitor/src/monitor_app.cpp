@@ -250,8 +250,8 @@ int MonitorApp::run() {
         if (running && area.complete() && sampleTick > sampledTick) {
             for (const core::Partition& p : spec->partitions) {
                 if (sampledTick < p.startTick && tick >= p.startTick) {
-                    event(p.startTick, "partition cut agents=" + std::to_string(p.group.size()) + " until_tick=" +
-                                           std::to_string(p.endTick));
+                    event(p.startTick, "partition cut agents=" + std::to_string(p.group.size()) +
+                                           " until_tick=" + std::to_string(p.endTick));
                 }
                 if (sampledTick < p.endTick && tick >= p.endTick) {
                     event(p.endTick, "partition healed agents=" + std::to_string(p.group.size()));

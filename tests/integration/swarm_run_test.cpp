@@ -385,8 +385,9 @@ TEST(SwarmRun, ConfiguredBeaconLossAndLatencyAreWhatTheAgentsMeasure) {
 
 TEST(SwarmRun, APartitionCutsTheAgentsAsInTheSimulatorAndTheMonitorRecordsItAndTheHeal) {
     const fs::path dir = scratch("partition");
-    const std::string scenario = "name: \"cut\"\nmap: \"" + kSource +
-                                 "/maps/circle.pgm\"\nagents: 12\nseed: 2\nplacement { kind: CONCENTRATED radius: 5 }\n";
+    const std::string scenario =
+        "name: \"cut\"\nmap: \"" + kSource +
+        "/maps/circle.pgm\"\nagents: 12\nseed: 2\nplacement { kind: CONCENTRATED radius: 5 }\n";
     std::ofstream(dir / "uncut.textproto") << scenario;
     std::ofstream(dir / "cut.textproto")
         << scenario << "partition { start_tick: 10 end_tick: 100 agent_id: [0, 1, 2, 3, 4, 5] }\n";
@@ -410,7 +411,8 @@ TEST(SwarmRun, APartitionCutsTheAgentsAsInTheSimulatorAndTheMonitorRecordsItAndT
     // The agents cut the same links as the simulator: the coverage at the heal is the simulator's, not
     // the uncut swarm's; afterwards it recovers.
     EXPECT_NEAR(jsonNumber(summary, "coverage_at_heal"), simAtHeal, 0.03) << summary;
-    EXPECT_GT(jsonNumber(summary, "coverage_final"), jsonNumber(summary, "coverage_at_heal") + 0.1) << summary;
+    EXPECT_GT(jsonNumber(summary, "coverage_final"), jsonNumber(summary, "coverage_at_heal") + 0.1)
+        << summary;
     EXPECT_GT(jsonNumber(summary, "recovered_tick"), 100) << summary;
     EXPECT_GT(jsonNumber(summary, "convergence_tick"), 100) << summary;
 }
@@ -441,10 +443,10 @@ TEST(SwarmRunNetns, KernelLossBetweenAgentHostsIsWhatTheAgentsMeasureAndTheSwarm
     const std::string stale = "swarm-" + std::to_string(gone) + "-agent-0";
     ASSERT_EQ(std::system(("ip netns add " + stale).c_str()), 0);
 
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--netns", "--kernel-loss", "20%",
-                                  "--kernel-delay", "100ms", "--domain", "69", "--out", (dir / "run").string(),
-                                  "--quiet", "--max-seconds", "120"},
-                                 dir / "swarm.log");
+    const pid_t pid = spawnSwarm(
+        {"run", "circle", "--agents", "20", "--netns", "--kernel-loss", "20%", "--kernel-delay", "100ms",
+         "--domain", "69", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+        dir / "swarm.log");
     const int status = waitFor(pid, 150s);
     const std::vector<std::string> left = namespacesWith("swarm-" + std::to_string(pid) + "-");
     ASSERT_EQ(status, 0) << readAll(dir / "swarm.log");

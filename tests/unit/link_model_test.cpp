@@ -107,7 +107,7 @@ TEST(LinkModel, NoSettingsDeliversEverythingAtOnce) {
 TEST(Partition, CutsOnlyLinksAcrossTheGroupAndOnlyWhileActive) {
     const Partition p{10, 20, {1, 3}};
     EXPECT_TRUE(p.cuts(10, 1, 2));
-    EXPECT_TRUE(p.cuts(19, 2, 3));  // both directions
+    EXPECT_TRUE(p.cuts(19, 2, 3));   // both directions
     EXPECT_FALSE(p.cuts(15, 1, 3));  // same side
     EXPECT_FALSE(p.cuts(15, 0, 2));  // same side
     EXPECT_FALSE(p.cuts(9, 1, 2));

@@ -126,21 +126,23 @@ TEST(Scenario, FailureNeedsEitherACountOrIdsOfExistingAgents) {
 }
 
 TEST(Scenario, PartitionNeedsAnEndAfterItsStartAndIdsOfExistingAgents) {
-    const auto ok = parse("map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 5 end_tick: 9 agent_id: [3, 1] }\n");
+    const auto ok = parse(
+        "map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 5 end_tick: 9 agent_id: [3, 1] }\n");
     ASSERT_TRUE(ok) << ok.error();
     ASSERT_EQ(ok.value().partitions.size(), 1U);
     EXPECT_EQ(ok.value().partitions[0].group, (std::vector<std::uint32_t>{1, 3}));
     EXPECT_EQ(ok.value().lastScheduledChangeTick(), 9) << "the heal is a change convergence waits for";
-    const auto backwards =
-        parse("map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 5 end_tick: 5 agent_id: 1 }\n");
+    const auto backwards = parse(
+        "map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 5 end_tick: 5 agent_id: 1 }\n");
     ASSERT_FALSE(backwards);
     EXPECT_TRUE(contains(backwards.error(), "inline.textproto:3:")) << backwards.error();
     EXPECT_TRUE(contains(backwards.error(), "must end after its start_tick (5)")) << backwards.error();
-    const auto badId =
-        parse("map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 1 end_tick: 5 agent_id: 4 }\n");
+    const auto badId = parse(
+        "map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 1 end_tick: 5 agent_id: 4 }\n");
     ASSERT_FALSE(badId);
     EXPECT_TRUE(contains(badId.error(), "agent ids are 0..3")) << badId.error();
-    const auto empty = parse("map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 1 end_tick: 5 }\n");
+    const auto empty =
+        parse("map: \"../maps/circle.pgm\"\nagents: 4\npartition { start_tick: 1 end_tick: 5 }\n");
     ASSERT_FALSE(empty);
     EXPECT_TRUE(contains(empty.error(), "list the agents cut off")) << empty.error();
 }

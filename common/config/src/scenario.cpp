@@ -291,8 +291,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         const proto::Partition& p = scenario.partition(i);
         const auto* partitionTree = nested(tree, scenario, "partition", i);
         check.check(p.end_tick() > p.start_tick(), partitionTree, p, "end_tick", "partition.end_tick",
-                    std::to_string(p.end_tick()), "a partition must end after its start_tick (" +
-                                                      std::to_string(p.start_tick()) + ")");
+                    std::to_string(p.end_tick()),
+                    "a partition must end after its start_tick (" + std::to_string(p.start_tick()) + ")");
         check.check(p.agent_id_size() > 0, partitionTree, p, "agent_id", "partition.agent_id", "(none)",
                     "list the agents cut off from the others");
         core::Partition partition{static_cast<int>(p.start_tick()), static_cast<int>(p.end_tick()), {}};

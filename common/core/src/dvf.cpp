@@ -145,7 +145,8 @@ DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
       history_(params.historyMoves) {}
 
 Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid,
-                      const BoundaryField& boundary, const ForceLaw& law, bool surroundingsChanged, Rng& rng) {
+                      const BoundaryField& boundary, const ForceLaw& law, bool surroundingsChanged,
+                      Rng& rng) {
     if (converged_ && params_.holdWhenConverged) {
         // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
         // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).

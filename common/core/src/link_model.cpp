@@ -43,7 +43,8 @@ bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a
 }
 
 bool anyHeals(const std::vector<Partition>& partitions, int tick) {
-    return std::any_of(partitions.begin(), partitions.end(), [&](const Partition& p) { return p.endTick == tick; });
+    return std::any_of(partitions.begin(), partitions.end(),
+                       [&](const Partition& p) { return p.endTick == tick; });
 }
 
 }  // namespace swarm::core

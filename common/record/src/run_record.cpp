@@ -119,7 +119,8 @@ std::string summaryJson(const RunSummary& s) {
             out << "], \"coverage_at_start\": " << number(e.coverageAtStart)
                 << ", \"coverage_at_heal\": " << number(e.coverageAtHeal)
                 << ", \"coverage_final\": " << number(e.coverageFinal)
-                << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null") << "}";
+                << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null")
+                << "}";
         }
         out << "\n  ]";
     }
@@ -140,7 +141,8 @@ std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& ser
         return effects;
     }
     const auto firstAtOrAfter = [&](int tick) {
-        return std::find_if(series.begin(), series.end(), [&](const TickSample& t) { return t.tick >= tick; });
+        return std::find_if(series.begin(), series.end(),
+                            [&](const TickSample& t) { return t.tick >= tick; });
     };
     const double final = series.back().placement.coverageRate;
     for (const core::Partition& p : partitions) {

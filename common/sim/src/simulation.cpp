@@ -116,7 +116,8 @@ ScheduledChanges applyScheduledChanges(const config::ScenarioSpec& spec, int now
 
 void Simulation::applySchedule(int now) {
     // A healed partition concerns everyone: robots may now hear neighbours they could not.
-    std::fill(surroundingsChanged_.begin(), surroundingsChanged_.end(), core::anyHeals(spec_.partitions, now));
+    std::fill(surroundingsChanged_.begin(), surroundingsChanged_.end(),
+              core::anyHeals(spec_.partitions, now));
     const ScheduledChanges changes = applyScheduledChanges(spec_, now, area_, alive_, worldRng_);
     const std::vector<core::Cell>& changed = changes.changedCells;
     if (changed.empty()) {
@@ -127,9 +128,10 @@ void Simulation::applySchedule(int now) {
     const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         const Vec2& p = robots_[i].position();
-        surroundingsChanged_[i] = surroundingsChanged_[i] || std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
-            return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
-        });
+        surroundingsChanged_[i] =
+            surroundingsChanged_[i] || std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
+                return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
+            });
     }
 }
 

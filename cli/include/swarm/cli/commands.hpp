@@ -64,12 +64,12 @@ struct BenchLossOptions {
 int runBenchLoss(const BenchLossOptions& options);
 
 struct BenchNoiseOptions {
-    int reps = 30;             ///< simulated runs per condition
-    int distributedReps = 2;   ///< distributed runs per condition (0: simulator only)
-    bool kernel = false;       ///< distributed loss by the kernel between network namespaces (root)
-    int threads = 0;           ///< simulator workers; 0: one per core
-    std::string resultsDir;    ///< default DATA/docs/results
-    std::string runsDir;       ///< distributed run directories; default runs/bench-noise
+    int reps = 30;            ///< simulated runs per condition
+    int distributedReps = 2;  ///< distributed runs per condition (0: simulator only)
+    bool kernel = false;      ///< distributed loss by the kernel between network namespaces (root)
+    int threads = 0;          ///< simulator workers; 0: one per core
+    std::string resultsDir;   ///< default DATA/docs/results
+    std::string runsDir;      ///< distributed run directories; default runs/bench-noise
 };
 /// `swarm bench noise`: Table 4's conditions on problems 3, 5, 20 (Tables 5-7), simulated and distributed.
 int runBenchNoise(const BenchNoiseOptions& options);

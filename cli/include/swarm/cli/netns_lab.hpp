@@ -52,7 +52,7 @@ class NetnsLab {
     const std::vector<std::string>& namespaces() const { return namespaces_; }
 
   private:
-    std::string prefix_;                  // "swarm-<pid>-"
+    std::string prefix_;                   // "swarm-<pid>-"
     std::vector<std::string> namespaces_;  // hub first, then infrastructure, then agents
     int infrastructure_ = 0;
 };

@@ -105,21 +105,24 @@ inline std::vector<std::string> linkArguments(const std::optional<double>& loss,
 /// kernel in `swarm run --netns` (and recorded by the monitor). Returns the options, so that callers
 /// can say which other flags they need.
 inline std::vector<CLI::Option*> addKernelImpairmentFlags(CLI::App& cli, record::KernelImpairment& kernel) {
-    return {cli.add_option_function<std::string>(
-                "--kernel-loss", [&kernel](const std::string& v) { kernel.lossProbability = parseProbability(v); },
-                "Packet loss between agent hosts in the kernel (iptables random drop), e.g. 20%"),
-            cli.add_option_function<std::string>(
-                "--kernel-delay", [&kernel](const std::string& v) { kernel.delayMs = parseMilliseconds(v); },
-                "Packet delay between agent hosts in the kernel (NFQUEUE), e.g. 100ms"),
-            cli.add_option_function<std::string>(
-                "--kernel-jitter", [&kernel](const std::string& v) { kernel.jitterMs = parseMilliseconds(v); },
-                "Jitter (standard deviation) of that delay, e.g. 20ms")};
+    return {
+        cli.add_option_function<std::string>(
+            "--kernel-loss",
+            [&kernel](const std::string& v) { kernel.lossProbability = parseProbability(v); },
+            "Packet loss between agent hosts in the kernel (iptables random drop), e.g. 20%"),
+        cli.add_option_function<std::string>(
+            "--kernel-delay", [&kernel](const std::string& v) { kernel.delayMs = parseMilliseconds(v); },
+            "Packet delay between agent hosts in the kernel (NFQUEUE), e.g. 100ms"),
+        cli.add_option_function<std::string>(
+            "--kernel-jitter", [&kernel](const std::string& v) { kernel.jitterMs = parseMilliseconds(v); },
+            "Jitter (standard deviation) of that delay, e.g. 20ms")};
 }
 
 /// The same settings as arguments for another process's command line.
 inline std::vector<std::string> kernelImpairmentArguments(const record::KernelImpairment& kernel) {
-    return {"--kernel-loss", std::to_string(kernel.lossProbability), "--kernel-delay",
-            std::to_string(kernel.delayMs), "--kernel-jitter", std::to_string(kernel.jitterMs)};
+    return {"--kernel-loss",   std::to_string(kernel.lossProbability),
+            "--kernel-delay",  std::to_string(kernel.delayMs),
+            "--kernel-jitter", std::to_string(kernel.jitterMs)};
 }
 
 }  // namespace swarm::app

@@ -79,9 +79,9 @@ struct RunSummary {
     int ticks = 0;  ///< ticks run
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
-    core::PlacementMetrics final;           ///< measured on the final positions
-    core::LinkParams link;                  ///< the link model configured for the run
-    std::optional<NetworkSummary> network;  ///< distributed runs only
+    core::PlacementMetrics final;            ///< measured on the final positions
+    core::LinkParams link;                   ///< the link model configured for the run
+    std::optional<NetworkSummary> network;   ///< distributed runs only
     std::optional<KernelImpairment> kernel;  ///< runs in network namespaces only
     std::vector<PartitionEffect> partitions;
 };
