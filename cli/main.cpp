@@ -95,6 +95,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 256));
     noiseCmd->add_option("--results", noise.resultsDir, "Where to write the tables (default: docs/results)");
     noiseCmd->add_option("--runs", noise.runsDir, "Distributed run directories (default: runs/bench-noise)");
+    noiseCmd->add_option("--problem", noise.problems, "Only these of problems 3, 5, 20 (repeatable)")
+        ->check(CLI::IsMember({3, 5, 20}));
 
     swarm::cli::BenchLossOptions loss;
     CLI::App* lossCmd =

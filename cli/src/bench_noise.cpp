@@ -1,6 +1,7 @@
 // `swarm bench noise`: the paper's Table 4 conditions on problems 3, 5 and 20 (its Tables 5-7), in the
 // simulator and as distributed runs, beside the paper's numbers. docs/results/noise.* are written by
 // this command only.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -21,8 +22,14 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string commandLine(const BenchNoiseOptions& o) {
-    return "swarm bench noise --reps " + std::to_string(o.reps) + " --distributed-reps " +
-           std::to_string(o.distributedReps) + (o.kernel ? " --kernel" : "");
+    std::string line = "swarm bench noise --reps " + std::to_string(o.reps) + " --distributed-reps " +
+                       std::to_string(o.distributedReps) + (o.kernel ? " --kernel" : "");
+    if (o.problems.size() != kNoiseProblems.size()) {
+        for (const int p : o.problems) {
+            line += " --problem " + std::to_string(p);
+        }
+    }
+    return line;
 }
 
 /// The condition as scenario settings; with `lossInKernel` the beacon loss is left to the kernel.
@@ -75,7 +82,15 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     // One scenario text per (problem, condition): the simulator and the distributed runs use the same.
     std::vector<std::string> texts;
     std::vector<config::ScenarioSpec> specs;
-    for (const int problem : kNoiseProblems) {
+    // The tables asked for, as indices into kNoiseProblems (and the paper's tables).
+    std::vector<std::size_t> tables;
+    for (std::size_t t = 0; t < kNoiseProblems.size(); ++t) {
+        if (std::find(options.problems.begin(), options.problems.end(), kNoiseProblems[t]) != options.problems.end()) {
+            tables.push_back(t);
+        }
+    }
+    for (const std::size_t t : tables) {
+        const int problem = kNoiseProblems[t];
         for (const NoiseCondition& condition : kNoiseConditions) {
             const std::string path = paperProblemPath(problem);
             auto text = config::scenarioTextWithNoise(path, editFor(condition, false));
@@ -122,15 +137,15 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         std::size_t done = 0;
         for (std::size_t k = 0; k < specs.size(); ++k) {
             const NoiseCondition& condition = kNoiseConditions[k % conditions];
+            const int problem = kNoiseProblems[tables[k / conditions]];
             // With --kernel the loss moves from the link model into the kernel.
-            const std::string text = options.kernel ? config::scenarioTextWithNoise(
-                                                          paperProblemPath(kNoiseProblems[k / conditions]),
-                                                          editFor(condition, true))
-                                                          .value()
-                                                    : texts[k];
+            const std::string text =
+                options.kernel
+                    ? config::scenarioTextWithNoise(paperProblemPath(problem), editFor(condition, true)).value()
+                    : texts[k];
             for (int r = 1; r <= options.distributedReps; ++r) {
                 char name[64];
-                std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", kNoiseProblems[k / conditions],
+                std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem,
                               k % conditions, r);
                 const auto outcome =
                     runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
@@ -139,7 +154,7 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                 const double elapsed =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
                 std::printf("  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)\n", done, total,
-                            kNoiseProblems[k / conditions], std::string(condition.label).c_str(), r,
+                            problem, std::string(condition.label).c_str(), r,
                             outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
                             elapsed);
                 std::fflush(stdout);
@@ -176,13 +191,14 @@ int runBenchNoise(const BenchNoiseOptions& options) {
           "the command again.\n\n";
     csv << "problem,condition,mode,runs,coverage_mean,coverage_std,entropy_mean,entropy_normalized_mean,"
            "distance_mean,converged_runs,paper_coverage,paper_uniformity,paper_distance\n";
-    for (std::size_t t = 0; t < kNoiseProblems.size(); ++t) {
+    for (std::size_t row = 0; row < tables.size(); ++row) {
+        const std::size_t t = tables[row];
         md << "## No. " << kNoiseProblems[t] << " (Table " << 5 + t << ")\n\n"
            << "| Condition | Coverage | Std | Dist. coverage | Paper coverage | H/ln n | Paper uniformity | "
               "Distance | Dist. distance | Paper distance | Converged | Dist. converged |\n"
            << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (std::size_t k = 0; k < conditions; ++k) {
-            const std::size_t index = t * conditions + k;
+            const std::size_t index = row * conditions + k;
             const Column sim = summarise(simulated[index]);
             const PaperNoiseCell& paper = kPaperNoiseTables[t][k];
             const bool haveDistributed = !distributed[index].empty();
@@ -199,16 +215,16 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                        ? std::to_string(dist.converged) + "/" + std::to_string(options.distributedReps)
                        : none)
                << " |\n";
-            const auto row = [&](const char* mode, const Column& c, std::size_t runs) {
+            const auto csvRow = [&](const char* mode, const Column& c, std::size_t runs) {
                 csv << kNoiseProblems[t] << ",\"" << kNoiseConditions[k].label << "\"," << mode << ',' << runs
                     << ',' << fmt("%.4f,%.4f,%.4f", c.coverage.mean, c.coverage.sd, c.entropy.mean) << ','
                     << fmt("%.4f,%.3f", c.entropyNormalized.mean, c.distance.mean) << ',' << c.converged
                     << ',' << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance)
                     << '\n';
             };
-            row("sim", sim, reps);
+            csvRow("sim", sim, reps);
             if (haveDistributed) {
-                row(options.kernel ? "distributed-kernel" : "distributed", dist, distributed[index].size());
+                csvRow(options.kernel ? "distributed-kernel" : "distributed", dist, distributed[index].size());
             }
         }
         md << "\n";

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/config/scenario.hpp"
 #include "swarm/dds/node.hpp"
@@ -70,6 +71,7 @@ struct BenchNoiseOptions {
     int threads = 0;          ///< simulator workers; 0: one per core
     std::string resultsDir;   ///< default DATA/docs/results
     std::string runsDir;      ///< distributed run directories; default runs/bench-noise
+    std::vector<int> problems = {3, 5, 20};  ///< a subset of the problems of Tables 5-7
 };
 /// `swarm bench noise`: Table 4's conditions on problems 3, 5, 20 (Tables 5-7), simulated and distributed.
 int runBenchNoise(const BenchNoiseOptions& options);
