@@ -1,6 +1,7 @@
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(record)
+add_subdirectory(render)
 add_subdirectory(sim)
 add_subdirectory(dds)
 add_subdirectory(app)

@@ -13,13 +13,15 @@ add_executable(swarm_unit_tests
   unit/metrics_test.cpp
   unit/noise_test.cpp
   unit/pgm_test.cpp
+  unit/render_test.cpp
   unit/rng_test.cpp
+  unit/run_record_test.cpp
   unit/scenario_test.cpp
   unit/simulation_test.cpp
   unit/spatial_index_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::sim swarm::commands swarm::dds
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

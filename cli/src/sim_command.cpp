@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "swarm/cli/commands.hpp"
+#include "swarm/render/render.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace swarm::cli {
@@ -52,7 +53,13 @@ int runSim(const SimOptions& options) {
             std::cerr << written.error() << "\n";
             return kExitFailure;
         }
-        std::printf("  wrote %s/{summary.json,final_positions.csv,metrics.csv}\n", options.outDir->c_str());
+        if (auto drawn = render::writeRunPictures(run, *options.outDir); !drawn) {
+            std::cerr << drawn.error() << "\n";
+            return kExitFailure;
+        }
+        std::printf("  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
+                    "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
+                    options.outDir->c_str());
     }
     return kExitOk;
 }

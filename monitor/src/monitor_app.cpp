@@ -15,6 +15,7 @@
 #include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/record/run_record.hpp"
+#include "swarm/render/render.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::monitor {
@@ -275,6 +276,14 @@ int MonitorApp::run() {
                                       static_cast<int>(positions.size()),
                                       static_cast<int>(area.version())};
             run.series.push_back(sample);
+            record::Frame frame{static_cast<int>(tick), {}};
+            for (const auto& [id, t] : tracks) {
+                frame.robots.push_back({id, t.pos, t.alive, t.converged});
+            }
+            run.frames.push_back(std::move(frame));
+            if (run.areas.empty() || run.areas.back().version != static_cast<int>(area.version())) {
+                run.areas.push_back({static_cast<int>(tick), static_cast<int>(area.version()), area.grid()});
+            }
             const bool allHere = static_cast<int>(tracks.size()) >= spec->agents;
             const bool swarmConverged = allHere && !positions.empty() &&
                                         converged == static_cast<int>(positions.size()) &&
@@ -350,6 +359,10 @@ int MonitorApp::run() {
     event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
     if (auto written = record::writeRunDirectory(run, options_.outDir); !written) {
         spdlog::error("{}", written.error());
+        return 1;
+    }
+    if (auto drawn = render::writeRunPictures(run, options_.outDir); !drawn) {
+        spdlog::error("{}", drawn.error());
         return 1;
     }
     if (options_.progress) {

@@ -1,6 +1,7 @@
 #include "swarm/record/run_record.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,8 +9,56 @@
 #include <fstream>
 #include <sstream>
 
+#include "swarm/core/pgm.hpp"
+
 namespace swarm::record {
 namespace {
+
+void appendU32(std::string& out, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) {
+        out.push_back(static_cast<char>((v >> (8U * static_cast<unsigned>(k))) & 0xFFU));
+    }
+}
+
+std::uint32_t readU32(const char* at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) {
+        v |= static_cast<std::uint32_t>(static_cast<unsigned char>(at[k])) << (8U * static_cast<unsigned>(k));
+    }
+    return v;
+}
+
+constexpr std::uint32_t kAliveFlag = 1;
+constexpr std::uint32_t kConvergedFlag = 2;
+
+void appendPositionRecord(std::string& out, int tick, const RobotState& r) {
+    appendU32(out, static_cast<std::uint32_t>(tick));
+    appendU32(out, r.id);
+    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.x())));
+    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.y())));
+    appendU32(out, (r.alive ? kAliveFlag : 0U) | (r.converged ? kConvergedFlag : 0U));
+}
+
+std::pair<int, RobotState> readPositionRecord(const char* at) {
+    RobotState r;
+    r.id = readU32(at + 4);
+    r.pos = core::Vec2(std::bit_cast<float>(readU32(at + 8)), std::bit_cast<float>(readU32(at + 12)));
+    const std::uint32_t flags = readU32(at + 16);
+    r.alive = (flags & kAliveFlag) != 0;
+    r.converged = (flags & kConvergedFlag) != 0;
+    return {static_cast<int>(readU32(at)), r};
+}
+
+/// The string after `"key": "` in summary.json text; empty when absent.
+std::string summaryString(const std::string& json, const std::string& key) {
+    const std::string needle = "\"" + key + "\": \"";
+    const auto at = json.find(needle);
+    if (at == std::string::npos) {
+        return "";
+    }
+    const auto begin = at + needle.size();
+    return json.substr(begin, json.find('"', begin) - begin);
+}
 
 /// Shortest text that reads back as the same double; JSON has no NaN or infinity, so those are null.
 std::string number(double v) {
@@ -228,6 +277,33 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
     if (auto r = write("metrics.csv", series.str()); !r) {
         return r;
     }
+    if (!record.frames.empty()) {
+        std::string bytes;
+        for (const Frame& f : record.frames) {
+            for (const RobotState& r : f.robots) {
+                appendPositionRecord(bytes, f.tick, r);
+            }
+        }
+        if (auto w = write("positions.bin", bytes); !w) {
+            return w;
+        }
+    }
+    if (!record.areas.empty()) {
+        const std::filesystem::path areaDir = std::filesystem::path(dir) / "areas";
+        std::filesystem::create_directories(areaDir, ec);
+        std::ostringstream index;
+        index << "tick,version,file\n";
+        for (const AreaVersion& a : record.areas) {
+            const std::string file = "v" + std::to_string(a.version) + ".pgm";
+            if (auto w = core::savePgm(a.grid, (areaDir / file).string()); !w) {
+                return w;
+            }
+            index << a.tick << ',' << a.version << ",areas/" << file << '\n';
+        }
+        if (auto w = write("areas.csv", index.str()); !w) {
+            return w;
+        }
+    }
     if (record.events.empty()) {
         return true;
     }
@@ -236,6 +312,97 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
         events << line << '\n';
     }
     return write("events.log", events.str());
+}
+
+core::Result<RunRecord> readRunDirectory(const std::string& dir) {
+    namespace fs = std::filesystem;
+    const auto read = [&](const std::string& name) -> std::optional<std::string> {
+        std::ifstream in(fs::path(dir) / name, std::ios::binary);
+        if (!in) {
+            return std::nullopt;
+        }
+        std::ostringstream text;
+        text << in.rdbuf();
+        return text.str();
+    };
+    const auto where = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
+    RunRecord record;
+    const auto summary = read("summary.json");
+    if (!summary) {
+        return core::Error{where("summary.json") + ": cannot open it (is " + dir + " a run directory?)"};
+    }
+    RunSummary& s = record.summary;
+    s.scenario = summaryString(*summary, "scenario");
+    s.mode = summaryString(*summary, "mode");
+    s.agents = static_cast<int>(summaryNumber(*summary, "agents").value_or(0));
+    s.rCovCells = summaryNumber(*summary, "r_cov").value_or(8.0);
+    s.tickMs = summaryNumber(*summary, "tick_ms").value_or(100.0);
+    s.ticks = static_cast<int>(summaryNumber(*summary, "ticks").value_or(0));
+
+    const auto metrics = read("metrics.csv");
+    if (!metrics) {
+        return core::Error{where("metrics.csv") + ": cannot open it"};
+    }
+    std::istringstream lines(*metrics);
+    std::string line;
+    std::getline(lines, line);  // header
+    for (int number = 2; std::getline(lines, line); ++number) {
+        TickSample t;
+        core::PlacementMetrics& m = t.placement;
+        char comma = 0;
+        std::istringstream row(line);
+        row >> t.tick >> comma >> m.coverageRate >> comma >> m.entropy >> comma >> m.entropyNormalized >> comma >>
+            m.nearestNeighbourMean >> comma >> m.nearestNeighbourCv >> comma >> t.totalDistance >> comma >>
+            t.converged >> comma >> t.alive >> comma >> m.areaCells >> comma >> t.areaVersion;
+        if (!row) {
+            return core::Error{where("metrics.csv") + ":" + std::to_string(number) + ": not a metrics row: " + line};
+        }
+        record.series.push_back(t);
+    }
+
+    const auto positions = read("positions.bin");
+    if (!positions) {
+        return core::Error{where("positions.bin") + ": cannot open it (runs recorded before positions were kept "
+                                                    "cannot be replayed)"};
+    }
+    if (positions->size() % kPositionRecordBytes != 0) {
+        return core::Error{where("positions.bin") + ": " + std::to_string(positions->size()) +
+                           " bytes is not a whole number of 20-byte records"};
+    }
+    for (std::size_t at = 0; at < positions->size(); at += kPositionRecordBytes) {
+        const auto [tick, state] = readPositionRecord(positions->data() + at);
+        if (record.frames.empty() || record.frames.back().tick != tick) {
+            record.frames.push_back({tick, {}});
+        }
+        record.frames.back().robots.push_back(state);
+    }
+
+    const auto index = read("areas.csv");
+    if (!index) {
+        return core::Error{where("areas.csv") + ": cannot open it"};
+    }
+    std::istringstream areaLines(*index);
+    std::getline(areaLines, line);
+    for (int number = 2; std::getline(areaLines, line); ++number) {
+        AreaVersion a;
+        char comma = 0;
+        std::string file;
+        std::istringstream row(line);
+        row >> a.tick >> comma >> a.version >> comma >> file;
+        if (!row && !row.eof()) {
+            return core::Error{where("areas.csv") + ":" + std::to_string(number) + ": not an area row: " + line};
+        }
+        auto grid = core::loadPgm(where(file));
+        if (!grid) {
+            return core::Error{grid.error()};
+        }
+        a.grid = std::move(grid).value();
+        record.areas.push_back(std::move(a));
+    }
+    if (record.areas.empty()) {
+        return core::Error{where("areas.csv") + ": lists no area"};
+    }
+    return record;
 }
 
 }  // namespace swarm::record

@@ -140,7 +140,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     const Vec2& self = positions_[i];
     const double sigma = spec_.noise.rangeNoiseFactor * spec_.dvf.perceptionCells;
     core::Rng& rng = robotRngs_[i];
-    const auto id = static_cast<std::uint32_t>(i);
+    const auto selfId = static_cast<std::uint32_t>(i);
     const auto perceive = [&](std::uint32_t id, const Vec2& pos) {
         const Vec2 seen = sigma > 0 ? core::perturbRange(self, pos, sigma, rng) : pos;
         if ((seen - self).norm() <= spec_.dvf.perceptionCells) {
@@ -149,7 +149,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     };
     if (!spec_.link.any()) {
         index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
-            if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, id, j)) {
+            if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, selfId, j)) {
                 perceive(j, positions_[j]);
             }
         });
@@ -158,7 +158,7 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     // Every neighbour in range sends this tick's beacon to us over its own link, as the agents do.
     const double nowMs = now * spec_.tickMs;
     index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
-        if (j == i || !alive_[j] || core::anyCuts(spec_.partitions, now, id, j)) {
+        if (j == i || !alive_[j] || core::anyCuts(spec_.partitions, now, selfId, j)) {
             return;
         }
         const auto sent = links_[i][j].transmit((positions_[j] - self).norm(), spec_.link, rng);
@@ -272,20 +272,34 @@ record::TickSample Simulation::sample() const {
     return {tick_, measure(), totalDistance(), convergedCount(), aliveCount(), areaVersion_};
 }
 
+record::Frame Simulation::frame() const {
+    record::Frame f{tick_, {}};
+    f.robots.reserve(robots_.size());
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+        f.robots.push_back({robots_[i].id(), robots_[i].position(), alive_[i], robots_[i].converged()});
+    }
+    return f;
+}
+
 record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries) {
     Simulation sim(spec);
     record::RunRecord record;
-    if (recordSeries) {
-        record.series.push_back(sim.sample());
-    }
-    while (sim.step()) {
-        if (recordSeries) {
-            record.series.push_back(sim.sample());
+    // The series, every robot's state and each version of the area, after every tick.
+    const auto recordTick = [&] {
+        if (!recordSeries || (!record.series.empty() && record.series.back().tick == sim.tick())) {
+            return;
         }
-    }
-    if (recordSeries && (record.series.empty() || record.series.back().tick != sim.tick())) {
         record.series.push_back(sim.sample());
+        record.frames.push_back(sim.frame());
+        if (record.areas.empty() || record.areas.back().version != sim.areaVersion()) {
+            record.areas.push_back({sim.tick(), sim.areaVersion(), sim.area()});
+        }
+    };
+    recordTick();
+    while (sim.step()) {
+        recordTick();
     }
+    recordTick();
     record::RunSummary& s = record.summary;
     s.scenario = spec.name;
     s.mode = "sim";

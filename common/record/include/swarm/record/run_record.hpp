@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/core/area_grid.hpp"
 #include "swarm/core/link_model.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/core/result.hpp"
@@ -25,6 +26,25 @@ struct TickSample {
 struct RobotPosition {
     std::uint32_t id = 0;
     core::Vec2 pos = core::Vec2::Zero();
+};
+
+/// Every robot at one tick, for pictures and replay (positions.bin).
+struct RobotState {
+    std::uint32_t id = 0;
+    core::Vec2 pos = core::Vec2::Zero();
+    bool alive = true;
+    bool converged = false;
+};
+struct Frame {
+    int tick = 0;
+    std::vector<RobotState> robots;
+};
+
+/// The area from `tick` on (areas/vVERSION.pgm).
+struct AreaVersion {
+    int tick = 0;
+    int version = 0;
+    core::AreaGrid grid;
 };
 
 /// What the network did during a distributed run, as the monitor and the agents measured it.
@@ -91,11 +111,22 @@ struct RunRecord {
     std::vector<RobotPosition> finalPositions;
     std::vector<TickSample> series;   ///< empty when the run did not record one
     std::vector<std::string> events;  ///< events.log lines (distributed runs); none: no file
+    std::vector<Frame> frames;        ///< every robot at each sampled tick; none: no positions.bin
+    std::vector<AreaVersion> areas;   ///< the area at the start and after each change; none: no areas/
 };
 
 /// Writes DIR/summary.json, DIR/final_positions.csv (id,x,y) and DIR/metrics.csv (one row per tick),
-/// creating DIR. Fails with a message naming the file that could not be written.
+/// DIR/positions.bin and DIR/areas/ when the record has frames and areas (docs/records.md), and
+/// DIR/events.log; creates DIR. Fails with a message naming the file that could not be written.
 core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir);
+
+/// Reads back what replay needs: the summary's scenario, mode, agents and r_cov, metrics.csv, positions.bin
+/// and areas/. Fails with a message naming the file that is missing or malformed.
+core::Result<RunRecord> readRunDirectory(const std::string& dir);
+
+/// One positions.bin record: little-endian u32 tick, u32 id, f32 x, f32 y, u32 flags (bit 0 alive,
+/// bit 1 converged); 20 bytes, no header, ticks ascending.
+inline constexpr std::size_t kPositionRecordBytes = 20;
 
 /// The summary as a JSON object (the content of summary.json).
 std::string summaryJson(const RunSummary& summary);

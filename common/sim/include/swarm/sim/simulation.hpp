@@ -53,6 +53,8 @@ class Simulation {
     std::optional<int> convergenceTick() const { return convergenceTick_; }
 
     const core::AreaGrid& area() const { return area_; }
+    /// Every robot's position and state now.
+    record::Frame frame() const;
     int areaVersion() const { return areaVersion_; }
     const std::vector<core::DvfRobot>& robots() const { return robots_; }
     bool alive(std::size_t i) const { return alive_[i]; }
@@ -106,7 +108,8 @@ class Simulation {
     std::optional<int> convergenceTick_;
 };
 
-/// Runs a scenario to its end. With `recordSeries`, samples the metrics after every tick.
+/// Runs a scenario to its end. With `recordSeries`, records the metrics, every robot's state and the area
+/// (each version) after every tick.
 record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries);
 
 }  // namespace swarm::sim

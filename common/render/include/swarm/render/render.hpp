@@ -1,0 +1,71 @@
+#pragma once
+/// Pictures of a run, drawn with cairo into PNG files: the swarm on its map (the paper's Figures 11-16)
+/// and line or error-bar plots of figures over time or over conditions (Figures 18 and 20, bench tables).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarm/core/area_grid.hpp"
+#include "swarm/core/result.hpp"
+#include "swarm/record/run_record.hpp"
+
+namespace swarm::render {
+
+struct RobotMark {
+    std::uint32_t id = 0;
+    core::Vec2 pos = core::Vec2::Zero();  ///< cells, as on the grid
+    bool alive = true;
+    bool converged = false;
+};
+
+/// The swarm on its map at one moment.
+struct Scene {
+    const core::AreaGrid* grid = nullptr;
+    std::vector<RobotMark> robots;
+    double rCovCells = 8.0;  ///< radius of each robot's coverage disc
+    std::string caption;     ///< drawn at the top left, e.g. "tick 80  coverage 90.7 %"
+};
+
+/// Pixels per cell so that the longer side of `grid` is about `targetPixels`, at least 1.
+int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels = 800);
+
+/// Draws `scene` at `pixelsPerCell` into a PNG of (width x height) x pixelsPerCell pixels: outside and
+/// obstacle cells dark grey, area cells lighter the lower their density level, boundary points of the
+/// area (Definition 5) in orange, each robot's coverage disc translucent blue, each robot a dot (green when
+/// converged) with its id, failed robots a red cross. Fails with a message naming the file.
+core::Result<bool> writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell);
+
+struct Series {
+    std::string name;
+    std::vector<double> x;
+    std::vector<double> y;
+    std::vector<double> yLow;   ///< with yHigh: an error bar at each point (then drawn as points, not a line)
+    std::vector<double> yHigh;
+};
+
+struct Plot {
+    std::string title;
+    std::string xLabel;
+    std::string yLabel;
+    std::vector<Series> series;
+    std::optional<double> yMin;  ///< default: from the data
+    std::optional<double> yMax;
+    std::vector<std::string> xTickLabels;  ///< when set: one label at each x = 0, 1, 2...
+};
+
+/// Draws `plot` with axes, ticks and a legend into a PNG of width x height pixels.
+core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int width = 900, int height = 500);
+
+/// The scene of `record` at its frame nearest `tick` (with the area of that tick), captioned with the
+/// scenario, the tick and the coverage.
+Scene sceneAt(const record::RunRecord& record, int tick);
+
+/// The pictures of a run directory: snapshot_start.png, snapshot_middle.png, snapshot_end.png (the swarm
+/// at the first, middle and last recorded tick, like the paper's Figures 11-16 a/b/c), coverage.png
+/// (coverage over time, Figure 18) and distance.png (total distance over time, Figure 20). Needs the
+/// record's frames, areas and series; fails with a message naming the file.
+core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::string& dir);
+
+}  // namespace swarm::render

@@ -1,0 +1,347 @@
+#include "swarm/render/render.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include "swarm/core/boundary.hpp"
+
+namespace swarm::render {
+namespace {
+
+struct Rgb {
+    double r, g, b;
+};
+
+constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17},
+                            {1.00, 0.50, 0.05}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29}};
+
+using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+
+core::Result<bool> writePng(cairo_surface_t* surface, const std::string& path) {
+    cairo_surface_flush(surface);
+    const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+    if (status != CAIRO_STATUS_SUCCESS) {
+        return core::Error{path + ": cannot write the PNG: " + cairo_status_to_string(status)};
+    }
+    return true;
+}
+
+void setColour(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
+
+/// Grey of an area cell: level 1 lightest, the densest level darkest; outside and obstacles dark.
+std::uint8_t cellGrey(core::AreaGrid::Level level, core::AreaGrid::Level maxLevel) {
+    if (level == 0) {
+        return 58;
+    }
+    if (maxLevel <= 1) {
+        return 240;
+    }
+    return static_cast<std::uint8_t>(240 - 70 * (level - 1) / (maxLevel - 1));
+}
+
+/// Text with its baseline at y, starting at x (or ending there when `rightAligned`).
+void drawText(cairo_t* cr, double x, double y, const std::string& text, double size, bool boxed = false,
+              bool rightAligned = false) {
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t extents;
+    cairo_text_extents(cr, text.c_str(), &extents);
+    if (rightAligned) {
+        x -= extents.x_advance;
+    }
+    if (boxed) {
+        cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+        cairo_rectangle(cr, x - 4, y - extents.height - 4, extents.x_advance + 8, extents.height + 8);
+        cairo_fill(cr);
+    }
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    cairo_move_to(cr, x, y);
+    cairo_show_text(cr, text.c_str());
+}
+
+/// Round tick spacing (1, 2 or 5 times a power of ten) giving about `count` ticks over `span`.
+double tickStep(double span, int count) {
+    const double raw = span / std::max(1, count);
+    const double power = std::pow(10.0, std::floor(std::log10(raw)));
+    for (const double m : {1.0, 2.0, 5.0}) {
+        if (raw <= m * power) {
+            return m * power;
+        }
+    }
+    return 10.0 * power;
+}
+
+std::string tickText(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", std::abs(v) < 1e-12 ? 0.0 : v);
+    return buffer;
+}
+
+}  // namespace
+
+int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels) {
+    const int side = std::max(1, std::max(grid.width(), grid.height()));
+    return std::max(1, targetPixels / side);
+}
+
+core::Result<bool> writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell) {
+    if (scene.grid == nullptr || scene.grid->width() <= 0 || scene.grid->height() <= 0) {
+        return core::Error{path + ": nothing to draw (no map)"};
+    }
+    const core::AreaGrid& grid = *scene.grid;
+    const double ppc = pixelsPerCell;
+    // The map at one pixel per cell, scaled up without smoothing.
+    SurfacePtr cells(cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width(), grid.height()),
+                     &cairo_surface_destroy);
+    cairo_surface_flush(cells.get());
+    unsigned char* data = cairo_image_surface_get_data(cells.get());
+    const int stride = cairo_image_surface_get_stride(cells.get());
+    const core::AreaGrid::Level maxLevel = grid.maxLevel();
+    for (int r = 0; r < grid.height(); ++r) {
+        auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
+        for (int c = 0; c < grid.width(); ++c) {
+            const std::uint32_t g = cellGrey(grid.level({r, c}), maxLevel);
+            row[c] = (g << 16U) | (g << 8U) | g;
+        }
+    }
+    cairo_surface_mark_dirty(cells.get());
+
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width() * pixelsPerCell,
+                                                  grid.height() * pixelsPerCell),
+                       &cairo_surface_destroy);
+    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
+    cairo_t* cr = context.get();
+    cairo_save(cr);
+    cairo_scale(cr, ppc, ppc);
+    cairo_set_source_surface(cr, cells.get(), 0, 0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_paint(cr);
+    cairo_restore(cr);
+
+    const double dot = std::max(2.0, 0.8 * ppc);
+    setColour(cr, {0.95, 0.55, 0.1});
+    const core::BoundaryField boundary(grid);
+    for (const core::Vec2& p : boundary.points()) {
+        cairo_arc(cr, p.x() * ppc, p.y() * ppc, std::max(1.0, 0.3 * ppc), 0, 2 * M_PI);
+        cairo_fill(cr);
+    }
+    for (const RobotMark& robot : scene.robots) {
+        if (robot.alive) {
+            cairo_set_source_rgba(cr, 0.15, 0.35, 0.9, 0.13);
+            cairo_arc(cr, robot.pos.x() * ppc, robot.pos.y() * ppc, scene.rCovCells * ppc, 0, 2 * M_PI);
+            cairo_fill(cr);
+        }
+    }
+    cairo_set_line_width(cr, std::max(1.5, 0.3 * ppc));
+    for (const RobotMark& robot : scene.robots) {
+        const double x = robot.pos.x() * ppc;
+        const double y = robot.pos.y() * ppc;
+        if (!robot.alive) {
+            cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+            cairo_move_to(cr, x - dot, y - dot);
+            cairo_line_to(cr, x + dot, y + dot);
+            cairo_move_to(cr, x - dot, y + dot);
+            cairo_line_to(cr, x + dot, y - dot);
+            cairo_stroke(cr);
+            continue;
+        }
+        setColour(cr, robot.converged ? Rgb{0.1, 0.6, 0.2} : Rgb{0.1, 0.2, 0.7});
+        cairo_arc(cr, x, y, dot, 0, 2 * M_PI);
+        cairo_fill(cr);
+        if (ppc >= 4) {
+            drawText(cr, x + dot, y - dot, std::to_string(robot.id), std::max(8.0, 1.6 * ppc));
+        }
+    }
+    if (!scene.caption.empty()) {
+        drawText(cr, 8, 22, scene.caption, 15, true);
+    }
+    return writePng(surface.get(), path);
+}
+
+core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int width, int height) {
+    double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
+    for (const Series& s : plot.series) {
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+            xMin = std::min(xMin, s.x[i]);
+            xMax = std::max(xMax, s.x[i]);
+            yMin = std::min({yMin, s.y[i], i < s.yLow.size() ? s.yLow[i] : s.y[i]});
+            yMax = std::max({yMax, s.y[i], i < s.yHigh.size() ? s.yHigh[i] : s.y[i]});
+        }
+    }
+    if (!(xMin <= xMax)) {
+        return core::Error{path + ": nothing to plot (no data)"};
+    }
+    if (!plot.xTickLabels.empty()) {
+        xMin = -0.5;
+        xMax = static_cast<double>(plot.xTickLabels.size()) - 0.5;
+    }
+    if (xMax - xMin < 1e-9) {
+        xMin -= 1;
+        xMax += 1;
+    }
+    const double pad = std::max(1e-9, 0.05 * (yMax - yMin));
+    yMin = plot.yMin.value_or(yMin - pad);
+    yMax = plot.yMax.value_or(yMax + pad);
+    if (yMax - yMin < 1e-9) {
+        yMin -= 1;
+        yMax += 1;
+    }
+
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), &cairo_surface_destroy);
+    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
+    cairo_t* cr = context.get();
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    const double left = 80, right = 20, top = 40, bottom = plot.xTickLabels.empty() ? 50 : 80;
+    const double plotW = width - left - right;
+    const double plotH = height - top - bottom;
+    const auto px = [&](double x) { return left + (x - xMin) / (xMax - xMin) * plotW; };
+    const auto py = [&](double y) { return top + (1.0 - (y - yMin) / (yMax - yMin)) * plotH; };
+
+    cairo_set_line_width(cr, 1);
+    cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    const double yStep = tickStep(yMax - yMin, 6);
+    for (double y = std::ceil(yMin / yStep) * yStep; y <= yMax + 1e-9; y += yStep) {
+        cairo_move_to(cr, left, py(y));
+        cairo_line_to(cr, left + plotW, py(y));
+        cairo_stroke(cr);
+        drawText(cr, left - 6, py(y) + 4, tickText(y), 11, false, true);
+        cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
+    }
+    if (plot.xTickLabels.empty()) {
+        const double xStep = tickStep(xMax - xMin, 8);
+        for (double x = std::ceil(xMin / xStep) * xStep; x <= xMax + 1e-9; x += xStep) {
+            drawText(cr, px(x) - 8, top + plotH + 18, tickText(x), 11);
+        }
+    } else {
+        for (std::size_t i = 0; i < plot.xTickLabels.size(); ++i) {
+            cairo_save(cr);
+            cairo_move_to(cr, px(static_cast<double>(i)) - 4, top + plotH + 12);
+            cairo_rotate(cr, M_PI / 4);
+            cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+            cairo_set_font_size(cr, 10);
+            cairo_show_text(cr, plot.xTickLabels[i].c_str());
+            cairo_restore(cr);
+        }
+    }
+    cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    cairo_rectangle(cr, left, top, plotW, plotH);
+    cairo_stroke(cr);
+    drawText(cr, left, 24, plot.title, 15);
+    drawText(cr, left + plotW / 2 - 30, height - 8, plot.xLabel, 12);
+    cairo_save(cr);
+    cairo_move_to(cr, 20, top + plotH / 2 + 40);
+    cairo_rotate(cr, -M_PI / 2);
+    cairo_set_font_size(cr, 12);
+    cairo_show_text(cr, plot.yLabel.c_str());
+    cairo_restore(cr);
+
+    cairo_rectangle(cr, left, top, plotW, plotH);
+    cairo_clip(cr);
+    for (std::size_t k = 0; k < plot.series.size(); ++k) {
+        const Series& s = plot.series[k];
+        const Rgb colour = kPalette[k % std::size(kPalette)];
+        setColour(cr, colour);
+        cairo_set_line_width(cr, 2);
+        const bool bars = !s.yLow.empty() && s.yLow.size() == s.y.size() && s.yHigh.size() == s.y.size();
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+            if (bars) {
+                cairo_move_to(cr, px(s.x[i]), py(s.yLow[i]));
+                cairo_line_to(cr, px(s.x[i]), py(s.yHigh[i]));
+                cairo_stroke(cr);
+                cairo_arc(cr, px(s.x[i]), py(s.y[i]), 3.5, 0, 2 * M_PI);
+                cairo_fill(cr);
+            } else if (i == 0) {
+                cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+            } else {
+                cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+            }
+        }
+        if (!bars) {
+            cairo_stroke(cr);
+        }
+    }
+    cairo_reset_clip(cr);
+    for (std::size_t k = 0; k < plot.series.size(); ++k) {
+        const double y = top + 16 + 18.0 * static_cast<double>(k);
+        setColour(cr, kPalette[k % std::size(kPalette)]);
+        cairo_rectangle(cr, left + plotW - 170, y - 8, 14, 4);
+        cairo_fill(cr);
+        drawText(cr, left + plotW - 150, y, plot.series[k].name, 11);
+    }
+    return writePng(surface.get(), path);
+}
+
+Scene sceneAt(const record::RunRecord& record, int tick) {
+    Scene scene;
+    scene.rCovCells = record.summary.rCovCells;
+    const auto frame = std::min_element(record.frames.begin(), record.frames.end(), [&](const auto& a, const auto& b) {
+        return std::abs(a.tick - tick) < std::abs(b.tick - tick);
+    });
+    if (frame == record.frames.end()) {
+        return scene;
+    }
+    // The last area version that had started by the frame's tick.
+    for (const record::AreaVersion& a : record.areas) {
+        if (a.tick <= frame->tick || scene.grid == nullptr) {
+            scene.grid = &a.grid;
+        }
+    }
+    int converged = 0;
+    int alive = 0;
+    for (const record::RobotState& r : frame->robots) {
+        scene.robots.push_back({r.id, r.pos, r.alive, r.converged});
+        alive += r.alive ? 1 : 0;
+        converged += r.alive && r.converged ? 1 : 0;
+    }
+    const auto sample = std::find_if(record.series.begin(), record.series.end(),
+                                     [&](const record::TickSample& t) { return t.tick == frame->tick; });
+    char caption[160];
+    std::snprintf(caption, sizeof caption, "%s  tick %d  coverage %.1f %%  converged %d/%d",
+                  record.summary.scenario.c_str(), frame->tick,
+                  sample != record.series.end() ? 100.0 * sample->placement.coverageRate : 0.0, converged, alive);
+    scene.caption = caption;
+    return scene;
+}
+
+core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::string& dir) {
+    namespace fs = std::filesystem;
+    if (record.frames.empty() || record.areas.empty() || record.series.empty()) {
+        return core::Error{dir + ": the record has no positions or no series to draw"};
+    }
+    const int first = record.frames.front().tick;
+    const int last = record.frames.back().tick;
+    const std::pair<const char*, int> snapshots[] = {
+        {"snapshot_start.png", first}, {"snapshot_middle.png", (first + last) / 2}, {"snapshot_end.png", last}};
+    for (const auto& [name, tick] : snapshots) {
+        const Scene scene = sceneAt(record, tick);
+        if (auto r = writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid)); !r) {
+            return r;
+        }
+    }
+    Series coverage{"coverage", {}, {}, {}, {}};
+    Series distance{"total distance", {}, {}, {}, {}};
+    for (const record::TickSample& t : record.series) {
+        coverage.x.push_back(t.tick);
+        coverage.y.push_back(100.0 * t.placement.coverageRate);
+        distance.x.push_back(t.tick);
+        distance.y.push_back(t.totalDistance);
+    }
+    const Plot coveragePlot{record.summary.scenario + ": coverage over time", "tick", "coverage (%)", {coverage},
+                            0.0, 100.0, {}};
+    if (auto r = writePlotPng(coveragePlot, (fs::path(dir) / "coverage.png").string()); !r) {
+        return r;
+    }
+    const Plot distancePlot{record.summary.scenario + ": distance moved by all robots", "tick", "distance (cells)",
+                            {distance}, 0.0, std::nullopt, {}};
+    return writePlotPng(distancePlot, (fs::path(dir) / "distance.png").string());
+}
+
+}  // namespace swarm::render

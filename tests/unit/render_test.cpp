@@ -1,0 +1,94 @@
+#include "swarm/render/render.hpp"
+
+#include <cairo.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "swarm/sim/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace swarm;
+
+namespace {
+
+struct Pixel {
+    int r, g, b;
+};
+
+/// The PNG at `path`, read back with cairo; `width`/`height` are set from it.
+class Png {
+  public:
+    explicit Png(const std::string& path) : surface_(cairo_image_surface_create_from_png(path.c_str())) {}
+    ~Png() { cairo_surface_destroy(surface_); }
+    Png(const Png&) = delete;
+    Png& operator=(const Png&) = delete;
+    bool ok() const { return cairo_surface_status(surface_) == CAIRO_STATUS_SUCCESS; }
+    int width() const { return cairo_image_surface_get_width(surface_); }
+    int height() const { return cairo_image_surface_get_height(surface_); }
+    Pixel at(int x, int y) const {
+        const unsigned char* row = cairo_image_surface_get_data(surface_) + y * cairo_image_surface_get_stride(surface_);
+        const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[x];
+        return {static_cast<int>((v >> 16U) & 0xFFU), static_cast<int>((v >> 8U) & 0xFFU),
+                static_cast<int>(v & 0xFFU)};
+    }
+
+  private:
+    cairo_surface_t* surface_;
+};
+
+TEST(Render, AKnownPlacementGivesAPngOfTheMapSizeWithEachRobotWhereItStands) {
+    const core::AreaGrid grid = test::gridWithRect(50, 40, 0, 0, 39, 49);
+    render::Scene scene{&grid, {}, 3.0, ""};
+    scene.robots = {{0, core::Vec2(10.5, 20.5), true, false},
+                    {1, core::Vec2(40.5, 30.5), true, true},
+                    {2, core::Vec2(30.5, 10.5), false, false}};
+    const std::string path = (test::scratchDir("png") / "scene.png").string();
+    ASSERT_TRUE(render::writeScenePng(scene, path, 4));
+
+    const Png png(path);
+    ASSERT_TRUE(png.ok());
+    EXPECT_EQ(png.width(), 200);
+    EXPECT_EQ(png.height(), 160);
+    const Pixel moving = png.at(42, 82);  // robot 0: a blue dot
+    EXPECT_GT(moving.b, 150);
+    EXPECT_LT(moving.r, 60);
+    const Pixel settled = png.at(162, 122);  // robot 1, converged: green
+    EXPECT_GT(settled.g, 120);
+    EXPECT_LT(settled.r, 60);
+    const Pixel failed = png.at(122, 42);  // robot 2, failed: a red cross through its position
+    EXPECT_GT(failed.r, 180);
+    EXPECT_LT(failed.g, 60);
+    const Pixel empty = png.at(100, 120);  // far from every robot: the bare area, light grey
+    EXPECT_GT(empty.r, 220);
+    EXPECT_EQ(empty.r, empty.b);
+    const Pixel disc = png.at(42, 90);  // 2 cells below robot 0: inside its coverage disc, tinted blue
+    EXPECT_LT(disc.r, empty.r);
+    EXPECT_GT(disc.b, disc.r);
+}
+
+TEST(Render, EveryRunDirectoryPictureIsWrittenFromASimulatedRun) {
+    auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
+    ASSERT_TRUE(spec) << spec.error();
+    const record::RunRecord run = sim::runScenario(spec.value(), true);
+    const auto dir = test::scratchDir("run");
+    ASSERT_TRUE(render::writeRunPictures(run, dir.string()));
+    for (const char* name : {"snapshot_start.png", "snapshot_middle.png", "snapshot_end.png"}) {
+        const Png png((dir / name).string());
+        ASSERT_TRUE(png.ok()) << name;
+        EXPECT_EQ(png.width(), 800) << name;  // 100 x 100 cells at 8 pixels per cell
+    }
+    for (const char* name : {"coverage.png", "distance.png"}) {
+        const Png png((dir / name).string());
+        ASSERT_TRUE(png.ok()) << name;
+        EXPECT_EQ(png.width(), 900) << name;
+    }
+}
+
+TEST(Render, ARecordWithoutPositionsIsRefusedWithTheDirectoryNamed) {
+    const auto drawn = render::writeRunPictures(record::RunRecord{}, "/tmp/nowhere");
+    ASSERT_FALSE(drawn);
+    EXPECT_NE(drawn.error().find("/tmp/nowhere"), std::string::npos) << drawn.error();
+}
+
+}  // namespace
