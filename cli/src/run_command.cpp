@@ -100,6 +100,13 @@ int runDistributed(const RunOptions& options) {
     const config::ScenarioSpec& spec = loaded.value();
     dds::NetworkOptions network = options.network;
     if (options.netns) {
+        if (options.discoveryServer) {
+            // Tried: with the server in the world's namespace no client ever matched (0 of 31 joined in
+            // 60 s); simple discovery over the bridge's multicast works (docs/network.md).
+            std::cerr << "--netns does not work with --discovery-server yet: leave it out (simple discovery "
+                         "runs over the bridge)\n";
+            return kExitBadInput;
+        }
         if (const std::string why = NetnsLab::unavailableReason(); !why.empty()) {
             std::cerr << "swarm run --netns " << why << "\n";
             return kExitBadInput;

@@ -47,6 +47,7 @@ expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work
 expect 2 "--kernel-loss requires --netns" -- run circle --kernel-loss 20%
 expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
 expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
+expect 2 "--netns does not work with --discovery-server" -- run circle --netns --discovery-server
 expect 0 "wrote $work/noise" -- bench noise --reps 1 --distributed-reps 0 --results "$work/noise"
 expect 0 "Usage" -- sim --help
 
