@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
         ->check(CLI::PositiveNumber);
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
+    runCmd->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
+        ->check(CLI::Range(1, 65535));
     swarm::app::addLinkFlags(*runCmd, run.overrides.lossProbability, run.overrides.latencyMs,
                              run.overrides.jitterMs);
     auto* netnsFlag = runCmd->add_flag(

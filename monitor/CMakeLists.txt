@@ -3,7 +3,7 @@ add_library(swarm_monitor src/monitor_app.cpp)
 add_library(swarm::monitor ALIAS swarm_monitor)
 target_include_directories(swarm_monitor PUBLIC include)
 target_compile_features(swarm_monitor PUBLIC cxx_std_20)
-target_link_libraries(swarm_monitor PUBLIC swarm::dds PRIVATE swarm::app swarm::config swarm::record swarm::render spdlog::spdlog swarm::warnings)
+target_link_libraries(swarm_monitor PUBLIC swarm::dds PRIVATE swarm::app swarm::config swarm::record swarm::render swarm::web spdlog::spdlog swarm::warnings)
 
 add_executable(swarm-monitor main.cpp)
 target_link_libraries(swarm-monitor PRIVATE swarm::monitor swarm::app CLI11::CLI11 spdlog::spdlog swarm::warnings)

@@ -107,6 +107,11 @@ int runDistributed(const RunOptions& options) {
                          "runs over the bridge)\n";
             return kExitBadInput;
         }
+        if (options.webPort) {
+            // The monitor's namespace is not reachable from this host's browser.
+            std::cerr << "--netns does not work with --web yet: the monitor runs in a namespace of its own\n";
+            return kExitBadInput;
+        }
         if (const std::string why = NetnsLab::unavailableReason(); !why.empty()) {
             std::cerr << "swarm run --netns " << why << "\n";
             return kExitBadInput;
@@ -277,6 +282,9 @@ int runDistributed(const RunOptions& options) {
                                             "--participant-id", "1"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
+    }
+    if (options.webPort) {
+        monitorArgs.insert(monitorArgs.end(), {"--web", std::to_string(*options.webPort)});
     }
     if (options.netns) {
         for (const std::string& a : app::kernelImpairmentArguments(kernel)) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "swarm/dds/topics.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/render/render.hpp"
+#include "swarm/web/dashboard.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::monitor {
@@ -69,6 +71,21 @@ double percentile(std::vector<double> values, double q) {
 
 }  // namespace
 
+namespace {
+
+/// The beacon loss the agents have measured so far (sequence gaps over heard + lost).
+double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry) {
+    std::uint64_t received = 0;
+    std::uint64_t lost = 0;
+    for (const auto& [id, t] : telemetry) {
+        received += t.beacons_received();
+        lost += t.beacons_lost();
+    }
+    return received + lost > 0 ? static_cast<double>(lost) / static_cast<double>(received + lost) : 0.0;
+}
+
+}  // namespace
+
 int MonitorApp::run() {
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
@@ -113,6 +130,9 @@ int MonitorApp::run() {
     dds::AreaAssembler area;
     std::map<std::uint32_t, Track> tracks;
     std::map<std::uint32_t, msg::Telemetry> telemetry;
+    // The dashboard (with --web) serves from its own thread what this loop puts in its state.
+    std::unique_ptr<web::DashboardState> dashboardState;
+    std::unique_ptr<web::DashboardServer> dashboard;
     std::vector<double> agesMs;
     std::uint64_t beaconsAtMonitor = 0;
     std::uint64_t inRangeExpected = 0;
@@ -144,6 +164,18 @@ int MonitorApp::run() {
             spec->rCovCells = control->r_cov();
             spec->maxTicks = static_cast<int>(control->max_ticks());
             event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
+            if (options_.webPort) {
+                dashboardState = std::make_unique<web::DashboardState>(spec->name, spec->rCovCells);
+                auto server = web::DashboardServer::start(*dashboardState, options_.webAddress, *options_.webPort,
+                                                          web::defaultWebDir());
+                if (!server) {
+                    spdlog::error("{}", server.error());
+                    return 1;
+                }
+                dashboard = std::move(server).value();
+                std::printf("monitor: dashboard at %s\n", dashboard->url().c_str());
+                std::fflush(stdout);
+            }
         }
         const app::RunClock clock{control ? control->start_ns() : 0, control ? control->tick_ns() : 1};
         const bool running = control && control->state() == msg::RunState::RUNNING;
@@ -280,10 +312,16 @@ int MonitorApp::run() {
             for (const auto& [id, t] : tracks) {
                 frame.robots.push_back({id, t.pos, t.alive, t.converged});
             }
-            run.frames.push_back(std::move(frame));
             if (run.areas.empty() || run.areas.back().version != static_cast<int>(area.version())) {
                 run.areas.push_back({static_cast<int>(tick), static_cast<int>(area.version()), area.grid()});
+                if (dashboardState) {
+                    dashboardState->setMap(area.grid(), static_cast<int>(area.version()));
+                }
             }
+            if (dashboardState) {
+                dashboardState->setFrame(frame, sample, measuredLoss(telemetry));
+            }
+            run.frames.push_back(std::move(frame));
             const bool allHere = static_cast<int>(tracks.size()) >= spec->agents;
             const bool swarmConverged = allHere && !positions.empty() &&
                                         converged == static_cast<int>(positions.size()) &&

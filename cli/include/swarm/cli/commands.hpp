@@ -44,6 +44,7 @@ struct RunOptions {
     /// between agent hosts (docs/network.md).
     bool netns = false;
     record::KernelImpairment kernel;
+    std::optional<int> webPort;  ///< the monitor serves the live dashboard on 127.0.0.1:webPort
 };
 /// `swarm run`: world, monitor and one agent process per robot.
 int runDistributed(const RunOptions& options);

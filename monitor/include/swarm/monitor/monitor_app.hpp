@@ -19,6 +19,8 @@ struct MonitorOptions {
     double maxSeconds = 3600;   ///< hard bound on the process's life
     /// What `swarm run --netns` set in the kernel, for the record (the monitor's own links are clean).
     std::optional<record::KernelImpairment> kernel;
+    std::optional<int> webPort;            ///< serve the live dashboard on this port
+    std::string webAddress = "127.0.0.1";  ///< and this address
 };
 
 class MonitorApp {
