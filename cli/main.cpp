@@ -109,6 +109,19 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 256));
     lossCmd->add_option("--results", loss.resultsDir, "Where to write the tables (default: docs/results)");
 
+    swarm::cli::ReplayOptions replay;
+    CLI::App* replayCmd =
+        app.add_subcommand("replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
+    replayCmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")->required();
+    replayCmd->add_flag("--png", replay.png, "Write its snapshots and plots again");
+    replayCmd->add_option("--out", replay.outDir, "Where --png writes (default: the run directory)");
+    replayCmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
+        ->check(CLI::Range(1, 65535));
+    replayCmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")
+        ->check(CLI::PositiveNumber);
+    replayCmd->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
+        ->check(CLI::NonNegativeNumber);
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -146,6 +159,9 @@ int main(int argc, char** argv) {
             return swarm::cli::kExitBadInput;
         }
         return swarm::cli::runDistributed(run);
+    }
+    if (replayCmd->parsed()) {
+        return swarm::cli::runReplay(replay);
     }
     if (noiseCmd->parsed()) {
         return swarm::cli::runBenchNoise(noise);

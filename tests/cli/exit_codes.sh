@@ -49,6 +49,8 @@ expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
 expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
 expect 2 "--netns does not work with --discovery-server" -- run circle --netns --discovery-server
 expect 0 "wrote $work/noise" -- bench noise --reps 1 --distributed-reps 0 --results "$work/noise"
+expect 0 "wrote $work/pics/" -- replay "$work/run" --png --out "$work/pics"
+expect 2 "summary.json: cannot open it" -- replay "$work/nothing"
 expect 0 "Usage" -- sim --help
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
