@@ -80,7 +80,12 @@ int runReplay(const ReplayOptions& options) {
         std::printf("  dashboard at %s (Ctrl-C to stop)\n", server.value()->url().c_str());
         std::fflush(stdout);
         app::installStopHandlers();
+        const auto started = std::chrono::steady_clock::now();
         play(run, state, options.speed, options.holdSeconds);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        std::printf("  dashboard: %llu updates served in %.1f s (%.1f per second)\n",
+                    static_cast<unsigned long long>(server.value()->stateRequests()), seconds,
+                    static_cast<double>(server.value()->stateRequests()) / seconds);
     }
     return kExitOk;
 }

@@ -3,6 +3,7 @@
 #include <httplib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -106,7 +107,12 @@ std::string DashboardState::mapJson() const {
 struct DashboardServer::Impl {
     httplib::Server server;
     std::thread thread;
+    std::atomic<std::uint64_t> stateRequests{0};
 };
+
+std::uint64_t DashboardServer::stateRequests() const {
+    return impl_->stateRequests.load();
+}
 
 DashboardServer::DashboardServer(std::unique_ptr<Impl> impl, std::string url)
     : impl_(std::move(impl)), url_(std::move(url)) {}
@@ -127,7 +133,9 @@ core::Result<std::unique_ptr<DashboardServer>> DashboardServer::start(DashboardS
     auto impl = std::make_unique<Impl>();
     httplib::Server& server = impl->server;
     server.set_mount_point("/", webDir);
-    server.Get("/api/state", [&state](const httplib::Request& request, httplib::Response& response) {
+    Impl* raw = impl.get();
+    server.Get("/api/state", [&state, raw](const httplib::Request& request, httplib::Response& response) {
+        ++raw->stateRequests;
         const int since = request.has_param("since") ? std::atoi(request.get_param_value("since").c_str()) : -1;
         response.set_header("Cache-Control", "no-store");
         response.set_content(state.stateJson(since), "application/json");
@@ -140,7 +148,6 @@ core::Result<std::unique_ptr<DashboardServer>> DashboardServer::start(DashboardS
         return core::Error{"dashboard: cannot listen on " + address + ":" + std::to_string(port) +
                            " (in use, or not an address of this host)"};
     }
-    Impl* raw = impl.get();
     impl->thread = std::thread([raw] { raw->server.listen_after_bind(); });
     return std::unique_ptr<DashboardServer>(
         new DashboardServer(std::move(impl), "http://" + address + ":" + std::to_string(port) + "/"));

@@ -2,6 +2,7 @@
 /// The live dashboard: a small HTTP server (cpp-httplib) in the monitor, or in `swarm replay`, that serves
 /// the page in web/ and the swarm's state as JSON for it to poll (docs/dashboard.md).
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -52,6 +53,8 @@ class DashboardServer {
 
     /// "http://ADDRESS:PORT/".
     const std::string& url() const { return url_; }
+    /// How many /api/state requests were answered: the page makes one per update it draws.
+    std::uint64_t stateRequests() const;
 
   private:
     struct Impl;
