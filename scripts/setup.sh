@@ -17,6 +17,7 @@ packages=(
   libnetfilter-queue-dev iproute2 iptables nftables
   libcpp-httplib-dev libcairo2-dev
   python3 clang-format clang-tidy
+  chromium
 )
 
 sudo_cmd=()

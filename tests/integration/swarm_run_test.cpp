@@ -466,3 +466,61 @@ TEST(SwarmRunNetns, KernelLossBetweenAgentHostsIsWhatTheAgentsMeasureAndTheSwarm
     EXPECT_TRUE(namespacesWith(stale).empty()) << "the stale lab was not removed";
     EXPECT_TRUE(processesWith({"--domain 69"}).empty());
 }
+
+/// What `chromium --headless` prints for `args` (empty when it is not there or fails).
+std::string chromium(const std::vector<std::string>& args) {
+    std::string command = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+                          "--no-first-run --user-data-dir=$(mktemp -d)";
+    for (const std::string& a : args) {
+        command += " " + a;
+    }
+    command += " 2>/dev/null";
+    std::string out;
+    if (FILE* pipe = popen(command.c_str(), "r")) {
+        char buffer[4096];
+        std::size_t n = 0;
+        while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) {
+            out.append(buffer, n);
+        }
+        pclose(pipe);
+    }
+    return out;
+}
+
+/// The text of <span id="ID" ...> in a dumped page.
+std::string spanText(const std::string& dom, const std::string& id) {
+    const std::regex pattern("<span id=\"" + id + "\"[^>]*>([^<]*)<");
+    std::smatch m;
+    return std::regex_search(dom, m, pattern) ? m[1].str() : "";
+}
+
+TEST(SwarmRunDashboard, TheBrowserShowsTwentyAgentsAndTheirCoverageChanging) {
+    if (std::system("command -v chromium >/dev/null 2>&1") != 0) {
+        GTEST_SKIP() << "chromium is not installed (Debian: chromium; scripts/setup.sh installs it)";
+    }
+    const fs::path dir = scratch("dashboard");
+    const std::string port = "18611";
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "20", "--web", port, "--domain", "71", "--out",
+                                  (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("dashboard at http://127.0.0.1:" + port), 60s, log)) << log;
+    const std::string url = "http://127.0.0.1:" + port + "/";
+    // The page polls every 100 ms; a virtual-time budget lets it run its timers before the dump.
+    std::string first;
+    const auto until = std::chrono::steady_clock::now() + 30s;
+    while (spanText(first, "agents") != "20" && std::chrono::steady_clock::now() < until) {
+        first = chromium({"--virtual-time-budget=3000", "--dump-dom", url});
+    }
+    EXPECT_EQ(spanText(first, "agents"), "20") << first.substr(0, 2000);
+    std::this_thread::sleep_for(2s);
+    const std::string second = chromium({"--virtual-time-budget=3000", "--dump-dom", url});
+    EXPECT_EQ(spanText(second, "agents"), "20");
+    EXPECT_FALSE(spanText(first, "coverage").empty());
+    EXPECT_NE(spanText(first, "coverage"), spanText(second, "coverage")) << "the coverage figure did not change";
+    chromium({"--virtual-time-budget=3000", "--window-size=1250,760",
+              "--screenshot=" + (dir / "dashboard.png").string(), url});
+    EXPECT_GT(fs::exists(dir / "dashboard.png") ? fs::file_size(dir / "dashboard.png") : 0, 10000U);
+    EXPECT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
+    EXPECT_TRUE(fs::exists(dir / "run" / "snapshot_end.png"));
+}
