@@ -83,9 +83,26 @@ int runBenchLoss(const BenchLossOptions& options) {
             << (c.converged > 0 ? fmt("%.2f", c.convergence.mean) : "") << ',' << c.converged << ','
             << options.reps << '\n';
     }
+    // One curve per sweep: coverage against loss, and against latency.
+    const auto sweepPlot = [&](const std::string& sweep, const std::string& xLabel, double scale) {
+        std::vector<double> x;
+        std::vector<Column> columns;
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            if (rows[k].sweep == sweep) {
+                x.push_back(scale * (sweep == "loss" ? rows[k].loss : rows[k].latencyMs));
+                columns.push_back(summarise(outcomes[k]));
+            }
+        }
+        render::Series curve = coverageSeries(base.name + ", " + std::to_string(options.reps) + " seeds", x, columns);
+        curve.points = false;
+        return render::Plot{"Coverage as beacon " + sweep + " grows (95 % CI)", xLabel, "coverage (%)", {curve},
+                            std::nullopt, std::nullopt, {}};
+    };
     const auto results = resultsDirectory(options.resultsDir);
     if (!results || !writeFile(*results / "loss.md", md.str()) ||
-        !writeFile(*results / "loss.csv", csv.str())) {
+        !writeFile(*results / "loss.csv", csv.str()) ||
+        !writePlot(sweepPlot("loss", "beacon loss (%)", 100.0), *results / "loss.png") ||
+        !writePlot(sweepPlot("latency", "beacon latency (ms)", 1.0), *results / "latency.png")) {
         return kExitFailure;
     }
     std::cout << md.str() << "\n";

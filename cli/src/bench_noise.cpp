@@ -232,6 +232,36 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     if (!writeFile(*results / "noise.md", md.str()) || !writeFile(*results / "noise.csv", csv.str())) {
         return kExitFailure;
     }
+    // One plot per problem: coverage per condition, simulated (with CI), distributed, and the paper's.
+    for (std::size_t row = 0; row < tables.size(); ++row) {
+        const std::size_t t = tables[row];
+        std::vector<double> x;
+        std::vector<Column> columns;
+        std::vector<std::string> labels;
+        render::Series dist{"distributed (" + std::to_string(options.distributedReps) + " seeds)", {}, {}, {}, {}, true};
+        render::Series paper{"paper (Table " + std::to_string(5 + t) + ")", {}, {}, {}, {}, true};
+        for (std::size_t k = 0; k < conditions; ++k) {
+            const std::size_t index = row * conditions + k;
+            x.push_back(static_cast<double>(k));
+            columns.push_back(summarise(simulated[index]));
+            labels.emplace_back(kNoiseConditions[k].label);
+            paper.x.push_back(static_cast<double>(k));
+            paper.y.push_back(kPaperNoiseTables[t][k].coveragePercent);
+            if (!distributed[index].empty()) {
+                dist.x.push_back(static_cast<double>(k));
+                dist.y.push_back(summarise(distributed[index]).coverage.mean);
+            }
+        }
+        std::vector<render::Series> series = {coverageSeries("swarm sim (" + std::to_string(options.reps) + " seeds, 95 % CI)", x, columns), paper};
+        if (!dist.x.empty()) {
+            series.push_back(dist);
+        }
+        const render::Plot plot{"No. " + std::to_string(kNoiseProblems[t]) + " under Table 4's noise", "", "coverage (%)",
+                                series, std::nullopt, 100.0, labels};
+        if (!writePlot(plot, *results / ("noise_p" + std::to_string(kNoiseProblems[t]) + ".png"))) {
+            return kExitFailure;
+        }
+    }
     std::cout << md.str();
     std::printf("wall time %.1f s (%zu simulated, %d distributed runs, %d failed); wrote %s\n", seconds,
                 jobs.size(), options.distributedReps * static_cast<int>(specs.size()), failedRuns,

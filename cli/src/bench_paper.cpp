@@ -71,9 +71,18 @@ int runBenchPaper(const BenchPaperOptions& options) {
     csv << "problem,scenario,agents,coverage_mean,coverage_ci_low,coverage_ci_high,coverage_std,entropy_mean,"
            "entropy_normalized_mean,distance_mean,convergence_tick_mean,converged_runs,runs,paper_coverage,"
            "paper_uniformity,paper_distance,paper_time\n";
+    std::vector<Column> columns;
+    render::Series paperCoverage{"paper (Table 3)", {}, {}, {}, {}, true};
+    std::vector<double> positions;
+    std::vector<std::string> labels;
     for (std::size_t p = 0; p < problems.size(); ++p) {
         const Column c = summarise(outcomes[p]);
         const PaperTable3Row& paper = kPaperTable3[p];
+        columns.push_back(c);
+        positions.push_back(static_cast<double>(p));
+        labels.push_back("No. " + std::to_string(paper.problem));
+        paperCoverage.x.push_back(static_cast<double>(p));
+        paperCoverage.y.push_back(paper.coveragePercent);
         md << "| " << paper.problem << " | " << problems[p].name << " | " << problems[p].agents << " | "
            << fmt("%.2f %%", c.coverage.mean) << " | "
            << fmt("[%.1f, %.1f]", c.coverage.ciLow, c.coverage.ciHigh) << " | "
@@ -90,7 +99,15 @@ int runBenchPaper(const BenchPaperOptions& options) {
             << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance) << ','
             << fmt("%.0f", paper.time) << '\n';
     }
-    if (!writeFile(*results / "table3.md", md.str()) || !writeFile(*results / "table3.csv", csv.str())) {
+    const render::Plot plot{"Coverage per benchmark problem (" + std::to_string(options.reps) + " seeds, 95 % CI)",
+                            "problem (Table 2)",
+                            "coverage (%)",
+                            {coverageSeries("DVF, swarm sim", positions, columns), paperCoverage},
+                            std::nullopt,
+                            100.0,
+                            labels};
+    if (!writeFile(*results / "table3.md", md.str()) || !writeFile(*results / "table3.csv", csv.str()) ||
+        !writePlot(plot, *results / "table3.png")) {
         return kExitFailure;
     }
     std::cout << md.str() << "\n";

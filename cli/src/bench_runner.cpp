@@ -63,6 +63,24 @@ std::string convergenceText(const Column& c, int reps) {
            (c.converged < reps ? " (" + std::to_string(c.converged) + "/" + std::to_string(reps) + ")" : "");
 }
 
+render::Series coverageSeries(const std::string& name, const std::vector<double>& x, const std::vector<Column>& columns) {
+    render::Series s{name, x, {}, {}, {}, true};
+    for (const Column& c : columns) {
+        s.y.push_back(c.coverage.mean);
+        s.yLow.push_back(c.coverage.ciLow);
+        s.yHigh.push_back(c.coverage.ciHigh);
+    }
+    return s;
+}
+
+bool writePlot(const render::Plot& plot, const std::filesystem::path& path) {
+    if (auto drawn = render::writePlotPng(plot, path.string()); !drawn) {
+        std::cerr << drawn.error() << "\n";
+        return false;
+    }
+    return true;
+}
+
 bool writeFile(const std::filesystem::path& path, const std::string& text) {
     std::ofstream out(path);
     out << text;

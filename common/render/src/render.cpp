@@ -185,6 +185,10 @@ core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int w
     if (xMax - xMin < 1e-9) {
         xMin -= 1;
         xMax += 1;
+    } else if (plot.xTickLabels.empty()) {
+        const double xPad = 0.03 * (xMax - xMin);  // so that end points and their bars are not cut
+        xMin -= xPad;
+        xMax += xPad;
     }
     const double pad = std::max(1e-9, 0.05 * (yMax - yMin));
     yMin = plot.yMin.value_or(yMin - pad);
@@ -199,7 +203,7 @@ core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int w
     cairo_t* cr = context.get();
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
-    const double left = 80, right = 20, top = 40, bottom = plot.xTickLabels.empty() ? 50 : 80;
+    const double left = 80, right = 20, top = 56, bottom = plot.xTickLabels.empty() ? 50 : 120;
     const double plotW = width - left - right;
     const double plotH = height - top - bottom;
     const auto px = [&](double x) { return left + (x - xMin) / (xMax - xMin) * plotW; };
@@ -251,11 +255,14 @@ core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int w
         setColour(cr, colour);
         cairo_set_line_width(cr, 2);
         const bool bars = !s.yLow.empty() && s.yLow.size() == s.y.size() && s.yHigh.size() == s.y.size();
-        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-            if (bars) {
-                cairo_move_to(cr, px(s.x[i]), py(s.yLow[i]));
-                cairo_line_to(cr, px(s.x[i]), py(s.yHigh[i]));
-                cairo_stroke(cr);
+        const std::size_t n = std::min(s.x.size(), s.y.size());
+        for (std::size_t i = 0; bars && i < n; ++i) {
+            cairo_move_to(cr, px(s.x[i]), py(s.yLow[i]));
+            cairo_line_to(cr, px(s.x[i]), py(s.yHigh[i]));
+            cairo_stroke(cr);
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            if (s.points) {
                 cairo_arc(cr, px(s.x[i]), py(s.y[i]), 3.5, 0, 2 * M_PI);
                 cairo_fill(cr);
             } else if (i == 0) {
@@ -264,17 +271,22 @@ core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int w
                 cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
             }
         }
-        if (!bars) {
+        if (!s.points) {
             cairo_stroke(cr);
         }
     }
     cairo_reset_clip(cr);
+    // The legend: one line between the title and the plot, left to right.
+    double legendX = left;
     for (std::size_t k = 0; k < plot.series.size(); ++k) {
-        const double y = top + 16 + 18.0 * static_cast<double>(k);
         setColour(cr, kPalette[k % std::size(kPalette)]);
-        cairo_rectangle(cr, left + plotW - 170, y - 8, 14, 4);
+        cairo_rectangle(cr, legendX, top - 16, 14, 4);
         cairo_fill(cr);
-        drawText(cr, left + plotW - 150, y, plot.series[k].name, 11);
+        cairo_set_font_size(cr, 11);
+        cairo_text_extents_t extents;
+        cairo_text_extents(cr, plot.series[k].name.c_str(), &extents);
+        drawText(cr, legendX + 20, top - 11, plot.series[k].name, 11);
+        legendX += 20 + extents.x_advance + 24;
     }
     return writePng(surface.get(), path);
 }
@@ -326,8 +338,8 @@ core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::
             return r;
         }
     }
-    Series coverage{"coverage", {}, {}, {}, {}};
-    Series distance{"total distance", {}, {}, {}, {}};
+    Series coverage{"coverage", {}, {}, {}, {}, false};
+    Series distance{"total distance", {}, {}, {}, {}, false};
     for (const record::TickSample& t : record.series) {
         coverage.x.push_back(t.tick);
         coverage.y.push_back(100.0 * t.placement.coverageRate);
