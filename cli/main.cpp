@@ -62,7 +62,8 @@ int main(int argc, char** argv) {
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
         ->check(CLI::PositiveNumber);
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
-    runCmd->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
+    runCmd
+        ->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
         ->check(CLI::Range(1, 65535));
     swarm::app::addLinkFlags(*runCmd, run.overrides.lossProbability, run.overrides.latencyMs,
                              run.overrides.jitterMs);
@@ -110,16 +111,18 @@ int main(int argc, char** argv) {
     lossCmd->add_option("--results", loss.resultsDir, "Where to write the tables (default: docs/results)");
 
     swarm::cli::ReplayOptions replay;
-    CLI::App* replayCmd =
-        app.add_subcommand("replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
-    replayCmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")->required();
+    CLI::App* replayCmd = app.add_subcommand(
+        "replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
+    replayCmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")
+        ->required();
     replayCmd->add_flag("--png", replay.png, "Write its snapshots and plots again");
     replayCmd->add_option("--out", replay.outDir, "Where --png writes (default: the run directory)");
     replayCmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
         ->check(CLI::Range(1, 65535));
     replayCmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")
         ->check(CLI::PositiveNumber);
-    replayCmd->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
+    replayCmd
+        ->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
         ->check(CLI::NonNegativeNumber);
 
     try {

@@ -19,8 +19,10 @@ int main(int argc, char** argv) {
     cli.add_flag("--quiet", quiet, "No progress lines");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
-    cli.add_option("--web", options.webPort, "Serve the live dashboard on this port")->check(CLI::Range(1, 65535));
-    cli.add_option("--web-address", options.webAddress, "Address the dashboard listens on (default 127.0.0.1)");
+    cli.add_option("--web", options.webPort, "Serve the live dashboard on this port")
+        ->check(CLI::Range(1, 65535));
+    cli.add_option("--web-address", options.webAddress,
+                   "Address the dashboard listens on (default 127.0.0.1)");
     swarm::record::KernelImpairment kernel;
     const auto kernelFlags = swarm::app::addKernelImpairmentFlags(cli, kernel);
     bool netem = false;

@@ -93,10 +93,16 @@ int runBenchLoss(const BenchLossOptions& options) {
                 columns.push_back(summarise(outcomes[k]));
             }
         }
-        render::Series curve = coverageSeries(base.name + ", " + std::to_string(options.reps) + " seeds", x, columns);
+        render::Series curve =
+            coverageSeries(base.name + ", " + std::to_string(options.reps) + " seeds", x, columns);
         curve.points = false;
-        return render::Plot{"Coverage as beacon " + sweep + " grows (95 % CI)", xLabel, "coverage (%)", {curve},
-                            std::nullopt, std::nullopt, {}};
+        return render::Plot{"Coverage as beacon " + sweep + " grows (95 % CI)",
+                            xLabel,
+                            "coverage (%)",
+                            {curve},
+                            std::nullopt,
+                            std::nullopt,
+                            {}};
     };
     const auto results = resultsDirectory(options.resultsDir);
     if (!results || !writeFile(*results / "loss.md", md.str()) ||

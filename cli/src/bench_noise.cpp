@@ -85,7 +85,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     // The tables asked for, as indices into kNoiseProblems (and the paper's tables).
     std::vector<std::size_t> tables;
     for (std::size_t t = 0; t < kNoiseProblems.size(); ++t) {
-        if (std::find(options.problems.begin(), options.problems.end(), kNoiseProblems[t]) != options.problems.end()) {
+        if (std::find(options.problems.begin(), options.problems.end(), kNoiseProblems[t]) !=
+            options.problems.end()) {
             tables.push_back(t);
         }
     }
@@ -139,22 +140,21 @@ int runBenchNoise(const BenchNoiseOptions& options) {
             const NoiseCondition& condition = kNoiseConditions[k % conditions];
             const int problem = kNoiseProblems[tables[k / conditions]];
             // With --kernel the loss moves from the link model into the kernel.
-            const std::string text =
-                options.kernel
-                    ? config::scenarioTextWithNoise(paperProblemPath(problem), editFor(condition, true)).value()
-                    : texts[k];
+            const std::string text = options.kernel ? config::scenarioTextWithNoise(paperProblemPath(problem),
+                                                                                    editFor(condition, true))
+                                                          .value()
+                                                    : texts[k];
             for (int r = 1; r <= options.distributedReps; ++r) {
                 char name[64];
-                std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem,
-                              k % conditions, r);
+                std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem, k % conditions, r);
                 const auto outcome =
                     runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
                                        options.kernel, root / name);
                 ++done;
                 const double elapsed =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-                std::printf("  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)\n", done, total,
-                            problem, std::string(condition.label).c_str(), r,
+                std::printf("  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)\n", done, total, problem,
+                            std::string(condition.label).c_str(), r,
                             outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
                             elapsed);
                 std::fflush(stdout);
@@ -224,7 +224,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
             };
             csvRow("sim", sim, reps);
             if (haveDistributed) {
-                csvRow(options.kernel ? "distributed-kernel" : "distributed", dist, distributed[index].size());
+                csvRow(options.kernel ? "distributed-kernel" : "distributed", dist,
+                       distributed[index].size());
             }
         }
         md << "\n";
@@ -238,7 +239,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         std::vector<double> x;
         std::vector<Column> columns;
         std::vector<std::string> labels;
-        render::Series dist{"distributed (" + std::to_string(options.distributedReps) + " seeds)", {}, {}, {}, {}, true};
+        render::Series dist{
+            "distributed (" + std::to_string(options.distributedReps) + " seeds)", {}, {}, {}, {}, true};
         render::Series paper{"paper (Table " + std::to_string(5 + t) + ")", {}, {}, {}, {}, true};
         for (std::size_t k = 0; k < conditions; ++k) {
             const std::size_t index = row * conditions + k;
@@ -252,12 +254,19 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                 dist.y.push_back(summarise(distributed[index]).coverage.mean);
             }
         }
-        std::vector<render::Series> series = {coverageSeries("swarm sim (" + std::to_string(options.reps) + " seeds, 95 % CI)", x, columns), paper};
+        std::vector<render::Series> series = {
+            coverageSeries("swarm sim (" + std::to_string(options.reps) + " seeds, 95 % CI)", x, columns),
+            paper};
         if (!dist.x.empty()) {
             series.push_back(dist);
         }
-        const render::Plot plot{"No. " + std::to_string(kNoiseProblems[t]) + " under Table 4's noise", "", "coverage (%)",
-                                series, std::nullopt, 100.0, labels};
+        const render::Plot plot{"No. " + std::to_string(kNoiseProblems[t]) + " under Table 4's noise",
+                                "",
+                                "coverage (%)",
+                                series,
+                                std::nullopt,
+                                100.0,
+                                labels};
         if (!writePlot(plot, *results / ("noise_p" + std::to_string(kNoiseProblems[t]) + ".png"))) {
             return kExitFailure;
         }

@@ -99,13 +99,14 @@ int runBenchPaper(const BenchPaperOptions& options) {
             << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance) << ','
             << fmt("%.0f", paper.time) << '\n';
     }
-    const render::Plot plot{"Coverage per benchmark problem (" + std::to_string(options.reps) + " seeds, 95 % CI)",
-                            "problem (Table 2)",
-                            "coverage (%)",
-                            {coverageSeries("DVF, swarm sim", positions, columns), paperCoverage},
-                            std::nullopt,
-                            100.0,
-                            labels};
+    const render::Plot plot{
+        "Coverage per benchmark problem (" + std::to_string(options.reps) + " seeds, 95 % CI)",
+        "problem (Table 2)",
+        "coverage (%)",
+        {coverageSeries("DVF, swarm sim", positions, columns), paperCoverage},
+        std::nullopt,
+        100.0,
+        labels};
     if (!writeFile(*results / "table3.md", md.str()) || !writeFile(*results / "table3.csv", csv.str()) ||
         !writePlot(plot, *results / "table3.png")) {
         return kExitFailure;

@@ -63,7 +63,8 @@ std::string convergenceText(const Column& c, int reps) {
            (c.converged < reps ? " (" + std::to_string(c.converged) + "/" + std::to_string(reps) + ")" : "");
 }
 
-render::Series coverageSeries(const std::string& name, const std::vector<double>& x, const std::vector<Column>& columns) {
+render::Series coverageSeries(const std::string& name, const std::vector<double>& x,
+                              const std::vector<Column>& columns) {
     render::Series s{name, x, {}, {}, {}, true};
     for (const Column& c : columns) {
         s.y.push_back(c.coverage.mean);

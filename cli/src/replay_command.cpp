@@ -54,8 +54,9 @@ int runReplay(const ReplayOptions& options) {
     }
     const record::RunRecord& run = loaded.value();
     std::printf("swarm replay: %s (%s), %zu ticks recorded (%d..%d), %zu robots, %zu area versions\n",
-                run.summary.scenario.c_str(), run.summary.mode.c_str(), run.frames.size(), run.frames.front().tick,
-                run.frames.back().tick, run.frames.back().robots.size(), run.areas.size());
+                run.summary.scenario.c_str(), run.summary.mode.c_str(), run.frames.size(),
+                run.frames.front().tick, run.frames.back().tick, run.frames.back().robots.size(),
+                run.areas.size());
     if (!options.png && !options.webPort) {
         std::printf("  give --png to draw its pictures again, or --web PORT to play it on the dashboard\n");
         return kExitOk;
@@ -68,11 +69,13 @@ int runReplay(const ReplayOptions& options) {
             std::cerr << drawn.error() << "\n";
             return kExitFailure;
         }
-        std::printf("  wrote %s/{snapshot_start,snapshot_middle,snapshot_end,coverage,distance}.png\n", out.c_str());
+        std::printf("  wrote %s/{snapshot_start,snapshot_middle,snapshot_end,coverage,distance}.png\n",
+                    out.c_str());
     }
     if (options.webPort) {
         web::DashboardState state(run.summary.scenario + " (replay)", run.summary.rCovCells);
-        auto server = web::DashboardServer::start(state, options.webAddress, *options.webPort, web::defaultWebDir());
+        auto server =
+            web::DashboardServer::start(state, options.webAddress, *options.webPort, web::defaultWebDir());
         if (!server) {
             std::cerr << server.error() << "\n";
             return kExitFailure;
@@ -82,7 +85,8 @@ int runReplay(const ReplayOptions& options) {
         app::installStopHandlers();
         const auto started = std::chrono::steady_clock::now();
         play(run, state, options.speed, options.holdSeconds);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
         std::printf("  dashboard: %llu updates served in %.1f s (%.1f per second)\n",
                     static_cast<unsigned long long>(server.value()->stateRequests()), seconds,
                     static_cast<double>(server.value()->stateRequests()) / seconds);

@@ -57,9 +57,10 @@ int runSim(const SimOptions& options) {
             std::cerr << drawn.error() << "\n";
             return kExitFailure;
         }
-        std::printf("  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
-                    "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
-                    options.outDir->c_str());
+        std::printf(
+            "  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
+            "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
+            options.outDir->c_str());
     }
     return kExitOk;
 }

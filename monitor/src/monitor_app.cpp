@@ -166,8 +166,8 @@ int MonitorApp::run() {
             event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
             if (options_.webPort) {
                 dashboardState = std::make_unique<web::DashboardState>(spec->name, spec->rCovCells);
-                auto server = web::DashboardServer::start(*dashboardState, options_.webAddress, *options_.webPort,
-                                                          web::defaultWebDir());
+                auto server = web::DashboardServer::start(*dashboardState, options_.webAddress,
+                                                          *options_.webPort, web::defaultWebDir());
                 if (!server) {
                     spdlog::error("{}", server.error());
                     return 1;

@@ -469,8 +469,9 @@ TEST(SwarmRunNetns, KernelLossBetweenAgentHostsIsWhatTheAgentsMeasureAndTheSwarm
 
 /// What `chromium --headless` prints for `args` (empty when it is not there or fails).
 std::string chromium(const std::vector<std::string>& args) {
-    std::string command = "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-                          "--no-first-run --user-data-dir=$(mktemp -d)";
+    std::string command =
+        "timeout 90 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+        "--no-first-run --user-data-dir=$(mktemp -d)";
     for (const std::string& a : args) {
         command += " " + a;
     }
@@ -504,7 +505,8 @@ TEST(SwarmRunDashboard, TheBrowserShowsTwentyAgentsAndTheirCoverageChanging) {
                                   (dir / "run").string(), "--quiet", "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string log;
-    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("dashboard at http://127.0.0.1:" + port), 60s, log)) << log;
+    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("dashboard at http://127.0.0.1:" + port), 60s, log))
+        << log;
     const std::string url = "http://127.0.0.1:" + port + "/";
     // The page polls every 100 ms; a virtual-time budget lets it run its timers before the dump.
     std::string first;
@@ -517,7 +519,8 @@ TEST(SwarmRunDashboard, TheBrowserShowsTwentyAgentsAndTheirCoverageChanging) {
     const std::string second = chromium({"--virtual-time-budget=3000", "--dump-dom", url});
     EXPECT_EQ(spanText(second, "agents"), "20");
     EXPECT_FALSE(spanText(first, "coverage").empty());
-    EXPECT_NE(spanText(first, "coverage"), spanText(second, "coverage")) << "the coverage figure did not change";
+    EXPECT_NE(spanText(first, "coverage"), spanText(second, "coverage"))
+        << "the coverage figure did not change";
     chromium({"--virtual-time-budget=3000", "--window-size=1250,760",
               "--screenshot=" + (dir / "dashboard.png").string(), url});
     EXPECT_GT(fs::exists(dir / "dashboard.png") ? fs::file_size(dir / "dashboard.png") : 0, 10000U);

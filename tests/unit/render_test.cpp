@@ -27,7 +27,8 @@ class Png {
     int width() const { return cairo_image_surface_get_width(surface_); }
     int height() const { return cairo_image_surface_get_height(surface_); }
     Pixel at(int x, int y) const {
-        const unsigned char* row = cairo_image_surface_get_data(surface_) + y * cairo_image_surface_get_stride(surface_);
+        const unsigned char* row =
+            cairo_image_surface_get_data(surface_) + y * cairo_image_surface_get_stride(surface_);
         const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(row)[x];
         return {static_cast<int>((v >> 16U) & 0xFFU), static_cast<int>((v >> 8U) & 0xFFU),
                 static_cast<int>(v & 0xFFU)};

@@ -12,7 +12,8 @@
 using namespace swarm;
 
 TEST(RunRecord, ARunDirectoryReadsBackWithEveryFrameAndAreaVersion) {
-    auto spec = config::loadScenario(test::sourcePath("scenarios/paper/p05.textproto"));  // the area grows 3 times
+    auto spec =
+        config::loadScenario(test::sourcePath("scenarios/paper/p05.textproto"));  // the area grows 3 times
     ASSERT_TRUE(spec) << spec.error();
     const record::RunRecord run = sim::runScenario(spec.value(), true);
     const auto dir = test::scratchDir("run");
@@ -49,10 +50,12 @@ TEST(RunRecord, ATruncatedPositionsFileIsReportedByName) {
     std::filesystem::resize_file(dir / "positions.bin", 30);
     const auto back = record::readRunDirectory(dir.string());
     ASSERT_FALSE(back);
-    EXPECT_NE(back.error().find("positions.bin: 30 bytes is not a whole number of 20-byte records"), std::string::npos)
+    EXPECT_NE(back.error().find("positions.bin: 30 bytes is not a whole number of 20-byte records"),
+              std::string::npos)
         << back.error();
     const auto missing = record::readRunDirectory((dir / "nothing").string());
     ASSERT_FALSE(missing);
-    EXPECT_NE(missing.error().find("is " + (dir / "nothing").string() + " a run directory?"), std::string::npos)
+    EXPECT_NE(missing.error().find("is " + (dir / "nothing").string() + " a run directory?"),
+              std::string::npos)
         << missing.error();
 }

@@ -351,19 +351,21 @@ core::Result<RunRecord> readRunDirectory(const std::string& dir) {
         core::PlacementMetrics& m = t.placement;
         char comma = 0;
         std::istringstream row(line);
-        row >> t.tick >> comma >> m.coverageRate >> comma >> m.entropy >> comma >> m.entropyNormalized >> comma >>
-            m.nearestNeighbourMean >> comma >> m.nearestNeighbourCv >> comma >> t.totalDistance >> comma >>
-            t.converged >> comma >> t.alive >> comma >> m.areaCells >> comma >> t.areaVersion;
+        row >> t.tick >> comma >> m.coverageRate >> comma >> m.entropy >> comma >> m.entropyNormalized >>
+            comma >> m.nearestNeighbourMean >> comma >> m.nearestNeighbourCv >> comma >> t.totalDistance >>
+            comma >> t.converged >> comma >> t.alive >> comma >> m.areaCells >> comma >> t.areaVersion;
         if (!row) {
-            return core::Error{where("metrics.csv") + ":" + std::to_string(number) + ": not a metrics row: " + line};
+            return core::Error{where("metrics.csv") + ":" + std::to_string(number) +
+                               ": not a metrics row: " + line};
         }
         record.series.push_back(t);
     }
 
     const auto positions = read("positions.bin");
     if (!positions) {
-        return core::Error{where("positions.bin") + ": cannot open it (runs recorded before positions were kept "
-                                                    "cannot be replayed)"};
+        return core::Error{where("positions.bin") +
+                           ": cannot open it (runs recorded before positions were kept "
+                           "cannot be replayed)"};
     }
     if (positions->size() % kPositionRecordBytes != 0) {
         return core::Error{where("positions.bin") + ": " + std::to_string(positions->size()) +
@@ -390,7 +392,8 @@ core::Result<RunRecord> readRunDirectory(const std::string& dir) {
         std::istringstream row(line);
         row >> a.tick >> comma >> a.version >> comma >> file;
         if (!row && !row.eof()) {
-            return core::Error{where("areas.csv") + ":" + std::to_string(number) + ": not an area row: " + line};
+            return core::Error{where("areas.csv") + ":" + std::to_string(number) +
+                               ": not an area row: " + line};
         }
         auto grid = core::loadPgm(where(file));
         if (!grid) {

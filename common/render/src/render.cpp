@@ -294,9 +294,9 @@ core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int w
 Scene sceneAt(const record::RunRecord& record, int tick) {
     Scene scene;
     scene.rCovCells = record.summary.rCovCells;
-    const auto frame = std::min_element(record.frames.begin(), record.frames.end(), [&](const auto& a, const auto& b) {
-        return std::abs(a.tick - tick) < std::abs(b.tick - tick);
-    });
+    const auto frame = std::min_element(
+        record.frames.begin(), record.frames.end(),
+        [&](const auto& a, const auto& b) { return std::abs(a.tick - tick) < std::abs(b.tick - tick); });
     if (frame == record.frames.end()) {
         return scene;
     }
@@ -318,7 +318,8 @@ Scene sceneAt(const record::RunRecord& record, int tick) {
     char caption[160];
     std::snprintf(caption, sizeof caption, "%s  tick %d  coverage %.1f %%  converged %d/%d",
                   record.summary.scenario.c_str(), frame->tick,
-                  sample != record.series.end() ? 100.0 * sample->placement.coverageRate : 0.0, converged, alive);
+                  sample != record.series.end() ? 100.0 * sample->placement.coverageRate : 0.0, converged,
+                  alive);
     scene.caption = caption;
     return scene;
 }
@@ -330,11 +331,13 @@ core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::
     }
     const int first = record.frames.front().tick;
     const int last = record.frames.back().tick;
-    const std::pair<const char*, int> snapshots[] = {
-        {"snapshot_start.png", first}, {"snapshot_middle.png", (first + last) / 2}, {"snapshot_end.png", last}};
+    const std::pair<const char*, int> snapshots[] = {{"snapshot_start.png", first},
+                                                     {"snapshot_middle.png", (first + last) / 2},
+                                                     {"snapshot_end.png", last}};
     for (const auto& [name, tick] : snapshots) {
         const Scene scene = sceneAt(record, tick);
-        if (auto r = writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid)); !r) {
+        if (auto r = writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid));
+            !r) {
             return r;
         }
     }
@@ -346,13 +349,18 @@ core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::
         distance.x.push_back(t.tick);
         distance.y.push_back(t.totalDistance);
     }
-    const Plot coveragePlot{record.summary.scenario + ": coverage over time", "tick", "coverage (%)", {coverage},
-                            0.0, 100.0, {}};
+    const Plot coveragePlot{
+        record.summary.scenario + ": coverage over time", "tick", "coverage (%)", {coverage}, 0.0, 100.0, {}};
     if (auto r = writePlotPng(coveragePlot, (fs::path(dir) / "coverage.png").string()); !r) {
         return r;
     }
-    const Plot distancePlot{record.summary.scenario + ": distance moved by all robots", "tick", "distance (cells)",
-                            {distance}, 0.0, std::nullopt, {}};
+    const Plot distancePlot{record.summary.scenario + ": distance moved by all robots",
+                            "tick",
+                            "distance (cells)",
+                            {distance},
+                            0.0,
+                            std::nullopt,
+                            {}};
     return writePlotPng(distancePlot, (fs::path(dir) / "distance.png").string());
 }
 

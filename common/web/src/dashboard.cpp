@@ -36,8 +36,8 @@ std::string quoted(const std::string& text) {
 
 void DashboardState::setMap(const core::AreaGrid& grid, int version) {
     std::ostringstream json;
-    json << "{\"version\": " << version << ", \"width\": " << grid.width() << ", \"height\": " << grid.height()
-         << ", \"runs\": [";
+    json << "{\"version\": " << version << ", \"width\": " << grid.width()
+         << ", \"height\": " << grid.height() << ", \"runs\": [";
     // Run-length over the cells in row order: a 1000 x 1000 map with a few regions stays small.
     const std::vector<core::AreaGrid::Level>& levels = grid.levels();
     bool first = true;
@@ -63,18 +63,20 @@ void DashboardState::setMap(const core::AreaGrid& grid, int version) {
     mapJson_ = json.str();
 }
 
-void DashboardState::setFrame(const record::Frame& frame, const record::TickSample& sample, double measuredLoss) {
+void DashboardState::setFrame(const record::Frame& frame, const record::TickSample& sample,
+                              double measuredLoss) {
     std::ostringstream robots;
     robots << '[';
     for (std::size_t i = 0; i < frame.robots.size(); ++i) {
         const record::RobotState& r = frame.robots[i];
-        robots << (i ? "," : "") << '[' << r.id << ',' << fixed(r.pos.x(), 2) << ',' << fixed(r.pos.y(), 2) << ','
-               << ((r.alive ? 1 : 0) | (r.converged ? 2 : 0)) << ']';
+        robots << (i ? "," : "") << '[' << r.id << ',' << fixed(r.pos.x(), 2) << ',' << fixed(r.pos.y(), 2)
+               << ',' << ((r.alive ? 1 : 0) | (r.converged ? 2 : 0)) << ']';
     }
     robots << ']';
-    const std::string row = "[" + std::to_string(sample.tick) + "," + fixed(sample.placement.coverageRate, 5) + "," +
-                            fixed(sample.placement.entropyNormalized, 5) + "," + std::to_string(sample.converged) +
-                            "," + std::to_string(sample.alive) + "," + fixed(measuredLoss, 5) + "]";
+    const std::string row =
+        "[" + std::to_string(sample.tick) + "," + fixed(sample.placement.coverageRate, 5) + "," +
+        fixed(sample.placement.entropyNormalized, 5) + "," + std::to_string(sample.converged) + "," +
+        std::to_string(sample.alive) + "," + fixed(measuredLoss, 5) + "]";
     const std::lock_guard lock(mutex_);
     tick_ = frame.tick;
     robotsJson_ = robots.str();
@@ -90,9 +92,11 @@ void DashboardState::setFrame(const record::Frame& frame, const record::TickSamp
 std::string DashboardState::stateJson(int sinceTick) const {
     const std::lock_guard lock(mutex_);
     std::string json = "{\"title\": " + quoted(title_) + ", \"tick\": " + std::to_string(tick_) +
-                       ", \"map_version\": " + std::to_string(mapVersion_) + ", \"r_cov\": " + fixed(rCovCells_, 3) +
-                       ", \"robots\": " + robotsJson_ + ", \"series\": [";
-    const auto from = std::upper_bound(seriesTicks_.begin(), seriesTicks_.end(), sinceTick) - seriesTicks_.begin();
+                       ", \"map_version\": " + std::to_string(mapVersion_) +
+                       ", \"r_cov\": " + fixed(rCovCells_, 3) + ", \"robots\": " + robotsJson_ +
+                       ", \"series\": [";
+    const auto from =
+        std::upper_bound(seriesTicks_.begin(), seriesTicks_.end(), sinceTick) - seriesTicks_.begin();
     for (auto i = from; i < static_cast<std::ptrdiff_t>(seriesRows_.size()); ++i) {
         json += (i == from ? "" : ",") + seriesRows_[static_cast<std::size_t>(i)];
     }
@@ -128,7 +132,8 @@ core::Result<std::unique_ptr<DashboardServer>> DashboardServer::start(DashboardS
                                                                       const std::string& address, int port,
                                                                       const std::string& webDir) {
     if (!std::filesystem::exists(std::filesystem::path(webDir) / "index.html")) {
-        return core::Error{webDir + "/index.html is missing: set SWARM_WEB_DIR to the repository's web/ folder"};
+        return core::Error{webDir +
+                           "/index.html is missing: set SWARM_WEB_DIR to the repository's web/ folder"};
     }
     auto impl = std::make_unique<Impl>();
     httplib::Server& server = impl->server;
@@ -136,7 +141,8 @@ core::Result<std::unique_ptr<DashboardServer>> DashboardServer::start(DashboardS
     Impl* raw = impl.get();
     server.Get("/api/state", [&state, raw](const httplib::Request& request, httplib::Response& response) {
         ++raw->stateRequests;
-        const int since = request.has_param("since") ? std::atoi(request.get_param_value("since").c_str()) : -1;
+        const int since =
+            request.has_param("since") ? std::atoi(request.get_param_value("since").c_str()) : -1;
         response.set_header("Cache-Control", "no-store");
         response.set_content(state.stateJson(since), "application/json");
     });

@@ -45,7 +45,8 @@ std::string fmt(const char* format, double a, double b = 0, double c = 0);
 /// "123" or "123 (27/30)" or "none of 30": the mean convergence tick of the runs that converged.
 std::string convergenceText(const Column& c, int reps);
 /// A plot series of one figure per condition: the mean, with the 95 % CI as error bars.
-render::Series coverageSeries(const std::string& name, const std::vector<double>& x, const std::vector<Column>& columns);
+render::Series coverageSeries(const std::string& name, const std::vector<double>& x,
+                              const std::vector<Column>& columns);
 /// Draws `plot` into `path`; false (with a message on stderr) on failure.
 bool writePlot(const render::Plot& plot, const std::filesystem::path& path);
 /// Writes `text` to `path`; false (with a message on stderr) on failure.

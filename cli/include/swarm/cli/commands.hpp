@@ -79,12 +79,12 @@ int runBenchNoise(const BenchNoiseOptions& options);
 
 struct ReplayOptions {
     std::string runDir;
-    bool png = false;                 ///< draw the run directory's pictures again
+    bool png = false;                   ///< draw the run directory's pictures again
     std::optional<std::string> outDir;  ///< where the pictures go (default: the run directory)
-    std::optional<int> webPort;       ///< play the run on the dashboard
+    std::optional<int> webPort;         ///< play the run on the dashboard
     std::string webAddress = "127.0.0.1";
-    double speed = 1.0;          ///< times the recorded tick rate
-    double holdSeconds = 3600;   ///< how long the last frame stays up
+    double speed = 1.0;         ///< times the recorded tick rate
+    double holdSeconds = 3600;  ///< how long the last frame stays up
 };
 /// `swarm replay RUN_DIR`: a recorded run as pictures (--png) or on the dashboard (--web PORT).
 int runReplay(const ReplayOptions& options);

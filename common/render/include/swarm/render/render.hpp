@@ -41,9 +41,9 @@ struct Series {
     std::string name;
     std::vector<double> x;
     std::vector<double> y;
-    std::vector<double> yLow;   ///< with yHigh: an error bar at each point
+    std::vector<double> yLow;  ///< with yHigh: an error bar at each point
     std::vector<double> yHigh;
-    bool points = false;        ///< points instead of a line (for categories on the x axis)
+    bool points = false;  ///< points instead of a line (for categories on the x axis)
 };
 
 struct Plot {

@@ -17,7 +17,8 @@ namespace swarm::web {
 /// What the page shows, filled by whoever drives it (the monitor, a replay); safe to use from two threads.
 class DashboardState {
   public:
-    explicit DashboardState(std::string title, double rCovCells) : title_(std::move(title)), rCovCells_(rCovCells) {}
+    explicit DashboardState(std::string title, double rCovCells)
+        : title_(std::move(title)), rCovCells_(rCovCells) {}
 
     void setMap(const core::AreaGrid& grid, int version);
     /// The robots after `sample.tick`, and the beacon loss the agents measured so far.
@@ -45,8 +46,9 @@ class DashboardServer {
   public:
     /// Serves `webDir` (index.html, dashboard.js) and /api/state, /api/map from `state` on address:port in a
     /// thread of its own. Fails when the port cannot be bound or webDir has no index.html.
-    static core::Result<std::unique_ptr<DashboardServer>> start(DashboardState& state, const std::string& address,
-                                                                int port, const std::string& webDir);
+    static core::Result<std::unique_ptr<DashboardServer>> start(DashboardState& state,
+                                                                const std::string& address, int port,
+                                                                const std::string& webDir);
     ~DashboardServer();
     DashboardServer(const DashboardServer&) = delete;
     DashboardServer& operator=(const DashboardServer&) = delete;
