@@ -54,7 +54,8 @@ int runBenchLoss(const BenchLossOptions& options) {
     const int threads = workerCount(options.threads);
     std::printf("swarm bench loss: %s, %zu runs (%zu conditions x %d seeds) on %d threads\n",
                 base.name.c_str(), jobs.size(), specs.size(), options.reps, threads);
-    runJobs(jobs, threads);
+    app::ProgressLine progress("swarm bench loss");
+    runJobs(jobs, threads, &progress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const std::string command =

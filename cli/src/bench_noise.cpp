@@ -121,7 +121,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     std::printf("swarm bench noise: %zu simulated runs (%zu conditions x %d seeds) on %d threads\n",
                 jobs.size(), specs.size(), options.reps, threads);
     std::fflush(stdout);
-    runJobs(jobs, threads);
+    app::ProgressLine progress("swarm bench noise");
+    runJobs(jobs, threads, &progress);
 
     // Distributed: one run at a time (each is one process per robot), seeds 1..distributedReps.
     std::vector<std::vector<Outcome>> distributed(specs.size());
@@ -147,17 +148,20 @@ int runBenchNoise(const BenchNoiseOptions& options) {
             for (int r = 1; r <= options.distributedReps; ++r) {
                 char name[64];
                 std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem, k % conditions, r);
+                progress.finish();  // swarm run prints its own lines
                 const auto outcome =
                     runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
                                        options.kernel, root / name);
                 ++done;
                 const double elapsed =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-                std::printf("  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)\n", done, total, problem,
-                            std::string(condition.label).c_str(), r,
-                            outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
-                            elapsed);
-                std::fflush(stdout);
+                char line[256];
+                std::snprintf(line, sizeof line, "  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)",
+                              done, total, problem, std::string(condition.label).c_str(), r,
+                              outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
+                              elapsed);
+                progress.print(line);
+                progress.update(static_cast<double>(done), static_cast<double>(total), "distributed runs");
                 if (outcome) {
                     distributed[k].push_back(*outcome);
                 } else {
@@ -166,6 +170,7 @@ int runBenchNoise(const BenchNoiseOptions& options) {
             }
         }
     }
+    progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const auto results = resultsDirectory(options.resultsDir);

@@ -50,7 +50,8 @@ int runBenchPaper(const BenchPaperOptions& options) {
     }
     std::printf("swarm bench paper: %zu runs (%zu scenarios x %d reps, seeds 1..%d) on %d threads\n",
                 jobs.size(), outcomes.size(), options.reps, options.reps, threads);
-    runJobs(jobs, threads);
+    app::ProgressLine progress("swarm bench paper");
+    runJobs(jobs, threads, &progress);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const auto results = resultsDirectory(options.resultsDir);

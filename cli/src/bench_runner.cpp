@@ -12,8 +12,11 @@
 
 namespace swarm::cli {
 
-void runJobs(std::vector<Job>& jobs, int threads) {
+void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
     std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> done{0};
+    // Only the calling thread draws the progress line.
+    const auto caller = std::this_thread::get_id();
     const auto worker = [&] {
         for (std::size_t k = next++; k < jobs.size(); k = next++) {
             config::ScenarioSpec spec = *jobs[k].spec;
@@ -22,6 +25,10 @@ void runJobs(std::vector<Job>& jobs, int threads) {
             *jobs[k].out = {run.summary.final.coverageRate, run.summary.final.entropy,
                             run.summary.final.entropyNormalized, run.summary.totalDistance,
                             run.summary.convergenceTick};
+            ++done;
+            if (progress != nullptr && std::this_thread::get_id() == caller) {
+                progress->update(static_cast<double>(done.load()), static_cast<double>(jobs.size()), "runs");
+            }
         }
     };
     std::vector<std::thread> pool;
@@ -31,6 +38,9 @@ void runJobs(std::vector<Job>& jobs, int threads) {
     worker();
     for (std::thread& t : pool) {
         t.join();
+    }
+    if (progress != nullptr) {
+        progress->finish();
     }
 }
 

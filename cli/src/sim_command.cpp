@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "swarm/app/progress.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/render/render.hpp"
 #include "swarm/sim/simulation.hpp"
@@ -35,7 +36,17 @@ int runSim(const SimOptions& options) {
     std::printf("swarm sim: %s: %d robots on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
                 s.agents, s.mapPath.c_str(), s.map.width(), s.map.height(), s.map.insideCount(),
                 static_cast<unsigned long long>(s.seed));
-    const record::RunRecord run = sim::runScenario(s, options.outDir.has_value());
+    app::ProgressLine progress("swarm sim " + s.name);
+    const record::RunRecord run =
+        sim::runScenario(s, options.outDir.has_value(), [&](const sim::Simulation& sim) {
+            if (progress.due()) {
+                char detail[96];
+                std::snprintf(detail, sizeof detail, "tick %d  coverage %.2f %%  converged %d/%d", sim.tick(),
+                              100.0 * sim.measure().coverageRate, sim.convergedCount(), sim.aliveCount());
+                progress.update(sim.tick(), s.maxTicks, detail);
+            }
+        });
+    progress.finish();
     const record::RunSummary& r = run.summary;
     if (r.convergenceTick) {
         std::printf("  converged at tick %d (%.1f s at %.0f ms per tick)\n", *r.convergenceTick,

@@ -1,5 +1,5 @@
 # Process plumbing shared by world, agent and monitor: stop signals, run clock.
-add_library(swarm_app src/process.cpp)
+add_library(swarm_app src/process.cpp src/progress.cpp)
 add_library(swarm::app ALIAS swarm_app)
 target_include_directories(swarm_app PUBLIC include)
 target_compile_features(swarm_app PUBLIC cxx_std_20)

@@ -1,6 +1,7 @@
 #include "swarm/monitor/monitor_app.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "swarm/app/process.hpp"
+#include "swarm/app/progress.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
@@ -113,6 +115,8 @@ int MonitorApp::run() {
     }
 
     record::RunRecord run;
+    // The progress line is drawn on a terminal only; events are printed above it (or alone, in a log).
+    app::ProgressLine progress("swarm run", options_.progress && isatty(STDOUT_FILENO) == 1);
     // Every event goes to events.log; on the terminal, the initial joins would only be noise.
     const auto event = [&](long long tick, const std::string& what, bool show = true) {
         const long long now = dds::wallClockNs();
@@ -121,8 +125,7 @@ int MonitorApp::run() {
              << what;
         run.events.push_back(line.str());
         if (options_.progress && show) {
-            std::printf("  %s\n", line.str().c_str());
-            std::fflush(stdout);
+            progress.print("  " + line.str());
         }
     };
 
@@ -141,7 +144,6 @@ int MonitorApp::run() {
     std::vector<fdds::DataReader*> beaconReaders;
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
-    long long lastProgressNs = 0;
     std::uint32_t mapVersionSeen = 0;
     bool ended = false;
 
@@ -335,13 +337,12 @@ int MonitorApp::run() {
                 event(tick, "converged alive=" + std::to_string(positions.size()));
             }
             ended = (run.summary.convergenceTick && spec->stopAtConvergence) || tick >= spec->maxTicks;
-            if (options_.progress && now - lastProgressNs >= 1'000'000'000) {
-                lastProgressNs = now;
-                std::printf("tick %5lld  agents %3zu alive / %d  converged %3d  coverage %6.2f %%  map v%u\n",
-                            tick, positions.size(), spec->agents, converged,
-                            100.0 * sample.placement.coverageRate, area.version());
-                std::fflush(stdout);
-            }
+            char detail[160];
+            std::snprintf(detail, sizeof detail,
+                          "tick %lld  agents %zu alive / %d  converged %d  coverage %.2f %%  map v%u", tick,
+                          positions.size(), spec->agents, converged, 100.0 * sample.placement.coverageRate,
+                          area.version());
+            progress.update(static_cast<double>(tick), spec->maxTicks, detail);
         }
         if (control && control->state() == msg::RunState::STOPPED && sampledTick >= 0) {
             event(tick, "world stopped the run");
@@ -403,6 +404,7 @@ int MonitorApp::run() {
         spdlog::error("{}", drawn.error());
         return 1;
     }
+    progress.finish();
     if (options_.progress) {
         std::printf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
                     s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive,

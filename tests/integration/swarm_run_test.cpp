@@ -289,7 +289,9 @@ TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {
                                   (dir / "run").string(), "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string log;
-    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
+    // The run is ticking once the world's start delay (a second or two) has passed.
+    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 40s, log)) << log;
+    std::this_thread::sleep_for(3s);
     ASSERT_FALSE(processesWith({"swarm-agent", "--domain 64"}).empty());
     kill(pid, SIGINT);
     EXPECT_NE(waitFor(pid, 20s), -1);
@@ -305,7 +307,9 @@ TEST(SwarmRun, AKilledChildLeavesNoSharedMemoryBehind) {
                                   (dir / "run").string(), "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string log;
-    ASSERT_TRUE(waitForLine(dir / "swarm.log", std::regex("tick +[1-9][0-9]* "), 40s, log)) << log;
+    // The run is ticking once the world's start delay (a second or two) has passed.
+    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 40s, log)) << log;
+    std::this_thread::sleep_for(3s);
     const auto victims = processesWith({"swarm-agent", "--domain 65", "--id 2"});
     ASSERT_EQ(victims.size(), 1u);
     kill(victims[0], SIGKILL);

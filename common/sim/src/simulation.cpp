@@ -281,7 +281,8 @@ record::Frame Simulation::frame() const {
     return f;
 }
 
-record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries) {
+record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries,
+                              const std::function<void(const Simulation&)>& afterTick) {
     Simulation sim(spec);
     record::RunRecord record;
     // The series, every robot's state and each version of the area, after every tick.
@@ -298,6 +299,9 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSerie
     recordTick();
     while (sim.step()) {
         recordTick();
+        if (afterTick) {
+            afterTick(sim);
+        }
     }
     recordTick();
     record::RunSummary& s = record.summary;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "swarm/app/progress.hpp"
 #include "swarm/cli/stats.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/render/render.hpp"
@@ -30,8 +31,8 @@ struct Job {
 };
 
 /// Runs every job on `threads` workers. Each job writes only its own Outcome, so results do not depend
-/// on scheduling.
-void runJobs(std::vector<Job>& jobs, int threads);
+/// on scheduling. `progress` (when given) shows the runs done.
+void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress = nullptr);
 
 /// Mean, std and CI of each figure over a set of runs; `converged` counts the runs that converged.
 struct Column {

@@ -4,6 +4,7 @@
 /// delay) that the agent processes apply to real beacons. Same scenario and seed, same result, bit
 /// for bit.
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <unordered_map>
@@ -109,7 +110,8 @@ class Simulation {
 };
 
 /// Runs a scenario to its end. With `recordSeries`, records the metrics, every robot's state and the area
-/// (each version) after every tick.
-record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries);
+/// (each version) after every tick. `afterTick` (when set) is called after every tick, e.g. for progress.
+record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries,
+                              const std::function<void(const Simulation&)>& afterTick = {});
 
 }  // namespace swarm::sim
