@@ -37,6 +37,26 @@ TEST(CliSim, WritesTheRunDirectory) {
     EXPECT_EQ(metrics.rfind("tick,coverage_rate,", 0), 0u);
 }
 
+TEST(CliReplay, ARecordedRunIsDrawnAgainExactlyFromItsRecord) {
+    const auto dir = test::scratchDir("cli-replay");
+    cli::SimOptions sim;
+    sim.scenario = test::sourcePath("scenarios/paper/p05.textproto");  // a growing area: four map versions
+    sim.outDir = (dir / "run").string();
+    ASSERT_EQ(cli::runSim(sim), cli::kExitOk);
+    cli::ReplayOptions replay;
+    replay.runDir = (dir / "run").string();
+    replay.png = true;
+    replay.outDir = (dir / "again").string();
+    ASSERT_EQ(cli::runReplay(replay), cli::kExitOk);
+    // Positions go through float in positions.bin; the pictures are the same, pixel for pixel.
+    for (const char* name :
+         {"snapshot_start.png", "snapshot_middle.png", "snapshot_end.png", "coverage.png", "distance.png"}) {
+        EXPECT_EQ(readAll(dir / "again" / name), readAll(dir / "run" / name)) << name;
+    }
+    replay.runDir = (dir / "missing").string();
+    EXPECT_EQ(cli::runReplay(replay), cli::kExitBadInput);
+}
+
 TEST(CliSim, BuiltInScenarioNamesResolve) {
     EXPECT_EQ(cli::resolveScenarioPath("paper/p01"),
               (std::filesystem::path(cli::dataDir()) / "scenarios/paper/p01.textproto").string());
