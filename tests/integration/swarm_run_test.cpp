@@ -259,7 +259,10 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
             agents.push_back(run.startAgent(i));
         }
         std::string log;
-        ASSERT_TRUE(waitForLine(dir / "monitor.log", std::regex("tick +2[0-9] "), 40s, log)) << log;
+        // Kill at about tick 20: the world says when tick 0 starts.
+        const auto start = waitForLine(dir / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 40s, log);
+        ASSERT_TRUE(start.has_value()) << log;
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + 2.0));
         run.processes().scanSharedMemory();  // what the victims mapped, to clean up after them
         const long long killedAt = wallNs();
         run.processes().signal(agents[3], SIGKILL);
