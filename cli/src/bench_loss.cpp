@@ -43,14 +43,8 @@ int runBenchLoss(const BenchLossOptions& options) {
         spec.link.latencyMs = row.latencyMs;
         specs.push_back(std::move(spec));
     }
-    const std::size_t reps = static_cast<std::size_t>(options.reps);
-    std::vector<std::vector<Outcome>> outcomes(specs.size(), std::vector<Outcome>(reps));
-    std::vector<Job> jobs;
-    for (std::size_t k = 0; k < specs.size(); ++k) {
-        for (std::size_t r = 0; r < reps; ++r) {
-            jobs.push_back({&specs[k], r + 1, &outcomes[k][r]});
-        }
-    }
+    std::vector<std::vector<Outcome>> outcomes;
+    std::vector<Job> jobs = jobsFor(specs, options.reps, outcomes);
     const int threads = workerCount(options.threads);
     std::printf("swarm bench loss: %s, %zu runs (%zu conditions x %d seeds) on %d threads\n",
                 base.name.c_str(), jobs.size(), specs.size(), options.reps, threads);

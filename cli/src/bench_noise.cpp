@@ -109,14 +109,8 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         }
     }
 
-    const auto reps = static_cast<std::size_t>(options.reps);
-    std::vector<std::vector<Outcome>> simulated(specs.size(), std::vector<Outcome>(reps));
-    std::vector<Job> jobs;
-    for (std::size_t k = 0; k < specs.size(); ++k) {
-        for (std::size_t r = 0; r < reps; ++r) {
-            jobs.push_back({&specs[k], r + 1, &simulated[k][r]});
-        }
-    }
+    std::vector<std::vector<Outcome>> simulated;
+    std::vector<Job> jobs = jobsFor(specs, options.reps, simulated);
     const int threads = workerCount(options.threads);
     std::printf("swarm bench noise: %zu simulated runs (%zu conditions x %d seeds) on %d threads\n",
                 jobs.size(), specs.size(), options.reps, threads);
@@ -227,7 +221,7 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                     << ',' << fmt("%.2f,%.2f,%.2f", paper.coveragePercent, paper.uniformity, paper.distance)
                     << '\n';
             };
-            csvRow("sim", sim, reps);
+            csvRow("sim", sim, static_cast<std::size_t>(options.reps));
             if (haveDistributed) {
                 csvRow(options.kernel ? "distributed-kernel" : "distributed", dist,
                        distributed[index].size());

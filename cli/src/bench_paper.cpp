@@ -39,15 +39,8 @@ int runBenchPaper(const BenchPaperOptions& options) {
         problems.push_back(std::move(spec).value());
     }
 
-    const std::size_t reps = static_cast<std::size_t>(options.reps);
-    std::vector<std::vector<Outcome>> outcomes(problems.size(), std::vector<Outcome>(reps));
-    std::vector<Job> jobs;
-    for (std::size_t p = 0; p < problems.size(); ++p) {
-        const config::ScenarioSpec* spec = &problems[p];
-        for (std::size_t r = 0; r < reps; ++r) {
-            jobs.push_back({spec, r + 1, &outcomes[p][r]});
-        }
-    }
+    std::vector<std::vector<Outcome>> outcomes;
+    std::vector<Job> jobs = jobsFor(problems, options.reps, outcomes);
     std::printf("swarm bench paper: %zu runs (%zu scenarios x %d reps, seeds 1..%d) on %d threads\n",
                 jobs.size(), outcomes.size(), options.reps, options.reps, threads);
     app::ProgressLine progress("swarm bench paper");

@@ -12,6 +12,19 @@
 
 namespace swarm::cli {
 
+std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int reps,
+                         std::vector<std::vector<Outcome>>& outcomes) {
+    const auto perSpec = static_cast<std::size_t>(reps);
+    outcomes.assign(specs.size(), std::vector<Outcome>(perSpec));
+    std::vector<Job> jobs;
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+        for (std::size_t r = 0; r < perSpec; ++r) {
+            jobs.push_back({&specs[k], r + 1, &outcomes[k][r]});
+        }
+    }
+    return jobs;
+}
+
 void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
     std::atomic<std::size_t> next{0};
     std::atomic<std::size_t> done{0};

@@ -30,6 +30,10 @@ struct Job {
     Outcome* out;
 };
 
+/// One job per (spec, seed 1..reps), writing into `outcomes`, which is sized to specs x reps here.
+std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int reps,
+                         std::vector<std::vector<Outcome>>& outcomes);
+
 /// Runs every job on `threads` workers. Each job writes only its own Outcome, so results do not depend
 /// on scheduling. `progress` (when given) shows the runs done.
 void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress = nullptr);
