@@ -1,7 +1,6 @@
 #include "swarm/monitor/monitor_app.hpp"
 
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -116,7 +115,7 @@ int MonitorApp::run() {
 
     record::RunRecord run;
     // The progress line is drawn on a terminal only; events are printed above it (or alone, in a log).
-    app::ProgressLine progress("swarm run", options_.progress && isatty(STDOUT_FILENO) == 1);
+    app::ProgressLine progress("swarm run", options_.progress);
     // Every event goes to events.log; on the terminal, the initial joins would only be noise.
     const auto event = [&](long long tick, const std::string& what, bool show = true) {
         const long long now = dds::wallClockNs();

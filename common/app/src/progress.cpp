@@ -6,9 +6,8 @@
 
 namespace swarm::app {
 
-ProgressLine::ProgressLine(std::string label) : ProgressLine(std::move(label), isatty(STDOUT_FILENO) == 1) {}
-
-ProgressLine::ProgressLine(std::string label, bool enabled) : label_(std::move(label)), enabled_(enabled) {}
+ProgressLine::ProgressLine(std::string label, bool wanted)
+    : label_(std::move(label)), enabled_(wanted && isatty(STDOUT_FILENO) == 1) {}
 
 void ProgressLine::update(double done, double total, const std::string& detail) {
     if (!due()) {

@@ -9,10 +9,8 @@ namespace swarm::app {
 
 class ProgressLine {
   public:
-    /// `label` leads the line, e.g. "swarm sim circle". Drawn only when `enabled` (default: stdout is a
-    /// terminal).
-    explicit ProgressLine(std::string label);
-    ProgressLine(std::string label, bool enabled);
+    /// `label` leads the line, e.g. "swarm sim circle". Drawn only when `wanted` and stdout is a terminal.
+    explicit ProgressLine(std::string label, bool wanted = true);
     ~ProgressLine() { finish(); }
     ProgressLine(const ProgressLine&) = delete;
     ProgressLine& operator=(const ProgressLine&) = delete;
