@@ -21,6 +21,7 @@
 #include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/supervisor.hpp"
 #include "swarm/config/scenario.hpp"
+#include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace fs = std::filesystem;
@@ -45,11 +46,9 @@ std::string readAll(const fs::path& path) {
     return out.str();
 }
 
-/// The number after "key": in a flat JSON text, or NaN when it is null or absent.
+/// The number after "key": in summary.json text, or NaN when it is null or absent.
 double jsonNumber(const std::string& json, const std::string& key) {
-    const std::regex pattern("\"" + key + "\": (-?[0-9.eE+-]+)");
-    std::smatch m;
-    return std::regex_search(json, m, pattern) ? std::stod(m[1]) : std::nan("");
+    return swarm::record::summaryNumber(json, key).value_or(std::nan(""));
 }
 
 long long wallNs() {
