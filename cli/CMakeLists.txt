@@ -5,6 +5,7 @@ add_library(swarm_commands
   src/bench_paper.cpp
   src/bench_runner.cpp
   src/delay_line.cpp
+  src/kernel_impairment.cpp
   src/netns_lab.cpp
   src/paper_reference.cpp
   src/replay_command.cpp

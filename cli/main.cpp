@@ -4,6 +4,7 @@
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/cli/commands.hpp"
+#include "swarm/cli/kernel_impairment.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"swarm-dvf: Dynamic Virtual Force coverage for robot swarms"};
@@ -125,6 +126,15 @@ int main(int argc, char** argv) {
         ->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
         ->check(CLI::NonNegativeNumber);
 
+    swarm::cli::ImpairOptions impair;
+    CLI::App* impairCmd = app.add_subcommand(
+        "impair", "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
+    swarm::app::addKernelImpairmentFlags(*impairCmd, impair.impairment);
+    impairCmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
+        ->required();
+    impairCmd->add_option("--seed", impair.seed, "Random seed of the delays");
+    impairCmd->add_option("command", impair.command, "The command to run, after --")->required();
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -165,6 +175,9 @@ int main(int argc, char** argv) {
     }
     if (replayCmd->parsed()) {
         return swarm::cli::runReplay(replay);
+    }
+    if (impairCmd->parsed()) {
+        return swarm::cli::runImpair(impair);
     }
     if (noiseCmd->parsed()) {
         return swarm::cli::runBenchNoise(noise);

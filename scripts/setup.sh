@@ -1,24 +1,41 @@
 #!/usr/bin/env bash
 # Installs every Debian package that the build, the tests and later work need.
-# Safe to run again: it only calls apt-get when a package is missing. --quiet: say nothing then.
+# Safe to run again: it only calls apt-get when a package is missing.
+#   --quiet   say nothing when nothing is missing
+#   --build   only what building the programs needs (docker/Dockerfile's build stage)
 set -euo pipefail
 quiet=0
-[ "${1:-}" = "--quiet" ] && quiet=1
+build_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --quiet) quiet=1 ;;
+    --build) build_only=1 ;;
+    *) echo "usage: $0 [--quiet] [--build]" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
-  cmake g++ make ninja-build pkg-config git
+  cmake g++ make ninja-build pkg-config
   libeigen3-dev
   libprotobuf-dev protobuf-compiler
   libspdlog-dev libfmt-dev
-  googletest libgtest-dev libgmock-dev
   libcli11-dev
-  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libfastrtps-dev libfastcdr-dev fastddsgen
   libssl-dev libfoonathan-memory-dev libtinyxml2-dev
-  libnetfilter-queue-dev iproute2 iptables nftables
+  libnetfilter-queue-dev
   libcpp-httplib-dev libcairo2-dev
-  python3 clang-format clang-tidy
-  chromium
 )
+if [ $build_only -eq 0 ]; then
+  packages+=(
+    git
+    googletest libgtest-dev libgmock-dev
+    fastdds-tools
+    iproute2 iptables nftables
+    python3 clang-format clang-tidy
+    chromium
+    debootstrap
+  )
+fi
 
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi

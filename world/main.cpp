@@ -21,8 +21,11 @@ int main(int argc, char** argv) {
     cli.add_option("--run-id", options.runId, "Name of the run");
     cli.add_option("--join-timeout", options.joinTimeoutSeconds, "Seconds to wait for every agent")
         ->check(CLI::PositiveNumber);
-    cli.add_option("--start-delay", options.startDelaySeconds, "Seconds between the last join and tick 0")
-        ->check(CLI::NonNegativeNumber);
+    double startDelay = 0;
+    auto* startDelayOpt =
+        cli.add_option("--start-delay", startDelay,
+                       "Seconds between the last join and tick 0 (default 1 + 0.05 per agent)")
+            ->check(CLI::NonNegativeNumber);
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
     swarm::app::addLinkFlags(cli, options.overrides.lossProbability, options.overrides.latencyMs,
@@ -34,6 +37,8 @@ int main(int argc, char** argv) {
         options.overrides.seed = seed;
     if (*ticksOpt)
         options.overrides.maxTicks = maxTicks;
+    if (*startDelayOpt)
+        options.startDelaySeconds = startDelay;
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

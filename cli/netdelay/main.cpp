@@ -1,7 +1,8 @@
-// swarm-netdelay: kernel-level packet delay for `swarm run --netns`, on kernels without tc netem.
-// iptables sends the packets to NFQUEUE in each agent namespace; this process holds each one for a
-// delay drawn from the link model's latency law and then lets it through (docs/network.md). One
-// process serves every namespace: a netlink socket belongs to the namespace it was opened in.
+// swarm-netdelay: kernel-level packet delay for `swarm run --netns` and `swarm impair` (containers), on
+// kernels without tc netem. iptables sends the packets to NFQUEUE in each agent namespace; this process
+// holds each one for a delay drawn from the link model's latency law and then lets it through
+// (docs/network.md). One process can serve every namespace: a netlink socket belongs to the namespace
+// it was opened in.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <libnetfilter_queue/libnetfilter_queue.h>
@@ -50,15 +51,18 @@ int onPacket(nfq_q_handle* /*queue*/, nfgenmsg* /*message*/, nfq_data* packet, v
     return 0;
 }
 
-/// Opens queue `number` inside the namespace at `netnsPath`; the caller's namespace is restored.
+/// Opens queue `number` inside the namespace at `netnsPath` (empty: our own, entered without setns,
+/// which a container with NET_ADMIN but no SYS_ADMIN may not call); the caller's namespace is restored.
 bool openQueue(const std::string& netnsPath, int number, Context* context, Queue& out, int ownNamespace) {
-    const int target = open(netnsPath.c_str(), O_RDONLY | O_CLOEXEC);
-    if (target < 0 || setns(target, CLONE_NEWNET) != 0) {
-        std::fprintf(stderr, "swarm-netdelay: cannot enter %s: %s\n", netnsPath.c_str(),
-                     std::strerror(errno));
-        return false;
+    if (!netnsPath.empty()) {
+        const int target = open(netnsPath.c_str(), O_RDONLY | O_CLOEXEC);
+        if (target < 0 || setns(target, CLONE_NEWNET) != 0) {
+            std::fprintf(stderr, "swarm-netdelay: cannot enter %s: %s\n", netnsPath.c_str(),
+                         std::strerror(errno));
+            return false;
+        }
+        close(target);
     }
-    close(target);
     out.handle = nfq_open();
     bool ok = out.handle != nullptr && nfq_bind_pf(out.handle, AF_INET) >= 0;
     if (ok) {
@@ -73,9 +77,11 @@ bool openQueue(const std::string& netnsPath, int number, Context* context, Queue
     }
     if (!ok) {
         std::fprintf(stderr, "swarm-netdelay: cannot open NFQUEUE %d in %s (root, nfnetlink_queue?)\n",
-                     number, netnsPath.c_str());
+                     number, netnsPath.empty() ? "this namespace" : netnsPath.c_str());
     }
-    setns(ownNamespace, CLONE_NEWNET);
+    if (!netnsPath.empty()) {
+        setns(ownNamespace, CLONE_NEWNET);
+    }
     return ok;
 }
 
@@ -89,7 +95,8 @@ int main(int argc, char** argv) {
     double jitterMs = 0;
     std::uint64_t seed = 1;
     double maxSeconds = 3600;
-    cli.add_option("--netns", namespaces, "Network namespace paths (/run/netns/NAME) to serve")->required();
+    cli.add_option("--netns", namespaces,
+                   "Network namespace paths (/run/netns/NAME) to serve (default: this process's)");
     cli.add_option("--queue", queueNumber, "NFQUEUE number")->check(CLI::Range(0, 65535));
     cli.add_option_function<std::string>(
         "--delay", [&](const std::string& v) { delayMs = swarm::app::parseMilliseconds(v); },
@@ -102,6 +109,9 @@ int main(int argc, char** argv) {
     CLI11_PARSE(cli, argc, argv);
 
     swarm::app::installStopHandlers();
+    if (namespaces.empty()) {
+        namespaces.emplace_back();  // our own
+    }
     swarm::cli::DelayLine line(delayMs, jitterMs, seed);
     const int own = open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
     std::vector<Context> contexts(namespaces.size());

@@ -1,13 +1,12 @@
 #include "swarm/cli/netns_lab.hpp"
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
-#include <cstdio>
 #include <filesystem>
-#include <sstream>
+
+#include "swarm/cli/kernel_impairment.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -18,73 +17,6 @@ constexpr const char* kNetnsDir = "/run/netns";
 constexpr const char* kNamePrefix = "swarm-";
 constexpr const char* kBridge = "br0";
 constexpr const char* kAgentSubnet = "10.77.128.0/17";
-
-struct ToolResult {
-    int status = -1;
-    std::string output;  // stdout and stderr together
-};
-
-/// Runs a tool (found on PATH) with `input` on its stdin; never throws.
-ToolResult runTool(const std::vector<std::string>& argv, const std::string& input = "") {
-    int toChild[2];
-    int fromChild[2];
-    if (pipe(toChild) != 0) {
-        return {};
-    }
-    if (pipe(fromChild) != 0) {
-        close(toChild[0]);
-        close(toChild[1]);
-        return {};
-    }
-    const pid_t pid = fork();
-    if (pid == 0) {
-        dup2(toChild[0], STDIN_FILENO);
-        dup2(fromChild[1], STDOUT_FILENO);
-        dup2(fromChild[1], STDERR_FILENO);
-        close(toChild[0]);
-        close(toChild[1]);
-        close(fromChild[0]);
-        close(fromChild[1]);
-        std::vector<char*> args;
-        for (const std::string& a : argv) {
-            args.push_back(const_cast<char*>(a.c_str()));
-        }
-        args.push_back(nullptr);
-        execvp(args[0], args.data());
-        std::fprintf(stderr, "%s: not found\n", args[0]);
-        _exit(127);
-    }
-    close(toChild[0]);
-    close(fromChild[1]);
-    ToolResult result;
-    if (pid < 0) {
-        close(toChild[1]);
-        close(fromChild[0]);
-        return result;
-    }
-    // The tools read all their input before they answer, and inputs are a few kB: no deadlock.
-    const auto ignored = write(toChild[1], input.data(), input.size());
-    (void)ignored;
-    close(toChild[1]);
-    char buffer[4096];
-    ssize_t n = 0;
-    while ((n = read(fromChild[0], buffer, sizeof buffer)) > 0) {
-        result.output.append(buffer, static_cast<std::size_t>(n));
-    }
-    close(fromChild[0]);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    result.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    return result;
-}
-
-std::string commandLine(const std::vector<std::string>& argv) {
-    std::string line;
-    for (const std::string& a : argv) {
-        line += (line.empty() ? "" : " ") + a;
-    }
-    return line;
-}
 
 /// Runs a setup step; a failure becomes a message with the command and what it printed.
 core::Result<bool> step(const std::vector<std::string>& argv, const std::string& input = "") {
@@ -104,13 +36,6 @@ core::Result<bool> step(const std::vector<std::string>& argv, const std::string&
 
 bool deleteNamespace(const std::string& name) {
     return runTool({"ip", "netns", "delete", name}).status == 0 || !fs::exists(fs::path(kNetnsDir) / name);
-}
-
-std::string decimal(double value) {
-    std::ostringstream s;
-    s.precision(6);
-    s << value;
-    return s.str();
 }
 
 }  // namespace
@@ -218,22 +143,10 @@ core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string
         }
     }
     if (impairment.lossProbability > 0 || impairment.delays()) {
-        // At the receiving agent, on everything from another agent: the drop first, so a lost packet
-        // is not also delayed; without a delayer running, NFQUEUE drops (a dead delayer cannot hide).
-        std::string rules = "*filter\n:INPUT ACCEPT [0:0]\n";
-        if (impairment.lossProbability > 0) {
-            rules += std::string("-A INPUT -s ") + kAgentSubnet +
-                     " -p udp -m statistic --mode random --probability " +
-                     decimal(impairment.lossProbability) + " -j DROP\n";
-        }
-        if (impairment.delays()) {
-            rules += std::string("-A INPUT -s ") + kAgentSubnet + " -p udp -j NFQUEUE --queue-num " +
-                     std::to_string(kDelayQueue) + "\n";
-        }
-        rules += "COMMIT\n";
+        const std::string rules = impairmentRules(impairment, kAgentSubnet);
         for (int i = 0; i < agents; ++i) {
             const std::string& ns = names[static_cast<std::size_t>(1 + lab.infrastructure_ + i)];
-            if (auto r = step({"ip", "netns", "exec", ns, "iptables-restore"}, rules); !r) {
+            if (auto r = step({"ip", "netns", "exec", ns, "iptables-restore", "--noflush"}, rules); !r) {
                 return fail(r);
             }
         }

@@ -17,6 +17,7 @@
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
+#include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/supervisor.hpp"
 
@@ -265,11 +266,7 @@ int runDistributed(const RunOptions& options) {
                                           std::to_string(spec.seed),
                                           "--max-ticks",
                                           std::to_string(spec.maxTicks)};
-    // Agents beacon while they wait for tick 0; the delay gives discovery time to settle, which takes
-    // longer the more participants there are (docs/dds.md).
-    const double startDelaySeconds = 1.0 + 0.05 * spec.agents;
-    worldArgs.insert(worldArgs.end(),
-                     {"--participant-id", "0", "--start-delay", std::to_string(startDelaySeconds)});
+    worldArgs.insert(worldArgs.end(), {"--participant-id", "0"});
     // The world publishes the link model (with these overrides) to every agent in the run control.
     for (const std::string& a : app::linkArguments(options.overrides.lossProbability,
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
@@ -306,18 +303,8 @@ int runDistributed(const RunOptions& options) {
     // The delayer serves every agent namespace; without it their queued packets would be dropped.
     int delayer = -1;
     if (options.netns && kernel.delays()) {
-        std::vector<std::string> delayArgs = {bin + "/swarm-netdelay",
-                                              "--queue",
-                                              std::to_string(NetnsLab::kDelayQueue),
-                                              "--delay",
-                                              std::to_string(kernel.delayMs),
-                                              "--jitter",
-                                              std::to_string(kernel.jitterMs),
-                                              "--seed",
-                                              std::to_string(spec.seed),
-                                              "--max-seconds",
-                                              std::to_string(options.maxSeconds + 30),
-                                              "--netns"};
+        std::vector<std::string> delayArgs = delayerCommand(bin, kernel, spec.seed);
+        delayArgs.insert(delayArgs.end(), {"--max-seconds", std::to_string(options.maxSeconds + 30), "--netns"});
         for (const std::string& path : lab.agentPaths()) {
             delayArgs.push_back(path);
         }

@@ -112,11 +112,12 @@ int WorldApp::run() {
         if (control.state() == msg::RunState::WAITING &&
             (static_cast<int>(joined.size()) >= spec.agents ||
              now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9))) {
-            control.start_ns(now + static_cast<long long>(options_.startDelaySeconds * 1e9));
+            const double startDelaySeconds = options_.startDelaySeconds.value_or(1.0 + 0.05 * spec.agents);
+            control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
             control.state(msg::RunState::RUNNING);
             controlWriter->write(&control);
             spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joined.size(), spec.agents,
-                         options_.startDelaySeconds);
+                         startDelaySeconds);
         }
         if (control.state() == msg::RunState::RUNNING) {
             const app::RunClock clock{control.start_ns(), control.tick_ns()};

@@ -25,9 +25,6 @@ class NetnsLab {
     /// Deletes the namespaces of labs whose `swarm` process is gone (a crash or SIGKILL); returns how many.
     static int removeStale();
 
-    /// The NFQUEUE number the agents' delayed packets go to.
-    static constexpr int kDelayQueue = 0;
-
     /// Makes the bridge and one host per name ("world", "monitor", then "agent-<i>" for agents).
     /// On failure everything made so far is removed and the message names the command that failed.
     static core::Result<bool> create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts,

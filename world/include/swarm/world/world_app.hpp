@@ -4,6 +4,7 @@
 /// that ask, starts the clock when the swarm has joined, runs the dynamic-area and failure schedule on
 /// that clock and republishes only the tiles that changed.
 
+#include <optional>
 #include <string>
 
 #include "swarm/config/scenario.hpp"
@@ -17,7 +18,9 @@ struct WorldOptions {
     config::Overrides overrides;
     std::string runId;               ///< default: derived from the domain and the start time
     double joinTimeoutSeconds = 60;  ///< start anyway after this long if not every agent has joined
-    double startDelaySeconds = 1;    ///< between the last join and tick 0
+    /// Between the last join and tick 0; default 1 s + 50 ms per agent: agents beacon meanwhile, and
+    /// discovery takes longer to settle the more participants there are (docs/dds.md).
+    std::optional<double> startDelaySeconds;
     double maxSeconds = 3600;        ///< hard bound on the process's life
 };
 
