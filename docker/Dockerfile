@@ -10,8 +10,9 @@ ARG BASE_IMAGE=debian:bookworm-slim
 FROM ${BASE_IMAGE} AS build
 # The same package list as a developer machine's build (scripts/setup.sh --build), as its own layer so
 # that source changes do not reinstall it.
+# fastddsgen's Java fails to configure on slim images without the man folder update-alternatives links into.
 COPY scripts/setup.sh /tmp/setup.sh
-RUN bash /tmp/setup.sh --build && rm -rf /var/lib/apt/lists/*
+RUN mkdir -p /usr/share/man/man1 && bash /tmp/setup.sh --build && rm -rf /var/lib/apt/lists/*
 # The programs find scenarios, maps, QoS and web files by the paths they were built in: build where the
 # runtime stage puts them.
 COPY . /opt/swarm-dvf

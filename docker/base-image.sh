@@ -71,7 +71,9 @@ path-exclude /usr/share/info/*
 path-exclude /usr/share/locale/*
 EOF
 rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin "$rootfs"/var/cache/apt/archives/*.deb \
-  "$rootfs"/usr/share/man/* "$rootfs"/usr/share/info/* "$rootfs"/usr/share/locale/* "$rootfs"/var/log/*
+  "$rootfs"/var/log/*
+# Files only: postinst scripts (update-alternatives) still expect folders such as /usr/share/man/man1.
+find "$rootfs/usr/share/man" "$rootfs/usr/share/info" "$rootfs/usr/share/locale" -type f -delete
 find "$rootfs/usr/share/doc" -type f ! -name copyright -delete
 : >"$rootfs/etc/hostname"
 

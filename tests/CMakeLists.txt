@@ -37,3 +37,8 @@ target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim
 add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-monitor)
 gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
                      DISCOVERY_TIMEOUT 60)
+
+# The container swarm of docker/compose.yml on this machine's Docker engine (builds the images); skipped
+# with the reason where no engine answers. Alone: it loads both cores and checks the engine's leftovers.
+add_test(NAME docker.compose_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_swarm_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docker.compose_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 2700)

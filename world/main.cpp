@@ -21,6 +21,12 @@ int main(int argc, char** argv) {
     cli.add_option("--run-id", options.runId, "Name of the run");
     cli.add_option("--join-timeout", options.joinTimeoutSeconds, "Seconds to wait for every agent")
         ->check(CLI::PositiveNumber);
+    double joinSettle = 0;
+    auto* joinSettleOpt =
+        cli.add_option("--join-settle", joinSettle,
+                       "Run with as many agents as join: start when none has joined for this many seconds")
+            ->check(CLI::PositiveNumber)
+            ->excludes(agentsOpt);
     double startDelay = 0;
     auto* startDelayOpt =
         cli.add_option("--start-delay", startDelay,
@@ -39,6 +45,8 @@ int main(int argc, char** argv) {
         options.overrides.maxTicks = maxTicks;
     if (*startDelayOpt)
         options.startDelaySeconds = startDelay;
+    if (*joinSettleOpt)
+        options.joinSettleSeconds = joinSettle;
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

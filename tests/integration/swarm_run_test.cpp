@@ -156,12 +156,13 @@ class HandStartedRun {
         processes_.removeSharedMemory(domain_);
     }
 
-    void startWorld(int agents) {
-        processes_.start("world",
-                         join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto", "--agents",
-                               std::to_string(agents)},
-                              netArgs(domain_)),
-                         (dir_ / "world.log").string());
+    void startWorld(int agents) { startWorldWith({"--agents", std::to_string(agents)}); }
+    /// The world with `sizing`: --agents N, or --join-settle S (as many agents as join).
+    void startWorldWith(const std::vector<std::string>& sizing) {
+        processes_.start(
+            "world",
+            join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing), netArgs(domain_)),
+            (dir_ / "world.log").string());
     }
     void startMonitor() {
         monitor_ = processes_.start(
@@ -244,6 +245,30 @@ TEST(SwarmRun, MonitorStartedLateStillGetsTheMapAndEveryAgent) {
     EXPECT_NE(events.find("late=1"), std::string::npos)
         << "the monitor should see the agents as already running";
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+TEST(SwarmRun, WorldWithJoinSettleRunsWithAsManyAgentsAsJoined) {
+    // As `docker-compose up --scale agent=N` starts them: nobody tells the world N, agents arrive one by one.
+    const fs::path dir = scratch("settle");
+    {
+        HandStartedRun run(dir, 72);
+        run.startWorldWith({"--join-settle", "2"});
+        run.startMonitor();
+        for (int k = 0; k < 8; ++k) {
+            run.startAgent(k, false);
+            std::this_thread::sleep_for(300ms);
+        }
+        std::string log;
+        ASSERT_TRUE(waitForLine(dir / "world.log", std::regex("8 of 8 agents joined; tick 0 in"), 30s, log))
+            << log;
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
+        EXPECT_EQ(run.monitorStatus(), 0);
+    }
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "agents"), 8) << summary;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 8) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=8"), std::string::npos);
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {

@@ -29,7 +29,6 @@ int WorldApp::run() {
         spdlog::error("{}", loaded.error());
         return 2;
     }
-    const config::ScenarioSpec spec = std::move(loaded).value();
     std::ifstream in(options_.scenarioPath);
     const std::string scenarioText((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const long long bootNs = dds::wallClockNs();
@@ -61,9 +60,9 @@ int WorldApp::run() {
 
     // The world's random stream advances exactly as in the simulator: placement first, then each
     // scheduled change in tick order, so the area evolves identically in both.
+    config::ScenarioSpec spec = std::move(loaded).value();
     core::AreaGrid area = spec.map;
     core::Rng worldRng(spec.seed, sim::kWorldStream);
-    sim::initialPositions(spec, worldRng);
     std::uint32_t mapVersion = 0;
     for (auto& tile : dds::cutTiles(area, mapVersion)) {
         tileWriter->write(&tile);
@@ -83,16 +82,26 @@ int WorldApp::run() {
     control.link(dds::toMessage(spec.link));
     control.last_change_tick(spec.lastScheduledChangeTick());
     control.state(msg::RunState::WAITING);
-    controlWriter->write(&control);
-    spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control.run_id(),
-                 options_.network.domain, spec.agents, area.insideCount());
+    const bool settles = options_.joinSettleSeconds.has_value();
+    if (settles) {
+        spdlog::info("world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
+                     "join), {} area cells",
+                     control.run_id(), options_.network.domain, *options_.joinSettleSeconds,
+                     area.insideCount());
+    } else {
+        controlWriter->write(&control);
+        spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control.run_id(),
+                     options_.network.domain, spec.agents, area.insideCount());
+    }
 
     std::set<std::uint32_t> joined;
-    std::vector<bool> alive(static_cast<std::size_t>(spec.agents), true);  // the scenario's failures
+    long long lastJoinNs = 0;
+    std::vector<bool> alive;  // the scenario's failures, once the run has started
     std::uint32_t nextFreeId = 0;
     long long appliedTick = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
         dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo&) {
+            lastJoinNs = dds::wallClockNs();
             std::uint32_t id;
             if (j.requested_id() >= 0) {
                 id = static_cast<std::uint32_t>(j.requested_id());
@@ -109,9 +118,18 @@ int WorldApp::run() {
             assignmentWriter->write(&a);
         });
         const long long now = dds::wallClockNs();
-        if (control.state() == msg::RunState::WAITING &&
-            (static_cast<int>(joined.size()) >= spec.agents ||
-             now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9))) {
+        const bool assembled =
+            settles ? !joined.empty() && now - lastJoinNs > static_cast<long long>(*options_.joinSettleSeconds * 1e9)
+                    : static_cast<int>(joined.size()) >= spec.agents ||
+                          now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9);
+        if (control.state() == msg::RunState::WAITING && assembled) {
+            if (settles) {
+                spec.agents = static_cast<int>(joined.size());
+                control.agents(static_cast<std::uint32_t>(spec.agents));
+            }
+            // As in the simulator: placement draws from the world's stream before any scheduled change.
+            sim::initialPositions(spec, worldRng);
+            alive.assign(static_cast<std::size_t>(spec.agents), true);
             const double startDelaySeconds = options_.startDelaySeconds.value_or(1.0 + 0.05 * spec.agents);
             control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
             control.state(msg::RunState::RUNNING);

@@ -2,7 +2,8 @@
 /// swarm-world: owns the run. It publishes the scenario and the run clock (RunControl) and the area
 /// map as tiles (both transient-local, so late joiners get the current state), gives ids to agents
 /// that ask, starts the clock when the swarm has joined, runs the dynamic-area and failure schedule on
-/// that clock and republishes only the tiles that changed.
+/// that clock and republishes only the tiles that changed. With joinSettleSeconds the swarm's size is
+/// not known in advance: the run control is first published at the start, with the count that joined.
 
 #include <optional>
 #include <string>
@@ -18,6 +19,9 @@ struct WorldOptions {
     config::Overrides overrides;
     std::string runId;               ///< default: derived from the domain and the start time
     double joinTimeoutSeconds = 60;  ///< start anyway after this long if not every agent has joined
+    /// When set, the run has as many agents as join: it starts once at least one has joined and none
+    /// has for this long (for `docker-compose up --scale agent=N`, where nobody tells the world N).
+    std::optional<double> joinSettleSeconds;
     /// Between the last join and tick 0; default 1 s + 50 ms per agent: agents beacon meanwhile, and
     /// discovery takes longer to settle the more participants there are (docs/dds.md).
     std::optional<double> startDelaySeconds;
