@@ -3,7 +3,7 @@
 #   1. build the base image (offline, when it is missing) and the swarm-dvf image;
 #   2. start a world, a monitor and 20 agent containers with `--scale agent=20` alone (the world counts
 #      who joins); the swarm converges (monitor's summary.json) and the dashboard answers on its port;
-#   3. again, sized by SWARM_AGENTS=20, with 20 % kernel loss and 50 ms kernel delay inside every agent container; 3 agent
+#   3. again, sized by SWARM_AGENTS=20, with 20 % kernel loss and 100 ms kernel delay inside every agent container; 3 agent
 #      containers are killed at about tick 20: the monitor reports each of them, the other 17
 #      converge, and the loss the agents measured is the 20 % the kernel applied;
 #   4. tear down: no container, network or volume of the test's project is left.
@@ -65,9 +65,32 @@ trap cleanup EXIT
 now() { date +%s.%N; }
 seconds_since() { python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$1" "$(now)"; }
 
-# summary.json's value for KEY (a top-level number or null), as text.
-summary() { python3 -c "import json,sys; v=json.load(open(sys.argv[1])).get(sys.argv[2]); print('null' if v is None else v)" "$run/summary.json" "$1"; }
-between() { python3 -c "import sys; lo,v,hi=map(float,sys.argv[1:]); sys.exit(0 if lo <= v <= hi else 1)" "$1" "$2" "$3"; }
+# summary.json's value for KEY, at the top level or in a block such as "network", as text ("null" if none).
+summary() {
+  python3 - "$run/summary.json" "$1" <<'EOF'
+import json, sys
+def find(node, key):
+    if isinstance(node, dict):
+        if key in node:
+            return node[key]
+        for value in node.values():
+            found = find(value, key)
+            if found is not None:
+                return found
+    return None
+value = find(json.load(open(sys.argv[1])), sys.argv[2])
+print("null" if value is None else value)
+EOF
+}
+# between LO VALUE HI: true when VALUE is a number in [LO, HI] ("null" is not).
+between() {
+  python3 -c "import sys
+try:
+    lo, value, hi = map(float, sys.argv[1:])
+except ValueError:
+    sys.exit(1)
+sys.exit(0 if lo <= value <= hi else 1)" "$1" "$2" "$3"
+}
 
 # Waits up to $2 s for the world's "tick 0 in S s" line; prints S.
 wait_for_start() {
@@ -132,7 +155,7 @@ clean_ticks="$(summary convergence_tick)"
 tear_down
 
 # --- 3. kernel loss and delay inside the agents, and 3 agents killed ---------------------------
-export SWARM_AGENTS=$agents SWARM_KERNEL_LOSS=20% SWARM_KERNEL_DELAY=50ms
+export SWARM_AGENTS=$agents SWARM_KERNEL_LOSS=20% SWARM_KERNEL_DELAY=100ms
 dc up -d >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
 delay="$(wait_for_start 120)" || fatal "the impaired world never started the run"
 agent="$(dc ps -q agent | head -n1)"
@@ -159,9 +182,15 @@ check "17 agents alive at the end ($(summary alive))" test "$(summary alive)" = 
 loss="$(summary agent_loss_rate)"
 check "the agents measured the kernel's 20 % loss ($loss)" between 0.17 "$loss" 0.23
 age="$(summary agent_beacon_age_mean_ms)"
-check "beacons are older by about the kernel's 50 ms ($clean_age ms -> $age ms)" \
-  between "$(python3 -c "print($clean_age + 35)")" "$age" "$(python3 -c "print($clean_age + 80)")"
-check "the run record names the kernel impairment" grep -q '"kernel_configured": {"loss": 0.2, "delay_ms": 50' "$run/summary.json"
+added="$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$clean_age" "$age" 2>/dev/null || echo null)"
+# Held 100 ms, then used at the agent's next 100 ms tick: about 100 ms older (as under `swarm run --netns`).
+check "beacons are older by about the kernel's 100 ms ($clean_age ms -> $age ms: +$added ms)" between 60 "$added" 160
+check "the run record names the kernel impairment" grep -q '"kernel_configured": {"loss": 0.2, "delay_ms": 100,' "$run/summary.json"
+# Stopped, each agent's swarm-netdelay says what it held.
+dc stop --timeout 10 >/dev/null 2>&1
+held="$(docker logs "$(dc ps -q agent | tail -n1)" 2>&1 | grep -o 'delayed [0-9]* packets, mean [0-9.]* ms' || true)"
+check "an agent's swarm-netdelay held its packets 100 ms ($held)" \
+  sh -c "echo '$held' | awk '{ exit !(\$2 > 1000 && \$5 > 99 && \$5 < 101) }'"
 
 # --- 4. nothing left behind -------------------------------------------------------------------
 tear_down
