@@ -5,8 +5,8 @@
 #
 # (or `docker compose` where Compose v2 is installed). The monitor writes its run directory to the
 # `runs` volume and serves the dashboard on http://127.0.0.1:${SWARM_WEB_PORT:-8080}/.
-# Format 2.4: Debian's docker-compose 1.29 reads it, and so does Compose v2; it has ip_range and scale.
-version: "2.4"
+# The Compose Specification, with no `version` key: Debian's docker-compose 1.29 reads it (as 3.9), and so
+# does Compose v2 and later, which warns about a version key. Both honour ip_range and scale.
 
 x-swarm-service: &swarm-service
   image: swarm-dvf:${SWARM_IMAGE_TAG:-latest}

@@ -92,7 +92,7 @@ class BeaconLinks {
         }
         for (const std::string& name : wanted) {
             if (readers_.count(name) == 0) {
-                fdds::DataReader* reader = node_.reader(subscriber_, topic(name), dds::kBeaconReaderProfile);
+                fdds::DataReader* reader = node_.reader(subscriber_, topic(name), dds::kNeighbourBeaconReaderProfile);
                 if (reader == nullptr) {
                     return false;
                 }

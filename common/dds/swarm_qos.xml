@@ -23,8 +23,8 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
     </data_writer>
-    <!-- The reader keeps the last 4 per robot, so that two beacons arriving between two polls of the
-         agent are both counted (only the newest is used); a sequence gap is then a real loss. -->
+    <!-- The monitor's beacon reader keeps the last 4 per robot, so that two beacons arriving between two
+         polls are both counted (only the newest is used); a sequence gap is then a real loss. -->
     <data_reader profile_name="swarm.beacon.reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
@@ -43,6 +43,26 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>2</sec></lease_duration>
         </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- An agent's readers of its neighbourhood's beacons: the monitor's, less deadline and liveliness.
+         Agents take their beacons, and Fast DDS 2.9 logs "Could not set next deadline in the history"
+         each time a taken instance's deadline comes due (a neighbour that moved to another cell); they
+         need neither (a neighbour's age is in its beacon). Requesting no deadline matches any writer. -->
+    <data_reader profile_name="swarm.beacon.neighbour_reader">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>400000</max_samples>
+          <max_instances>100000</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
       </qos>
     </data_reader>
 

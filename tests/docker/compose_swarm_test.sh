@@ -8,7 +8,7 @@
 #      converge, and the loss the agents measured is the 20 % the kernel applied;
 #   4. tear down: no container, network or volume of the test's project is left.
 # Exits 77 (ctest: skipped) with the reason when no Docker engine or Compose is there.
-# Usage: tests/docker/compose_swarm_test.sh [REPOSITORY_ROOT]
+# Usage: [SWARM_COMPOSE="docker-compose"] tests/docker/compose_swarm_test.sh [REPOSITORY_ROOT]
 set -euo pipefail
 
 root="$(cd "${1:-$(dirname "${BASH_SOURCE[0]}")/../..}" && pwd)"
@@ -18,7 +18,11 @@ skip() {
 }
 command -v docker >/dev/null || skip "no docker command"
 docker info >/dev/null 2>&1 || skip "no Docker engine answers (docker info failed)"
-if docker compose version >/dev/null 2>&1; then
+# SWARM_COMPOSE picks the tool ("docker-compose" or "docker compose"); else v2 where there is one.
+if [ -n "${SWARM_COMPOSE:-}" ]; then
+  read -ra compose <<<"$SWARM_COMPOSE"
+  "${compose[@]}" version >/dev/null 2>&1 || skip "SWARM_COMPOSE=$SWARM_COMPOSE does not run"
+elif docker compose version >/dev/null 2>&1; then
   compose=(docker compose)
 elif command -v docker-compose >/dev/null; then
   compose=(docker-compose)
@@ -109,7 +113,7 @@ wait_for_start() {
 # Waits up to $1 s for the monitor container to end; copies its run directory to $scratch/$2.
 wait_for_record() {
   local monitor until=$(($(date +%s) + $1))
-  monitor="$(dc ps -q monitor)"
+  monitor="$(dc ps -a -q monitor)"
   while [ "$(docker inspect -f '{{.State.Status}}' "$monitor")" != exited ]; do
     [ "$(date +%s)" -lt "$until" ] || fatal "the monitor did not end the run within $1 s"
     sleep 1
@@ -187,8 +191,9 @@ added="$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]
 check "beacons are older by about the kernel's 100 ms ($clean_age ms -> $age ms: +$added ms)" between 60 "$added" 160
 check "the run record names the kernel impairment" grep -q '"kernel_configured": {"loss": 0.2, "delay_ms": 100,' "$run/summary.json"
 # Stopped, each agent's swarm-netdelay says what it held.
+survivor="$(dc ps -q agent | tail -n1)"
 dc stop --timeout 10 >/dev/null 2>&1
-held="$(docker logs "$(dc ps -q agent | tail -n1)" 2>&1 | grep -o 'delayed [0-9]* packets, mean [0-9.]* ms' || true)"
+held="$(docker logs "$survivor" 2>&1 | grep -o 'delayed [0-9]* packets, mean [0-9.]* ms' || true)"
 check "an agent's swarm-netdelay held its packets 100 ms ($held)" \
   sh -c "echo '$held' | awk '{ exit !(\$2 > 1000 && \$5 > 99 && \$5 < 101) }'"
 

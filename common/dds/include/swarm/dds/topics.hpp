@@ -15,7 +15,8 @@ inline constexpr const char* kJoinRequestTopic = "swarm/join_request";
 inline constexpr const char* kAssignmentTopic = "swarm/assignment";
 
 inline constexpr const char* kBeaconWriterProfile = "swarm.beacon.writer";
-inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";
+inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";  ///< the monitor's
+inline constexpr const char* kNeighbourBeaconReaderProfile = "swarm.beacon.neighbour_reader";  ///< agents'.
 inline constexpr const char* kStateWriterProfile = "swarm.state.writer";
 inline constexpr const char* kStateReaderProfile = "swarm.state.reader";
 inline constexpr const char* kEventWriterProfile = "swarm.event.writer";
