@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     impairCmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
         ->required();
     impairCmd->add_option("--seed", impair.seed, "Random seed of the delays");
-    impairCmd->add_option("command", impair.command, "The command to run, after --")->required();
+    impairCmd->add_option("command", impair.command, "The command to run, after --");
 
     try {
         app.parse(argc, argv);

@@ -52,6 +52,11 @@ expect 0 "wrote $work/noise" -- bench noise --reps 1 --distributed-reps 0 --resu
 expect 0 "wrote $work/pics/" -- replay "$work/run" --png --out "$work/pics"
 expect 2 "summary.json: cannot open it" -- replay "$work/nothing"
 expect 0 "Usage" -- sim --help
+expect 2 "give the command to run after" -- impair --kernel-loss 20% --from 10.0.0.0/8 --
+expect 2 "--from '10.0.0' is not an IPv4 subnet" -- impair --kernel-loss 20% --from 10.0.0 -- true
+expect 2 "nosuch-program: no such program on PATH" -- impair --kernel-loss 20% --from 10.0.0.0/8 -- nosuch-program
+expect 2 "20x: not a probability" -- impair --kernel-loss 20x --from 10.0.0.0/8 -- true
+expect 3 "" -- impair --from 10.0.0.0/8 -- sh -c "exit 3"
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
 echo "$passed passed, $failed failed"

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "swarm/cli/commands.hpp"
+#include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/stats.hpp"
 #include "test_support.hpp"
 
@@ -72,6 +73,41 @@ TEST(CliSim, BadScenarioExitsTwoAndWritesNothing) {
     EXPECT_FALSE(std::filesystem::exists(dir / "run"));
     options.scenario = (dir / "missing.textproto").string();
     EXPECT_EQ(cli::runSim(options), cli::kExitBadInput);
+}
+
+TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfTheirOwn) {
+    record::KernelImpairment both;
+    both.lossProbability = 0.2;
+    both.delayMs = 100;
+    const std::string rules = cli::impairmentRules(both, "172.28.128.0/17");
+    EXPECT_EQ(rules,
+              "*filter\n"
+              ":SWARM-IMPAIR - [0:0]\n"
+              "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -m statistic --mode random --probability 0.2 -j DROP\n"
+              "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -j NFQUEUE --queue-num 0\n"
+              "-A INPUT -j SWARM-IMPAIR\n"
+              "COMMIT\n");
+
+    record::KernelImpairment lossOnly;
+    lossOnly.lossProbability = 0.05;
+    const std::string loss = cli::impairmentRules(lossOnly, "10.77.128.0/17");
+    EXPECT_NE(loss.find("--probability 0.05 -j DROP"), std::string::npos) << loss;
+    EXPECT_EQ(loss.find("NFQUEUE"), std::string::npos) << "no delayer, no queue: " << loss;
+
+    record::KernelImpairment jitterOnly;
+    jitterOnly.jitterMs = 10;
+    const std::string jitter = cli::impairmentRules(jitterOnly, "10.77.128.0/17");
+    EXPECT_EQ(jitter.find("DROP"), std::string::npos) << jitter;
+    EXPECT_NE(jitter.find("-j NFQUEUE --queue-num 0"), std::string::npos) << jitter;
+}
+
+TEST(KernelImpairment, TheDelayerServesThisNamespaceWithTheConfiguredLaw) {
+    record::KernelImpairment k;
+    k.delayMs = 100;
+    k.jitterMs = 12.5;
+    EXPECT_EQ(cli::delayerCommand("/opt/bin", k, 7),
+              (std::vector<std::string>{"/opt/bin/swarm-netdelay", "--queue", "0", "--delay", "100", "--jitter",
+                                        "12.5", "--seed", "7"}));
 }
 
 TEST(Stats, MeanStdAndStudentConfidenceInterval) {
