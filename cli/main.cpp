@@ -128,7 +128,8 @@ int main(int argc, char** argv) {
 
     swarm::cli::ImpairOptions impair;
     CLI::App* impairCmd = app.add_subcommand(
-        "impair", "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
+        "impair",
+        "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
     swarm::app::addKernelImpairmentFlags(*impairCmd, impair.impairment);
     impairCmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
         ->required();

@@ -92,7 +92,8 @@ class BeaconLinks {
         }
         for (const std::string& name : wanted) {
             if (readers_.count(name) == 0) {
-                fdds::DataReader* reader = node_.reader(subscriber_, topic(name), dds::kNeighbourBeaconReaderProfile);
+                fdds::DataReader* reader =
+                    node_.reader(subscriber_, topic(name), dds::kNeighbourBeaconReaderProfile);
                 if (reader == nullptr) {
                     return false;
                 }

@@ -163,8 +163,8 @@ int runImpair(const ImpairOptions& options) {
         return kExitBadInput;
     }
     const record::KernelImpairment& impairment = options.impairment;
-    const std::vector<std::string> delayer =
-        delayerCommand(fs::read_symlink("/proc/self/exe").parent_path().string(), options.impairment, options.seed);
+    const std::vector<std::string> delayer = delayerCommand(
+        fs::read_symlink("/proc/self/exe").parent_path().string(), options.impairment, options.seed);
     if (options.impairment.delays() && access(delayer[0].c_str(), X_OK) != 0) {
         std::fprintf(stderr, "swarm impair: %s is missing: build all targets\n", delayer[0].c_str());
         return kExitFailure;
@@ -211,7 +211,8 @@ int runImpair(const ImpairOptions& options) {
                 done = true;
             } else if (index == delayerIndex) {
                 std::fprintf(stderr, "swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
-                             child.status, supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
+                             child.status,
+                             supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
                 delayerDied = true;
             }
         }

@@ -304,7 +304,8 @@ int runDistributed(const RunOptions& options) {
     int delayer = -1;
     if (options.netns && kernel.delays()) {
         std::vector<std::string> delayArgs = delayerCommand(bin, kernel, spec.seed);
-        delayArgs.insert(delayArgs.end(), {"--max-seconds", std::to_string(options.maxSeconds + 30), "--netns"});
+        delayArgs.insert(delayArgs.end(),
+                         {"--max-seconds", std::to_string(options.maxSeconds + 30), "--netns"});
         for (const std::string& path : lab.agentPaths()) {
             delayArgs.push_back(path);
         }

@@ -135,6 +135,19 @@ started="$(now)"
 dc build >"$scratch/build.log" 2>&1 || { tail -40 "$scratch/build.log"; fatal "the image did not build"; }
 build_seconds="$(seconds_since "$started")"
 
+# A bad setting stops a container at once, with status 2 and the variable named.
+image="swarm-dvf:${SWARM_IMAGE_TAG:-latest}"
+has() { grep -qF -- "$2" <<<"$1"; }
+status=0
+out="$(docker run --rm -e SWARM_SCENARIO=nope "$image" world 2>&1)" || status=$?
+check "SWARM_SCENARIO=nope stops the world with status 2 ($status)" test "$status" -eq 2
+check "... saying what is wrong and what is allowed" \
+  has "$out" "SWARM_SCENARIO=nope: no such file, and no built-in scenario of that name (built-ins: circle"
+status=0
+out="$(docker run --rm --cap-add NET_ADMIN -e SWARM_KERNEL_LOSS=20x -e SWARM_AGENT_SUBNET=172.17.0.0/16 "$image" agent 2>&1)" || status=$?
+check "SWARM_KERNEL_LOSS=20x stops the agent with status 2 ($status)" test "$status" -eq 2
+check "... saying what is wrong" has "$out" "20x: not a probability"
+
 # --- 2. a clean swarm, sized by --scale alone ---------------------------------------------------
 started="$(now)"
 dc up -d --scale agent=$agents >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }

@@ -159,10 +159,10 @@ class HandStartedRun {
     void startWorld(int agents) { startWorldWith({"--agents", std::to_string(agents)}); }
     /// The world with `sizing`: --agents N, or --join-settle S (as many agents as join).
     void startWorldWith(const std::vector<std::string>& sizing) {
-        processes_.start(
-            "world",
-            join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing), netArgs(domain_)),
-            (dir_ / "world.log").string());
+        processes_.start("world",
+                         join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing),
+                              netArgs(domain_)),
+                         (dir_ / "world.log").string());
     }
     void startMonitor() {
         monitor_ = processes_.start(

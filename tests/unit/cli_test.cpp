@@ -80,13 +80,14 @@ TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfThei
     both.lossProbability = 0.2;
     both.delayMs = 100;
     const std::string rules = cli::impairmentRules(both, "172.28.128.0/17");
-    EXPECT_EQ(rules,
-              "*filter\n"
-              ":SWARM-IMPAIR - [0:0]\n"
-              "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -m statistic --mode random --probability 0.2 -j DROP\n"
-              "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -j NFQUEUE --queue-num 0\n"
-              "-A INPUT -j SWARM-IMPAIR\n"
-              "COMMIT\n");
+    EXPECT_EQ(
+        rules,
+        "*filter\n"
+        ":SWARM-IMPAIR - [0:0]\n"
+        "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -m statistic --mode random --probability 0.2 -j DROP\n"
+        "-A SWARM-IMPAIR -s 172.28.128.0/17 -p udp -j NFQUEUE --queue-num 0\n"
+        "-A INPUT -j SWARM-IMPAIR\n"
+        "COMMIT\n");
 
     record::KernelImpairment lossOnly;
     lossOnly.lossProbability = 0.05;
@@ -106,8 +107,8 @@ TEST(KernelImpairment, TheDelayerServesThisNamespaceWithTheConfiguredLaw) {
     k.delayMs = 100;
     k.jitterMs = 12.5;
     EXPECT_EQ(cli::delayerCommand("/opt/bin", k, 7),
-              (std::vector<std::string>{"/opt/bin/swarm-netdelay", "--queue", "0", "--delay", "100", "--jitter",
-                                        "12.5", "--seed", "7"}));
+              (std::vector<std::string>{"/opt/bin/swarm-netdelay", "--queue", "0", "--delay", "100",
+                                        "--jitter", "12.5", "--seed", "7"}));
 }
 
 TEST(Stats, MeanStdAndStudentConfidenceInterval) {

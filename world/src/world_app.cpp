@@ -84,10 +84,10 @@ int WorldApp::run() {
     control.state(msg::RunState::WAITING);
     const bool settles = options_.joinSettleSeconds.has_value();
     if (settles) {
-        spdlog::info("world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
-                     "join), {} area cells",
-                     control.run_id(), options_.network.domain, *options_.joinSettleSeconds,
-                     area.insideCount());
+        spdlog::info(
+            "world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
+            "join), {} area cells",
+            control.run_id(), options_.network.domain, *options_.joinSettleSeconds, area.insideCount());
     } else {
         controlWriter->write(&control);
         spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control.run_id(),
@@ -119,7 +119,8 @@ int WorldApp::run() {
         });
         const long long now = dds::wallClockNs();
         const bool assembled =
-            settles ? !joined.empty() && now - lastJoinNs > static_cast<long long>(*options_.joinSettleSeconds * 1e9)
+            settles ? !joined.empty() &&
+                          now - lastJoinNs > static_cast<long long>(*options_.joinSettleSeconds * 1e9)
                     : static_cast<int>(joined.size()) >= spec.agents ||
                           now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9);
         if (control.state() == msg::RunState::WAITING && assembled) {

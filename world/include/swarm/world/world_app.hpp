@@ -25,7 +25,7 @@ struct WorldOptions {
     /// Between the last join and tick 0; default 1 s + 50 ms per agent: agents beacon meanwhile, and
     /// discovery takes longer to settle the more participants there are (docs/dds.md).
     std::optional<double> startDelaySeconds;
-    double maxSeconds = 3600;        ///< hard bound on the process's life
+    double maxSeconds = 3600;  ///< hard bound on the process's life
 };
 
 class WorldApp {
