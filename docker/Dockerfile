@@ -14,8 +14,17 @@ FROM ${BASE_IMAGE} AS build
 COPY scripts/setup.sh /tmp/setup.sh
 RUN mkdir -p /usr/share/man/man1 && bash /tmp/setup.sh --build && rm -rf /var/lib/apt/lists/*
 # The programs find scenarios, maps, QoS and web files by the paths they were built in: build where the
-# runtime stage puts them.
-COPY . /opt/swarm-dvf
+# runtime stage puts them. Only what the build reads, so that a change to tests or docs keeps the cache.
+COPY CMakeLists.txt /opt/swarm-dvf/
+COPY idl /opt/swarm-dvf/idl
+COPY common /opt/swarm-dvf/common
+COPY agent /opt/swarm-dvf/agent
+COPY world /opt/swarm-dvf/world
+COPY monitor /opt/swarm-dvf/monitor
+COPY cli /opt/swarm-dvf/cli
+COPY scenarios /opt/swarm-dvf/scenarios
+COPY maps /opt/swarm-dvf/maps
+COPY web /opt/swarm-dvf/web
 RUN cmake -S /opt/swarm-dvf -B /tmp/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
         -DSWARM_BUILD_TESTS=OFF -DSWARM_BUILD_BENCH=OFF >/tmp/configure.log \
     && cmake --build /tmp/build -j2 --target swarm swarm-world swarm-agent swarm-monitor swarm-netdelay \
