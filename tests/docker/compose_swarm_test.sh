@@ -16,30 +16,20 @@ skip() {
   echo "SKIPPED: $*"
   exit 77
 }
-command -v docker >/dev/null || skip "no docker command"
-docker info >/dev/null 2>&1 || skip "no Docker engine answers (docker info failed)"
-# SWARM_COMPOSE picks the tool ("docker-compose" or "docker compose"); else v2 where there is one.
-if [ -n "${SWARM_COMPOSE:-}" ]; then
-  read -ra compose <<<"$SWARM_COMPOSE"
-  "${compose[@]}" version >/dev/null 2>&1 || skip "SWARM_COMPOSE=$SWARM_COMPOSE does not run"
-elif docker compose version >/dev/null 2>&1; then
-  compose=(docker compose)
-elif command -v docker-compose >/dev/null; then
-  compose=(docker-compose)
-else
-  skip "neither \`docker compose\` (v2) nor docker-compose (v1) is installed"
-fi
 command -v python3 >/dev/null || skip "python3 is needed to read summary.json"
+# shellcheck source=../../docker/compose_session.sh
+source "$root/docker/compose_session.sh"
+reason="$(compose_find)" || skip "$reason"
+compose_find
 
 project="swarm-dvf-test-$$"
 scratch="$(mktemp -d /tmp/swarm-docker-test-XXXXXX)"
 # A subnet and a port of the test's own, so that a swarm the user has up is not disturbed.
 export SWARM_NET="${SWARM_TEST_NET:-172.29}"
-export SWARM_WEB_PORT="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')"
-export SWARM_SCENARIO=circle SWARM_MAX_SECONDS=600
+SWARM_WEB_PORT="$(free_port)"
+export SWARM_WEB_PORT SWARM_SCENARIO=circle SWARM_MAX_SECONDS=600
 unset SWARM_AGENTS SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY SWARM_KERNEL_JITTER SWARM_LOSS SWARM_LATENCY SWARM_JITTER
 agents=20
-dc() { "${compose[@]}" -p "$project" -f "$root/docker/compose.yml" "$@"; }
 
 failures=0
 check() {  # check DESCRIPTION COMMAND...: a failed check is reported, and the test goes on
@@ -57,35 +47,12 @@ fatal() {
   dc logs --no-color --tail 40 world monitor 2>&1 | tail -80 || true
   exit 1
 }
-tear_down() {
-  dc down -v --remove-orphans --timeout 5 >"$scratch/down.log" 2>&1 || cat "$scratch/down.log"
-}
 cleanup() {
-  tear_down
+  swarm_down
   rm -rf "$scratch"
 }
 trap cleanup EXIT
 
-now() { date +%s.%N; }
-seconds_since() { python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$1" "$(now)"; }
-
-# summary.json's value for KEY, at the top level or in a block such as "network", as text ("null" if none).
-summary() {
-  python3 - "$run/summary.json" "$1" <<'EOF'
-import json, sys
-def find(node, key):
-    if isinstance(node, dict):
-        if key in node:
-            return node[key]
-        for value in node.values():
-            found = find(value, key)
-            if found is not None:
-                return found
-    return None
-value = find(json.load(open(sys.argv[1])), sys.argv[2])
-print("null" if value is None else value)
-EOF
-}
 # between LO VALUE HI: true when VALUE is a number in [LO, HI] ("null" is not).
 between() {
   python3 -c "import sys
@@ -96,43 +63,9 @@ except ValueError:
 sys.exit(0 if lo <= value <= hi else 1)" "$1" "$2" "$3"
 }
 
-# Waits up to $2 s for the world's "tick 0 in S s" line; prints S.
-wait_for_start() {
-  local until=$(($(date +%s) + $1)) line
-  while [ "$(date +%s)" -lt "$until" ]; do
-    line="$(dc logs --no-color world 2>/dev/null | grep -o 'tick 0 in [0-9.]* s' | head -n1 || true)"
-    if [ -n "$line" ]; then
-      echo "$line" | awk '{print $4}'
-      return 0
-    fi
-    sleep 0.5
-  done
-  return 1
-}
-
-# Waits up to $1 s for the monitor container to end; copies its run directory to $scratch/$2.
-wait_for_record() {
-  local monitor until=$(($(date +%s) + $1))
-  monitor="$(dc ps -a -q monitor)"
-  while [ "$(docker inspect -f '{{.State.Status}}' "$monitor")" != exited ]; do
-    [ "$(date +%s)" -lt "$until" ] || fatal "the monitor did not end the run within $1 s"
-    sleep 1
-  done
-  [ "$(docker inspect -f '{{.State.ExitCode}}' "$monitor")" = 0 ] || fatal "the monitor ended with an error"
-  mkdir -p "$scratch/$2"
-  docker cp "$monitor:/runs/." "$scratch/$2/" >/dev/null
-  run="$(dirname "$(find "$scratch/$2" -name summary.json | head -n1)")"
-  [ -f "$run/summary.json" ] || fatal "no summary.json in the monitor's run volume"
-}
-
 echo "== docker swarm test: project $project, ${compose[*]}, network $SWARM_NET.0.0/16, dashboard port $SWARM_WEB_PORT"
 started="$(now)"
-if ! docker image inspect debian:bookworm-slim >/dev/null 2>&1; then
-  "$root/docker/base-image.sh" || fatal "the base image could not be built (docker/base-image.sh)"
-fi
-base_seconds="$(seconds_since "$started")"
-started="$(now)"
-dc build >"$scratch/build.log" 2>&1 || { tail -40 "$scratch/build.log"; fatal "the image did not build"; }
+build_images || fatal "the images did not build (docker/base-image.sh, docker/Dockerfile)"
 build_seconds="$(seconds_since "$started")"
 
 # A bad setting stops a container at once, with status 2 and the variable named.
@@ -152,7 +85,7 @@ check "... saying what is wrong" has "$out" "20x: not a probability"
 started="$(now)"
 dc up -d --scale agent=$agents >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
 up_seconds="$(seconds_since "$started")"
-delay="$(wait_for_start 120)" || fatal "the world never started the run (not every agent joined?)"
+delay="$(wait_for_start 120)" || fatal "the clean swarm did not start"
 startup_seconds="$(seconds_since "$started")"
 ticking="$(now)"
 check "the agent containers are running" test "$(dc ps -q agent | wc -l)" -eq $agents
@@ -161,7 +94,7 @@ sleep "$delay"
 state="$(python3 -c "import urllib.request; print(urllib.request.urlopen('http://127.0.0.1:$SWARM_WEB_PORT/api/state', timeout=5).read().decode())" 2>&1 || true)"
 check "the dashboard on 127.0.0.1:$SWARM_WEB_PORT shows the 20 robots" \
   python3 -c "import json,sys; sys.exit(0 if len(json.loads(sys.argv[1])['robots']) == 20 else 1)" "$state"
-wait_for_record 300 clean
+wait_for_record 300 clean || fatal "no record of the clean swarm"
 convergence_seconds="$(seconds_since "$ticking")"
 check "the clean swarm converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
 check "all 20 agents alive at the end ($(summary alive))" test "$(summary alive)" = 20
@@ -169,12 +102,12 @@ check "no loss without impairment (measured $(summary agent_loss_rate))" between
 check "every agent joined" grep -q "all_joined agents=20" "$run/events.log"
 clean_age="$(summary agent_beacon_age_mean_ms)"
 clean_ticks="$(summary convergence_tick)"
-tear_down
+swarm_down
 
 # --- 3. kernel loss and delay inside the agents, and 3 agents killed ---------------------------
 export SWARM_AGENTS=$agents SWARM_KERNEL_LOSS=20% SWARM_KERNEL_DELAY=100ms
 dc up -d >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
-delay="$(wait_for_start 120)" || fatal "the impaired world never started the run"
+delay="$(wait_for_start 120)" || fatal "the impaired swarm did not start"
 agent="$(dc ps -q agent | head -n1)"
 check "the agent's kernel drops 20 % of UDP from the other agents" \
   sh -c "docker exec $agent iptables -S SWARM-IMPAIR | grep -q -- '-s $SWARM_NET.128.0/17 -p udp -m statistic --mode random --probability 0.2'"
@@ -190,7 +123,7 @@ for container in $(dc ps -q agent | head -n3); do
   victims+=("$id")
 done
 echo "killed the agent containers of agents ${victims[*]}"
-wait_for_record 300 impaired
+wait_for_record 300 impaired || fatal "no record of the impaired swarm"
 for id in "${victims[@]}"; do
   check "the monitor reported agent $id lost" grep -q "lost agent=$id " "$run/events.log"
 done
@@ -211,13 +144,13 @@ check "an agent's swarm-netdelay held its packets 100 ms ($held)" \
   sh -c "echo '$held' | awk '{ exit !(\$2 > 1000 && \$5 > 99 && \$5 < 101) }'"
 
 # --- 4. nothing left behind -------------------------------------------------------------------
-tear_down
+swarm_down
 label="label=com.docker.compose.project=$project"
 check "no container left" test -z "$(docker ps -aq --filter "$label")"
 check "no network left" test -z "$(docker network ls -q --filter "$label")"
 check "no volume left" test -z "$(docker volume ls -q --filter "$label")"
 
-echo "timings: base image ${base_seconds} s (0 when present), image build ${build_seconds} s, up -d ${up_seconds} s," \
+echo "timings: images ${build_seconds} s (base image if missing, then the build), up -d ${up_seconds} s," \
   "start-up ${startup_seconds} s (up to tick 0 announced), convergence ${convergence_seconds} s" \
   "(tick 0 announced to summary.json, converged at tick ${clean_ticks})"
 if [ $failures -ne 0 ]; then
