@@ -42,6 +42,7 @@ echo "compose: ${compose[*]}; images ready in $(seconds_since "$started") s; $(n
 printf "%4s %8s %11s %13s %6s %10s %7s %8s %7s %11s\n" \
   N up_d_s to_tick0_s to_record_s ticks coverage_% alive loss_% cpu_% agent_MiB
 for n in "${sizes[@]}"; do
+  neighbour_table_check "$n" || true
   [ $exact -eq 0 ] || export SWARM_AGENTS="$n"
   read -r busy0 total0 < <(cpu_busy)
   started="$(now)"

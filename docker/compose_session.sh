@@ -99,3 +99,18 @@ value = find(json.load(open(sys.argv[1])), sys.argv[2])
 print("null" if value is None else value)
 PY
 }
+
+# Warns when the kernel's ARP table, one for all network namespaces and capped by
+# net.ipv4.neigh.default.gc_thresh3 (1024 by default), is too small for $1 containers that all talk to each
+# other (about N x (N + 4) entries, the estimate `swarm run --netns` uses): past the cap a container can send
+# nothing ("neighbor table overflow" in dmesg). Containers cannot raise it; the host's root can.
+neighbour_table_check() {
+  local hosts=$(($1 + 2)) cap
+  cap="$(cat /proc/sys/net/ipv4/neigh/default/gc_thresh3 2>/dev/null || echo 0)"
+  local needed=$((hosts * (hosts + 4) + $(wc -l </proc/net/arp) + 256))
+  if [ "$cap" -lt "$needed" ]; then
+    echo "warning: net.ipv4.neigh.default.gc_thresh3 is $cap, too small for $1 agent containers;" \
+      "run: sudo sysctl -w net.ipv4.neigh.default.gc_thresh3=$needed net.ipv4.neigh.default.gc_thresh2=$((needed / 2))"
+    return 1
+  fi
+}

@@ -4,7 +4,9 @@
 
 #include <cerrno>
 #include <csignal>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include "swarm/cli/kernel_impairment.hpp"
 
@@ -93,6 +95,40 @@ int NetnsLab::removeStale() {
         }
     }
     return removed;
+}
+
+core::Result<std::string> NetnsLab::ensureNeighbourCapacity(int hosts) {
+    const std::string dir = "/proc/sys/net/ipv4/neigh/default/";
+    const auto readNumber = [](const std::string& path) -> long {
+        std::ifstream in(path);
+        long value = -1;
+        in >> value;
+        return value;
+    };
+    const long cap = readNumber(dir + "gc_thresh3");
+    const long soft = readNumber(dir + "gc_thresh2");
+    std::ifstream table("/proc/net/arp");
+    long inUse = -1;  // the header line
+    for (std::string line; std::getline(table, line);) {
+        ++inUse;
+    }
+    // Every host holds an entry for each other host and a few multicast groups; what the host's own
+    // namespace (and Docker's) already use stays on top.
+    const long needed = static_cast<long>(hosts) * (hosts + 4) + std::max(0L, inUse) + 256;
+    if (cap < 0 || cap >= needed) {
+        return std::string();
+    }
+    std::ofstream(dir + "gc_thresh3") << needed;
+    std::ofstream(dir + "gc_thresh2") << std::max(soft, needed / 2);
+    if (readNumber(dir + "gc_thresh3") != needed) {
+        return core::Error{"swarm run --netns: net.ipv4.neigh.default.gc_thresh3 is " + std::to_string(cap) +
+                           ", too small for " + std::to_string(hosts) +
+                           " hosts, and it cannot be raised here: sysctl -w net.ipv4.neigh.default.gc_thresh3=" +
+                           std::to_string(needed)};
+    }
+    return "raised net.ipv4.neigh.default.gc_thresh3 from " + std::to_string(cap) + " to " +
+           std::to_string(needed) + " (the kernel's ARP table is shared by every namespace; " +
+           std::to_string(hosts) + " hosts need about " + std::to_string(hosts * (hosts + 4)) + " entries)";
 }
 
 core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts,

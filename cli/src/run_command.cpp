@@ -192,6 +192,14 @@ int runDistributed(const RunOptions& options) {
     record::KernelImpairment kernel = options.kernel;
     if (options.netns) {
         NetnsLab::removeStale();
+        const auto capacity = NetnsLab::ensureNeighbourCapacity(processes + 1);  // + the bridge's namespace
+        if (!capacity) {
+            std::cerr << capacity.error() << "\n";
+            return kExitFailure;
+        }
+        if (!capacity.value().empty()) {
+            std::printf("swarm run: %s\n", capacity.value().c_str());
+        }
         kernel.netemInKernel = NetnsLab::kernelHasNetem();
         if (auto made = NetnsLab::create(lab, {"world", "monitor"}, spec.agents, kernel); !made) {
             std::cerr << made.error() << "\n";

@@ -24,6 +24,12 @@ class NetnsLab {
     static bool kernelHasNetem();
     /// Deletes the namespaces of labs whose `swarm` process is gone (a crash or SIGKILL); returns how many.
     static int removeStale();
+    /// The kernel's ARP table is one for all network namespaces, capped by net.ipv4.neigh.default.gc_thresh3
+    /// (1024 by default); `hosts` on one bridge that all talk to each other need about hosts² entries, and
+    /// past the cap a host can send nothing at all ("neighbor table overflow"). Raises the cap (and
+    /// gc_thresh2) when it is too low for `hosts` plus what is already in use; returns what it did (empty:
+    /// nothing was needed), or an error.
+    static core::Result<std::string> ensureNeighbourCapacity(int hosts);
 
     /// Makes the bridge and one host per name ("world", "monitor", then "agent-<i>" for agents).
     /// On failure everything made so far is removed and the message names the command that failed.
