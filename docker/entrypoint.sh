@@ -72,7 +72,9 @@ case "$role" in
     # Unset: as many agents as join (`--scale agent=N`), the run starting once none has for a while.
     if [ -n "${SWARM_AGENTS:-}" ]; then
       number SWARM_AGENTS "$SWARM_AGENTS"
-      args="--agents $SWARM_AGENTS"
+      # Creating containers is slow (40 took 38 s here): wait longer than the world's 60 s default.
+      number SWARM_JOIN_TIMEOUT "${SWARM_JOIN_TIMEOUT:-180}"
+      args="--agents $SWARM_AGENTS --join-timeout ${SWARM_JOIN_TIMEOUT:-180}"
     else
       number SWARM_JOIN_SETTLE "${SWARM_JOIN_SETTLE:-5}"
       args="--join-settle ${SWARM_JOIN_SETTLE:-5}"
