@@ -2,9 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -121,10 +121,11 @@ core::Result<std::string> NetnsLab::ensureNeighbourCapacity(int hosts) {
     std::ofstream(dir + "gc_thresh3") << needed;
     std::ofstream(dir + "gc_thresh2") << std::max(soft, needed / 2);
     if (readNumber(dir + "gc_thresh3") != needed) {
-        return core::Error{"swarm run --netns: net.ipv4.neigh.default.gc_thresh3 is " + std::to_string(cap) +
-                           ", too small for " + std::to_string(hosts) +
-                           " hosts, and it cannot be raised here: sysctl -w net.ipv4.neigh.default.gc_thresh3=" +
-                           std::to_string(needed)};
+        return core::Error{
+            "swarm run --netns: net.ipv4.neigh.default.gc_thresh3 is " + std::to_string(cap) +
+            ", too small for " + std::to_string(hosts) +
+            " hosts, and it cannot be raised here: sysctl -w net.ipv4.neigh.default.gc_thresh3=" +
+            std::to_string(needed)};
     }
     return "raised net.ipv4.neigh.default.gc_thresh3 from " + std::to_string(cap) + " to " +
            std::to_string(needed) + " (the kernel's ARP table is shared by every namespace; " +
