@@ -273,7 +273,14 @@ int AgentApp::run() {
         }
         const auto& failed = control->failed_agents();
         if (std::find(failed.begin(), failed.end(), self) != failed.end()) {
-            spdlog::info("agent {}: failed by the scenario at tick {}", self, tick);
+            spdlog::info("agent {}: failed by the scenario at tick {}; silent until the run ends", self,
+                         tick);
+            // Silent, but the participant stays: when a participant left in the middle of a run, Fast DDS
+            // 2.9.1 once aborted a surviving agent (assertion in PDP::check_remote_participant_liveliness).
+            while (timeLeft() && control->state() != msg::RunState::STOPPED) {
+                app::sleepUntil(dds::wallClockNs() + kPollNs);
+                pollState();
+            }
             break;
         }
         // Any map change updates our copy; only one within d_max releases a converged robot.
