@@ -24,8 +24,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#sizes[@]} -gt 0 ] || sizes=(10 20 30)
-compose_find >/dev/null || { compose_find; exit 1; }
-compose_find >/dev/null
+compose_find || { echo "$compose_problem"; exit 1; }
 project="swarm-dvf-bench-$$"
 scratch="$(mktemp -d /tmp/swarm-docker-bench-XXXXXX)"
 trap 'swarm_down; rm -rf "$scratch"' EXIT

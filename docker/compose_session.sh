@@ -3,27 +3,24 @@
 # The caller sets: root (the repository), project (the Compose project name), scratch (a folder).
 
 # Sets compose=(...) to the Compose command: $SWARM_COMPOSE ("docker-compose" or "docker compose"), else
-# v2 or later where installed, else v1. Without an engine or a tool, prints why and returns 1.
+# v2 or later where installed, else v1. Without an engine or a tool, sets compose_problem to why and returns 1.
 compose_find() {
+  compose_problem=""
   if ! command -v docker >/dev/null; then
-    echo "no docker command"
-    return 1
-  fi
-  if ! docker info >/dev/null 2>&1; then
-    echo "no Docker engine answers (docker info failed)"
-    return 1
-  fi
-  if [ -n "${SWARM_COMPOSE:-}" ]; then
+    compose_problem="no docker command"
+  elif ! docker info >/dev/null 2>&1; then
+    compose_problem="no Docker engine answers (docker info failed)"
+  elif [ -n "${SWARM_COMPOSE:-}" ]; then
     read -ra compose <<<"$SWARM_COMPOSE"
-    "${compose[@]}" version >/dev/null 2>&1 || { echo "SWARM_COMPOSE=$SWARM_COMPOSE does not run"; return 1; }
+    "${compose[@]}" version >/dev/null 2>&1 || compose_problem="SWARM_COMPOSE=$SWARM_COMPOSE does not run"
   elif docker compose version >/dev/null 2>&1; then
     compose=(docker compose)
   elif command -v docker-compose >/dev/null; then
     compose=(docker-compose)
   else
-    echo "neither \`docker compose\` (v2) nor docker-compose (v1) is installed"
-    return 1
+    compose_problem="neither \`docker compose\` (v2) nor docker-compose (v1) is installed"
   fi
+  [ -z "$compose_problem" ]
 }
 
 dc() { "${compose[@]}" -p "$project" -f "$root/docker/compose.yml" "$@"; }

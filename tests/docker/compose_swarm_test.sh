@@ -19,8 +19,7 @@ skip() {
 command -v python3 >/dev/null || skip "python3 is needed to read summary.json"
 # shellcheck source=../../docker/compose_session.sh
 source "$root/docker/compose_session.sh"
-reason="$(compose_find)" || skip "$reason"
-compose_find
+compose_find || skip "$compose_problem"
 
 project="swarm-dvf-test-$$"
 scratch="$(mktemp -d /tmp/swarm-docker-test-XXXXXX)"
