@@ -7,6 +7,7 @@ add_library(swarm_commands
   src/delay_line.cpp
   src/kernel_impairment.cpp
   src/netns_lab.cpp
+  src/network_choice.cpp
   src/paper_reference.cpp
   src/replay_command.cpp
   src/run_command.cpp

@@ -5,6 +5,7 @@
 #include "swarm/app/network_flags.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/kernel_impairment.hpp"
+#include "swarm/cli/network_choice.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"swarm-dvf: Dynamic Virtual Force coverage for robot swarms"};
@@ -53,14 +54,22 @@ int main(int argc, char** argv) {
     int runMaxTicks = 0;
     auto* runTicksOpt =
         runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
+    swarm::dds::Transport runTransport = swarm::dds::Transport::Shm;
     auto* transportOpt = runCmd
-                             ->add_option("--transport", run.network.transport,
-                                          "Data transport: shm (default) or udp (always with --netns)")
+                             ->add_option("--transport", runTransport,
+                                          "Data transport: shm or udp (default: shm under " +
+                                              std::to_string(swarm::cli::kDiscoveryServerFromAgents) +
+                                              " agents, else udp with a discovery server; udp with --netns)")
                              ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
                                  {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
     runCmd->add_flag("--discovery-server", run.discoveryServer,
-                     "Start a Fast DDS Discovery Server (needs udp)");
+                     "Start a Fast DDS Discovery Server (implies udp)");
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
+        ->check(CLI::PositiveNumber);
+    runCmd
+        ->add_option(
+            "--join-timeout", run.joinTimeoutSeconds,
+            "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
         ->check(CLI::PositiveNumber);
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
     runCmd
@@ -168,7 +177,9 @@ int main(int argc, char** argv) {
             run.outDir = runOut;
         if (*runTicksOpt)
             run.overrides.maxTicks = runMaxTicks;
-        if (run.netns && *transportOpt && run.network.transport == swarm::dds::Transport::Shm) {
+        if (*transportOpt)
+            run.transport = runTransport;
+        if (run.netns && run.transport == swarm::dds::Transport::Shm) {
             std::cerr << "--netns needs --transport udp: shared memory would bypass the kernel's network\n";
             return swarm::cli::kExitBadInput;
         }

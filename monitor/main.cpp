@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
     cli.add_option("--out", options.outDir, "Run directory to write");
     cli.add_option("--lost-after-ms", options.lostAfterMs, "Report an agent lost after this long silent")
         ->check(CLI::PositiveNumber);
+    cli.add_option("--dds-chosen-by", options.ddsChosenBy,
+                   "Recorded in summary.json: who chose the transport and discovery (auto or flags)")
+        ->check(CLI::IsMember({"auto", "flags"}));
     bool quiet = false;
     cli.add_flag("--quiet", quiet, "No progress lines");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")

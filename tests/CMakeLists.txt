@@ -9,8 +9,10 @@ add_executable(swarm_unit_tests
   unit/delay_line_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
+  unit/join_book_test.cpp
   unit/link_model_test.cpp
   unit/metrics_test.cpp
+  unit/network_choice_test.cpp
   unit/noise_test.cpp
   unit/pgm_test.cpp
   unit/render_test.cpp
@@ -21,7 +23,7 @@ add_executable(swarm_unit_tests
   unit/spatial_index_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -37,6 +39,14 @@ target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim
 add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-monitor)
 gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
                      DISCOVERY_TIMEOUT 60)
+
+# A hundred agent processes on this host (label scale): alone, because it loads both cores.
+add_executable(swarm_scale_tests integration/scale_test.cpp)
+target_compile_definitions(swarm_scale_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                     SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(swarm_scale_tests PRIVATE swarm::record swarm::warnings GTest::gtest_main)
+add_dependencies(swarm_scale_tests swarm swarm-world swarm-agent swarm-monitor)
+gtest_discover_tests(swarm_scale_tests PROPERTIES LABELS scale RUN_SERIAL TRUE TIMEOUT 360 DISCOVERY_TIMEOUT 60)
 
 # The container swarm of docker/compose.yml on this machine's Docker engine (builds the images); skipped
 # with the reason where no engine answers. Alone: it loads both cores and checks the engine's leftovers.

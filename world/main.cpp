@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
     int maxTicks = 0;
     auto* ticksOpt = cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
     cli.add_option("--run-id", options.runId, "Name of the run");
-    cli.add_option("--join-timeout", options.joinTimeoutSeconds, "Seconds to wait for every agent")
+    cli.add_option("--join-timeout", options.joinTimeoutSeconds,
+                   "Seconds to wait for every agent before giving up (default 20 + 0.1 per agent)")
         ->check(CLI::PositiveNumber);
     double joinSettle = 0;
     auto* joinSettleOpt =

@@ -25,8 +25,10 @@ using core::Vec2;
 
 namespace {
 
-constexpr long long kPollNs = 10'000'000;
+// How long a wait for the world's state may last before the stop flag is looked at again.
+constexpr long long kStateWaitNs = 100'000'000;
 constexpr long long kLossWindowTicks = 10;
+constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
 constexpr long long kReleaseSlackNs = 20'000'000;
 
 /// The latest beacon of each neighbour, as this robot heard it.
@@ -178,12 +180,13 @@ int AgentApp::run() {
                                           }
                                       });
     };
+    dds::DataWait stateArrives({controlReader, tileReader, assignmentReader});
     while (timeLeft() && !(control && area.complete() && id)) {
         pollState();
         if (control && control->state() == msg::RunState::STOPPED) {
             return 0;
         }
-        app::sleepUntil(dds::wallClockNs() + kPollNs);
+        stateArrives.waitFor(kStateWaitNs);
     }
     if (!timeLeft()) {
         return 0;
@@ -234,15 +237,20 @@ int AgentApp::run() {
         beacon.converged(robot.converged());
         beacons.write(beacon);
     };
-    // Until tick 0 begins, beacon where we stand: neighbours and the monitor discover and match us while
-    // the swarm is still assembling (not during the first ticks), and nobody takes us for dead.
+    // Until tick 0 begins, beacon where we stand, twice a second: neighbours and the monitor discover and
+    // match us while the swarm is still assembling (not during the first ticks), and nobody takes us for
+    // dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone saturated two
+    // cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
     const auto beforeStart = [&] {
         return control->state() == msg::RunState::WAITING ||
                (control->state() == msg::RunState::RUNNING && dds::wallClockNs() < control->start_ns());
     };
     while (timeLeft() && beforeStart()) {
         publishBeacon(0);
-        app::sleepUntil(dds::wallClockNs() + control->tick_ns());
+        const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
+        app::sleepUntil(control->state() == msg::RunState::RUNNING
+                            ? std::min<long long>(next, control->start_ns())
+                            : next);
         pollState();
     }
     if (!timeLeft() || control->state() == msg::RunState::STOPPED) {
@@ -278,7 +286,7 @@ int AgentApp::run() {
             // Silent, but the participant stays: when a participant left in the middle of a run, Fast DDS
             // 2.9.1 once aborted a surviving agent (assertion in PDP::check_remote_participant_liveliness).
             while (timeLeft() && control->state() != msg::RunState::STOPPED) {
-                app::sleepUntil(dds::wallClockNs() + kPollNs);
+                stateArrives.waitFor(kStateWaitNs);
                 pollState();
             }
             break;

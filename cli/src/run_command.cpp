@@ -10,8 +10,11 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string_view>
 #include <thread>
 
 #include "swarm/app/network_flags.hpp"
@@ -19,6 +22,7 @@
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/netns_lab.hpp"
+#include "swarm/cli/network_choice.hpp"
 #include "swarm/cli/supervisor.hpp"
 
 namespace swarm::cli {
@@ -28,6 +32,11 @@ namespace fs = std::filesystem;
 
 constexpr const char* kDiscoveryServerBinary = "/usr/bin/fast-discovery-server";
 constexpr int kStopGraceMs = 3000;
+constexpr int kMonitorGraceMs = 10000;
+// Agents run at a lower CPU priority than the world, the monitor and the discovery server: those few
+// processes serve every agent, and when hundreds of agents share two cores a fair share starved them
+// (at 200 agents the world's sockets dropped 95 000 datagrams while the agents assembled; docs/dds.md).
+constexpr int kAgentNiceness = 10;
 
 std::string selfDir() {
     std::error_code ec;
@@ -63,6 +72,20 @@ class DomainLock {
   private:
     int fd_ = -1;
 };
+
+/// The message of the last "[error]" line of a process's log (spdlog's format), or "".
+std::string lastErrorLine(const fs::path& log) {
+    std::ifstream in(log);
+    std::string line;
+    std::string last;
+    constexpr std::string_view kMark = "[error] ";
+    while (std::getline(in, line)) {
+        if (const auto at = line.find(kMark); at != std::string::npos) {
+            last = line.substr(at + kMark.size());
+        }
+    }
+    return last;
+}
 
 int freeUdpPort() {
     const int s = socket(AF_INET, SOCK_DGRAM, 0);
@@ -117,12 +140,15 @@ int runDistributed(const RunOptions& options) {
             std::cerr << "swarm run --netns " << why << "\n";
             return kExitBadInput;
         }
-        network.transport = dds::Transport::Udp;  // shared memory would bypass the kernel
     }
-    if (options.discoveryServer && network.transport == dds::Transport::Shm) {
+    if (options.discoveryServer && options.transport == dds::Transport::Shm) {
         std::cerr << "--discovery-server needs --transport udp (the server is reached over UDP)\n";
         return kExitBadInput;
     }
+    // --netns runs UDP (shared memory would bypass the kernel); otherwise the flags, or the swarm's size.
+    const NetworkChoice choice =
+        chooseNetwork(spec.agents, options.transport, options.discoveryServer, options.netns);
+    network.transport = choice.transport;
 
     // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
     // 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
@@ -230,7 +256,7 @@ int runDistributed(const RunOptions& options) {
         "--transport",   network.transport == dds::Transport::Udp ? "udp" : "shm",
         "--qos",         network.qosFile,
         "--max-seconds", std::to_string(options.maxSeconds + 30)};
-    if (options.discoveryServer) {
+    if (choice.discoveryServer) {
         // On the world's host: it is there from the start to the end of the run.
         const Host host = infrastructureHost(kWorldHost);
         const int port = freeUdpPort();
@@ -251,10 +277,8 @@ int runDistributed(const RunOptions& options) {
         return argv;
     };
     std::printf(
-        "swarm run: %s: %d agent processes + world + monitor on DDS domain %d (%s%s), run directory %s\n",
-        spec.name.c_str(), spec.agents, network.domain,
-        network.transport == dds::Transport::Udp ? "udp" : "shared memory",
-        options.discoveryServer ? ", discovery server" : "", runDir.string().c_str());
+        "swarm run: %s: %d agent processes + world + monitor on DDS domain %d (%s), run directory %s\n",
+        spec.name.c_str(), spec.agents, network.domain, choice.describe().c_str(), runDir.string().c_str());
     if (options.netns) {
         std::printf(
             "swarm run: every process in its own network namespace on one bridge (10.77.0.0/16); "
@@ -275,6 +299,9 @@ int runDistributed(const RunOptions& options) {
                                           "--max-ticks",
                                           std::to_string(spec.maxTicks)};
     worldArgs.insert(worldArgs.end(), {"--participant-id", "0"});
+    if (options.joinTimeoutSeconds) {
+        worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(*options.joinTimeoutSeconds)});
+    }
     // The world publishes the link model (with these overrides) to every agent in the run control.
     for (const std::string& a : app::linkArguments(options.overrides.lossProbability,
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
@@ -283,8 +310,13 @@ int runDistributed(const RunOptions& options) {
     const int world =
         supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
                          (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
-    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
-                                            "--participant-id", "1"};
+    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor",
+                                            "--out",
+                                            runDir.string(),
+                                            "--participant-id",
+                                            "1",
+                                            "--dds-chosen-by",
+                                            choice.automatic ? "auto" : "flags"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
     }
@@ -306,7 +338,8 @@ int runDistributed(const RunOptions& options) {
             "agent-" + std::to_string(i),
             with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2)},
                  agentHost(i)),
-            (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath);
+            (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath,
+            kAgentNiceness);
     }
     // The delayer serves every agent namespace; without it their queued packets would be dropped.
     int delayer = -1;
@@ -321,23 +354,34 @@ int runDistributed(const RunOptions& options) {
     }
 
     // Watch: the run ends when the monitor has written the record, on a stop request, or when a
-    // process the run cannot do without (world, monitor) dies.
+    // process the run cannot do without dies. Once the world has ended (the run is over, or it gave up
+    // on a swarm that did not assemble) the monitor has kMonitorGraceMs to write what it has.
     int exitCode = kExitOk;
     const auto started = std::chrono::steady_clock::now();
     auto lastScan = started - std::chrono::seconds(1);
+    std::optional<std::chrono::steady_clock::time_point> monitorDeadline;
     bool done = false;
     while (!done) {
         for (const int index : supervisor.reap()) {
             const Supervisor::Child& c = supervisor.children()[static_cast<std::size_t>(index)];
             if (index == monitor) {
                 done = true;
-                exitCode = c.status == 0 ? kExitOk : kExitFailure;
-            } else if ((index == world && c.status != 0) || index == delayer) {
+                exitCode = c.status == 0 && exitCode == kExitOk ? kExitOk : kExitFailure;
+            } else if (index == world) {
+                monitorDeadline =
+                    std::chrono::steady_clock::now() + std::chrono::milliseconds(kMonitorGraceMs);
+            } else if (index == delayer) {
                 std::cerr << "swarm run: the " << c.name << " process ended with status " << c.status
                           << " (see " << (logDir / (c.name + ".log")).string() << ")\n";
                 done = true;
                 exitCode = kExitFailure;
             }
+        }
+        if (!done && monitorDeadline && std::chrono::steady_clock::now() > *monitorDeadline) {
+            std::cerr << "swarm run: the monitor had not finished " << kMonitorGraceMs / 1000
+                      << " s after the world ended\n";
+            done = true;
+            exitCode = kExitFailure;
         }
         if (app::stopRequested()) {
             std::printf("swarm run: stopping (the monitor writes what it has)\n");
@@ -365,6 +409,12 @@ int runDistributed(const RunOptions& options) {
     // World first: it tells the agents the run is over, so they leave DDS cleanly.
     supervisor.signal(world, SIGTERM);
     supervisor.stopAll(kStopGraceMs);
+    if (const Supervisor::Child& w = supervisor.children()[static_cast<std::size_t>(world)]; w.status != 0) {
+        const std::string why = lastErrorLine(logDir / "world.log");
+        std::cerr << "swarm run: the world ended with status " << w.status << ": "
+                  << (why.empty() ? "see " + (logDir / "world.log").string() : why) << "\n";
+        exitCode = kExitFailure;
+    }
     // Also after UDP runs: the discovery server uses shared memory of its own.
     for (int d = network.domain; d < network.domain + domainsSpanned; ++d) {
         supervisor.removeSharedMemory(d);

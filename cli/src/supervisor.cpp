@@ -22,7 +22,7 @@ Supervisor::~Supervisor() {
 }
 
 int Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                      const std::string& logFile, const std::string& netnsPath) {
+                      const std::string& logFile, const std::string& netnsPath, int niceness) {
     std::vector<char*> args;
     for (const std::string& a : argv) {
         args.push_back(const_cast<char*>(a.c_str()));
@@ -62,6 +62,9 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
                 _exit(127);
             }
             close(ns);
+        }
+        if (niceness > 0 && nice(niceness) == -1 && errno != 0) {
+            std::fprintf(stderr, "cannot lower the priority of %s: %s\n", args[0], std::strerror(errno));
         }
         execv(args[0], args.data());
         _exit(127);

@@ -343,7 +343,8 @@ int MonitorApp::run() {
                           area.version());
             progress.update(static_cast<double>(tick), spec->maxTicks, detail);
         }
-        if (control && control->state() == msg::RunState::STOPPED && sampledTick >= 0) {
+        if (control && control->state() == msg::RunState::STOPPED) {
+            // Also before tick 0: a world that gave up on a swarm that did not assemble ends the run.
             event(tick, "world stopped the run");
             ended = true;
         }
@@ -366,6 +367,9 @@ int MonitorApp::run() {
     s.final = run.series.back().placement;
     s.alive = run.series.back().alive;
     record::NetworkSummary net;
+    net.transport = options_.network.transport == dds::Transport::Udp ? "udp" : "shm";
+    net.discovery = options_.network.discoveryServer ? "server" : "simple";
+    net.ddsChosenBy = options_.ddsChosenBy;
     double ageSumMs = 0.0;
     std::uint64_t ages = 0;
     for (const auto& [id, t] : telemetry) {

@@ -23,128 +23,14 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "test_processes.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
+using namespace swarm_test;
+
 namespace {
-
-const std::string kBin = SWARM_BIN_DIR;
-const std::string kSource = SWARM_SOURCE_DIR;
-
-fs::path scratch(const std::string& name) {
-    const fs::path dir = fs::temp_directory_path() / ("swarm-it-" + name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string readAll(const fs::path& path) {
-    std::ifstream in(path);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
-
-/// The number after "key": in summary.json text, or NaN when it is null or absent.
-double jsonNumber(const std::string& json, const std::string& key) {
-    return swarm::record::summaryNumber(json, key).value_or(std::nan(""));
-}
-
-long long wallNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-
-/// PIDs of processes whose command line contains every one of `words`.
-std::vector<pid_t> processesWith(const std::vector<std::string>& words) {
-    std::vector<pid_t> pids;
-    for (const auto& entry : fs::directory_iterator("/proc")) {
-        const std::string name = entry.path().filename().string();
-        if (name.find_first_not_of("0123456789") != std::string::npos || std::stoi(name) == getpid()) {
-            continue;
-        }
-        std::string cmdline = readAll(entry.path() / "cmdline");
-        std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-        bool all = !cmdline.empty();
-        for (const auto& w : words) {
-            all = all && cmdline.find(w) != std::string::npos;
-        }
-        if (all) {
-            pids.push_back(std::stoi(name));
-        }
-    }
-    return pids;
-}
-
-std::set<std::string> sharedMemoryFiles() {
-    std::set<std::string> files;
-    for (const auto& entry : fs::directory_iterator("/dev/shm")) {
-        files.insert(entry.path().filename().string());
-    }
-    return files;
-}
-
-/// Starts `swarm ARGS...`, returns its pid.
-pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& log) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-        std::vector<std::string> argv = {kBin + "/swarm"};
-        argv.insert(argv.end(), args.begin(), args.end());
-        std::vector<char*> raw;
-        for (auto& a : argv)
-            raw.push_back(a.data());
-        raw.push_back(nullptr);
-        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 1);
-        dup2(fd, 2);
-        execv(raw[0], raw.data());
-        _exit(127);
-    }
-    return pid;
-}
-
-/// Waits for `pid` for at most `limit`; kills it and returns -1 if it does not end.
-int waitFor(pid_t pid, std::chrono::seconds limit) {
-    const auto until = std::chrono::steady_clock::now() + limit;
-    int status = 0;
-    while (std::chrono::steady_clock::now() < until) {
-        if (waitpid(pid, &status, WNOHANG) == pid) {
-            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        }
-        std::this_thread::sleep_for(50ms);
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
-}
-
-/// Polls `file` until `pattern` appears or `limit` passes; returns the first match.
-std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern,
-                                       std::chrono::seconds limit, std::string& text) {
-    const auto until = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < until) {
-        text = readAll(file);
-        std::smatch m;
-        if (std::regex_search(text, m, pattern)) {
-            return m;
-        }
-        std::this_thread::sleep_for(50ms);
-    }
-    return std::nullopt;
-}
-
-std::vector<std::string> netArgs(int domain) {
-    return {"--domain",      std::to_string(domain),
-            "--qos",         kSource + "/common/dds/swarm_qos.xml",
-            "--max-seconds", "120"};
-}
-
-std::vector<std::string> join(std::vector<std::string> a, const std::vector<std::string>& b) {
-    a.insert(a.end(), b.begin(), b.end());
-    return a;
-}
 
 /// World, monitor and agents started one by one (not through `swarm run`) on `domain`, with their logs in
 /// `dir`; the destructor stops them and removes their shared memory.
@@ -269,6 +155,55 @@ TEST(SwarmRun, WorldWithJoinSettleRunsWithAsManyAgentsAsJoined) {
     EXPECT_EQ(jsonNumber(summary, "alive"), 8) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
     EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=8"), std::string::npos);
+}
+
+TEST(SwarmRun, AWorldWhoseSwarmDoesNotAssembleGivesUpAtTheJoinTimeoutAndNamesWhoIsMissing) {
+    const fs::path dir = scratch("not-assembled");
+    HandStartedRun run(dir, 73);
+    run.startWorldWith({"--agents", "3", "--join-timeout", "4"});
+    run.startMonitor();
+    run.startAgent(0);
+    run.startAgent(1);  // agent 2 never comes
+    const auto started = std::chrono::steady_clock::now();
+    std::string log;
+    ASSERT_TRUE(waitForLine(
+        dir / "world.log",
+        std::regex("only 2 of 3 agents joined within the join timeout of 4 s; not joined: 2"), 30s, log))
+        << log;
+    ASSERT_TRUE(run.waitForMonitor(15s)) << readAll(dir / "monitor.log");
+    EXPECT_LT(std::chrono::steady_clock::now() - started, 20s);
+    const auto& children = run.processes().children();
+    while (children[0].running && std::chrono::steady_clock::now() - started < 30s) {
+        run.processes().reap();
+        std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_EQ(children[0].status, 1) << "the world's exit status";
+    EXPECT_EQ(run.monitorStatus(), 3) << "the monitor writes no run directory for a run that never started";
+    EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));
+}
+
+TEST(SwarmRun, ARunWhoseSwarmCannotAssembleEndsAtTheJoinTimeoutAndLeavesNothingBehind) {
+    const fs::path dir = scratch("cannot-assemble");
+    const auto shmBefore = sharedMemoryFiles();
+    const auto started = std::chrono::steady_clock::now();
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "4", "--domain", "74", "--join-timeout", "5",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "300"},
+                                 dir / "swarm.log");
+    // Agent 3 is frozen the moment it appears, before it can ask to join: the swarm cannot assemble.
+    std::vector<pid_t> frozen;
+    while (frozen.empty() && std::chrono::steady_clock::now() - started < 20s) {
+        frozen = processesWith({"swarm-agent", "--domain 74", "--id 3"});
+    }
+    ASSERT_EQ(frozen.size(), 1u) << readAll(dir / "swarm.log");
+    kill(frozen[0], SIGSTOP);
+    EXPECT_EQ(waitFor(pid, 60s), 1) << readAll(dir / "swarm.log");
+    EXPECT_LT(std::chrono::steady_clock::now() - started, 25s) << "not the --max-seconds of 300";
+    const std::string out = readAll(dir / "swarm.log");
+    EXPECT_NE(out.find("only 3 of 4 agents joined within the join timeout of 5 s; not joined: 3"),
+              std::string::npos)
+        << out;
+    EXPECT_TRUE(processesWith({"--domain 74"}).empty());
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {

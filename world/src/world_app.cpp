@@ -4,7 +4,6 @@
 
 #include <fstream>
 #include <iterator>
-#include <set>
 
 #include "swarm/app/process.hpp"
 #include "swarm/core/dynamics.hpp"
@@ -12,6 +11,7 @@
 #include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm/world/join_book.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::world {
@@ -94,38 +94,40 @@ int WorldApp::run() {
                      options_.network.domain, spec.agents, area.insideCount());
     }
 
-    std::set<std::uint32_t> joined;
+    JoinBook joins;
     long long lastJoinNs = 0;
     std::vector<bool> alive;  // the scenario's failures, once the run has started
-    std::uint32_t nextFreeId = 0;
     long long appliedTick = 0;
+    const double joinTimeoutSeconds =
+        options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec.agents));
+    int status = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
         dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo&) {
             lastJoinNs = dds::wallClockNs();
-            std::uint32_t id;
-            if (j.requested_id() >= 0) {
-                id = static_cast<std::uint32_t>(j.requested_id());
-            } else {
-                while (joined.count(nextFreeId) > 0) {
-                    ++nextFreeId;
-                }
-                id = nextFreeId;
-            }
-            joined.insert(id);
             msg::Assignment a;
             a.token(j.token());
-            a.agent_id(id);
+            a.agent_id(joins.join(j.requested_id()));
             assignmentWriter->write(&a);
         });
         const long long now = dds::wallClockNs();
+        if (control.state() == msg::RunState::WAITING && !settles &&
+            static_cast<int>(joins.joinedCount()) < spec.agents &&
+            now - bootNs > static_cast<long long>(joinTimeoutSeconds * 1e9)) {
+            // A run with fewer robots than asked for is not the run that was asked for: give up at once.
+            const auto missing = joins.missing(spec.agents);
+            spdlog::error(
+                "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: {}",
+                joins.joinedCount(), spec.agents, joinTimeoutSeconds, listIds(missing));
+            status = 1;
+            break;
+        }
         const bool assembled =
-            settles ? !joined.empty() &&
+            settles ? joins.joinedCount() > 0 &&
                           now - lastJoinNs > static_cast<long long>(*options_.joinSettleSeconds * 1e9)
-                    : static_cast<int>(joined.size()) >= spec.agents ||
-                          now - bootNs > static_cast<long long>(options_.joinTimeoutSeconds * 1e9);
+                    : static_cast<int>(joins.joinedCount()) >= spec.agents;
         if (control.state() == msg::RunState::WAITING && assembled) {
             if (settles) {
-                spec.agents = static_cast<int>(joined.size());
+                spec.agents = static_cast<int>(joins.joinedCount());
                 control.agents(static_cast<std::uint32_t>(spec.agents));
             }
             // As in the simulator: placement draws from the world's stream before any scheduled change.
@@ -135,8 +137,8 @@ int WorldApp::run() {
             control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
             control.state(msg::RunState::RUNNING);
             controlWriter->write(&control);
-            spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joined.size(), spec.agents,
-                         startDelaySeconds);
+            spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joins.joinedCount(),
+                         spec.agents, startDelaySeconds);
         }
         if (control.state() == msg::RunState::RUNNING) {
             const app::RunClock clock{control.start_ns(), control.tick_ns()};
@@ -180,7 +182,7 @@ int WorldApp::run() {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     spdlog::info("world: run {} stopped", control.run_id());
-    return 0;
+    return status;
 }
 
 }  // namespace swarm::world

@@ -1,9 +1,8 @@
 #include "swarm/app/process.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <csignal>
-#include <thread>
+#include <ctime>
 
 namespace swarm::app {
 namespace {
@@ -29,15 +28,21 @@ void requestStop() {
 }
 
 void sleepUntil(long long wallNs) {
-    using namespace std::chrono;
-    // Short slices so that a stop request is seen within 20 ms; the clock is read again after each.
+    // One absolute sleep per slice: a process that waits for its next tick wakes once, at the tick.
+    // Slices of at most 100 ms bound how late a stop request is seen when the signal went to one of the
+    // middleware's threads (a signal to this thread ends the sleep at once).
+    constexpr long long kSliceNs = 100'000'000;
     while (!stopRequested()) {
-        const long long left =
-            wallNs - duration_cast<nanoseconds>(system_clock::now().time_since_epoch()).count();
-        if (left <= 0) {
+        timespec now{};
+        clock_gettime(CLOCK_REALTIME, &now);
+        const long long nowNs = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+        if (nowNs >= wallNs) {
             return;
         }
-        std::this_thread::sleep_for(nanoseconds(std::min<long long>(left, 20'000'000)));
+        const long long untilNs = std::min(wallNs, nowNs + kSliceNs);
+        const timespec until{static_cast<time_t>(untilNs / 1'000'000'000LL),
+                             static_cast<long>(untilNs % 1'000'000'000LL)};
+        clock_nanosleep(CLOCK_REALTIME, TIMER_ABSTIME, &until, nullptr);
     }
 }
 

@@ -217,6 +217,28 @@ std::pair<int, int> beaconCell(double x, double y, double cellSize) {
     return {static_cast<int>(std::floor(x / cellSize)), static_cast<int>(std::floor(y / cellSize))};
 }
 
+DataWait::DataWait(const std::vector<fdds::DataReader*>& readers) {
+    for (fdds::DataReader* reader : readers) {
+        fdds::StatusCondition& condition = reader->get_statuscondition();
+        condition.set_enabled_statuses(fdds::StatusMask::data_available());
+        waitSet_.attach_condition(condition);
+        conditions_.push_back(&condition);
+    }
+}
+
+DataWait::~DataWait() {
+    for (fdds::StatusCondition* condition : conditions_) {
+        waitSet_.detach_condition(*condition);
+    }
+}
+
+void DataWait::waitFor(long long timeoutNs) {
+    fdds::ConditionSeq triggered;
+    waitSet_.wait(triggered,
+                  eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(timeoutNs / 1'000'000'000),
+                                                 static_cast<std::uint32_t>(timeoutNs % 1'000'000'000)));
+}
+
 long long wallClockNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
                std::chrono::system_clock::now().time_since_epoch())

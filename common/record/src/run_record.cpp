@@ -143,6 +143,9 @@ std::string summaryJson(const RunSummary& s) {
     if (s.network) {
         const NetworkSummary& n = *s.network;
         out << ",\n  \"network\": {\n"
+            << "    \"transport\": \"" << n.transport << "\",\n"
+            << "    \"discovery\": \"" << n.discovery << "\",\n"
+            << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
             << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
             << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
             << "    \"agent_loss_rate\": " << number(n.agentLossRate) << ",\n"

@@ -34,11 +34,13 @@ int runSim(const SimOptions& options);
 struct RunOptions {
     std::string scenario;
     config::Overrides overrides;
-    std::optional<int> domain;  ///< default: a free one
-    dds::NetworkOptions network;
-    bool discoveryServer = false;  ///< start a Fast DDS Discovery Server for the run
+    std::optional<int> domain;                ///< default: a free one
+    dds::NetworkOptions network;              ///< the domain and transport are set by the run
+    std::optional<dds::Transport> transport;  ///< unset: chosen by the swarm's size (network_choice.hpp)
+    bool discoveryServer = false;             ///< start a Fast DDS Discovery Server for the run
     std::optional<std::string> outDir;
     double maxSeconds = 600;
+    std::optional<double> joinTimeoutSeconds;  ///< the world's; default 20 s + 0.1 s per agent
     bool quiet = false;
     /// Every process in its own network namespace on one bridge, UDP only, with `kernel` impairment
     /// between agent hosts (docs/network.md).

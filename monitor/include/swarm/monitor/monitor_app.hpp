@@ -14,6 +14,8 @@ namespace swarm::monitor {
 struct MonitorOptions {
     dds::NetworkOptions network;
     std::string outDir = "run";
+    std::string ddsChosenBy =
+        "flags";                ///< recorded in summary.json: "auto" when swarm run chose the transport
     double lostAfterMs = 1000;  ///< an agent silent for this long is reported lost
     bool progress = true;       ///< a progress line every second on stdout
     double maxSeconds = 3600;   ///< hard bound on the process's life

@@ -17,8 +17,10 @@ struct WorldOptions {
     dds::NetworkOptions network;
     std::string scenarioPath;
     config::Overrides overrides;
-    std::string runId;               ///< default: derived from the domain and the start time
-    double joinTimeoutSeconds = 60;  ///< start anyway after this long if not every agent has joined
+    std::string runId;  ///< default: derived from the domain and the start time
+    /// Give up (exit 1, run STOPPED) when not every agent has joined after this long; default
+    /// defaultJoinTimeoutSeconds(agents).
+    std::optional<double> joinTimeoutSeconds;
     /// When set, the run has as many agents as join: it starts once at least one has joined and none
     /// has for this long (for `docker-compose up --scale agent=N`, where nobody tells the world N).
     std::optional<double> joinSettleSeconds;
@@ -31,7 +33,8 @@ struct WorldOptions {
 class WorldApp {
   public:
     explicit WorldApp(WorldOptions options) : options_(std::move(options)) {}
-    /// 0 after a normal end, 1 on a DDS failure, 2 on a bad scenario (nothing started).
+    /// 0 after a normal end, 1 on a DDS failure or when the swarm did not assemble in time, 2 on a bad
+    /// scenario (nothing started).
     int run();
 
   private:

@@ -33,7 +33,7 @@ inline double nsToSeconds(long long ns) {
     return static_cast<double>(ns) / 1e9;
 }
 
-/// Sleeps until CLOCK_REALTIME reaches `wallNs`, waking early (within 20 ms) on a stop request.
+/// Sleeps until CLOCK_REALTIME reaches `wallNs`, waking early (within 100 ms) on a stop request.
 void sleepUntil(long long wallNs);
 
 }  // namespace swarm::app

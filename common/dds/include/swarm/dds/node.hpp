@@ -4,6 +4,7 @@
 /// The transport and discovery settings of the run are in NetworkOptions; the QoS of the endpoints
 /// come from the XML profile file (common/dds/swarm_qos.xml).
 
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -112,6 +113,24 @@ void readNew(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
         }
     }
 }
+
+/// Waits for data on a set of readers (a DDS WaitSet on their DATA_AVAILABLE status): a process that
+/// waits for state wakes when it arrives instead of polling. At 200 waiting agents, polling every 10 ms
+/// cost about a third of the host's CPU (docs/dds.md, Scale).
+class DataWait {
+  public:
+    explicit DataWait(const std::vector<eprosima::fastdds::dds::DataReader*>& readers);
+    ~DataWait();
+    DataWait(const DataWait&) = delete;
+    DataWait& operator=(const DataWait&) = delete;
+
+    /// Returns when one of the readers has unread data, or after `timeoutNs`.
+    void waitFor(long long timeoutNs);
+
+  private:
+    eprosima::fastdds::dds::WaitSet waitSet_;
+    std::vector<eprosima::fastdds::dds::StatusCondition*> conditions_;
+};
 
 /// Nanoseconds of CLOCK_REALTIME: the clock beacon stamps and the run start use, comparable across
 /// the processes and hosts of a run.

@@ -49,6 +49,9 @@ struct AreaVersion {
 
 /// What the network did during a distributed run, as the monitor and the agents measured it.
 struct NetworkSummary {
+    std::string transport;                      ///< "shm" or "udp"
+    std::string discovery;                      ///< "simple" or "server"
+    std::string ddsChosenBy;                    ///< "auto" (by the swarm's size) or "flags"
     std::uint64_t beaconsReceivedByAgents = 0;  ///< from agent telemetry
     std::uint64_t beaconsLostByAgents = 0;      ///< sequence gaps seen by agents
     double agentLossRate = 0.0;                 ///< lost / (received + lost)

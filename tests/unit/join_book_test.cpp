@@ -1,0 +1,44 @@
+#include "swarm/world/join_book.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarm::world {
+namespace {
+
+TEST(JoinBook, AgentsWithoutAnIdGetTheLowestFreeOne) {
+    JoinBook book;
+    EXPECT_EQ(book.join(1), 1u);
+    EXPECT_EQ(book.join(-1), 0u);
+    EXPECT_EQ(book.join(-1), 2u);
+    EXPECT_EQ(book.joinedCount(), 3u);
+}
+
+TEST(JoinBook, MissingListsTheExpectedIdsThatHaveNotJoined) {
+    JoinBook book;
+    book.join(0);
+    book.join(3);
+    book.join(7);  // beyond the expected count: joined, but not one of the expected
+    EXPECT_EQ(book.missing(5), (std::vector<std::uint32_t>{1, 2, 4}));
+    EXPECT_TRUE(book.missing(1).empty());
+}
+
+TEST(JoinBook, ARepeatedRequestForTheSameIdCountsOnce) {
+    JoinBook book;
+    book.join(4);
+    book.join(4);
+    EXPECT_EQ(book.joinedCount(), 1u);
+}
+
+TEST(JoinBook, TheJoinTimeoutGrowsWithTheSwarm) {
+    EXPECT_DOUBLE_EQ(defaultJoinTimeoutSeconds(0), 20.0);
+    EXPECT_GT(defaultJoinTimeoutSeconds(300), defaultJoinTimeoutSeconds(100));
+}
+
+TEST(JoinBook, ListIdsNamesTheFirstFewAndCountsTheRest) {
+    EXPECT_EQ(listIds({}), "");
+    EXPECT_EQ(listIds({3, 17, 42}), "3, 17, 42");
+    EXPECT_EQ(listIds({1, 2, 3, 4}, 2), "1, 2 and 2 more");
+}
+
+}  // namespace
+}  // namespace swarm::world
