@@ -42,7 +42,7 @@ expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 
 expect 2 "nope.textproto: cannot open the scenario file" -- bench loss "$work/nope.textproto" --reps 1
 expect 0 "wrote $work/results" -- bench loss circle --reps 1 --results "$work/results"
 expect 2 "nope.textproto: cannot open the scenario file" -- run "$work/nope.textproto"
-expect 2 "needs --transport udp" -- run circle --discovery-server
+expect 2 "needs --transport udp" -- run circle --discovery-server --transport shm
 expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work/neg.textproto"
 expect 2 "--kernel-loss requires --netns" -- run circle --kernel-loss 20%
 expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
