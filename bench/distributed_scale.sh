@@ -65,7 +65,7 @@ for n in "${sizes[@]}"; do
     read -r busy1 total1 < <(cpu_busy)
     drops1=$(rcvbuf_errors)
     echo "$n $r $status $busy0 $total0 $busy1 $total1 ${pss:--} $((drops1 - drops0)) $out" >>"$work/runs.txt"
-    echo "  N=$n run $r: exit $status ($(head -1 "$out.log" | sed 's/.*(\(.*\)), run directory.*/\1/'))" >&2
+    echo "  N=$n run $r: exit $status ($(head -1 "$out.log" | sed 's/.* on DDS domain [0-9]* (\(.*\)), run directory.*/\1/'))" >&2
   done
 done
 python3 - "$work/runs.txt" <<'PY'
