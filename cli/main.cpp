@@ -60,8 +60,7 @@ int main(int argc, char** argv) {
                                           "Data transport: shm or udp (default: shm under " +
                                               std::to_string(swarm::cli::kDiscoveryServerFromAgents) +
                                               " agents, else udp with a discovery server; udp with --netns)")
-                             ->transform(CLI::CheckedTransformer(std::map<std::string, swarm::dds::Transport>{
-                                 {"shm", swarm::dds::Transport::Shm}, {"udp", swarm::dds::Transport::Udp}}));
+                             ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
     runCmd->add_flag("--discovery-server", run.discoveryServer,
                      "Start a Fast DDS Discovery Server (implies udp)");
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")

@@ -251,11 +251,10 @@ int runDistributed(const RunOptions& options) {
     // inherit the setting, so the monitor's progress lines cannot kill it either.
     std::signal(SIGPIPE, SIG_IGN);
     Supervisor supervisor(logDir.string());
-    std::vector<std::string> common = {
-        "--domain",      std::to_string(network.domain),
-        "--transport",   network.transport == dds::Transport::Udp ? "udp" : "shm",
-        "--qos",         network.qosFile,
-        "--max-seconds", std::to_string(options.maxSeconds + 30)};
+    std::vector<std::string> common = {"--domain",      std::to_string(network.domain),
+                                       "--transport",   dds::transportName(network.transport),
+                                       "--qos",         network.qosFile,
+                                       "--max-seconds", std::to_string(options.maxSeconds + 30)};
     if (choice.discoveryServer) {
         // On the world's host: it is there from the start to the end of the run.
         const Host host = infrastructureHost(kWorldHost);
@@ -366,7 +365,7 @@ int runDistributed(const RunOptions& options) {
             const Supervisor::Child& c = supervisor.children()[static_cast<std::size_t>(index)];
             if (index == monitor) {
                 done = true;
-                exitCode = c.status == 0 && exitCode == kExitOk ? kExitOk : kExitFailure;
+                exitCode = c.status == 0 ? kExitOk : kExitFailure;
             } else if (index == world) {
                 monitorDeadline =
                     std::chrono::steady_clock::now() + std::chrono::milliseconds(kMonitorGraceMs);

@@ -63,6 +63,7 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
             }
             close(ns);
         }
+        errno = 0;  // nice() may return -1 on success
         if (niceness > 0 && nice(niceness) == -1 && errno != 0) {
             std::fprintf(stderr, "cannot lower the priority of %s: %s\n", args[0], std::strerror(errno));
         }

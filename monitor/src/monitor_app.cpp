@@ -367,7 +367,7 @@ int MonitorApp::run() {
     s.final = run.series.back().placement;
     s.alive = run.series.back().alive;
     record::NetworkSummary net;
-    net.transport = options_.network.transport == dds::Transport::Udp ? "udp" : "shm";
+    net.transport = dds::transportName(options_.network.transport);
     net.discovery = options_.network.discoveryServer ? "server" : "simple";
     net.ddsChosenBy = options_.ddsChosenBy;
     double ageSumMs = 0.0;

@@ -3,6 +3,7 @@
 /// swarm-agent, swarm-monitor and `swarm run` so that they read the same way everywhere.
 
 #include <CLI/CLI.hpp>
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -13,13 +14,18 @@
 
 namespace swarm::app {
 
+/// The values --transport takes, by their names (dds::transportName).
+inline std::map<std::string, dds::Transport> transportsByName() {
+    return {{dds::transportName(dds::Transport::Shm), dds::Transport::Shm},
+            {dds::transportName(dds::Transport::Udp), dds::Transport::Udp}};
+}
+
 inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     network.qosFile = SWARM_DEFAULT_QOS_FILE;
     cli.add_option("--domain", network.domain, "DDS domain id of the run")
         ->check(CLI::Range(0, dds::kMaxDomainId));
     cli.add_option("--transport", network.transport, "Data transport: shm (one host) or udp")
-        ->transform(CLI::CheckedTransformer(std::map<std::string, dds::Transport>{
-            {"shm", dds::Transport::Shm}, {"udp", dds::Transport::Udp}}));
+        ->transform(CLI::CheckedTransformer(transportsByName()));
     cli.add_option("--discovery-server", network.discoveryServer, "Use the Discovery Server at IP:PORT");
     cli.add_option("--interface", network.interfaces,
                    "UDP: interface address(es) to use (default 127.0.0.1)");

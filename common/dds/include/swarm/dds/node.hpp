@@ -25,6 +25,11 @@ namespace swarm::dds {
 
 enum class Transport { Shm, Udp };
 
+/// The transport's name on command lines and in summary.json: "shm" or "udp".
+inline const char* transportName(Transport transport) {
+    return transport == Transport::Udp ? "udp" : "shm";
+}
+
 /// How a process joins the run's DDS network.
 struct NetworkOptions {
     int domain = 0;  ///< 0..232; each run has its own
