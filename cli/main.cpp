@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
         ->add_option(
             "--join-timeout", run.joinTimeoutSeconds,
             "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1.0, 3600.0));
     runCmd->add_flag("--quiet", run.quiet, "No progress lines");
     runCmd
         ->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     cli.add_option("--run-id", options.runId, "Name of the run");
     cli.add_option("--join-timeout", options.joinTimeoutSeconds,
                    "Seconds to wait for every agent before giving up (default 20 + 0.1 per agent)")
-        ->check(CLI::PositiveNumber);
+        ->check(CLI::Range(1.0, 3600.0));
     double joinSettle = 0;
     auto* joinSettleOpt =
         cli.add_option("--join-settle", joinSettle,

@@ -45,6 +45,7 @@ expect 2 "nope.textproto: cannot open the scenario file" -- run "$work/nope.text
 expect 2 "needs --transport udp" -- run circle --discovery-server --transport shm
 expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work/neg.textproto"
 expect 2 "--kernel-loss requires --netns" -- run circle --kernel-loss 20%
+expect 2 "--join-timeout: Value -3 not in range 1.0+ to 3600" -- run circle --join-timeout -3
 expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
 expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
 expect 2 "--netns does not work with --discovery-server" -- run circle --netns --discovery-server
