@@ -24,6 +24,7 @@
 #include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/network_choice.hpp"
 #include "swarm/cli/supervisor.hpp"
+#include "swarm/dds/topics.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -149,6 +150,7 @@ int runDistributed(const RunOptions& options) {
     const NetworkChoice choice =
         chooseNetwork(spec.agents, options.transport, options.discoveryServer, options.netns);
     network.transport = choice.transport;
+    network.qosFile = fs::absolute(network.qosFile).string();  // the children run in logs/
 
     // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
     // 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
@@ -261,7 +263,8 @@ int runDistributed(const RunOptions& options) {
         const int port = freeUdpPort();
         const int server = supervisor.start(
             "discovery-server",
-            {kDiscoveryServerBinary, "-i", "0", "-l", host.address, "-p", std::to_string(port)},
+            {kDiscoveryServerBinary, "-i", "0", "-l", host.address, "-p", std::to_string(port), "-x",
+             std::string(dds::kDiscoveryServerProfile) + "@" + network.qosFile},
             (logDir / "discovery-server.log").string(), host.netnsPath);
         if (port < 0 || server < 0) {
             std::cerr << "cannot start " << kDiscoveryServerBinary << "\n";

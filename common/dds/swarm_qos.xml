@@ -4,6 +4,24 @@
      discovery are set in code (common/dds/src/node.cpp) because they depend on the run's options. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- The Discovery Server (`swarm run` starts /usr/bin/fast-discovery-server -x FILE@swarm.discovery_server):
+         every client's discovery traffic goes through its one socket, and the 212 KB default receive
+         buffer overflowed at 100 agents (docs/dds.md, Scale). Address, port and id come from its command line. -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>swarm.discovery_server.udp</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="swarm.discovery_server">
+      <rtps>
+        <userTransports><transport_id>swarm.discovery_server.udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config></builtin>
+      </rtps>
+    </participant>
     <!-- Beacons: the newest state of each robot is all that matters, so best effort, keep last 1.
          Deadline and liveliness let the monitor notice a robot that stops sending. Resource limits are
          explicit: the default of 10 instances would silently drop all but 10 neighbours. -->

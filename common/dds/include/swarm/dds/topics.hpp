@@ -21,6 +21,8 @@ inline constexpr const char* kStateWriterProfile = "swarm.state.writer";
 inline constexpr const char* kStateReaderProfile = "swarm.state.reader";
 inline constexpr const char* kEventWriterProfile = "swarm.event.writer";
 inline constexpr const char* kEventReaderProfile = "swarm.event.reader";
+/// The participant profile `swarm run` gives /usr/bin/fast-discovery-server (`-x PROFILE@FILE`).
+inline constexpr const char* kDiscoveryServerProfile = "swarm.discovery_server";
 
 /// Beacons travel on one topic per square cell of the map (side = the perception range): an agent writes
 /// on its cell's topic and reads the topics of its cell and the eight around it, so it matches, and
