@@ -30,6 +30,7 @@ constexpr long long kStateWaitNs = 100'000'000;
 constexpr long long kLossWindowTicks = 10;
 constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
 constexpr long long kReleaseSlackNs = 20'000'000;
+constexpr long long kHandoverNs = 1'000'000'000;
 
 /// The latest beacon of each neighbour, as this robot heard it.
 struct Heard {
@@ -66,24 +67,38 @@ Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id) {
 
 /// The agent's beacon endpoints: a writer on the topic of the cell it stands in, readers on the topics
 /// of that cell and the eight around it. Moving to another cell replaces only what changed.
+///
+/// The writer of the cell just left stays, carrying the same beacons, until the new writer has been
+/// matched by a reader other than our own (the monitor reads every cell) and kHandoverNs have passed:
+/// the monitor and the neighbours learn of the new writer through discovery, which took more than a
+/// second under load, and meanwhile they took a robot that had only moved for a silent one (docs/dds.md).
 class BeaconLinks {
   public:
     BeaconLinks(dds::Node& node, double cellSize)
         : node_(node), cellSize_(cellSize), publisher_(node.publisher()), subscriber_(node.subscriber()) {}
 
     /// Follows the robot to `pos`; false (node.lastError() says why) if an endpoint could not be made.
-    bool moveTo(const Vec2& pos) {
+    bool moveTo(const Vec2& pos, long long nowNs) {
         const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
         if (writer_ != nullptr && cell == cell_) {
             return true;
         }
-        cell_ = cell;
-        if (writer_ != nullptr) {
-            node_.remove(publisher_, writer_);
+        if (leaving_ != nullptr && cell == leavingCell_) {
+            // Back into the cell just left (a robot on a cell border): its writer is matched already.
+            std::swap(writer_, leaving_);
+            std::swap(cell_, leavingCell_);
+        } else {
+            if (leaving_ != nullptr) {
+                node_.remove(publisher_, leaving_);
+            }
+            leaving_ = writer_;
+            leavingCell_ = cell_;
+            cell_ = cell;
+            writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)),
+                                   dds::kBeaconWriterProfile);
         }
-        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)),
-                               dds::kBeaconWriterProfile);
-        const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell.first, cell.second);
+        leftAtNs_ = nowNs;
+        const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell_.first, cell_.second);
         for (auto it = readers_.begin(); it != readers_.end();) {
             if (std::find(wanted.begin(), wanted.end(), it->first) == wanted.end()) {
                 node_.remove(subscriber_, it->second);
@@ -105,7 +120,17 @@ class BeaconLinks {
         return writer_ != nullptr;
     }
 
-    void write(msg::Beacon& beacon) { writer_->write(&beacon); }
+    void write(msg::Beacon& beacon, long long nowNs) {
+        writer_->write(&beacon);
+        if (leaving_ == nullptr) {
+            return;
+        }
+        leaving_->write(&beacon);
+        if (nowNs - leftAtNs_ >= kHandoverNs && matchedBeyondOurselves(writer_)) {
+            node_.remove(publisher_, leaving_);
+            leaving_ = nullptr;
+        }
+    }
 
     template <typename Visit>
     void takeAll(Visit&& visit) {
@@ -118,12 +143,22 @@ class BeaconLinks {
   private:
     fdds::Topic* topic(const std::string& name) { return node_.topic<msg::BeaconPubSubType>(name); }
 
+    /// Our own reader of our own cell always matches our writer; anything more is someone else.
+    static bool matchedBeyondOurselves(fdds::DataWriter* writer) {
+        fdds::PublicationMatchedStatus status;
+        return writer->get_publication_matched_status(status) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+               status.current_count >= 2;
+    }
+
     dds::Node& node_;
     double cellSize_;
     fdds::Publisher* publisher_;
     fdds::Subscriber* subscriber_;
     std::pair<int, int> cell_{0, 0};
     fdds::DataWriter* writer_ = nullptr;
+    std::pair<int, int> leavingCell_{0, 0};
+    fdds::DataWriter* leaving_ = nullptr;  // the writer of the cell just left, until the handover is done
+    long long leftAtNs_ = 0;
     std::map<std::string, fdds::DataReader*> readers_;
 };
 
@@ -216,7 +251,7 @@ int AgentApp::run() {
     area.takeChanges();
 
     BeaconLinks beacons(node, spec.dvf.perceptionCells);
-    if (!beacons.moveTo(robot.position())) {
+    if (!beacons.moveTo(robot.position(), dds::wallClockNs())) {
         spdlog::error("{}", node.lastError());
         return 1;
     }
@@ -235,7 +270,7 @@ int AgentApp::run() {
         beacon.vy(lastMove.y());
         beacon.d_alpha(robot.dAlpha());
         beacon.converged(robot.converged());
-        beacons.write(beacon);
+        beacons.write(beacon, beacon.stamp_ns());
     };
     // Until tick 0 begins, beacon where we stand, twice a second: neighbours and the monitor discover and
     // match us while the swarm is still assembling (not during the first ticks), and nobody takes us for
@@ -260,6 +295,7 @@ int AgentApp::run() {
     const app::RunClock clock{control->start_ns(), control->tick_ns()};
     std::map<std::uint32_t, Heard> heard;
     std::unordered_map<std::uint32_t, core::Link> links;  // one per sender, with its burst state
+    std::unordered_map<std::uint32_t, std::uint64_t> newestTaken;  // per sender: its newest beacon's seq
     struct InFlight {
         msg::Beacon beacon;
         long long releaseNs;
@@ -323,6 +359,12 @@ int AgentApp::run() {
             if (b.agent_id() == self) {
                 return;  // our own participant's writer
             }
+            if (auto [newest, first] = newestTaken.try_emplace(b.agent_id(), b.seq()); !first) {
+                if (b.seq() <= newest->second) {
+                    return;  // the same beacon again, from the other cell of a neighbour's handover
+                }
+                newest->second = b.seq();
+            }
             if (core::anyCuts(spec.partitions, static_cast<int>(tick), b.agent_id(), self)) {
                 return;  // a scenario partition stands between us
             }
@@ -375,7 +417,7 @@ int AgentApp::run() {
 
         publishBeacon(tick);
 
-        if (!beacons.moveTo(robot.position())) {
+        if (!beacons.moveTo(robot.position(), dds::wallClockNs())) {
             spdlog::error("{}", node.lastError());
             return 1;
         }

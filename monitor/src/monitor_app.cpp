@@ -36,6 +36,7 @@ struct Track {
     bool converged = false;
     bool alive = true;
     std::uint64_t seq = 0;
+    long long stampNs = 0;  // the newest beacon's send stamp
     long long lastHeardNs = 0;
     double distance = 0.0;  // integrated from beacons
     fdds::InstanceHandle_t instance;
@@ -210,10 +211,14 @@ int MonitorApp::run() {
         }
         for (fdds::DataReader* beaconReader : beaconReaders) {
             dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-                ++beaconsAtMonitor;
-                agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
                 auto [it, fresh] = tracks.try_emplace(b.agent_id());
                 Track& t = it->second;
+                if (!fresh && b.stamp_ns() <= t.stampNs) {
+                    return;  // a beacon we have, from the other cell of the robot's handover (docs/dds.md)
+                }
+                t.stampNs = b.stamp_ns();
+                ++beaconsAtMonitor;
+                agesMs.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
                 const Vec2 pos(b.x(), b.y());
                 if (fresh) {
                     event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
