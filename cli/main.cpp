@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
         app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
     runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
     auto* runAgentsOpt =
-        runCmd->add_option("--agents", runAgents, "Number of robot processes")->check(CLI::Range(1, 1000));
+        runCmd->add_option("--agents", runAgents, "Number of robot processes")
+            ->check(CLI::Range(1, swarm::cli::kMaxRunAgents));
     auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
     auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
                              ->check(CLI::Range(0, swarm::dds::kMaxDomainId));

@@ -123,6 +123,12 @@ int runDistributed(const RunOptions& options) {
         return kExitBadInput;
     }
     const config::ScenarioSpec& spec = loaded.value();
+    if (spec.agents > kMaxRunAgents) {
+        std::cerr << scenarioPath << ": agents: " << spec.agents << " is more than the " << kMaxRunAgents
+                  << " agent processes swarm run starts on one host (--agents N to run fewer; swarm sim "
+                     "simulates up to 100000 robots)\n";
+        return kExitBadInput;
+    }
     dds::NetworkOptions network = options.network;
     if (options.netns) {
         if (options.discoveryServer) {
@@ -335,7 +341,8 @@ int runDistributed(const RunOptions& options) {
     }
     const int monitor = supervisor.start("monitor", with(monitorArgs, infrastructureHost(kMonitorHost)), "",
                                          infrastructureHost(kMonitorHost).netnsPath);
-    for (int i = 0; i < spec.agents; ++i) {
+    // A stop request while hundreds of agents are being started must not wait for the last one.
+    for (int i = 0; i < spec.agents && !app::stopRequested(); ++i) {
         supervisor.start(
             "agent-" + std::to_string(i),
             with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2)},

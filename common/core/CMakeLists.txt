@@ -4,6 +4,7 @@ add_library(swarm_core
   src/boundary.cpp
   src/dvf.cpp
   src/dynamics.cpp
+  src/file.cpp
   src/link_model.cpp
   src/metrics.cpp
   src/noise.cpp

@@ -26,6 +26,9 @@ expect() {  # expect CODE PATTERN -- ARGS...
 
 printf 'agents: 3\nmap: "%s/maps/circle.pgm"\ndvf { speed: -0.5 }\n' "$src" >"$work/neg.textproto"
 printf 'agents: 3\nmap: "%s/maps/circle.pgm"\nbogus: 1\n' "$src" >"$work/unknown.textproto"
+printf 'agents: 3\nmap: "%s/maps"\n' "$src" >"$work/dirmap.textproto"
+printf 'agents: 5000\nmap: "%s/maps/circle.pgm"\n' "$src" >"$work/many.textproto"
+mkfifo "$work/fifo.pgm"
 
 expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50
 expect 0 "wrote $work/run" -- sim circle --agents 5 --max-ticks 50 --out "$work/run"
@@ -35,6 +38,10 @@ expect 2 "nope.textproto: cannot open the scenario file" -- sim "$work/nope.text
 expect 2 "--agents" -- sim circle --agents 0
 expect 2 "nothing.pgm: cannot open the map file" -- sim circle --map "$work/nothing.pgm"
 expect 2 "subcommand" --
+expect 2 "maps: the map file is a directory" -- sim "$work/dirmap.textproto"
+expect 2 "fifo.pgm: the map file is not a regular file" -- sim circle --map "$work/fifo.pgm"
+expect 2 ": the scenario file is a directory" -- sim "$work"
+expect 2 "agents: 5000 is more than the 1000 agent processes" -- run "$work/many.textproto"
 expect 2 "20x: not a probability" -- sim circle --loss 20x
 expect 2 "150%: a probability must be in 0..100%" -- sim circle --loss 150%
 expect 2 "-5ms: a duration must be >= 0" -- sim circle --latency -5ms

@@ -2,11 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
-#include <fstream>
-#include <iterator>
 
 #include "swarm/app/process.hpp"
 #include "swarm/core/dynamics.hpp"
+#include "swarm/core/file.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/topics.hpp"
@@ -29,8 +28,11 @@ int WorldApp::run() {
         spdlog::error("{}", loaded.error());
         return 2;
     }
-    std::ifstream in(options_.scenarioPath);
-    const std::string scenarioText((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto scenarioText = core::readInputFile(options_.scenarioPath, "the scenario file");
+    if (!scenarioText) {
+        spdlog::error("{}", scenarioText.error());
+        return 2;
+    }
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
 
@@ -73,7 +75,7 @@ int WorldApp::run() {
     control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
                                                 std::to_string(bootNs / 1'000'000)
                                           : options_.runId);
-    control.scenario_text(scenarioText);
+    control.scenario_text(scenarioText.value());
     control.agents(static_cast<std::uint32_t>(spec.agents));
     control.seed(spec.seed);
     control.tick_ns(static_cast<long long>(spec.tickMs * 1e6));

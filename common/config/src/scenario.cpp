@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "scenario.pb.h"
+#include "swarm/core/file.hpp"
 #include "swarm/core/pgm.hpp"
 
 namespace swarm::config {
@@ -349,12 +350,11 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
 }
 
 core::Result<ScenarioSpec> loadScenario(const std::string& path, const Overrides& overrides) {
-    std::ifstream in(path);
-    if (!in) {
-        return core::Error{path + ": cannot open the scenario file"};
+    const auto text = core::readInputFile(path, "the scenario file");
+    if (!text) {
+        return core::Error{text.error()};
     }
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return parseScenario(text, path, overrides);
+    return parseScenario(text.value(), path, overrides);
 }
 
 core::Result<std::string> scenarioTextWithNoise(const std::string& path, const NoiseEdit& edit) {
@@ -362,10 +362,9 @@ core::Result<std::string> scenarioTextWithNoise(const std::string& path, const N
     if (!valid) {
         return core::Error{valid.error()};
     }
-    std::ifstream in(path);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto text = core::readInputFile(path, "the scenario file");
     proto::Scenario scenario;
-    if (!pb::TextFormat::ParseFromString(text, &scenario)) {
+    if (!text || !pb::TextFormat::ParseFromString(text.value(), &scenario)) {
         return core::Error{path + ": changed while being read"};
     }
     scenario.set_map(std::filesystem::absolute(valid.value().mapPath).string());

@@ -1,8 +1,9 @@
 #include "swarm/core/pgm.hpp"
 
+#include "swarm/core/file.hpp"
+
 #include <cctype>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 
 namespace swarm::core {
@@ -51,11 +52,11 @@ class HeaderReader {
 }  // namespace
 
 Result<AreaGrid> loadPgm(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        return Error{path + ": cannot open the map file (a PGM image is expected)"};
+    const Result<std::string> read = readInputFile(path, "the map file");
+    if (!read) {
+        return Error{read.error()};
     }
-    const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string& data = read.value();
     const bool text = data.rfind("P2", 0) == 0;
     const bool binary = data.rfind("P5", 0) == 0;
     if (!text && !binary) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "swarm/core/file.hpp"
 #include "swarm/core/pgm.hpp"
 
 namespace swarm::record {
@@ -320,13 +321,8 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
 core::Result<RunRecord> readRunDirectory(const std::string& dir) {
     namespace fs = std::filesystem;
     const auto read = [&](const std::string& name) -> std::optional<std::string> {
-        std::ifstream in(fs::path(dir) / name, std::ios::binary);
-        if (!in) {
-            return std::nullopt;
-        }
-        std::ostringstream text;
-        text << in.rdbuf();
-        return text.str();
+        auto text = core::readInputFile((fs::path(dir) / name).string(), name);
+        return text ? std::optional<std::string>(std::move(text).value()) : std::nullopt;
     };
     const auto where = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
     RunRecord record;

@@ -17,6 +17,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
+/// Most agent processes one `swarm run` starts (flag or scenario file); `swarm sim` takes more robots.
+inline constexpr int kMaxRunAgents = 1000;
+
 /// Where maps/ and scenarios/ are found when a scenario is named rather than given by path.
 std::string dataDir();
 

@@ -1,0 +1,47 @@
+#include "swarm/core/file.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+namespace swarm::core {
+
+Result<std::string> readInputFile(const std::string& path, const std::string& what) {
+    namespace fs = std::filesystem;
+    std::error_code error;
+    const fs::file_status status = fs::status(path, error);
+    if (error || !fs::exists(status)) {
+        return Error{path + ": cannot open " + what + " (no such file)"};
+    }
+    if (fs::is_directory(status)) {
+        return Error{path + ": " + what + " is a directory; a file is expected"};
+    }
+    if (!fs::is_regular_file(status)) {
+        return Error{path + ": " + what + " is not a regular file (a device, pipe or socket); a file is expected"};
+    }
+    const std::uintmax_t size = fs::file_size(path, error);
+    if (error) {
+        return Error{path + ": cannot read " + what + " (" + error.message() + ")"};
+    }
+    if (size > kMaxInputFileBytes) {
+        return Error{path + ": " + what + " has " + std::to_string(size) + " bytes; at most " +
+                     std::to_string(kMaxInputFileBytes) + " are read"};
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        return Error{path + ": cannot open " + what};
+    }
+    std::string content(static_cast<std::size_t>(size), '\0');
+    try {
+        in.read(content.data(), static_cast<std::streamsize>(size));
+    } catch (const std::ios_base::failure& failure) {  // libstdc++ throws on a failed read(2)
+        return Error{path + ": cannot read " + what + " (" + failure.what() + ")"};
+    }
+    if (in.gcount() != static_cast<std::streamsize>(size)) {
+        return Error{path + ": cannot read " + what + " (it ended early or changed while being read)"};
+    }
+    return content;
+}
+
+}  // namespace swarm::core
