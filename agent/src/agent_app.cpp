@@ -135,8 +135,7 @@ class BeaconLinks {
     template <typename Visit>
     void takeAll(Visit&& visit) {
         for (auto& [name, reader] : readers_) {
-            dds::takeAll<msg::Beacon>(reader,
-                                      [&](const msg::Beacon& b, const fdds::SampleInfo&) { visit(b); });
+            dds::takeAll<msg::Beacon>(reader, visit);
         }
     }
 
@@ -202,6 +201,7 @@ int AgentApp::run() {
 
     std::optional<msg::RunControl> control;
     std::optional<std::uint32_t> id = options_.id;
+    dds::Roster roster;  // who the world let in, and as which robot
     dds::AreaAssembler area;
     const auto pollState = [&] {
         dds::takeAll<msg::RunControl>(
@@ -210,6 +210,7 @@ int AgentApp::run() {
                                     [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
         dds::takeAll<msg::Assignment>(assignmentReader,
                                       [&](const msg::Assignment& a, const fdds::SampleInfo&) {
+                                          roster[a.agent_id()] = a.participant();
                                           if (a.token() == join.token()) {
                                               id = a.agent_id();
                                           }
@@ -296,6 +297,8 @@ int AgentApp::run() {
     std::map<std::uint32_t, Heard> heard;
     std::unordered_map<std::uint32_t, core::Link> links;  // one per sender, with its burst state
     std::unordered_map<std::uint32_t, std::uint64_t> newestTaken;  // per sender: its newest beacon's seq
+    dds::BeaconCheck beaconCheck =
+        dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.dvf.speedCellsPerTick);
     struct InFlight {
         msg::Beacon beacon;
         long long releaseNs;
@@ -355,9 +358,18 @@ int AgentApp::run() {
             }
             it->second = {Vec2(b.x(), b.y()), b.seq(), tick};
         };
-        beacons.takeAll([&](const msg::Beacon& b) {
+        beacons.takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
             if (b.agent_id() == self) {
                 return;  // our own participant's writer
+            }
+            const dds::SenderKey sender = dds::senderOf(info);
+            if (const auto verdict = beaconCheck.check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster);
+                verdict.fault) {
+                if (verdict.firstOfItsKind) {
+                    spdlog::warn("agent {}: refused a beacon for robot {} from participant {}: {} (counted)", self,
+                                 b.agent_id(), dds::hexOf(sender), dds::faultName(*verdict.fault));
+                }
+                return;
             }
             if (auto [newest, first] = newestTaken.try_emplace(b.agent_id(), b.seq()); !first) {
                 if (b.seq() <= newest->second) {
@@ -440,6 +452,7 @@ int AgentApp::run() {
             t.loop_overruns(counters.overruns);
             t.beacon_age_sum_ms(counters.ageSumMs);
             t.beacon_ages(counters.received);
+            t.beacons_rejected(beaconCheck.rejectedByFault());
             telemetryWriter->write(&t);
         }
         // The next tick; ticks whose start has already passed are skipped and counted.

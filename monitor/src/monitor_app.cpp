@@ -109,7 +109,10 @@ int MonitorApp::run() {
     fdds::DataReader* telemetryReader =
         node.reader(stateSubscriber, node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic),
                     dds::kEventReaderProfile);
-    if (!controlReader || !tileReader || !telemetryReader) {
+    fdds::DataReader* assignmentReader =
+        node.reader(stateSubscriber, node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic),
+                    dds::kStateReaderProfile);
+    if (!controlReader || !tileReader || !telemetryReader || !assignmentReader) {
         spdlog::error("{}", node.lastError());
         return 1;
     }
@@ -142,6 +145,8 @@ int MonitorApp::run() {
     std::uint64_t inRangeHeard = 0;
     std::optional<config::ScenarioSpec> spec;
     std::vector<fdds::DataReader*> beaconReaders;
+    std::optional<dds::BeaconCheck> beaconCheck;  // made with the beacon readers, once the map is known
+    dds::Roster roster;                           // who the world let in, and as which robot
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
     std::uint32_t mapVersionSeen = 0;
@@ -153,6 +158,9 @@ int MonitorApp::run() {
             controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
         dds::takeAll<msg::AreaTile>(tileReader,
                                     [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        dds::takeAll<msg::Assignment>(assignmentReader, [&](const msg::Assignment& a, const fdds::SampleInfo&) {
+            roster[a.agent_id()] = a.participant();
+        });
         if (!spec && control) {
             auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
                                                 {}, config::MapSource::External);
@@ -194,6 +202,8 @@ int MonitorApp::run() {
         // One beacon reader per map cell (and the ring of cells around the map), made once the map size
         // is known.
         if (beaconReaders.empty() && spec && area.complete()) {
+            beaconCheck = dds::BeaconCheck::forRun(area.grid().width(), area.grid().height(),
+                                                   spec->dvf.speedCellsPerTick);
             const auto [maxX, maxY] =
                 dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
             for (int cy = -1; cy <= maxY; ++cy) {
@@ -211,6 +221,16 @@ int MonitorApp::run() {
         }
         for (fdds::DataReader* beaconReader : beaconReaders) {
             dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+                const dds::SenderKey sender = dds::senderOf(info);
+                if (const auto verdict =
+                        beaconCheck->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster);
+                    verdict.fault) {
+                    if (verdict.firstOfItsKind) {
+                        spdlog::warn("monitor: refused a beacon for robot {} from participant {}: {} (counted)",
+                                     b.agent_id(), dds::hexOf(sender), dds::faultName(*verdict.fault));
+                    }
+                    return;
+                }
                 auto [it, fresh] = tracks.try_emplace(b.agent_id());
                 Track& t = it->second;
                 if (!fresh && b.stamp_ns() <= t.stampNs) {
@@ -383,6 +403,14 @@ int MonitorApp::run() {
         net.beaconsReceivedByAgents += t.beacons_received();
         net.beaconsLostByAgents += t.beacons_lost();
         net.loopOverruns += t.loop_overruns();
+        for (int k = 0; k < dds::kBeaconFaultKinds; ++k) {
+            net.rejectedByAgents[dds::faultName(static_cast<dds::BeaconFault>(k))] += t.beacons_rejected()[k];
+        }
+    }
+    for (int k = 0; k < dds::kBeaconFaultKinds; ++k) {
+        const auto fault = static_cast<dds::BeaconFault>(k);
+        net.rejectedAtMonitor[dds::faultName(fault)] = beaconCheck ? beaconCheck->rejected(fault) : 0;
+        net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
     }
     const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
     net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;

@@ -104,11 +104,12 @@ int WorldApp::run() {
         options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec.agents));
     int status = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
-        dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo&) {
+        dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
             lastJoinNs = dds::wallClockNs();
             msg::Assignment a;
             a.token(j.token());
             a.agent_id(joins.join(j.requested_id()));
+            a.participant(dds::senderOf(info));  // only this participant's beacons speak for the id
             assignmentWriter->write(&a);
         });
         const long long now = dds::wallClockNs();

@@ -245,4 +245,12 @@ long long wallClockNs() {
         .count();
 }
 
+SenderKey senderOf(const fdds::SampleInfo& info) {
+    SenderKey key{};
+    for (std::size_t i = 0; i < key.size(); ++i) {
+        key[i] = info.publication_handle.value[i];
+    }
+    return key;
+}
+
 }  // namespace swarm::dds

@@ -61,6 +61,15 @@ std::string summaryString(const std::string& json, const std::string& key) {
     return json.substr(begin, json.find('"', begin) - begin);
 }
 
+/// {"name": count, ...} in the map's (alphabetical) order.
+std::string countsObject(const std::map<std::string, std::uint64_t>& counts) {
+    std::string out = "{";
+    for (const auto& [name, count] : counts) {
+        out += (out.size() > 1 ? ", \"" : "\"") + name + "\": " + std::to_string(count);
+    }
+    return out + "}";
+}
+
 /// Shortest text that reads back as the same double; JSON has no NaN or infinity, so those are null.
 std::string number(double v) {
     if (!std::isfinite(v)) {
@@ -158,7 +167,9 @@ std::string summaryJson(const RunSummary& s) {
             << ",\n"
             << "    \"in_range_delivery\": " << (n.inRangeDelivery ? number(*n.inRangeDelivery) : "null")
             << ",\n"
-            << "    \"loop_overruns\": " << n.loopOverruns << "\n  }";
+            << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
+            << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
+            << ", \"by_agents\": " << countsObject(n.rejectedByAgents) << "}\n  }";
     }
     if (!s.partitions.empty()) {
         out << ",\n  \"partitions\": [";

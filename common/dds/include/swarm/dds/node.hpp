@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "swarm/core/result.hpp"
+#include "swarm/dds/beacon_check.hpp"
 
 namespace swarm::dds {
 
@@ -93,6 +94,9 @@ class Node {
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
     std::string lastError_;
 };
+
+/// The participant a sample came from: its writer's GUID prefix.
+SenderKey senderOf(const eprosima::fastdds::dds::SampleInfo& info);
 
 /// Takes every available sample of `reader`, calling visit(sample, info) for each valid one.
 template <typename T, typename Visit>

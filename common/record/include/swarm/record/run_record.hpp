@@ -3,6 +3,7 @@
 /// later): a summary, the final positions and a per-tick time series, written as a run directory.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -65,6 +66,10 @@ struct NetworkSummary {
     /// Neighbours within d_max whose beacon of this or the last tick an agent held, over all the
     /// neighbours within d_max the monitor saw (sampled with each telemetry message).
     std::optional<double> inRangeDelivery;
+    /// Beacons refused as not to be believed, per reason (docs/dds.md, "Bad data from the network"): by
+    /// the monitor itself, and by the agents (from their telemetry).
+    std::map<std::string, std::uint64_t> rejectedAtMonitor;
+    std::map<std::string, std::uint64_t> rejectedByAgents;
 };
 
 /// What the kernel did to packets between agent hosts in a `swarm run --netns` (docs/network.md).
