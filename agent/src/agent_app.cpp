@@ -298,7 +298,8 @@ int AgentApp::run() {
     std::unordered_map<std::uint32_t, core::Link> links;  // one per sender, with its burst state
     std::unordered_map<std::uint32_t, std::uint64_t> newestTaken;  // per sender: its newest beacon's seq
     dds::BeaconCheck beaconCheck =
-        dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.dvf.speedCellsPerTick);
+        dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.dvf.speedCellsPerTick,
+                                 static_cast<std::uint32_t>(spec.agents));
     struct InFlight {
         msg::Beacon beacon;
         long long releaseNs;

@@ -203,7 +203,8 @@ int MonitorApp::run() {
         // is known.
         if (beaconReaders.empty() && spec && area.complete()) {
             beaconCheck = dds::BeaconCheck::forRun(area.grid().width(), area.grid().height(),
-                                                   spec->dvf.speedCellsPerTick);
+                                                   spec->dvf.speedCellsPerTick,
+                                                   static_cast<std::uint32_t>(spec->agents));
             const auto [maxX, maxY] =
                 dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
             for (int cy = -1; cy <= maxY; ++cy) {

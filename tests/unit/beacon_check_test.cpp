@@ -12,7 +12,7 @@ const SenderKey kRobot{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
 const SenderKey kStranger{9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9};
 const Roster kRoster{{3, kRobot}, {4, kRobot}};  // one participant may have joined twice, as two robots
 
-BeaconCheck onAHundredCellMap() { return BeaconCheck(100, 100, 0.4); }
+BeaconCheck onAHundredCellMap() { return BeaconCheck(100, 100, 0.4, 10); }  // a run of robots 0..9
 
 TEST(BeaconCheck, BelievesABeaconOnTheMapWithAShortMoveFromItsRobotsParticipant) {
     BeaconCheck check = onAHundredCellMap();
@@ -43,11 +43,19 @@ TEST(BeaconCheck, RefusesAMoveLongerThanTheRobotsCanMake) {
     EXPECT_EQ(check.check({3, 20, 20, 30.0, 40.0}, kRobot, kRoster).fault, BeaconFault::ImplausibleMove);
 }
 
-TEST(BeaconCheck, RefusesARobotIdTheWorldHasNotGiven) {
+TEST(BeaconCheck, RefusesARobotIdNeitherAssignedNorOfTheRun) {
     BeaconCheck check = onAHundredCellMap();
-    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kRobot, kRoster).fault, BeaconFault::UnknownId);
-    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kRobot, Roster{{7, kRobot}}).fault, std::nullopt)
-        << "once assigned, it is believed";
+    EXPECT_EQ(check.check({503, 20, 20, 0, 0}, kRobot, kRoster).fault, BeaconFault::UnknownId);
+    EXPECT_EQ(check.check({10, 20, 20, 0, 0}, kRobot, kRoster).fault, BeaconFault::UnknownId);
+    EXPECT_EQ(check.check({12, 20, 20, 0, 0}, kRobot, Roster{{12, kRobot}}).fault, std::nullopt)
+        << "a late joiner beyond the run's count, once assigned, is believed";
+}
+
+TEST(BeaconCheck, BelievesARobotOfTheRunWhoseAssignmentHasNotArrivedYet) {
+    BeaconCheck check = onAHundredCellMap();
+    EXPECT_FALSE(check.check({7, 20, 20, 0, 0}, kStranger, kRoster).fault);
+    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kStranger, Roster{{7, kRobot}}).fault, BeaconFault::Impersonation)
+        << "and holds it to its assignment once that is here";
 }
 
 TEST(BeaconCheck, RefusesARobotIdSpokenForByAnotherParticipant) {

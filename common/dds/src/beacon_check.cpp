@@ -35,12 +35,13 @@ std::string hexOf(const std::array<std::uint8_t, 12>& key) {
     return hex;
 }
 
-BeaconCheck BeaconCheck::forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick) {
-    return BeaconCheck(mapWidthCells, mapHeightCells, 1.5 * speedCellsPerTick);
+BeaconCheck BeaconCheck::forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick,
+                                std::uint32_t agents) {
+    return BeaconCheck(mapWidthCells, mapHeightCells, 1.5 * speedCellsPerTick, agents);
 }
 
-BeaconCheck::BeaconCheck(double mapWidthCells, double mapHeightCells, double maxMoveCells)
-    : width_(mapWidthCells), height_(mapHeightCells), maxMove_(maxMoveCells) {}
+BeaconCheck::BeaconCheck(double mapWidthCells, double mapHeightCells, double maxMoveCells, std::uint32_t agents)
+    : width_(mapWidthCells), height_(mapHeightCells), maxMove_(maxMoveCells), agents_(agents) {}
 
 BeaconVerdict BeaconCheck::check(const BeaconClaim& claim, const SenderKey& sender, const Roster& roster) {
     if (!std::isfinite(claim.x) || !std::isfinite(claim.y) || !std::isfinite(claim.vx) ||
@@ -56,7 +57,7 @@ BeaconVerdict BeaconCheck::check(const BeaconClaim& claim, const SenderKey& send
     }
     const auto assigned = roster.find(claim.agentId);
     if (assigned == roster.end()) {
-        return refuse(BeaconFault::UnknownId, sender);
+        return claim.agentId < agents_ ? BeaconVerdict{} : refuse(BeaconFault::UnknownId, sender);
     }
     if (assigned->second != sender) {
         return refuse(BeaconFault::Impersonation, sender);

@@ -43,15 +43,18 @@ struct BeaconVerdict {
 };
 
 /// Refuses beacons whose numbers are not finite, whose position is off the map (by more than a cell),
-/// whose last move is longer than `maxMoveCells`, whose robot id the world has not given to anyone, or
-/// that come from another participant than the one the world gave the id to. Counts every refusal.
+/// whose last move is longer than `maxMoveCells`, that come from another participant than the one the
+/// world gave their robot id to, or whose id is neither assigned nor one of the run's (0..agents-1). An id
+/// of the run not in the roster yet is believed: its assignment can reach us after its first beacons (at
+/// 100 agents under load, for seconds). Counts every refusal.
 class BeaconCheck {
   public:
-    BeaconCheck(double mapWidthCells, double mapHeightCells, double maxMoveCells);
+    BeaconCheck(double mapWidthCells, double mapHeightCells, double maxMoveCells, std::uint32_t agents);
 
     /// The check every swarm-dvf process applies: moves up to 1.5 x the robots' speed (a robot moves at
     /// most its speed in a tick).
-    static BeaconCheck forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick);
+    static BeaconCheck forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick,
+                              std::uint32_t agents);
 
     BeaconVerdict check(const BeaconClaim& claim, const SenderKey& sender, const Roster& roster);
 
@@ -65,6 +68,7 @@ class BeaconCheck {
     double width_;
     double height_;
     double maxMove_;
+    std::uint32_t agents_;
     std::set<std::pair<SenderKey, int>> reported_;
     std::array<std::uint64_t, kBeaconFaultKinds> rejected_{};
 };
