@@ -296,7 +296,11 @@ int AgentApp::run() {
     const app::RunClock clock{control->start_ns(), control->tick_ns()};
     std::map<std::uint32_t, Heard> heard;
     std::unordered_map<std::uint32_t, core::Link> links;  // one per sender, with its burst state
-    std::unordered_map<std::uint32_t, std::uint64_t> newestTaken;  // per sender: its newest beacon's seq
+    struct NewestBeacon {
+        dds::SenderKey sender;
+        std::uint64_t seq;
+    };
+    std::unordered_map<std::uint32_t, NewestBeacon> newestTaken;  // per robot id
     dds::BeaconCheck beaconCheck =
         dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.dvf.speedCellsPerTick,
                                  static_cast<std::uint32_t>(spec.agents));
@@ -372,11 +376,13 @@ int AgentApp::run() {
                 }
                 return;
             }
-            if (auto [newest, first] = newestTaken.try_emplace(b.agent_id(), b.seq()); !first) {
-                if (b.seq() <= newest->second) {
+            if (auto [newest, first] = newestTaken.try_emplace(b.agent_id(), NewestBeacon{sender, b.seq()});
+                !first) {
+                // A restarted robot is a new participant whose sequence starts again.
+                if (newest->second.sender == sender && b.seq() <= newest->second.seq) {
                     return;  // the same beacon again, from the other cell of a neighbour's handover
                 }
-                newest->second = b.seq();
+                newest->second = {sender, b.seq()};
             }
             if (core::anyCuts(spec.partitions, static_cast<int>(tick), b.agent_id(), self)) {
                 return;  // a scenario partition stands between us
