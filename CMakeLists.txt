@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(swarm_dvf VERSION 0.1.0 LANGUAGES CXX)
+project(swarm_dvf VERSION 0.1.0 LANGUAGES C CXX)
 
 option(SWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)

@@ -30,6 +30,7 @@ if [ $build_only -eq 0 ]; then
     git
     googletest libgtest-dev libgmock-dev
     fastdds-tools
+    cyclonedds-dev cyclonedds-tools
     iproute2 iptables nftables
     python3 clang-format clang-tidy
     chromium

@@ -54,3 +54,26 @@ gtest_discover_tests(swarm_scale_tests PROPERTIES LABELS scale RUN_SERIAL TRUE T
 # with the reason where no engine answers. Alone: it loads both cores and checks the engine's leftovers.
 add_test(NAME docker.compose_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_swarm_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(docker.compose_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 2700)
+
+# Standard DDS: a participant of another implementation (Eclipse Cyclone DDS, types from its own idlc)
+# reads a plain UDP run (label interop). Without cyclonedds-dev the test is skipped with the reason.
+find_package(CycloneDDS CONFIG QUIET)
+if(CycloneDDS_FOUND)
+  idlc_generate(TARGET swarm_msgs_cyclone FILES ${PROJECT_SOURCE_DIR}/idl/swarm_msgs.idl
+                DEFAULT_EXTENSIBILITY final)
+  add_executable(cyclone_reader interop/cyclone_reader.c)
+  target_link_libraries(cyclone_reader PRIVATE swarm_msgs_cyclone CycloneDDS::ddsc m)
+  set(SWARM_CYCLONE_READER $<TARGET_FILE:cyclone_reader>)
+else()
+  set(SWARM_CYCLONE_READER "")
+endif()
+add_executable(swarm_interop_tests integration/interop_test.cpp)
+target_compile_definitions(swarm_interop_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
+                                                       SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       SWARM_CYCLONE_READER="${SWARM_CYCLONE_READER}")
+target_link_libraries(swarm_interop_tests PRIVATE swarm::record swarm::warnings GTest::gtest_main)
+add_dependencies(swarm_interop_tests swarm swarm-world swarm-agent swarm-monitor)
+if(CycloneDDS_FOUND)
+  add_dependencies(swarm_interop_tests cyclone_reader)
+endif()
+gtest_discover_tests(swarm_interop_tests PROPERTIES LABELS interop RUN_SERIAL TRUE TIMEOUT 240 DISCOVERY_TIMEOUT 60)

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "swarm/record/run_record.hpp"
@@ -83,12 +84,10 @@ inline std::set<std::string> sharedMemoryFiles() {
     return files;
 }
 
-/// Starts `swarm ARGS...`, returns its pid.
-inline pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& log) {
+/// Starts `argv` with its output in `log`, returns its pid.
+inline pid_t spawnProgram(std::vector<std::string> argv, const fs::path& log) {
     const pid_t pid = fork();
     if (pid == 0) {
-        std::vector<std::string> argv = {kBin + "/swarm"};
-        argv.insert(argv.end(), args.begin(), args.end());
         std::vector<char*> raw;
         for (auto& a : argv)
             raw.push_back(a.data());
@@ -100,6 +99,13 @@ inline pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& lo
         _exit(127);
     }
     return pid;
+}
+
+/// Starts `swarm ARGS...`, returns its pid.
+inline pid_t spawnSwarm(const std::vector<std::string>& args, const fs::path& log) {
+    std::vector<std::string> argv = {kBin + "/swarm"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return spawnProgram(std::move(argv), log);
 }
 
 /// Waits for `pid` for at most `limit`; kills it and returns -1 if it does not end.

@@ -72,6 +72,26 @@ TEST(BeaconTopics, CellsAreSquaresOfThePerceptionRangeAndNegativeOnesExist) {
     EXPECT_EQ(swarm::dds::beaconCell(-0.1, 45.0, 20.0), std::make_pair(-1, 2));
 }
 
+TEST(BeaconTopics, EveryTopicNameIsOneOtherDdsImplementationsAccept) {
+    using swarm::dds::isPortableTopicName;
+    for (const char* fixed :
+         {swarm::dds::kAreaTileTopic, swarm::dds::kRunControlTopic, swarm::dds::kTelemetryTopic,
+          swarm::dds::kJoinRequestTopic, swarm::dds::kAssignmentTopic}) {
+        EXPECT_TRUE(isPortableTopicName(fixed)) << fixed;
+    }
+    for (int x = -1; x <= 12; ++x) {
+        for (const std::string& name : swarm::dds::neighbourhoodBeaconTopics(x, -x)) {
+            EXPECT_TRUE(isPortableTopicName(name)) << name;
+        }
+    }
+    EXPECT_EQ(swarm::dds::beaconTopic(-1, 3), "swarm/beacon/cell_m1_3");
+    EXPECT_NE(swarm::dds::beaconTopic(-1, 3), swarm::dds::beaconTopic(1, 3));
+    EXPECT_FALSE(isPortableTopicName("swarm/beacon/cell.1.2"));
+    EXPECT_FALSE(isPortableTopicName("swarm-beacon"));
+    EXPECT_FALSE(isPortableTopicName("1swarm"));
+    EXPECT_FALSE(isPortableTopicName(""));
+}
+
 TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingStarts) {
     swarm::dds::NetworkOptions o;
     o.domain = 233;

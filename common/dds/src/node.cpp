@@ -5,6 +5,8 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -200,7 +202,21 @@ void Node::remove(fdds::Subscriber* subscriber, fdds::DataReader* reader) {
 }
 
 std::string beaconTopic(int cellX, int cellY) {
-    return "swarm/beacon/cell." + std::to_string(cellX) + "." + std::to_string(cellY);
+    const auto coordinate = [](int v) {
+        return v < 0 ? "m" + std::to_string(-static_cast<long>(v)) : std::to_string(v);
+    };
+    return "swarm/beacon/cell_" + coordinate(cellX) + "_" + coordinate(cellY);
+}
+
+bool isPortableTopicName(const std::string& name) {
+    const auto word = [](char c) {
+        return std::isalpha(static_cast<unsigned char>(c)) || c == '_' || c == '/';
+    };
+    if (name.empty() || !word(name.front())) {
+        return false;
+    }
+    return std::all_of(name.begin(), name.end(),
+                       [&](char c) { return word(c) || std::isdigit(static_cast<unsigned char>(c)); });
 }
 
 std::vector<std::string> neighbourhoodBeaconTopics(int cellX, int cellY) {

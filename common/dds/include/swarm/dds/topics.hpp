@@ -27,10 +27,17 @@ inline constexpr const char* kDiscoveryServerProfile = "swarm.discovery_server";
 /// Beacons travel on one topic per square cell of the map (side = the perception range): an agent writes
 /// on its cell's topic and reads the topics of its cell and the eight around it, so it matches, and
 /// with a Discovery Server even discovers, only agents that can be within its range (docs/dds.md).
+/// Named `swarm/beacon/cell_X_Y`, a negative coordinate written with `m` (cell -1, 3: `cell_m1_3`),
+/// so that the name is portable (below).
 std::string beaconTopic(int cellX, int cellY);
 /// The beacon topics an agent in cell (cellX, cellY) reads: its cell and the eight around it.
 std::vector<std::string> neighbourhoodBeaconTopics(int cellX, int cellY);
 /// The cell a position (cells) falls in, for cells of side `cellSize`.
 std::pair<int, int> beaconCell(double x, double y, double cellSize);
+
+/// Whether other DDS implementations accept `name` as a topic name: `[A-Za-z_/][A-Za-z0-9_/]*`, the DDS
+/// grammar as Cyclone DDS 0.10 (and so rmw_cyclonedds) enforces it, with the '/' that ROS 2 relies on.
+/// Fast DDS accepts anything; a '.' or '-' would still lock out every Cyclone DDS reader.
+bool isPortableTopicName(const std::string& name);
 
 }  // namespace swarm::dds
