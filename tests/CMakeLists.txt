@@ -4,7 +4,7 @@ include(GoogleTest)
 add_executable(swarm_unit_tests
   unit/area_grid_test.cpp
   unit/area_tiles_test.cpp
-  unit/beacon_check_test.cpp
+  unit/sample_check_test.cpp
   unit/boundary_test.cpp
   unit/cli_test.cpp
   unit/delay_line_test.cpp
@@ -34,7 +34,7 @@ add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
 
 # Real processes over real Fast DDS. One at a time: they check the whole host for leftovers.
-add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_beacons_test.cpp)
+add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_samples_test.cpp)
 target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                            SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim swarm::config swarm::warnings GTest::gtest_main)

@@ -14,6 +14,7 @@
 #include "swarm/core/noise.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/link_settings.hpp"
+#include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -145,7 +146,8 @@ class BeaconLinks {
     /// Our own reader of our own cell always matches our writer; anything more is someone else.
     static bool matchedBeyondOurselves(fdds::DataWriter* writer) {
         fdds::PublicationMatchedStatus status;
-        return writer->get_publication_matched_status(status) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+        return writer->get_publication_matched_status(status) ==
+                   eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
                status.current_count >= 2;
     }
 
@@ -203,13 +205,23 @@ int AgentApp::run() {
     std::optional<std::uint32_t> id = options_.id;
     dds::Roster roster;  // who the world let in, and as which robot
     dds::AreaAssembler area;
+    dds::Refusals refusals;  // every sample refused, reported in telemetry
+    dds::StateIntake state(refusals, "agent");
     const auto pollState = [&] {
-        dds::takeAll<msg::RunControl>(
-            controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
-        dds::takeAll<msg::AreaTile>(tileReader,
-                                    [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
+        dds::takeAll<msg::RunControl>(controlReader,
+                                      [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
+                                          if (state.fromWorld(info, "run control")) {
+                                              control = c;
+                                          }
+                                      });
+        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
+            state.applyTile(area, t, info);
+        });
         dds::takeAll<msg::Assignment>(assignmentReader,
-                                      [&](const msg::Assignment& a, const fdds::SampleInfo&) {
+                                      [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
+                                          if (!state.fromWorld(info, "an assignment")) {
+                                              return;
+                                          }
                                           roster[a.agent_id()] = a.participant();
                                           if (a.token() == join.token()) {
                                               id = a.agent_id();
@@ -301,7 +313,7 @@ int AgentApp::run() {
         std::uint64_t seq;
     };
     std::unordered_map<std::uint32_t, NewestBeacon> newestTaken;  // per robot id
-    dds::BeaconCheck beaconCheck =
+    const dds::BeaconCheck beaconCheck =
         dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.dvf.speedCellsPerTick,
                                  static_cast<std::uint32_t>(spec.agents));
     struct InFlight {
@@ -368,11 +380,11 @@ int AgentApp::run() {
                 return;  // our own participant's writer
             }
             const dds::SenderKey sender = dds::senderOf(info);
-            if (const auto verdict = beaconCheck.check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster);
-                verdict.fault) {
-                if (verdict.firstOfItsKind) {
-                    spdlog::warn("agent {}: refused a beacon for robot {} from participant {}: {} (counted)", self,
-                                 b.agent_id(), dds::hexOf(sender), dds::faultName(*verdict.fault));
+            if (const auto fault =
+                    beaconCheck.check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster)) {
+                if (refusals.count(*fault, sender)) {
+                    spdlog::warn("agent {}: refused a beacon for robot {} from participant {}: {} (counted)",
+                                 self, b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
                 }
                 return;
             }
@@ -459,7 +471,7 @@ int AgentApp::run() {
             t.loop_overruns(counters.overruns);
             t.beacon_age_sum_ms(counters.ageSumMs);
             t.beacon_ages(counters.received);
-            t.beacons_rejected(beaconCheck.rejectedByFault());
+            t.samples_rejected(refusals.byFault());
             telemetryWriter->write(&t);
         }
         // The next tick; ticks whose start has already passed are skipped and counted.

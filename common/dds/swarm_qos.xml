@@ -104,13 +104,21 @@
         <heartbeatPeriod><nanosec>100000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
+    <!-- Keep all, not last 1: a reader's history is per instance, not per writer, so with keep last 1 a
+         foreign participant's sample of the same instance (run_key 0, a tile id) replaced the world's
+         before it was taken, and refusing the foreign one (docs/dds.md) left the reader with neither: a
+         STOPPED from a stranger kept a whole swarm waiting for a start it never saw. With keep all, a
+         flood fills the 16 places of an instance and further samples are refused until the process takes
+         them (at least every 100 ms), so the world's reliable writer repeats its sample until it is in. -->
     <data_reader profile_name="swarm.state.reader">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <!-- 20000 instances: a 4096 x 4096 map has 16384 tiles; Fast DDS wants max_samples to cover
+             instances x samples per instance. -->
         <resourceLimitsQos>
-          <max_samples>100000</max_samples>
-          <max_instances>100000</max_instances>
-          <max_samples_per_instance>1</max_samples_per_instance>
+          <max_samples>320000</max_samples>
+          <max_instances>20000</max_instances>
+          <max_samples_per_instance>16</max_samples_per_instance>
         </resourceLimitsQos>
       </topic>
       <qos>

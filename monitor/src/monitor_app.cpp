@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/link_settings.hpp"
+#include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/render/render.hpp"
@@ -147,6 +149,8 @@ int MonitorApp::run() {
     std::vector<fdds::DataReader*> beaconReaders;
     std::optional<dds::BeaconCheck> beaconCheck;  // made with the beacon readers, once the map is known
     dds::Roster roster;                           // who the world let in, and as which robot
+    dds::Refusals refusals;                       // every sample refused here, for summary.json
+    dds::StateIntake state(refusals, "monitor");
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
     std::uint32_t mapVersionSeen = 0;
@@ -154,13 +158,21 @@ int MonitorApp::run() {
 
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
         const long long now = dds::wallClockNs();
-        dds::takeAll<msg::RunControl>(
-            controlReader, [&](const msg::RunControl& c, const fdds::SampleInfo&) { control = c; });
-        dds::takeAll<msg::AreaTile>(tileReader,
-                                    [&](const msg::AreaTile& t, const fdds::SampleInfo&) { area.apply(t); });
-        dds::takeAll<msg::Assignment>(assignmentReader, [&](const msg::Assignment& a, const fdds::SampleInfo&) {
-            roster[a.agent_id()] = a.participant();
+        dds::takeAll<msg::RunControl>(controlReader,
+                                      [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
+                                          if (state.fromWorld(info, "run control")) {
+                                              control = c;
+                                          }
+                                      });
+        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
+            state.applyTile(area, t, info);
         });
+        dds::takeAll<msg::Assignment>(assignmentReader,
+                                      [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
+                                          if (state.fromWorld(info, "an assignment")) {
+                                              roster[a.agent_id()] = a.participant();
+                                          }
+                                      });
         if (!spec && control) {
             auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
                                                 {}, config::MapSource::External);
@@ -223,12 +235,12 @@ int MonitorApp::run() {
         for (fdds::DataReader* beaconReader : beaconReaders) {
             dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
                 const dds::SenderKey sender = dds::senderOf(info);
-                if (const auto verdict =
-                        beaconCheck->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster);
-                    verdict.fault) {
-                    if (verdict.firstOfItsKind) {
-                        spdlog::warn("monitor: refused a beacon for robot {} from participant {}: {} (counted)",
-                                     b.agent_id(), dds::hexOf(sender), dds::faultName(*verdict.fault));
+                if (const auto fault =
+                        beaconCheck->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster)) {
+                    if (refusals.count(*fault, sender)) {
+                        spdlog::warn(
+                            "monitor: refused a beacon for robot {} from participant {}: {} (counted)",
+                            b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
                     }
                     return;
                 }
@@ -259,7 +271,23 @@ int MonitorApp::run() {
                 t.instance = info.instance_handle;
             });
         }
-        dds::takeAll<msg::Telemetry>(telemetryReader, [&](const msg::Telemetry& t, const fdds::SampleInfo&) {
+        dds::takeAll<msg::Telemetry>(telemetryReader, [&](const msg::Telemetry& t,
+                                                          const fdds::SampleInfo& info) {
+            if (!spec) {
+                return;  // whose ids are the run's is not known yet; telemetry is sent again each second
+            }
+            const dds::SenderKey sender = dds::senderOf(info);
+            const auto fault = std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
+                                   ? dds::speakerFault(t.agent_id(), sender, roster,
+                                                       static_cast<std::uint32_t>(spec->agents))
+                                   : dds::SampleFault::NotFinite;
+            if (fault) {
+                if (refusals.count(*fault, sender)) {
+                    spdlog::warn("monitor: refused telemetry for robot {} from participant {}: {} (counted)",
+                                 t.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
+                }
+                return;
+            }
             telemetry[t.agent_id()] = t;
             // Ground truth for delivery: who the monitor sees within d_max of this agent right now.
             const auto self = tracks.find(t.agent_id());
@@ -404,13 +432,13 @@ int MonitorApp::run() {
         net.beaconsReceivedByAgents += t.beacons_received();
         net.beaconsLostByAgents += t.beacons_lost();
         net.loopOverruns += t.loop_overruns();
-        for (int k = 0; k < dds::kBeaconFaultKinds; ++k) {
-            net.rejectedByAgents[dds::faultName(static_cast<dds::BeaconFault>(k))] += t.beacons_rejected()[k];
+        for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
+            net.rejectedByAgents[dds::faultName(static_cast<dds::SampleFault>(k))] += t.samples_rejected()[k];
         }
     }
-    for (int k = 0; k < dds::kBeaconFaultKinds; ++k) {
-        const auto fault = static_cast<dds::BeaconFault>(k);
-        net.rejectedAtMonitor[dds::faultName(fault)] = beaconCheck ? beaconCheck->rejected(fault) : 0;
+    for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
+        const auto fault = static_cast<dds::SampleFault>(k);
+        net.rejectedAtMonitor[dds::faultName(fault)] = refusals.of(fault);
         net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
     }
     const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);

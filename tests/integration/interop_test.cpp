@@ -45,8 +45,8 @@ TEST(Interop, CycloneDdsReadsTheTelemetryAndBeaconsOfAPlainUdpRun) {
     ::setenv("CYCLONEDDS_URI", ("file://" + (dir / "cyclone.xml").string()).c_str(), 1);
 
     const pid_t run = spawnSwarm({"run", "circle", "--agents", std::to_string(kAgents), "--domain",
-                                  std::to_string(kDomain), "--transport", "udp", "--max-ticks", "150", "--out",
-                                  (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                  std::to_string(kDomain), "--transport", "udp", "--max-ticks", "150",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
                                  dir / "swarm.log");
     std::string worldLog;
     ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, worldLog))
@@ -60,9 +60,10 @@ TEST(Interop, CycloneDdsReadsTheTelemetryAndBeaconsOfAPlainUdpRun) {
     const std::string heard = readAll(dir / "cyclone_reader.log");
     ASSERT_EQ(readerStatus, 0) << heard;
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(heard, m,
-                                  std::regex("telemetry_samples=(\\d+) telemetry_agents=(\\d+) "
-                                             "beacon_samples=(\\d+) beacon_agents=(\\d+) bad_samples=(\\d+)")))
+    ASSERT_TRUE(
+        std::regex_search(heard, m,
+                          std::regex("telemetry_samples=(\\d+) telemetry_agents=(\\d+) "
+                                     "beacon_samples=(\\d+) beacon_agents=(\\d+) bad_samples=(\\d+)")))
         << heard;
     EXPECT_EQ(std::stoi(m[2]), kAgents) << "every robot's telemetry: " << heard;
     EXPECT_EQ(std::stoi(m[4]), kAgents) << "every robot's beacons: " << heard;

@@ -11,6 +11,7 @@
 
 using swarm::core::AreaGrid;
 using swarm::core::Cell;
+namespace msg = swarm::msg;
 
 TEST(AreaTiles, AllTilesInAnyOrderRebuildTheMapExactly) {
     const auto map = swarm::core::loadPgm(swarm::test::sourcePath("maps/star_density.pgm"));
@@ -21,7 +22,7 @@ TEST(AreaTiles, AllTilesInAnyOrderRebuildTheMapExactly) {
     swarm::dds::AreaAssembler assembler;
     for (std::size_t i = 0; i < tiles.size(); ++i) {
         EXPECT_FALSE(assembler.complete());
-        EXPECT_TRUE(assembler.apply(tiles[i]));
+        EXPECT_EQ(assembler.apply(tiles[i]), swarm::dds::TileOutcome::Applied);
     }
     ASSERT_TRUE(assembler.complete());
     EXPECT_EQ(assembler.grid(), map.value());
@@ -42,14 +43,39 @@ TEST(AreaTiles, AChangeRepublishesOnlyTheTilesItTouchesAndOldVersionsAreIgnored)
     ASSERT_EQ(update.size(), 2u);
     EXPECT_EQ(update[0].tiles_in_version(), 2u);
     for (const auto& t : update) {
-        EXPECT_TRUE(assembler.apply(t));
+        EXPECT_EQ(assembler.apply(t), swarm::dds::TileOutcome::Applied);
     }
     EXPECT_EQ(assembler.grid(), grid);
     EXPECT_EQ(assembler.version(), 1u);
     EXPECT_EQ(assembler.takeChanges().size(), 2u);
     // A late copy of version 0 must not undo the change.
-    EXPECT_FALSE(assembler.apply(swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 1), 0)[0]));
+    EXPECT_EQ(assembler.apply(swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 1), 0)[0]),
+              swarm::dds::TileOutcome::Stale);
     EXPECT_EQ(assembler.grid(), grid);
+}
+
+TEST(AreaTiles, TilesThatDoNotFitTheMapAreRefusedAndChangeNothing) {
+    const swarm::core::AreaGrid map(100, 100, 1);
+    swarm::dds::AreaAssembler assembler;
+    for (const auto& t : swarm::dds::cutTiles(map, 0)) {
+        ASSERT_EQ(assembler.apply(t), swarm::dds::TileOutcome::Applied);
+    }
+    const msg::AreaTile good = swarm::dds::cutTiles(map, 1)[5];
+    const auto refused = [&](auto&& spoil) {
+        msg::AreaTile t = good;
+        spoil(t);
+        return assembler.apply(t) == swarm::dds::TileOutcome::Malformed;
+    };
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.map_width(4'000'000'000u); })) << "no 4e9-cell grid";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.map_width(200); })) << "the run's map keeps its size";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.origin_col(90); })) << "past the map's edge";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.origin_row(4'294'967'295u); })) << "no wrap-around";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.levels().pop_back(); }));
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_id(1000); }));
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_size(0); }));
+    EXPECT_EQ(assembler.grid(), map);
+    EXPECT_EQ(assembler.version(), 0u);
+    EXPECT_EQ(assembler.apply(good), swarm::dds::TileOutcome::Applied);
 }
 
 TEST(AreaTiles, DistanceToARectangleOfCells) {

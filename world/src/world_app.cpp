@@ -2,7 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-
 #include "swarm/app/process.hpp"
 #include "swarm/core/dynamics.hpp"
 #include "swarm/core/file.hpp"
@@ -97,6 +96,7 @@ int WorldApp::run() {
     }
 
     JoinBook joins;
+    dds::Refusals refusals;  // join requests for ids the run does not have
     long long lastJoinNs = 0;
     std::vector<bool> alive;  // the scenario's failures, once the run has started
     long long appliedTick = 0;
@@ -104,14 +104,23 @@ int WorldApp::run() {
         options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec.agents));
     int status = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
-        dds::takeAll<msg::JoinRequest>(joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
-            lastJoinNs = dds::wallClockNs();
-            msg::Assignment a;
-            a.token(j.token());
-            a.agent_id(joins.join(j.requested_id()));
-            a.participant(dds::senderOf(info));  // only this participant's beacons speak for the id
-            assignmentWriter->write(&a);
-        });
+        dds::takeAll<msg::JoinRequest>(
+            joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
+                if (!settles && j.requested_id() >= spec.agents) {
+                    if (refusals.count(dds::SampleFault::UnknownId, dds::senderOf(info))) {
+                        spdlog::warn(
+                            "world: refused a join as robot {} of a run of {} from participant {} (counted)",
+                            j.requested_id(), spec.agents, dds::hexOf(dds::senderOf(info)));
+                    }
+                    return;
+                }
+                lastJoinNs = dds::wallClockNs();
+                msg::Assignment a;
+                a.token(j.token());
+                a.agent_id(joins.join(j.requested_id()));
+                a.participant(dds::senderOf(info));  // only this participant's beacons speak for the id
+                assignmentWriter->write(&a);
+            });
         const long long now = dds::wallClockNs();
         if (control.state() == msg::RunState::WAITING && !settles &&
             static_cast<int>(joins.joinedCount()) < spec.agents &&

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "swarm/core/pgm.hpp"
+
 namespace swarm::dds {
 
 std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
@@ -52,27 +54,31 @@ std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t ve
     return tiles;
 }
 
-bool AreaAssembler::apply(const msg::AreaTile& tile) {
-    const int width = static_cast<int>(tile.map_width());
-    const int height = static_cast<int>(tile.map_height());
-    const int size = static_cast<int>(tile.tile_size());
-    if (width < 1 || height < 1 || size < 1 ||
-        tile.levels().size() != static_cast<std::size_t>(tile.cols()) * tile.rows()) {
-        return false;  // malformed: never from our world, ignore rather than crash
+TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
+    const std::uint64_t width = tile.map_width();
+    const std::uint64_t height = tile.map_height();
+    const std::uint64_t size = tile.tile_size();
+    const bool fits = width >= 1 && height >= 1 && width <= core::kMaxMapSide &&
+                      height <= core::kMaxMapSide && size >= 1 && tile.cols() <= size &&
+                      tile.rows() <= size && std::uint64_t{tile.origin_col()} + tile.cols() <= width &&
+                      std::uint64_t{tile.origin_row()} + tile.rows() <= height &&
+                      tile.levels().size() == std::uint64_t{tile.cols()} * tile.rows();
+    if (!fits) {
+        return TileOutcome::Malformed;
     }
-    if (grid_.width() != width || grid_.height() != height) {
-        grid_ = core::AreaGrid(width, height);
-        const std::size_t tiles = static_cast<std::size_t>((width + size - 1) / size) *
-                                  static_cast<std::size_t>((height + size - 1) / size);
-        tileVersions_.assign(tiles, std::nullopt);
-        haveTiles_ = 0;
+    if (tileVersions_.empty()) {
+        grid_ = core::AreaGrid(static_cast<int>(width), static_cast<int>(height));
+        tileVersions_.assign(((width + size - 1) / size) * ((height + size - 1) / size), std::nullopt);
+    } else if (static_cast<std::uint64_t>(grid_.width()) != width ||
+               static_cast<std::uint64_t>(grid_.height()) != height) {
+        return TileOutcome::Malformed;  // a run's map keeps its size
     }
     if (tile.tile_id() >= tileVersions_.size()) {
-        return false;
+        return TileOutcome::Malformed;
     }
     auto& held = tileVersions_[tile.tile_id()];
     if (held && *held >= tile.map_version()) {
-        return false;
+        return TileOutcome::Stale;
     }
     haveTiles_ += held ? 0 : 1;
     held = tile.map_version();
@@ -90,7 +96,7 @@ bool AreaAssembler::apply(const msg::AreaTile& tile) {
     }
     changes_.push_back(
         {{row0, col0}, {row0 + static_cast<int>(tile.rows()) - 1, col0 + static_cast<int>(tile.cols()) - 1}});
-    return true;
+    return TileOutcome::Applied;
 }
 
 std::vector<AreaAssembler::Rect> AreaAssembler::takeChanges() {

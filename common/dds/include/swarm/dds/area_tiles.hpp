@@ -16,11 +16,18 @@ inline constexpr int kTileCells = 32;
 std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
                                     const std::vector<core::Cell>* changed = nullptr);
 
+/// What AreaAssembler::apply did with a tile.
+enum class TileOutcome {
+    Applied,    ///< the grid now holds it
+    Stale,      ///< not newer than the version held: ignored
+    Malformed,  ///< does not fit a map (at most core::kMaxMapSide a side, the size its first tile gave):
+                ///< ignored
+};
+
 /// Rebuilds a grid from tiles arriving in any order, keeping the newest version of each tile.
 class AreaAssembler {
   public:
-    /// Applies a tile; returns true when it changed the grid. Tiles older than the one held are ignored.
-    bool apply(const msg::AreaTile& tile);
+    TileOutcome apply(const msg::AreaTile& tile);
     /// True once every tile of the map has arrived at least once.
     bool complete() const { return haveTiles_ > 0 && haveTiles_ == tileVersions_.size(); }
     const core::AreaGrid& grid() const { return grid_; }

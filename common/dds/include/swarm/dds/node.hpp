@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "swarm/core/result.hpp"
-#include "swarm/dds/beacon_check.hpp"
+#include "swarm/dds/sample_check.hpp"
 
 namespace swarm::dds {
 

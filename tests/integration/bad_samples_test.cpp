@@ -1,0 +1,180 @@
+// Samples from a participant that is neither the world nor one of the robots: bad beacons, a stop, a map
+// with nothing in it, telemetry in a robot's name, an assignment and a join for ids the run does not
+// have. All refused, counted, and without effect on the run (docs/dds.md, "Bad data from the network").
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <regex>
+#include <thread>
+
+#include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/node.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm_msgsPubSubTypes.h"
+#include "test_processes.hpp"
+
+namespace {
+
+using namespace swarm_test;
+using namespace std::chrono_literals;
+namespace msg = swarm::msg;
+
+constexpr int kDomain = 76;
+constexpr int kAgents = 12;
+
+/// The counts of one `"rejected": {"at_monitor": {...}, "by_agents": {...}}` group of summary.json.
+std::string rejectedGroup(const std::string& summary, const std::string& group) {
+    std::smatch m;
+    const std::regex pattern("\"" + group + "\": \\{[^}]*\\}");
+    return std::regex_search(summary, m, pattern) ? m.str() : std::string();
+}
+
+/// A participant of its own on the run's domain, writing every kind of bad beacon on every cell's topic.
+class Intruder {
+  public:
+    Intruder() {
+        swarm::dds::NetworkOptions network;
+        network.domain = kDomain;
+        network.qosFile = kSource + "/common/dds/swarm_qos.xml";
+        auto created = swarm::dds::Node::create(network, "intruder");
+        EXPECT_TRUE(created) << created.error();
+        node_ = std::move(created).value();
+        auto* publisher = node_->publisher();
+        // The circle map is 100 x 100 cells, cut into cells of d_max = 20, with a ring around it.
+        for (int cy = -1; cy <= 5; ++cy) {
+            for (int cx = -1; cx <= 5; ++cx) {
+                writers_.push_back(node_->writer(
+                    publisher, node_->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(cx, cy)),
+                    swarm::dds::kBeaconWriterProfile));
+            }
+        }
+        controlWriter_ =
+            node_->writer(publisher, node_->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
+                          swarm::dds::kStateWriterProfile);
+        tileWriter_ =
+            node_->writer(publisher, node_->topic<msg::AreaTilePubSubType>(swarm::dds::kAreaTileTopic),
+                          swarm::dds::kStateWriterProfile);
+        assignmentWriter_ =
+            node_->writer(publisher, node_->topic<msg::AssignmentPubSubType>(swarm::dds::kAssignmentTopic),
+                          swarm::dds::kStateWriterProfile);
+        joinWriter_ =
+            node_->writer(publisher, node_->topic<msg::JoinRequestPubSubType>(swarm::dds::kJoinRequestTopic),
+                          swarm::dds::kStateWriterProfile);
+        telemetryWriter_ =
+            node_->writer(publisher, node_->topic<msg::TelemetryPubSubType>(swarm::dds::kTelemetryTopic),
+                          swarm::dds::kEventWriterProfile);
+    }
+
+    /// What took the run over before samples were checked (issue 12): a STOPPED run control, every area
+    /// tile again as the next map version with nothing inside, robot 3 given to this participant, a join
+    /// as robot 500, and telemetry for robot 3 (a NaN distance) and robot 4.
+    void takeOver(std::uint32_t mapVersion) {
+        msg::RunControl stop;
+        stop.state(msg::RunState::STOPPED);
+        controlWriter_->write(&stop);
+        for (msg::AreaTile& tile : swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 0), mapVersion)) {
+            tileWriter_->write(&tile);
+        }
+        msg::Assignment assignment;
+        assignment.token("intruder");
+        assignment.agent_id(3);
+        assignment.participant(swarm::dds::SenderKey{9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9});
+        assignmentWriter_->write(&assignment);
+        msg::JoinRequest join;
+        join.token("intruder");
+        join.requested_id(500);
+        joinWriter_->write(&join);
+        msg::Telemetry telemetry;
+        telemetry.agent_id(3);
+        telemetry.distance(std::numeric_limits<double>::quiet_NaN());
+        telemetryWriter_->write(&telemetry);
+        telemetry.agent_id(4);
+        telemetry.distance(1.0);
+        telemetry.beacons_lost(1'000'000'000ULL);
+        telemetryWriter_->write(&telemetry);
+    }
+
+    /// One round of lies on every topic: a NaN position, a far-away robot, a teleporting one, a robot the
+    /// world never admitted, and robot 3 (a real one) somewhere else with a sequence number far ahead.
+    void lie(std::uint64_t round) {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        for (auto* writer : writers_) {
+            write(writer, 500, nan, 50, 0, round);
+            write(writer, 501, 1e9, -1e9, 0, round);
+            write(writer, 502, 50, 50, 1000, round);
+            write(writer, 503, 50, 50, 0, round);
+            write(writer, 3, 10, 90, 0, 10'000'000'000ULL + round);
+        }
+    }
+
+  private:
+    static void write(eprosima::fastdds::dds::DataWriter* writer, std::uint32_t id, double x, double y,
+                      double vx, std::uint64_t seq) {
+        msg::Beacon b;
+        b.agent_id(id);
+        b.seq(seq);
+        b.stamp_ns(wallNs());
+        b.x(x);
+        b.y(y);
+        b.vx(vx);
+        writer->write(&b);
+    }
+
+    std::unique_ptr<swarm::dds::Node> node_;
+    std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
+    eprosima::fastdds::dds::DataWriter* controlWriter_ = nullptr;
+    eprosima::fastdds::dds::DataWriter* tileWriter_ = nullptr;
+    eprosima::fastdds::dds::DataWriter* assignmentWriter_ = nullptr;
+    eprosima::fastdds::dds::DataWriter* joinWriter_ = nullptr;
+    eprosima::fastdds::dds::DataWriter* telemetryWriter_ = nullptr;
+};
+
+TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
+    const fs::path dir = scratch("bad-samples");
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", std::to_string(kAgents), "--domain",
+                                  std::to_string(kDomain), "--transport", "shm", "--max-ticks", "150",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string worldLog;
+    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, worldLog))
+        << worldLog;
+    {
+        Intruder intruder;
+        for (std::uint64_t round = 1; round <= 60 && processesWith({"--domain 76"}).size() > 0; ++round) {
+            intruder.lie(round);
+            if (round % 10 == 1) {
+                intruder.takeOver(static_cast<std::uint32_t>(round / 10 + 1));
+            }
+            std::this_thread::sleep_for(100ms);
+        }
+    }
+    ASSERT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
+
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), kAgents) << "no phantom robot: " << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "total_distance"))) << summary;
+    // Converged: the intruder's STOPPED, sent from before tick 0 on, would have ended the run at once.
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    // Undisturbed, 12 robots cover 36.32 % of this circle in swarm sim (seed 1) and 36.31 % in swarm run;
+    // with the intruder, the run must end within a point of that (issue 12). Believed lies pulled it to
+    // 17.7 % before beacons were checked, and a believed STOPPED left it at its starting 34.7 %.
+    EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), 0.3632, 0.01) << summary;
+    EXPECT_LT(jsonNumber(summary, "beacons_lost_by_agents"), 1000) << "no sequence gap from a spoofed robot";
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_EQ(events.find("map version=1"), std::string::npos)
+        << "the intruder's empty map was not taken: " << events;
+    const std::string atMonitor = rejectedGroup(summary, "at_monitor");
+    const std::string byAgents = rejectedGroup(summary, "by_agents");
+    for (const char* fault :
+         {"not_finite", "off_map", "implausible_move", "unknown_id", "impersonation", "foreign_state"}) {
+        EXPECT_GT(jsonNumber(atMonitor, fault), 0) << fault << " at the monitor: " << summary;
+        EXPECT_GT(jsonNumber(byAgents, fault), 0) << fault << " by the agents: " << summary;
+    }
+    EXPECT_EQ(jsonNumber(atMonitor, "bad_tile"), 0)
+        << "foreign tiles are refused before their shape is looked at";
+    EXPECT_TRUE(processesWith({"--domain 76"}).empty());
+}
+
+}  // namespace
