@@ -3,6 +3,7 @@
 #include <netinet/in.h>
 #include <sys/file.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -46,11 +47,13 @@ std::string selfDir() {
 }
 
 /// Holds an exclusive lock on one DDS domain id for this host while the run lasts, so that parallel
-/// runs never share a domain.
+/// runs never share a domain. The lock file is removed when the run ends (one file per domain had piled
+/// up in /tmp/swarm-dvf-domains).
 class DomainLock {
   public:
     ~DomainLock() {
         if (fd_ >= 0) {
+            ::unlink(path_.c_str());  // while still holding the lock: see lock()
             close(fd_);
         }
     }
@@ -59,19 +62,34 @@ class DomainLock {
         std::error_code ec;
         fs::create_directories(dir, ec);
         const std::string path = (dir / (std::to_string(domain) + ".lock")).string();
-        const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0666);
-        if (fd < 0 || flock(fd, LOCK_EX | LOCK_NB) != 0) {
-            if (fd >= 0) {
-                close(fd);
+        // The holder before us may remove the file between our open() and our flock(): we would then hold
+        // a lock on a file nobody else can find. So the lock counts only if the path still names the file
+        // we locked; otherwise try again with the file now at the path.
+        for (int attempt = 0; attempt < 3; ++attempt) {
+            const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0666);
+            if (fd < 0) {
+                return false;
             }
-            return false;
+            if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+                close(fd);
+                return false;
+            }
+            struct stat locked {};
+            struct stat atPath {};
+            if (fstat(fd, &locked) == 0 && stat(path.c_str(), &atPath) == 0 &&
+                locked.st_dev == atPath.st_dev && locked.st_ino == atPath.st_ino) {
+                fd_ = fd;
+                path_ = path;
+                return true;
+            }
+            close(fd);
         }
-        fd_ = fd;
-        return true;
+        return false;
     }
 
   private:
     int fd_ = -1;
+    std::string path_;
 };
 
 /// The message of the last "[error]" line of a process's log (spdlog's format), or "".

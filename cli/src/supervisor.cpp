@@ -148,7 +148,8 @@ void Supervisor::stopAll(int graceMs) {
 int Supervisor::removeSharedMemory(int domain) {
     std::set<std::string> doomed = shmFiles_;
     for (const std::string& path : shmFiles_) {
-        doomed.insert(path + "_el");  // the segment's lock file
+        doomed.insert(path + "_el");  // a port's lock files: exclusive and shared listeners
+        doomed.insert(path + "_sl");
         const std::string base = std::filesystem::path(path).filename().string();
         if (base.rfind("fastrtps_port", 0) == 0) {
             doomed.insert("/dev/shm/sem." + base + "_mutex");  // a port's mutex, mapped only briefly
@@ -158,6 +159,7 @@ int Supervisor::removeSharedMemory(int domain) {
     for (int port = 7400 + 250 * domain; port < 7400 + 250 * (domain + 1); ++port) {
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port));
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port) + "_el");
+        doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port) + "_sl");
         doomed.insert("/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex");
     }
     int removed = 0;

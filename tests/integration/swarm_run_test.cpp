@@ -204,6 +204,8 @@ TEST(SwarmRun, ARunWhoseSwarmCannotAssembleEndsAtTheJoinTimeoutAndLeavesNothingB
         << out;
     EXPECT_TRUE(processesWith({"--domain 74"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+    EXPECT_FALSE(fs::exists(fs::temp_directory_path() / "swarm-dvf-domains" / "74.lock"))
+        << "the domain's lock file is removed with the run";
 }
 
 TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
