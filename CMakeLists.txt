@@ -3,7 +3,7 @@ project(swarm_dvf VERSION 0.1.0 LANGUAGES C CXX)
 
 option(SWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SWARM_BUILD_BENCH "Build the benchmarks in bench/" ON)
-option(SWARM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(SWARM_SANITIZE "" CACHE STRING "Sanitizers to build with, as for -fsanitize= (address,undefined or thread); empty: none")
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -16,8 +16,10 @@ add_library(swarm::warnings ALIAS swarm_warnings)
 target_compile_options(swarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                 -Wno-sign-conversion)
 if(SWARM_SANITIZE)
-  target_compile_options(swarm_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
-  target_link_options(swarm_warnings INTERFACE -fsanitize=address,undefined)
+  # -fno-sanitize-recover: a finding fails the test that made it instead of scrolling past.
+  target_compile_options(swarm_warnings INTERFACE -fsanitize=${SWARM_SANITIZE} -fno-sanitize-recover=all
+                                                  -fno-omit-frame-pointer)
+  target_link_options(swarm_warnings INTERFACE -fsanitize=${SWARM_SANITIZE})
 endif()
 
 # Where the built-in maps and scenarios live; the CLI falls back to it when no path is given.

@@ -2,12 +2,14 @@
 swarm_build() {
   local root="$1" build="$2"
   shift 2
+  local configure=(-G Ninja -DCMAKE_BUILD_TYPE=Release)
+  [ -z "${SWARM_SANITIZE:-}" ] || configure+=(-DSWARM_SANITIZE="$SWARM_SANITIZE")
   bash "$root/scripts/setup.sh" --quiet
   mkdir -p "$build"
   local log="$build/build.log"
   if [ ! -f "$build/CMakeCache.txt" ]; then
     echo "swarm: configuring a Release build in $build (the first build takes a minute or two)"
-    if ! cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >"$log" 2>&1; then
+    if ! cmake -S "$root" -B "$build" "${configure[@]}" >"$log" 2>&1; then
       cat "$log"; echo "swarm: cmake configure failed (log: $log)"; return 1
     fi
   fi
