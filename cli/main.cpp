@@ -6,6 +6,7 @@
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/network_choice.hpp"
+#include "swarm/core/limits.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"swarm-dvf: Dynamic Virtual Force coverage for robot swarms"};
@@ -25,12 +26,12 @@ int main(int argc, char** argv) {
                      "Scenario file, or a built-in name (circle, star, paper/p01...)")
         ->required();
     auto* mapOpt = simCmd->add_option("--map", mapPath, "Map PGM, replacing the scenario's");
-    auto* agentsOpt =
-        simCmd->add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, 100000));
+    auto* agentsOpt = simCmd->add_option("--agents", agents, "Number of robots")
+                          ->check(CLI::Range(1, swarm::core::kMaxAgents));
     auto* seedOpt = simCmd->add_option("--seed", seed, "Random seed");
     auto* rCovOpt = simCmd->add_option("--r-cov", rCov, "Coverage radius, cells")->check(CLI::PositiveNumber);
-    auto* ticksOpt =
-        simCmd->add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
+    auto* ticksOpt = simCmd->add_option("--max-ticks", maxTicks, "Tick limit")
+                         ->check(CLI::Range(1, swarm::core::kMaxTicks));
     auto* outOpt =
         simCmd->add_option("--out", outDir, "Write summary.json, final_positions.csv, metrics.csv here");
     swarm::app::addLinkFlags(*simCmd, sim.overrides.lossProbability, sim.overrides.latencyMs,
@@ -45,16 +46,15 @@ int main(int argc, char** argv) {
     CLI::App* runCmd =
         app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
     runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
-    auto* runAgentsOpt =
-        runCmd->add_option("--agents", runAgents, "Number of robot processes")
-            ->check(CLI::Range(1, swarm::cli::kMaxRunAgents));
+    auto* runAgentsOpt = runCmd->add_option("--agents", runAgents, "Number of robot processes")
+                             ->check(CLI::Range(1, swarm::cli::kMaxRunAgents));
     auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
     auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
                              ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
     auto* runOutOpt = runCmd->add_option("--out", runOut, "Run directory (default runs/NAME-TIME)");
     int runMaxTicks = 0;
-    auto* runTicksOpt =
-        runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
+    auto* runTicksOpt = runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")
+                            ->check(CLI::Range(1, swarm::core::kMaxTicks));
     swarm::dds::Transport runTransport = swarm::dds::Transport::Shm;
     auto* transportOpt = runCmd
                              ->add_option("--transport", runTransport,

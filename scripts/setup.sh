@@ -31,6 +31,7 @@ if [ $build_only -eq 0 ]; then
     googletest libgtest-dev libgmock-dev
     fastdds-tools
     cyclonedds-dev cyclonedds-tools
+    clang-14 libclang-rt-14-dev
     iproute2 iptables nftables
     python3 clang-format clang-tidy
     chromium

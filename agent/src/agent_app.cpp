@@ -206,27 +206,13 @@ int AgentApp::run() {
     dds::Roster roster;  // who the world let in, and as which robot
     dds::AreaAssembler area;
     dds::Refusals refusals;  // every sample refused, reported in telemetry
-    dds::StateIntake state(refusals, "agent");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, refusals, "agent");
     const auto pollState = [&] {
-        dds::takeAll<msg::RunControl>(controlReader,
-                                      [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
-                                          if (state.fromWorld(info, "run control")) {
-                                              control = c;
-                                          }
-                                      });
-        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
-            state.applyTile(area, t, info);
-        });
-        dds::takeAll<msg::Assignment>(assignmentReader,
-                                      [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
-                                          if (!state.fromWorld(info, "an assignment")) {
-                                              return;
-                                          }
-                                          roster[a.agent_id()] = a.participant();
-                                          if (a.token() == join.token()) {
-                                              id = a.agent_id();
-                                          }
-                                      });
+        for (const msg::Assignment& a : state.take(control, area, roster)) {
+            if (a.token() == join.token()) {
+                id = a.agent_id();
+            }
+        }
     };
     dds::DataWait stateArrives({controlReader, tileReader, assignmentReader});
     while (timeLeft() && !(control && area.complete() && id)) {

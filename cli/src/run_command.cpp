@@ -25,6 +25,7 @@
 #include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/network_choice.hpp"
 #include "swarm/cli/supervisor.hpp"
+#include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
 
 namespace swarm::cli {
@@ -144,7 +145,8 @@ int runDistributed(const RunOptions& options) {
     if (spec.agents > kMaxRunAgents) {
         std::cerr << scenarioPath << ": agents: " << spec.agents << " is more than the " << kMaxRunAgents
                   << " agent processes swarm run starts on one host (--agents N to run fewer; swarm sim "
-                     "simulates up to 100000 robots)\n";
+                     "simulates up to "
+                  << core::kMaxAgents << " robots)\n";
         return kExitBadInput;
     }
     dds::NetworkOptions network = options.network;

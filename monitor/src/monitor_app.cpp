@@ -150,7 +150,7 @@ int MonitorApp::run() {
     std::optional<dds::BeaconCheck> beaconCheck;  // made with the beacon readers, once the map is known
     dds::Roster roster;                           // who the world let in, and as which robot
     dds::Refusals refusals;                       // every sample refused here, for summary.json
-    dds::StateIntake state(refusals, "monitor");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, refusals, "monitor");
     std::optional<double> allJoinedSeconds;
     long long sampledTick = -1;
     std::uint32_t mapVersionSeen = 0;
@@ -158,21 +158,7 @@ int MonitorApp::run() {
 
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
         const long long now = dds::wallClockNs();
-        dds::takeAll<msg::RunControl>(controlReader,
-                                      [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
-                                          if (state.fromWorld(info, "run control")) {
-                                              control = c;
-                                          }
-                                      });
-        dds::takeAll<msg::AreaTile>(tileReader, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
-            state.applyTile(area, t, info);
-        });
-        dds::takeAll<msg::Assignment>(assignmentReader,
-                                      [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
-                                          if (state.fromWorld(info, "an assignment")) {
-                                              roster[a.agent_id()] = a.participant();
-                                          }
-                                      });
+        state.take(control, area, roster);
         if (!spec && control) {
             auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
                                                 {}, config::MapSource::External);

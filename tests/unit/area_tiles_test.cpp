@@ -7,6 +7,7 @@
 #include "swarm/core/pgm.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm_msgsPubSubTypes.h"
 #include "test_support.hpp"
 
 using swarm::core::AreaGrid;
@@ -130,4 +131,33 @@ TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingSta
     EXPECT_TRUE(swarm::dds::validate(o));
     o.transport = swarm::dds::Transport::Shm;
     EXPECT_NE(swarm::dds::validate(o).error().find("udp"), std::string::npos);
+}
+
+// Found by bench/fuzz.sh (area_tiles): the generated type support threw out of deserialize() on payloads
+// any participant can send, which in a reader's take() ends the process.
+TEST(Decoding, APayloadTheCdrDecoderThrowsOnIsASampleThatDoesNotDecode) {
+    const auto payloadOf = [](std::vector<unsigned char> bytes) {
+        eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+        std::copy(bytes.begin(), bytes.end(), payload.data);
+        payload.length = static_cast<std::uint32_t>(bytes.size());
+        return payload;
+    };
+    swarm::dds::Decoding<msg::AreaTilePubSubType> tiles;
+    msg::AreaTile tile;
+    auto badEncapsulation = payloadOf({0x34, 0x00, 0x01, 0x00, 0, 0, 0, 0});
+    EXPECT_FALSE(tiles.deserialize(&badEncapsulation, &tile));
+
+    swarm::dds::Decoding<msg::BeaconPubSubType> beacons;
+    msg::Beacon beacon;
+    beacon.converged(true);
+    eprosima::fastrtps::rtps::SerializedPayload_t good(beacons.m_typeSize);
+    ASSERT_TRUE(beacons.serialize(&beacon, &good));
+    good.data[good.length - 1] = 7;  // `converged`, the last byte, neither 0 nor 1
+    msg::Beacon back;
+    EXPECT_FALSE(beacons.deserialize(&good, &back));
+    msg::Beacon fine;
+    auto again = payloadOf(std::vector<unsigned char>(good.data, good.data + good.length));
+    again.data[again.length - 1] = 1;
+    EXPECT_TRUE(beacons.deserialize(&again, &fine));
+    EXPECT_TRUE(fine.converged());
 }

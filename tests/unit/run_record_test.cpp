@@ -59,3 +59,32 @@ TEST(RunRecord, ATruncatedPositionsFileIsReportedByName) {
               std::string::npos)
         << missing.error();
 }
+
+// Found by bench/fuzz.sh (run_record): "agents": 6.1e14 was cast to int (undefined behaviour), and a
+// summary without r_cov or tick_ms was read as 8 cells and 100 ms without a word.
+TEST(RunRecord, ASummaryWithCountsOutOfRangeOrFieldsMissingIsRefusedByName) {
+    auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
+    ASSERT_TRUE(spec);
+    const auto dir = test::scratchDir("bad-summary");
+    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), true), dir.string()));
+    std::ifstream in(dir / "summary.json");
+    const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto readWith = [&](const std::string& from, const std::string& to) {
+        std::string text = good;
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+        std::ofstream(dir / "summary.json") << text;
+        return record::readRunDirectory(dir.string());
+    };
+    const auto huge = readWith("\"agents\": 47", "\"agents\": 6.1192e+14");
+    ASSERT_FALSE(huge);
+    EXPECT_NE(huge.error().find("\"agents\" = 611920000000000.000000 is not allowed"), std::string::npos)
+        << huge.error();
+    const auto fraction = readWith("\"agents\": 47", "\"agents\": 4.5");
+    ASSERT_FALSE(fraction);
+    const auto noRCov = readWith("\"r_cov\"", "\"r_cov_gone\"");
+    ASSERT_FALSE(noRCov);
+    EXPECT_NE(noRCov.error().find("summary.json: \"r_cov\" is missing"), std::string::npos) << noRCov.error();
+    EXPECT_TRUE(readWith("\"agents\": 47", "\"agents\": 47")) << "the unchanged summary still reads";
+}

@@ -11,6 +11,7 @@
 
 #include "scenario.pb.h"
 #include "swarm/core/file.hpp"
+#include "swarm/core/limits.hpp"
 #include "swarm/core/pgm.hpp"
 
 namespace swarm::config {
@@ -228,18 +229,19 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     const std::uint32_t agents =
         overrides.agents ? static_cast<std::uint32_t>(std::max(0, *overrides.agents)) : scenario.agents();
     if (!scenario.has_agents() && !overrides.agents) {
-        check.fail("agents is missing: set `agents: N` with N in 1..100000");
+        check.fail("agents is missing: set `agents: N` with N in 1.." + std::to_string(core::kMaxAgents));
     } else {
-        check.check(agents >= 1 && agents <= 100000, overrides.agents ? nullptr : &tree, scenario, "agents",
-                    "agents", std::to_string(agents), "the number of agents must be in 1..100000");
+        check.check(agents >= 1 && agents <= core::kMaxAgents, overrides.agents ? nullptr : &tree, scenario,
+                    "agents", "agents", std::to_string(agents),
+                    "the number of agents must be in 1.." + std::to_string(core::kMaxAgents));
     }
     spec.agents = static_cast<int>(agents);
 
     spec.seed = overrides.seed.value_or(scenario.seed());
     spec.maxTicks = overrides.maxTicks.value_or(static_cast<int>(scenario.max_ticks()));
-    check.check(spec.maxTicks >= 1 && spec.maxTicks <= 10'000'000, overrides.maxTicks ? nullptr : &tree,
+    check.check(spec.maxTicks >= 1 && spec.maxTicks <= core::kMaxTicks, overrides.maxTicks ? nullptr : &tree,
                 scenario, "max_ticks", "max_ticks", std::to_string(spec.maxTicks),
-                "the tick limit must be in 1..10000000");
+                "the tick limit must be in 1.." + std::to_string(core::kMaxTicks));
     spec.rCovCells = overrides.rCovCells.value_or(scenario.r_cov());
     check.check(spec.rCovCells > 0 && spec.rCovCells <= 1000, overrides.rCovCells ? nullptr : &tree, scenario,
                 "r_cov", "r_cov", show(spec.rCovCells), "the coverage radius must be in (0, 1000] cells");

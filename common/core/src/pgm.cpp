@@ -1,10 +1,10 @@
 #include "swarm/core/pgm.hpp"
 
-#include "swarm/core/file.hpp"
-
 #include <cctype>
 #include <fstream>
 #include <sstream>
+
+#include "swarm/core/file.hpp"
 
 namespace swarm::core {
 namespace {
@@ -56,7 +56,10 @@ Result<AreaGrid> loadPgm(const std::string& path) {
     if (!read) {
         return Error{read.error()};
     }
-    const std::string& data = read.value();
+    return parsePgm(read.value(), path);
+}
+
+Result<AreaGrid> parsePgm(const std::string& data, const std::string& path) {
     const bool text = data.rfind("P2", 0) == 0;
     const bool binary = data.rfind("P5", 0) == 0;
     if (!text && !binary) {

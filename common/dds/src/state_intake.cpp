@@ -6,6 +6,27 @@
 
 namespace swarm::dds {
 
+namespace fdds = eprosima::fastdds::dds;
+
+std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& control, AreaAssembler& area,
+                                               Roster& roster) {
+    takeAll<msg::RunControl>(controlReader_, [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
+        if (fromWorld(info, "run control")) {
+            control = c;
+        }
+    });
+    takeAll<msg::AreaTile>(
+        tileReader_, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) { applyTile(area, t, info); });
+    std::vector<msg::Assignment> believed;
+    takeAll<msg::Assignment>(assignmentReader_, [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
+        if (fromWorld(info, "an assignment")) {
+            roster[a.agent_id()] = a.participant();
+            believed.push_back(a);
+        }
+    });
+    return believed;
+}
+
 bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what) {
     const SenderKey sender = senderOf(info);
     if (world_.believe(sender)) {

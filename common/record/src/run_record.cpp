@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "swarm/core/file.hpp"
+#include "swarm/core/limits.hpp"
 #include "swarm/core/pgm.hpp"
 
 namespace swarm::record {
@@ -59,6 +60,34 @@ std::string summaryString(const std::string& json, const std::string& key) {
     }
     const auto begin = at + needle.size();
     return json.substr(begin, json.find('"', begin) - begin);
+}
+
+/// A whole number in 0..most under `key` of summary.json (from a file: anything may be there).
+core::Result<int> summaryCount(const std::string& json, const std::string& key, int most,
+                               const std::string& file) {
+    const std::optional<double> v = summaryNumber(json, key);
+    if (!v) {
+        return core::Error{file + ": \"" + key + "\" is missing"};
+    }
+    if (!(*v >= 0 && *v <= most) || *v != std::floor(*v)) {
+        return core::Error{file + ": \"" + key + "\" = " + std::to_string(*v) +
+                           " is not allowed (a whole number in 0.." + std::to_string(most) + ")"};
+    }
+    return static_cast<int>(*v);
+}
+
+/// A positive finite number under `key` of summary.json.
+core::Result<double> summaryPositive(const std::string& json, const std::string& key,
+                                     const std::string& file) {
+    const std::optional<double> v = summaryNumber(json, key);
+    if (!v) {
+        return core::Error{file + ": \"" + key + "\" is missing"};
+    }
+    if (!(std::isfinite(*v) && *v > 0)) {
+        return core::Error{file + ": \"" + key + "\" = " + std::to_string(*v) +
+                           " is not allowed (a positive number)"};
+    }
+    return *v;
 }
 
 /// {"name": count, ...} in the map's (alphabetical) order.
@@ -331,10 +360,16 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
 
 core::Result<RunRecord> readRunDirectory(const std::string& dir) {
     namespace fs = std::filesystem;
-    const auto read = [&](const std::string& name) -> std::optional<std::string> {
-        auto text = core::readInputFile((fs::path(dir) / name).string(), name);
-        return text ? std::optional<std::string>(std::move(text).value()) : std::nullopt;
-    };
+    return parseRunFiles(
+        [&](const std::string& name) -> std::optional<std::string> {
+            auto text = core::readInputFile((fs::path(dir) / name).string(), name);
+            return text ? std::optional<std::string>(std::move(text).value()) : std::nullopt;
+        },
+        dir);
+}
+
+core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::string& dir) {
+    namespace fs = std::filesystem;
     const auto where = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
     RunRecord record;
     const auto summary = read("summary.json");
@@ -344,10 +379,19 @@ core::Result<RunRecord> readRunDirectory(const std::string& dir) {
     RunSummary& s = record.summary;
     s.scenario = summaryString(*summary, "scenario");
     s.mode = summaryString(*summary, "mode");
-    s.agents = static_cast<int>(summaryNumber(*summary, "agents").value_or(0));
-    s.rCovCells = summaryNumber(*summary, "r_cov").value_or(8.0);
-    s.tickMs = summaryNumber(*summary, "tick_ms").value_or(100.0);
-    s.ticks = static_cast<int>(summaryNumber(*summary, "ticks").value_or(0));
+    const auto agents = summaryCount(*summary, "agents", core::kMaxAgents, where("summary.json"));
+    const auto ticks = summaryCount(*summary, "ticks", core::kMaxTicks, where("summary.json"));
+    const auto rCov = summaryPositive(*summary, "r_cov", where("summary.json"));
+    const auto tickMs = summaryPositive(*summary, "tick_ms", where("summary.json"));
+    for (const std::string& fault : {agents.error(), ticks.error(), rCov.error(), tickMs.error()}) {
+        if (!fault.empty()) {
+            return core::Error{fault};
+        }
+    }
+    s.agents = agents.value();
+    s.ticks = ticks.value();
+    s.rCovCells = rCov.value();
+    s.tickMs = tickMs.value();
 
     const auto metrics = read("metrics.csv");
     if (!metrics) {
@@ -405,7 +449,11 @@ core::Result<RunRecord> readRunDirectory(const std::string& dir) {
             return core::Error{where("areas.csv") + ":" + std::to_string(number) +
                                ": not an area row: " + line};
         }
-        auto grid = core::loadPgm(where(file));
+        const auto pgm = read(file);
+        if (!pgm) {
+            return core::Error{where(file) + ": cannot open the area listed in areas.csv"};
+        }
+        auto grid = core::parsePgm(*pgm, where(file));
         if (!grid) {
             return core::Error{grid.error()};
         }

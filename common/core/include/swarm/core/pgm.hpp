@@ -15,6 +15,8 @@ inline constexpr int kMaxMapSide = 4096;
 /// Reads a map. Fails with "PATH: what is wrong" on a missing file, a bad header, values above 255,
 /// truncated data, a side of 0 or above kMaxMapSide, or a map with no inside cell.
 Result<AreaGrid> loadPgm(const std::string& path);
+/// The same for a map's bytes; `path` only names it in messages.
+Result<AreaGrid> parsePgm(const std::string& data, const std::string& path);
 
 /// Writes a map as a P2 (text) PGM with maxval = the highest level (at least 1).
 Result<bool> savePgm(const AreaGrid& grid, const std::string& path);

@@ -4,6 +4,8 @@
 /// The transport and discovery settings of the run are in NetworkOptions; the QoS of the endpoints
 /// come from the XML profile file (common/dds/swarm_qos.xml).
 
+#include <fastcdr/exceptions/Exception.h>
+
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -53,6 +55,22 @@ inline constexpr int kMaxDomainId = 232;
 /// Checks options before anything is created: domain range, server address, transport combination.
 core::Result<bool> validate(const NetworkOptions& options);
 
+/// The type support fastddsgen generated, except that a payload the CDR decoder throws on (a bad
+/// encapsulation, a boolean that is neither 0 nor 1) is a sample that does not decode, which Fast DDS drops,
+/// rather than an exception out of take() that ends the process: the generated deserialize() catches only
+/// running out of buffer. Any participant can send such a payload (found by bench/fuzz.sh, area_tiles).
+template <typename PubSubType>
+class Decoding : public PubSubType {
+  public:
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+        try {
+            return PubSubType::deserialize(payload, data);
+        } catch (const eprosima::fastcdr::exception::Exception&) {
+            return false;
+        }
+    }
+};
+
 class Node {
   public:
     /// Creates the participant `name`. Fails with a message (bad options, unreadable QoS file, or a
@@ -65,7 +83,7 @@ class Node {
     /// The topic `name` of type T (a fastddsgen PubSubType), registering the type on first use.
     template <typename PubSubType>
     eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-        return topic(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
+        return topic(name, eprosima::fastdds::dds::TypeSupport(new Decoding<PubSubType>()));
     }
 
     eprosima::fastdds::dds::Publisher* publisher();

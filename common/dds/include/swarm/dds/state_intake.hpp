@@ -3,8 +3,11 @@
 /// only from the run's world, and tiles only when they fit the map (docs/dds.md, "Bad data from the
 /// network").
 
+#include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/sample_check.hpp"
@@ -12,20 +15,33 @@
 
 namespace swarm::dds {
 
-/// Every refusal is counted in the given Refusals and the first of each sender and fault logged, as `who`.
+/// Reads the world's three state topics. Every refusal is counted in the given Refusals and the first of
+/// each sender and fault logged, as `who`.
 class StateIntake {
   public:
-    StateIntake(Refusals& refusals, std::string who) : refusals_(refusals), who_(std::move(who)) {}
+    StateIntake(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
+                eprosima::fastdds::dds::DataReader* assignments, Refusals& refusals, std::string who)
+        : controlReader_(control),
+          tileReader_(tiles),
+          assignmentReader_(assignments),
+          refusals_(refusals),
+          who_(std::move(who)) {}
 
-    /// True when the sample is the world's (run control, an assignment); otherwise counted.
-    bool fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what);
-    /// Applies a tile of the world's to `area`; a foreign or malformed one is counted.
-    void applyTile(AreaAssembler& area, const msg::AreaTile& tile,
-                   const eprosima::fastdds::dds::SampleInfo& info);
+    /// Takes every sample the readers hold: the newest run control into `control`, tiles into `area`,
+    /// assignments into `roster` (who the world let in, and as which robot). Returns the assignments it
+    /// believed, in which an agent finds its own.
+    std::vector<msg::Assignment> take(std::optional<msg::RunControl>& control, AreaAssembler& area,
+                                      Roster& roster);
 
   private:
+    bool fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what);
+    void applyTile(AreaAssembler& area, const msg::AreaTile& tile,
+                   const eprosima::fastdds::dds::SampleInfo& info);
     void refuse(SampleFault fault, const SenderKey& sender, const char* what);
 
+    eprosima::fastdds::dds::DataReader* controlReader_;
+    eprosima::fastdds::dds::DataReader* tileReader_;
+    eprosima::fastdds::dds::DataReader* assignmentReader_;
     WorldSource world_;
     Refusals& refusals_;
     std::string who_;

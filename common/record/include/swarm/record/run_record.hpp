@@ -3,6 +3,7 @@
 /// later): a summary, the final positions and a per-tick time series, written as a run directory.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -131,6 +132,11 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
 /// Reads back what replay needs: the summary's scenario, mode, agents and r_cov, metrics.csv, positions.bin
 /// and areas/. Fails with a message naming the file that is missing or malformed.
 core::Result<RunRecord> readRunDirectory(const std::string& dir);
+
+/// A run directory's file by name (`metrics.csv`, `areas/area_0.pgm`), or nullopt when it cannot be read.
+using RunFileReader = std::function<std::optional<std::string>(const std::string& name)>;
+/// readRunDirectory over files from anywhere (a fuzzer's bytes); `dir` only names them in messages.
+core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::string& dir);
 
 /// One positions.bin record: little-endian u32 tick, u32 id, f32 x, f32 y, u32 flags (bit 0 alive,
 /// bit 1 converged); 20 bytes, no header, ticks ascending.
