@@ -133,13 +133,9 @@ class Intruder {
 
 TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
     const fs::path dir = scratch("bad-samples");
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", std::to_string(kAgents), "--domain",
-                                  std::to_string(kDomain), "--transport", "shm", "--max-ticks", "150",
-                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
-                                 dir / "swarm.log");
     std::string worldLog;
-    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, worldLog))
-        << worldLog;
+    const pid_t pid = startCircleRun(dir, kAgents, kDomain, "shm", worldLog);
+    ASSERT_GT(pid, 0) << worldLog;
     {
         Intruder intruder;
         for (std::uint64_t round = 1; round <= 60 && processesWith({"--domain 76"}).size() > 0; ++round) {

@@ -44,13 +44,9 @@ TEST(Interop, CycloneDdsReadsTheTelemetryAndBeaconsOfAPlainUdpRun) {
     writeCycloneConfig(dir / "cyclone.xml");
     ::setenv("CYCLONEDDS_URI", ("file://" + (dir / "cyclone.xml").string()).c_str(), 1);
 
-    const pid_t run = spawnSwarm({"run", "circle", "--agents", std::to_string(kAgents), "--domain",
-                                  std::to_string(kDomain), "--transport", "udp", "--max-ticks", "150",
-                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
-                                 dir / "swarm.log");
     std::string worldLog;
-    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, worldLog))
-        << worldLog;
+    const pid_t run = startCircleRun(dir, kAgents, kDomain, "udp", worldLog);
+    ASSERT_GT(run, 0) << worldLog;
     // The circle map is 100 cells wide: beacon cells -1..6 cover it with the ring around it.
     const pid_t reader =
         spawnProgram({kCycloneReader, std::to_string(kDomain), "6", "6"}, dir / "cyclone_reader.log");

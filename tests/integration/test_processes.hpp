@@ -138,6 +138,24 @@ inline std::optional<std::smatch> waitForLine(const fs::path& file, const std::r
     return std::nullopt;
 }
 
+/// Starts `swarm run circle --agents N --domain D --transport T` (150 ticks) into DIR/run and waits until
+/// the world announces tick 0. Returns its pid, or -1 with the world's log in `worldLog` when tick 0 was
+/// not announced within 60 s.
+inline pid_t startCircleRun(const fs::path& dir, int agents, int domain, const std::string& transport,
+                            std::string& worldLog) {
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", std::to_string(agents), "--domain",
+                                  std::to_string(domain), "--transport", transport, "--max-ticks", "150",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    if (!waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), std::chrono::seconds(60),
+                     worldLog)) {
+        kill(pid, SIGTERM);
+        waitpid(pid, nullptr, 0);
+        return -1;
+    }
+    return pid;
+}
+
 inline std::vector<std::string> netArgs(int domain) {
     return {"--domain",      std::to_string(domain),
             "--qos",         kSource + "/common/dds/swarm_qos.xml",
