@@ -74,6 +74,8 @@ TEST(AreaTiles, TilesThatDoNotFitTheMapAreRefusedAndChangeNothing) {
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.levels().pop_back(); }));
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_id(1000); }));
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_size(0); }));
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_size(64); }))
+        << "the world cuts kTileCells-sided tiles";
     EXPECT_EQ(assembler.grid(), map);
     EXPECT_EQ(assembler.version(), 0u);
     EXPECT_EQ(assembler.apply(good), swarm::dds::TileOutcome::Applied);

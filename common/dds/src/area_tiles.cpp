@@ -59,7 +59,7 @@ TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
     const std::uint64_t height = tile.map_height();
     const std::uint64_t size = tile.tile_size();
     const bool fits = width >= 1 && height >= 1 && width <= core::kMaxMapSide &&
-                      height <= core::kMaxMapSide && size >= 1 && tile.cols() <= size &&
+                      height <= core::kMaxMapSide && size == kTileCells && tile.cols() <= size &&
                       tile.rows() <= size && std::uint64_t{tile.origin_col()} + tile.cols() <= width &&
                       std::uint64_t{tile.origin_row()} + tile.rows() <= height &&
                       tile.levels().size() == std::uint64_t{tile.cols()} * tile.rows();

@@ -155,6 +155,10 @@ fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
     if (const auto it = topics_.find(name); it != topics_.end()) {
         return it->second;
     }
+    if (!isPortableTopicName(name)) {
+        lastError_ = "topic name \"" + name + "\" is not one other DDS implementations accept";
+        return nullptr;
+    }
     if (participant_->register_type(type) != ReturnCode_t::RETCODE_OK) {
         lastError_ = "cannot register type " + type.get_type_name();
         return nullptr;

@@ -1,7 +1,6 @@
 #include "swarm/dds/sample_check.hpp"
 
 #include <cmath>
-#include <numeric>
 
 namespace swarm::dds {
 
@@ -79,10 +78,6 @@ std::optional<SampleFault> speakerFault(std::uint32_t agentId, const SenderKey& 
 bool Refusals::count(SampleFault fault, const SenderKey& sender) {
     ++counts_[static_cast<int>(fault)];
     return reported_.emplace(sender, static_cast<int>(fault)).second;
-}
-
-std::uint64_t Refusals::total() const {
-    return std::accumulate(counts_.begin(), counts_.end(), std::uint64_t{0});
 }
 
 bool WorldSource::believe(const SenderKey& sender) {

@@ -20,8 +20,8 @@ std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t ve
 enum class TileOutcome {
     Applied,    ///< the grid now holds it
     Stale,      ///< not newer than the version held: ignored
-    Malformed,  ///< does not fit a map (at most core::kMaxMapSide a side, the size its first tile gave):
-                ///< ignored
+    Malformed,  ///< not cut as the world cuts (kTileCells a side), or does not fit a map (at most
+                ///< core::kMaxMapSide a side, the size its first tile gave): ignored
 };
 
 /// Rebuilds a grid from tiles arriving in any order, keeping the newest version of each tile.

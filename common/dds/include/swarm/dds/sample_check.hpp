@@ -41,7 +41,6 @@ class Refusals {
     /// Counts one refusal; true when it is the first of this sender and fault.
     bool count(SampleFault fault, const SenderKey& sender);
     std::uint64_t of(SampleFault fault) const { return counts_[static_cast<int>(fault)]; }
-    std::uint64_t total() const;
     const std::array<std::uint64_t, kSampleFaultKinds>& byFault() const { return counts_; }
 
   private:
