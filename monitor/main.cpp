@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 65535));
     cli.add_option("--web-address", options.webAddress,
                    "Address the dashboard listens on (default 127.0.0.1)");
+    cli.add_flag("--resume", options.resume,
+                 "Continue the record in --out of a monitor of this run that died, instead of a new one");
     swarm::record::KernelImpairment kernel;
     const auto kernelFlags = swarm::app::addKernelImpairmentFlags(cli, kernel);
     bool netem = false;

@@ -18,6 +18,7 @@ add_executable(swarm_unit_tests
   unit/pgm_test.cpp
   unit/render_test.cpp
   unit/rng_test.cpp
+  unit/run_journal_test.cpp
   unit/run_record_test.cpp
   unit/scenario_test.cpp
   unit/simulation_test.cpp
@@ -25,7 +26,7 @@ add_executable(swarm_unit_tests
   unit/thread_id_cache_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world swarm::monitor
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -34,7 +35,8 @@ add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
 
 # Real processes over real Fast DDS. One at a time: they check the whole host for leftovers.
-add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_samples_test.cpp)
+add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_samples_test.cpp
+                                       integration/restart_test.cpp)
 target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                            SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim swarm::config swarm::warnings GTest::gtest_main)

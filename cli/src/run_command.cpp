@@ -36,6 +36,8 @@ namespace fs = std::filesystem;
 constexpr const char* kDiscoveryServerBinary = "/usr/bin/fast-discovery-server";
 constexpr int kStopGraceMs = 3000;
 constexpr int kMonitorGraceMs = 10000;
+// A monitor or world that keeps dying is not helped by more restarts.
+constexpr int kMaxRestarts = 3;
 // Agents run at a lower CPU priority than the world, the monitor and the discovery server: those few
 // processes serve every agent, and when hundreds of agents share two cores a fair share starved them
 // (at 200 agents the world's sockets dropped 95 000 datagrams while the agents assembled; docs/dds.md).
@@ -123,6 +125,12 @@ int freeUdpPort() {
         close(s);
     }
     return port;
+}
+
+/// Whether a child that ended should be started again: only one that died by a signal (killed, or
+/// crashed); one that exited on its own meant to, and would do the same again.
+bool diedBySignal(const Supervisor::Child& child) {
+    return child.status > 128;
 }
 
 std::string defaultRunDir(const std::string& name) {
@@ -359,8 +367,14 @@ int runDistributed(const RunOptions& options) {
             monitorArgs.push_back("--kernel-netem");
         }
     }
-    const int monitor = supervisor.start("monitor", with(monitorArgs, infrastructureHost(kMonitorHost)), "",
-                                         infrastructureHost(kMonitorHost).netnsPath);
+    const auto startMonitor = [&](bool resume) {
+        std::vector<std::string> argv = with(monitorArgs, infrastructureHost(kMonitorHost));
+        if (resume) {
+            argv.push_back("--resume");
+        }
+        return supervisor.start("monitor", argv, "", infrastructureHost(kMonitorHost).netnsPath);
+    };
+    int monitor = startMonitor(false);
     // A stop request while hundreds of agents are being started must not wait for the last one.
     for (int i = 0; i < spec.agents && !app::stopRequested(); ++i) {
         supervisor.start(
@@ -389,11 +403,20 @@ int runDistributed(const RunOptions& options) {
     const auto started = std::chrono::steady_clock::now();
     auto lastScan = started - std::chrono::seconds(1);
     std::optional<std::chrono::steady_clock::time_point> monitorDeadline;
+    int monitorRestarts = 0;
     bool done = false;
     while (!done) {
         for (const int index : supervisor.reap()) {
             const Supervisor::Child& c = supervisor.children()[static_cast<std::size_t>(index)];
-            if (index == monitor) {
+            if (index == monitor && diedBySignal(c) && !monitorDeadline && monitorRestarts < kMaxRestarts &&
+                !app::stopRequested()) {
+                // The world still runs the run: a new monitor continues the record (docs/dds.md).
+                ++monitorRestarts;
+                std::printf("swarm run: the monitor died (status %d); restarting it, it continues the record\n",
+                            c.status);
+                std::fflush(stdout);
+                monitor = startMonitor(true);
+            } else if (index == monitor) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;
             } else if (index == world) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -18,6 +19,8 @@
 #include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/monitor/checkpoint.hpp"
+#include "swarm/record/run_journal.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/render/render.hpp"
 #include "swarm/web/dashboard.hpp"
@@ -34,7 +37,7 @@ constexpr long long kPollNs = 20'000'000;
 constexpr long long kDeadlineSilenceNs = 900'000'000;  // the beacon deadline (1 s) less a poll or two
 
 struct Track {
-    Vec2 pos = Vec2::Zero();
+    Vec2 pos = Vec2::Zero();  // the newest beacon's, or the record's last frame's after a restart
     bool converged = false;
     bool alive = true;
     std::uint64_t seq = 0;
@@ -88,11 +91,41 @@ double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry) {
     return received + lost > 0 ? static_cast<double>(lost) / static_cast<double>(received + lost) : 0.0;
 }
 
+/// The robots of a record's last frame, as a restarted monitor starts from them: where they were, heard
+/// `nowNs` (so that one still silent is reported lost after the usual silence). A robot's first beacon
+/// after the gap adds the straight chord from there to its distance.
+std::map<std::uint32_t, Track> tracksFromFrame(const record::Frame& frame, long long nowNs) {
+    std::map<std::uint32_t, Track> tracks;
+    for (const record::RobotState& r : frame.robots) {
+        Track& t = tracks[r.id];
+        t.pos = r.pos;
+        t.alive = r.alive;
+        t.converged = r.converged;
+        t.lastHeardNs = nowNs;
+    }
+    return tracks;
+}
+
 }  // namespace
 
 int MonitorApp::run() {
-    const long long bootNs = dds::wallClockNs();
-    const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
+    const long long startNs = dds::wallClockNs();
+    const long long deadlineNs = startNs + static_cast<long long>(options_.maxSeconds * 1e9);
+    // A monitor that continues a dead one's record continues its figures too (checkpoint.hpp).
+    Checkpoint checkpoint;
+    checkpoint.bootNs = startNs;
+    std::optional<Checkpoint> resumed;
+    if (options_.resume) {
+        auto loaded = loadCheckpoint(checkpointPath(options_.outDir));
+        if (!loaded) {
+            spdlog::error("{}", loaded.error());
+            return 2;
+        }
+        resumed = loaded.value();
+        checkpoint = resumed.value_or(checkpoint);
+        ++checkpoint.restarts;
+    }
+    const long long bootNs = checkpoint.bootNs;
     // Declared before the Node: readers use it until the Node has deleted them.
     DeadlineListener deadlines;
     auto created = dds::Node::create(options_.network, "monitor");
@@ -120,6 +153,7 @@ int MonitorApp::run() {
     }
 
     record::RunRecord run;
+    std::optional<record::RunJournal> journal;  // the run directory, written as the run goes
     // The progress line is drawn on a terminal only; events are printed above it (or alone, in a log).
     app::ProgressLine progress("swarm run", options_.progress);
     // Every event goes to events.log; on the terminal, the initial joins would only be noise.
@@ -128,7 +162,9 @@ int MonitorApp::run() {
         std::ostringstream line;
         line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - bootNs) << " tick=" << tick << " "
              << what;
-        run.events.push_back(line.str());
+        if (journal) {
+            (void)journal->appendEvent(line.str());  // a failed write shows at the next sample's flush
+        }
         if (options_.progress && show) {
             progress.print("  " + line.str());
         }
@@ -151,7 +187,12 @@ int MonitorApp::run() {
     dds::Roster roster;                           // who the world let in, and as which robot
     dds::Refusals refusals;                       // every sample refused here, for summary.json
     dds::StateIntake state(controlReader, tileReader, assignmentReader, refusals, "monitor");
-    std::optional<double> allJoinedSeconds;
+    std::optional<double> allJoinedSeconds = checkpoint.allJoinedSeconds;
+    run.summary.convergenceTick = checkpoint.convergenceTick;
+    beaconsAtMonitor = checkpoint.beaconsAtMonitor;
+    inRangeExpected = checkpoint.inRangeExpected;
+    inRangeHeard = checkpoint.inRangeHeard;
+    double distanceBeforeRestart = 0.0;  // the record's total distance when this monitor took over
     long long sampledTick = -1;
     std::uint32_t mapVersionSeen = 0;
     bool ended = false;
@@ -171,9 +212,38 @@ int MonitorApp::run() {
             spec->seed = control->seed();
             spec->rCovCells = control->r_cov();
             spec->maxTicks = static_cast<int>(control->max_ticks());
-            event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
+            if (resumed && resumed->runId != control->run_id()) {
+                spdlog::error("{} holds the record of run {}; the world on this domain runs {}",
+                              options_.outDir, resumed->runId, control->run_id());
+                return 2;
+            }
+            checkpoint.runId = control->run_id();
+            auto opened = options_.resume ? record::RunJournal::resume(options_.outDir, run)
+                                          : record::RunJournal::create(options_.outDir);
+            if (!opened) {
+                spdlog::error("{}", opened.error());
+                return options_.resume ? 2 : 1;
+            }
+            journal.emplace(std::move(opened).value());
+            if (!run.series.empty() && !run.frames.empty()) {
+                sampledTick = run.series.back().tick;
+                distanceBeforeRestart = run.series.back().totalDistance;
+                tracks = tracksFromFrame(run.frames.back(), now);
+                mapVersionSeen = static_cast<std::uint32_t>(run.areas.empty() ? 0 : run.areas.back().version);
+            }
+            if (options_.resume) {
+                const bool ticking = control->state() == msg::RunState::RUNNING && now >= control->start_ns();
+                event(ticking ? app::RunClock{control->start_ns(), control->tick_ns()}.tickAt(now) : 0,
+                      "monitor restarted restarts=" + std::to_string(checkpoint.restarts) +
+                          " record_until_tick=" + std::to_string(sampledTick));
+            } else {
+                event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
+            }
             if (options_.webPort) {
                 dashboardState = std::make_unique<web::DashboardState>(spec->name, spec->rCovCells);
+                if (!run.areas.empty()) {  // a restarted monitor's record has the map already
+                    dashboardState->setMap(run.areas.back().grid, run.areas.back().version);
+                }
                 auto server = web::DashboardServer::start(*dashboardState, options_.webAddress,
                                                           *options_.webPort, web::defaultWebDir());
                 if (!server) {
@@ -334,7 +404,7 @@ int MonitorApp::run() {
             sampledTick = tick;
             std::vector<Vec2> positions;
             int converged = 0;
-            double distance = 0.0;
+            double distance = distanceBeforeRestart;
             for (const auto& [id, t] : tracks) {
                 distance += t.distance;
                 if (t.alive) {
@@ -355,6 +425,10 @@ int MonitorApp::run() {
             }
             if (run.areas.empty() || run.areas.back().version != static_cast<int>(area.version())) {
                 run.areas.push_back({static_cast<int>(tick), static_cast<int>(area.version()), area.grid()});
+                if (auto r = journal->appendArea(run.areas.back()); !r) {
+                    spdlog::error("{}", r.error());
+                    return 1;
+                }
                 if (dashboardState) {
                     dashboardState->setMap(area.grid(), static_cast<int>(area.version()));
                 }
@@ -376,6 +450,31 @@ int MonitorApp::run() {
                 event(tick, "converged alive=" + std::to_string(positions.size()));
             }
             ended = (run.summary.convergenceTick && spec->stopAtConvergence) || tick >= spec->maxTicks;
+            // The frame, then its metrics row (RunJournal::appendFrame), then the checkpoint that matches.
+            auto recorded = journal->appendFrame(run.frames.back());
+            if (recorded) {
+                recorded = journal->appendSample(sample);
+            }
+            if (recorded) {
+                recorded = journal->flush();
+            }
+            if (!recorded) {
+                spdlog::error("{}", recorded.error());
+                return 1;
+            }
+            checkpoint.allJoinedSeconds = allJoinedSeconds;
+            checkpoint.convergenceTick = run.summary.convergenceTick;
+            checkpoint.beaconsAtMonitor = beaconsAtMonitor;
+            checkpoint.inRangeExpected = inRangeExpected;
+            checkpoint.inRangeHeard = inRangeHeard;
+            for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
+                checkpoint.refusedAtMonitor[k] =
+                    (resumed ? resumed->refusedAtMonitor[k] : 0) + refusals.of(static_cast<dds::SampleFault>(k));
+            }
+            if (auto saved = saveCheckpoint(checkpoint, checkpointPath(options_.outDir)); !saved) {
+                spdlog::error("{}", saved.error());
+                return 1;
+            }
             char detail[160];
             std::snprintf(detail, sizeof detail,
                           "tick %lld  agents %zu alive / %d  converged %d  coverage %.2f %%  map v%u", tick,
@@ -391,7 +490,7 @@ int MonitorApp::run() {
         app::sleepUntil(now + kPollNs);
     }
     if (!spec || run.series.empty()) {
-        spdlog::warn("monitor: stopped before the run started; no run directory written");
+        spdlog::warn("monitor: stopped before the run started; no summary written");
         return 3;
     }
 
@@ -424,7 +523,7 @@ int MonitorApp::run() {
     }
     for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
         const auto fault = static_cast<dds::SampleFault>(k);
-        net.rejectedAtMonitor[dds::faultName(fault)] = refusals.of(fault);
+        net.rejectedAtMonitor[dds::faultName(fault)] = checkpoint.refusedAtMonitor[k];
         net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
     }
     const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
@@ -434,6 +533,7 @@ int MonitorApp::run() {
     s.link = dds::fromMessage(control->link());
     s.kernel = options_.kernel;
     s.partitions = record::partitionEffects(run.series, spec->partitions);
+    // Over the beacons this monitor received: a restarted one has not seen its predecessors' ages.
     net.beaconAgeP50Ms = percentile(agesMs, 0.50);
     net.beaconAgeP99Ms = percentile(agesMs, 0.99);
     net.allJoinedSeconds = allJoinedSeconds;
@@ -441,16 +541,23 @@ int MonitorApp::run() {
         net.inRangeDelivery = static_cast<double>(inRangeHeard) / static_cast<double>(inRangeExpected);
     }
     s.network = net;
+    s.continuity = record::RecordContinuity{checkpoint.restarts, record::ticksMissing(run.series)};
     for (const auto& [id, t] : tracks) {
         if (t.alive) {
             run.finalPositions.push_back({id, t.pos});
         }
     }
     event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
-    if (auto written = record::writeRunDirectory(run, options_.outDir); !written) {
+    auto written = journal->flush();
+    if (written) {
+        written = record::writeRunEnd(run, options_.outDir);
+    }
+    if (!written) {
         spdlog::error("{}", written.error());
         return 1;
     }
+    std::error_code ec;
+    std::filesystem::remove(checkpointPath(options_.outDir), ec);  // the summary holds it all now
     if (auto drawn = render::writeRunPictures(run, options_.outDir); !drawn) {
         spdlog::error("{}", drawn.error());
         return 1;

@@ -12,44 +12,11 @@
 #include "swarm/core/file.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/core/pgm.hpp"
+#include "swarm/record/run_journal.hpp"
+#include "record_files.hpp"
 
 namespace swarm::record {
 namespace {
-
-void appendU32(std::string& out, std::uint32_t v) {
-    for (int k = 0; k < 4; ++k) {
-        out.push_back(static_cast<char>((v >> (8U * static_cast<unsigned>(k))) & 0xFFU));
-    }
-}
-
-std::uint32_t readU32(const char* at) {
-    std::uint32_t v = 0;
-    for (int k = 0; k < 4; ++k) {
-        v |= static_cast<std::uint32_t>(static_cast<unsigned char>(at[k])) << (8U * static_cast<unsigned>(k));
-    }
-    return v;
-}
-
-constexpr std::uint32_t kAliveFlag = 1;
-constexpr std::uint32_t kConvergedFlag = 2;
-
-void appendPositionRecord(std::string& out, int tick, const RobotState& r) {
-    appendU32(out, static_cast<std::uint32_t>(tick));
-    appendU32(out, r.id);
-    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.x())));
-    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.y())));
-    appendU32(out, (r.alive ? kAliveFlag : 0U) | (r.converged ? kConvergedFlag : 0U));
-}
-
-std::pair<int, RobotState> readPositionRecord(const char* at) {
-    RobotState r;
-    r.id = readU32(at + 4);
-    r.pos = core::Vec2(std::bit_cast<float>(readU32(at + 8)), std::bit_cast<float>(readU32(at + 12)));
-    const std::uint32_t flags = readU32(at + 16);
-    r.alive = (flags & kAliveFlag) != 0;
-    r.converged = (flags & kConvergedFlag) != 0;
-    return {static_cast<int>(readU32(at)), r};
-}
 
 /// The string after `"key": "` in summary.json text; empty when absent.
 std::string summaryString(const std::string& json, const std::string& key) {
@@ -99,23 +66,6 @@ std::string countsObject(const std::map<std::string, std::uint64_t>& counts) {
     return out + "}";
 }
 
-/// Shortest text that reads back as the same double; JSON has no NaN or infinity, so those are null.
-std::string number(double v) {
-    if (!std::isfinite(v)) {
-        return "null";
-    }
-    char buffer[32];
-    double back = 0;
-    for (int precision = 6; precision <= 17; ++precision) {
-        std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
-        std::sscanf(buffer, "%lf", &back);
-        if (back == v) {
-            break;
-        }
-    }
-    return buffer;
-}
-
 std::string quoted(const std::string& s) {
     std::string out = "\"";
     for (const char c : s) {
@@ -147,6 +97,135 @@ std::string quoted(const std::string& s) {
 
 }  // namespace
 
+namespace files {
+namespace {
+
+void appendU32(std::string& out, std::uint32_t v) {
+    for (int k = 0; k < 4; ++k) {
+        out.push_back(static_cast<char>((v >> (8U * static_cast<unsigned>(k))) & 0xFFU));
+    }
+}
+
+std::uint32_t readU32(const char* at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) {
+        v |= static_cast<std::uint32_t>(static_cast<unsigned char>(at[k])) << (8U * static_cast<unsigned>(k));
+    }
+    return v;
+}
+
+constexpr std::uint32_t kAliveFlag = 1;
+constexpr std::uint32_t kConvergedFlag = 2;
+
+std::pair<int, RobotState> readPositionRecord(const char* at) {
+    RobotState r;
+    r.id = readU32(at + 4);
+    r.pos = core::Vec2(std::bit_cast<float>(readU32(at + 8)), std::bit_cast<float>(readU32(at + 12)));
+    const std::uint32_t flags = readU32(at + 16);
+    r.alive = (flags & kAliveFlag) != 0;
+    r.converged = (flags & kConvergedFlag) != 0;
+    return {static_cast<int>(readU32(at)), r};
+}
+
+}  // namespace
+
+void appendPositionRecord(std::string& out, int tick, const RobotState& r) {
+    appendU32(out, static_cast<std::uint32_t>(tick));
+    appendU32(out, r.id);
+    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.x())));
+    appendU32(out, std::bit_cast<std::uint32_t>(static_cast<float>(r.pos.y())));
+    appendU32(out, (r.alive ? kAliveFlag : 0U) | (r.converged ? kConvergedFlag : 0U));
+}
+
+
+
+std::string number(double v) {
+    if (!std::isfinite(v)) {
+        return "null";
+    }
+    char buffer[32];
+    double back = 0;
+    for (int precision = 6; precision <= 17; ++precision) {
+        std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
+        std::sscanf(buffer, "%lf", &back);
+        if (back == v) {
+            break;
+        }
+    }
+    return buffer;
+}
+
+
+core::Result<std::vector<TickSample>> parseMetrics(const std::string& text, const std::string& file) {
+    std::vector<TickSample> series;
+    std::istringstream lines(text);
+    std::string line;
+    std::getline(lines, line);  // header
+    for (int number = 2; std::getline(lines, line); ++number) {
+        TickSample t;
+        core::PlacementMetrics& m = t.placement;
+        char comma = 0;
+        std::istringstream row(line);
+        row >> t.tick >> comma >> m.coverageRate >> comma >> m.entropy >> comma >> m.entropyNormalized >>
+            comma >> m.nearestNeighbourMean >> comma >> m.nearestNeighbourCv >> comma >> t.totalDistance >>
+            comma >> t.converged >> comma >> t.alive >> comma >> m.areaCells >> comma >> t.areaVersion;
+        if (!row) {
+            return core::Error{file + ":" + std::to_string(number) + ": not a metrics row: " + line};
+        }
+        series.push_back(t);
+    }
+    return series;
+}
+
+core::Result<std::vector<Frame>> parsePositions(const std::string& bytes, const std::string& file) {
+    if (bytes.size() % kPositionRecordBytes != 0) {
+        return core::Error{file + ": " + std::to_string(bytes.size()) +
+                           " bytes is not a whole number of 20-byte records"};
+    }
+    std::vector<Frame> frames;
+    for (std::size_t at = 0; at < bytes.size(); at += kPositionRecordBytes) {
+        const auto [tick, state] = readPositionRecord(bytes.data() + at);
+        if (frames.empty() || frames.back().tick != tick) {
+            frames.push_back({tick, {}});
+        }
+        frames.back().robots.push_back(state);
+    }
+    return frames;
+}
+
+core::Result<std::vector<AreaVersion>> parseAreas(const std::string& index, const RunFileReader& read,
+                                                  const std::string& dir) {
+    const auto where = [&](const std::string& name) { return (std::filesystem::path(dir) / name).string(); };
+    std::vector<AreaVersion> areas;
+    std::istringstream areaLines(index);
+    std::string line;
+    std::getline(areaLines, line);
+    for (int number = 2; std::getline(areaLines, line); ++number) {
+        AreaVersion a;
+        char comma = 0;
+        std::string file;
+        std::istringstream row(line);
+        row >> a.tick >> comma >> a.version >> comma >> file;
+        if (!row && !row.eof()) {
+            return core::Error{where("areas.csv") + ":" + std::to_string(number) + ": not an area row: " +
+                               line};
+        }
+        const auto pgm = read(file);
+        if (!pgm) {
+            return core::Error{where(file) + ": cannot open the area listed in areas.csv"};
+        }
+        auto grid = core::parsePgm(*pgm, where(file));
+        if (!grid) {
+            return core::Error{grid.error()};
+        }
+        a.grid = std::move(grid).value();
+        areas.push_back(std::move(a));
+    }
+    return areas;
+}
+
+}  // namespace files
+
 std::string summaryJson(const RunSummary& s) {
     const core::PlacementMetrics& m = s.final;
     std::ostringstream out;
@@ -156,29 +235,29 @@ std::string summaryJson(const RunSummary& s) {
         << "  \"seed\": " << s.seed << ",\n"
         << "  \"agents\": " << s.agents << ",\n"
         << "  \"alive\": " << s.alive << ",\n"
-        << "  \"r_cov\": " << number(s.rCovCells) << ",\n"
-        << "  \"tick_ms\": " << number(s.tickMs) << ",\n"
+        << "  \"r_cov\": " << files::number(s.rCovCells) << ",\n"
+        << "  \"tick_ms\": " << files::number(s.tickMs) << ",\n"
         << "  \"ticks\": " << s.ticks << ",\n"
         << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null")
         << ",\n"
-        << "  \"coverage_rate\": " << number(m.coverageRate) << ",\n"
+        << "  \"coverage_rate\": " << files::number(m.coverageRate) << ",\n"
         << "  \"covered_cells\": " << m.coveredCells << ",\n"
         << "  \"area_cells\": " << m.areaCells << ",\n"
-        << "  \"entropy\": " << number(m.entropy) << ",\n"
-        << "  \"entropy_normalized\": " << number(m.entropyNormalized) << ",\n"
-        << "  \"nn_distance_mean\": " << number(m.nearestNeighbourMean) << ",\n"
-        << "  \"nn_distance_cv\": " << number(m.nearestNeighbourCv) << ",\n"
-        << "  \"total_distance\": " << number(s.totalDistance) << ",\n"
+        << "  \"entropy\": " << files::number(m.entropy) << ",\n"
+        << "  \"entropy_normalized\": " << files::number(m.entropyNormalized) << ",\n"
+        << "  \"nn_distance_mean\": " << files::number(m.nearestNeighbourMean) << ",\n"
+        << "  \"nn_distance_cv\": " << files::number(m.nearestNeighbourCv) << ",\n"
+        << "  \"total_distance\": " << files::number(s.totalDistance) << ",\n"
         << "  \"robots_per_level\": [";
     for (std::size_t k = 0; k < m.robotsPerLevel.size(); ++k) {
         out << (k ? ", " : "") << m.robotsPerLevel[k];
     }
     out << "],\n"
-        << "  \"link_configured\": {\"loss\": " << number(s.link.lossProbability)
-        << ", \"burst_start\": " << number(s.link.burstStart)
-        << ", \"burst_end\": " << number(s.link.burstEnd) << ", \"latency_ms\": " << number(s.link.latencyMs)
-        << ", \"jitter_ms\": " << number(s.link.jitterMs)
-        << ", \"range_cells\": " << number(s.link.rangeCells) << "}";
+        << "  \"link_configured\": {\"loss\": " << files::number(s.link.lossProbability)
+        << ", \"burst_start\": " << files::number(s.link.burstStart)
+        << ", \"burst_end\": " << files::number(s.link.burstEnd) << ", \"latency_ms\": " << files::number(s.link.latencyMs)
+        << ", \"jitter_ms\": " << files::number(s.link.jitterMs)
+        << ", \"range_cells\": " << files::number(s.link.rangeCells) << "}";
     if (s.network) {
         const NetworkSummary& n = *s.network;
         out << ",\n  \"network\": {\n"
@@ -187,14 +266,14 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
             << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
             << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
-            << "    \"agent_loss_rate\": " << number(n.agentLossRate) << ",\n"
-            << "    \"agent_beacon_age_mean_ms\": " << number(n.agentBeaconAgeMeanMs) << ",\n"
+            << "    \"agent_loss_rate\": " << files::number(n.agentLossRate) << ",\n"
+            << "    \"agent_beacon_age_mean_ms\": " << files::number(n.agentBeaconAgeMeanMs) << ",\n"
             << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
-            << "    \"beacon_age_p50_ms\": " << number(n.beaconAgeP50Ms) << ",\n"
-            << "    \"beacon_age_p99_ms\": " << number(n.beaconAgeP99Ms) << ",\n"
-            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? number(*n.allJoinedSeconds) : "null")
+            << "    \"beacon_age_p50_ms\": " << files::number(n.beaconAgeP50Ms) << ",\n"
+            << "    \"beacon_age_p99_ms\": " << files::number(n.beaconAgeP99Ms) << ",\n"
+            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? files::number(*n.allJoinedSeconds) : "null")
             << ",\n"
-            << "    \"in_range_delivery\": " << (n.inRangeDelivery ? number(*n.inRangeDelivery) : "null")
+            << "    \"in_range_delivery\": " << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null")
             << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
             << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
@@ -209,9 +288,9 @@ std::string summaryJson(const RunSummary& s) {
             for (std::size_t i = 0; i < e.partition.group.size(); ++i) {
                 out << (i ? ", " : "") << e.partition.group[i];
             }
-            out << "], \"coverage_at_start\": " << number(e.coverageAtStart)
-                << ", \"coverage_at_heal\": " << number(e.coverageAtHeal)
-                << ", \"coverage_final\": " << number(e.coverageFinal)
+            out << "], \"coverage_at_start\": " << files::number(e.coverageAtStart)
+                << ", \"coverage_at_heal\": " << files::number(e.coverageAtHeal)
+                << ", \"coverage_final\": " << files::number(e.coverageFinal)
                 << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null")
                 << "}";
         }
@@ -219,12 +298,24 @@ std::string summaryJson(const RunSummary& s) {
     }
     if (s.kernel) {
         const KernelImpairment& k = *s.kernel;
-        out << ",\n  \"kernel_configured\": {\"loss\": " << number(k.lossProbability)
-            << ", \"delay_ms\": " << number(k.delayMs) << ", \"jitter_ms\": " << number(k.jitterMs)
+        out << ",\n  \"kernel_configured\": {\"loss\": " << files::number(k.lossProbability)
+            << ", \"delay_ms\": " << files::number(k.delayMs) << ", \"jitter_ms\": " << files::number(k.jitterMs)
             << ", \"tc_netem_in_kernel\": " << (k.netemInKernel ? "true" : "false") << "}";
+    }
+    if (s.continuity) {
+        out << ",\n  \"record\": {\"monitor_restarts\": " << s.continuity->monitorRestarts
+            << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
     }
     out << "\n}\n";
     return out.str();
+}
+
+int ticksMissing(const std::vector<TickSample>& series) {
+    int missing = 0;
+    for (std::size_t k = 1; k < series.size(); ++k) {
+        missing += std::max(0, series[k].tick - series[k - 1].tick - 1);
+    }
+    return missing;
 }
 
 std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& series,
@@ -280,19 +371,14 @@ std::string metricsCsvHeader() {
 std::string metricsCsvRow(const TickSample& t) {
     const core::PlacementMetrics& m = t.placement;
     std::ostringstream out;
-    out << t.tick << ',' << number(m.coverageRate) << ',' << number(m.entropy) << ','
-        << number(m.entropyNormalized) << ',' << number(m.nearestNeighbourMean) << ','
-        << number(m.nearestNeighbourCv) << ',' << number(t.totalDistance) << ',' << t.converged << ','
+    out << t.tick << ',' << files::number(m.coverageRate) << ',' << files::number(m.entropy) << ','
+        << files::number(m.entropyNormalized) << ',' << files::number(m.nearestNeighbourMean) << ','
+        << files::number(m.nearestNeighbourCv) << ',' << files::number(t.totalDistance) << ',' << t.converged << ','
         << t.alive << ',' << m.areaCells << ',' << t.areaVersion;
     return out.str();
 }
 
-core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
-    }
+core::Result<bool> writeRunEnd(const RunRecord& record, const std::string& dir) {
     const auto write = [&](const std::string& name, const std::string& content) -> core::Result<bool> {
         const std::string path = (std::filesystem::path(dir) / name).string();
         std::ofstream out(path);
@@ -308,54 +394,41 @@ core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string&
     std::ostringstream positions;
     positions << "id,x,y\n";
     for (const RobotPosition& p : record.finalPositions) {
-        positions << p.id << ',' << number(p.pos.x()) << ',' << number(p.pos.y()) << '\n';
+        positions << p.id << ',' << files::number(p.pos.x()) << ',' << files::number(p.pos.y()) << '\n';
     }
-    if (auto r = write("final_positions.csv", positions.str()); !r) {
-        return r;
+    return write("final_positions.csv", positions.str());
+}
+
+core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir) {
+    auto journal = RunJournal::create(dir);
+    if (!journal) {
+        return core::Error{journal.error()};
     }
-    std::ostringstream series;
-    series << metricsCsvHeader() << '\n';
-    for (const TickSample& t : record.series) {
-        series << metricsCsvRow(t) << '\n';
-    }
-    if (auto r = write("metrics.csv", series.str()); !r) {
-        return r;
-    }
-    if (!record.frames.empty()) {
-        std::string bytes;
-        for (const Frame& f : record.frames) {
-            for (const RobotState& r : f.robots) {
-                appendPositionRecord(bytes, f.tick, r);
-            }
-        }
-        if (auto w = write("positions.bin", bytes); !w) {
-            return w;
+    RunJournal& j = journal.value();
+    for (const Frame& f : record.frames) {
+        if (auto r = j.appendFrame(f); !r) {
+            return r;
         }
     }
-    if (!record.areas.empty()) {
-        const std::filesystem::path areaDir = std::filesystem::path(dir) / "areas";
-        std::filesystem::create_directories(areaDir, ec);
-        std::ostringstream index;
-        index << "tick,version,file\n";
-        for (const AreaVersion& a : record.areas) {
-            const std::string file = "v" + std::to_string(a.version) + ".pgm";
-            if (auto w = core::savePgm(a.grid, (areaDir / file).string()); !w) {
-                return w;
-            }
-            index << a.tick << ',' << a.version << ",areas/" << file << '\n';
-        }
-        if (auto w = write("areas.csv", index.str()); !w) {
-            return w;
+    for (const TickSample& sample : record.series) {
+        if (auto r = j.appendSample(sample); !r) {
+            return r;
         }
     }
-    if (record.events.empty()) {
-        return true;
+    for (const AreaVersion& a : record.areas) {
+        if (auto r = j.appendArea(a); !r) {
+            return r;
+        }
     }
-    std::ostringstream events;
     for (const std::string& line : record.events) {
-        events << line << '\n';
+        if (auto r = j.appendEvent(line); !r) {
+            return r;
+        }
     }
-    return write("events.log", events.str());
+    if (auto r = j.flush(); !r) {
+        return r;
+    }
+    return writeRunEnd(record, dir);
 }
 
 core::Result<RunRecord> readRunDirectory(const std::string& dir) {
@@ -397,23 +470,11 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     if (!metrics) {
         return core::Error{where("metrics.csv") + ": cannot open it"};
     }
-    std::istringstream lines(*metrics);
-    std::string line;
-    std::getline(lines, line);  // header
-    for (int number = 2; std::getline(lines, line); ++number) {
-        TickSample t;
-        core::PlacementMetrics& m = t.placement;
-        char comma = 0;
-        std::istringstream row(line);
-        row >> t.tick >> comma >> m.coverageRate >> comma >> m.entropy >> comma >> m.entropyNormalized >>
-            comma >> m.nearestNeighbourMean >> comma >> m.nearestNeighbourCv >> comma >> t.totalDistance >>
-            comma >> t.converged >> comma >> t.alive >> comma >> m.areaCells >> comma >> t.areaVersion;
-        if (!row) {
-            return core::Error{where("metrics.csv") + ":" + std::to_string(number) +
-                               ": not a metrics row: " + line};
-        }
-        record.series.push_back(t);
+    auto series = files::parseMetrics(*metrics, where("metrics.csv"));
+    if (!series) {
+        return core::Error{series.error()};
     }
+    record.series = std::move(series).value();
 
     const auto positions = read("positions.bin");
     if (!positions) {
@@ -421,45 +482,21 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
                            ": cannot open it (runs recorded before positions were kept "
                            "cannot be replayed)"};
     }
-    if (positions->size() % kPositionRecordBytes != 0) {
-        return core::Error{where("positions.bin") + ": " + std::to_string(positions->size()) +
-                           " bytes is not a whole number of 20-byte records"};
+    auto frames = files::parsePositions(*positions, where("positions.bin"));
+    if (!frames) {
+        return core::Error{frames.error()};
     }
-    for (std::size_t at = 0; at < positions->size(); at += kPositionRecordBytes) {
-        const auto [tick, state] = readPositionRecord(positions->data() + at);
-        if (record.frames.empty() || record.frames.back().tick != tick) {
-            record.frames.push_back({tick, {}});
-        }
-        record.frames.back().robots.push_back(state);
-    }
+    record.frames = std::move(frames).value();
 
     const auto index = read("areas.csv");
     if (!index) {
         return core::Error{where("areas.csv") + ": cannot open it"};
     }
-    std::istringstream areaLines(*index);
-    std::getline(areaLines, line);
-    for (int number = 2; std::getline(areaLines, line); ++number) {
-        AreaVersion a;
-        char comma = 0;
-        std::string file;
-        std::istringstream row(line);
-        row >> a.tick >> comma >> a.version >> comma >> file;
-        if (!row && !row.eof()) {
-            return core::Error{where("areas.csv") + ":" + std::to_string(number) +
-                               ": not an area row: " + line};
-        }
-        const auto pgm = read(file);
-        if (!pgm) {
-            return core::Error{where(file) + ": cannot open the area listed in areas.csv"};
-        }
-        auto grid = core::parsePgm(*pgm, where(file));
-        if (!grid) {
-            return core::Error{grid.error()};
-        }
-        a.grid = std::move(grid).value();
-        record.areas.push_back(std::move(a));
+    auto areas = files::parseAreas(*index, read, dir);
+    if (!areas) {
+        return core::Error{areas.error()};
     }
+    record.areas = std::move(areas).value();
     if (record.areas.empty()) {
         return core::Error{where("areas.csv") + ": lists no area"};
     }

@@ -23,13 +23,17 @@ struct MonitorOptions {
     std::optional<record::KernelImpairment> kernel;
     std::optional<int> webPort;            ///< serve the live dashboard on this port
     std::string webAddress = "127.0.0.1";  ///< and this address
+    /// Continue the record in outDir of a monitor of the same run that died (its checkpoint and files),
+    /// instead of starting a new one; `swarm run` restarts a dead monitor so (docs/dds.md).
+    bool resume = false;
 };
 
 class MonitorApp {
   public:
     explicit MonitorApp(MonitorOptions options) : options_(std::move(options)) {}
     /// 0 when the run ended (converged or tick limit) and the run directory was written; 1 on a DDS or
-    /// write failure; 3 when stopped before the run started (nothing to write).
+    /// write failure; 2 when asked to resume a record of another run or one that cannot be read; 3 when
+    /// stopped before the run started (no summary written).
     int run();
 
   private:

@@ -97,6 +97,15 @@ struct PartitionEffect {
 std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& series,
                                               const std::vector<core::Partition>& partitions);
 
+/// How whole a distributed run's record is (docs/records.md, "Written as the run goes").
+struct RecordContinuity {
+    int monitorRestarts = 0;  ///< monitors started after the first, each continuing the record
+    int ticksMissing = 0;     ///< ticks between the first and the last sample that have none
+};
+
+/// Ticks between the series' first and last sample that have no sample (the series ascends).
+int ticksMissing(const std::vector<TickSample>& series);
+
 struct RunSummary {
     std::string scenario;
     std::string mode;  ///< "sim" for swarm sim
@@ -113,6 +122,7 @@ struct RunSummary {
     std::optional<NetworkSummary> network;   ///< distributed runs only
     std::optional<KernelImpairment> kernel;  ///< runs in network namespaces only
     std::vector<PartitionEffect> partitions;
+    std::optional<RecordContinuity> continuity;  ///< distributed runs only
 };
 
 struct RunRecord {

@@ -1,0 +1,35 @@
+#pragma once
+/// What a monitor knows about a run beyond its record, kept beside the record (monitor.state) so that a
+/// monitor started after one that died continues the run's figures instead of starting them again
+/// (docs/dds.md, "When a process dies"). Pure file I/O: no DDS.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "swarm/core/result.hpp"
+#include "swarm/dds/sample_check.hpp"
+
+namespace swarm::monitor {
+
+struct Checkpoint {
+    std::string runId;
+    long long bootNs = 0;  ///< the first monitor's start: events' t_s and all_joined_seconds count from it
+    int restarts = 0;      ///< monitors started after the first
+    std::optional<double> allJoinedSeconds;
+    std::optional<int> convergenceTick;
+    std::uint64_t beaconsAtMonitor = 0;
+    std::uint64_t inRangeExpected = 0;
+    std::uint64_t inRangeHeard = 0;
+    std::array<std::uint64_t, dds::kSampleFaultKinds> refusedAtMonitor{};
+};
+
+/// DIR/monitor.state.
+std::string checkpointPath(const std::string& dir);
+/// Replaces the file at `path` in one step (write beside it, then rename): a kill leaves the old or the new.
+core::Result<bool> saveCheckpoint(const Checkpoint& checkpoint, const std::string& path);
+/// The checkpoint at `path`; nullopt when there is none; an error naming the line that is malformed.
+core::Result<std::optional<Checkpoint>> loadCheckpoint(const std::string& path);
+
+}  // namespace swarm::monitor
