@@ -1,5 +1,5 @@
 # swarm-agent: the robot process.
-add_library(swarm_agent src/agent_app.cpp)
+add_library(swarm_agent src/agent_app.cpp src/body.cpp)
 add_library(swarm::agent ALIAS swarm_agent)
 target_include_directories(swarm_agent PUBLIC include)
 target_compile_features(swarm_agent PUBLIC cxx_std_20)

@@ -2,6 +2,9 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
@@ -18,7 +21,14 @@ int main(int argc, char** argv) {
     auto* seedOpt = cli.add_option("--seed", seed, "Random seed");
     int maxTicks = 0;
     auto* ticksOpt = cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
-    cli.add_option("--run-id", options.runId, "Name of the run");
+    // The run id is written into state files as one word.
+    cli.add_option("--run-id", options.runId, "Name of the run (letters, digits and ._:-)")
+        ->check([](const std::string& id) {
+            const bool plain = !id.empty() && id.size() <= 100 && std::all_of(id.begin(), id.end(), [](char c) {
+                return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' || c == '-';
+            });
+            return plain ? std::string() : "a run id is 1 to 100 letters, digits and . _ : -";
+        });
     cli.add_option("--join-timeout", options.joinTimeoutSeconds,
                    "Seconds to wait for every agent before giving up (default 20 + 0.1 per agent)")
         ->check(CLI::Range(1.0, 3600.0));
@@ -35,6 +45,9 @@ int main(int argc, char** argv) {
             ->check(CLI::NonNegativeNumber);
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
+    auto* stateOpt = cli.add_option("--state", options.statePath,
+                                    "File that lets a world started again with these arguments resume the run "
+                                    "(default /tmp/swarm-dvf-state/world-dDOMAIN.state)");
     swarm::app::addLinkFlags(cli, options.overrides.lossProbability, options.overrides.latencyMs,
                              options.overrides.jitterMs);
     CLI11_PARSE(cli, argc, argv);
@@ -48,6 +61,11 @@ int main(int argc, char** argv) {
         options.startDelaySeconds = startDelay;
     if (*joinSettleOpt)
         options.joinSettleSeconds = joinSettle;
+    if (!*stateOpt) {
+        options.statePath = (std::filesystem::temp_directory_path() / "swarm-dvf-state" /
+                             ("world-d" + std::to_string(options.network.domain) + ".state"))
+                                .string();
+    }
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
         return 2;

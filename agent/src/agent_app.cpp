@@ -7,6 +7,7 @@
 #include <map>
 #include <unordered_map>
 
+#include "swarm/agent/body.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/boundary.hpp"
@@ -206,7 +207,8 @@ int AgentApp::run() {
     dds::Roster roster;  // who the world let in, and as which robot
     dds::AreaAssembler area;
     dds::Refusals refusals;  // every sample refused, reported in telemetry
-    dds::StateIntake state(controlReader, tileReader, assignmentReader, refusals, "agent");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.departures(), refusals,
+                           "agent");
     const auto pollState = [&] {
         for (const msg::Assignment& a : state.take(control, area, roster)) {
             if (a.token() == join.token()) {
@@ -241,9 +243,34 @@ int AgentApp::run() {
     spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self, control->run_id(), spec.agents,
                  app::nsToMs(control->tick_ns()));
 
+    // A robot of this run whose process died is taken back where its last beacon put it.
+    std::optional<BodyState> body;
+    if (!options_.bodyPath.empty()) {
+        auto loaded = BodyFile::load(options_.bodyPath);
+        if (!loaded) {
+            spdlog::error("{} (remove it to start the robot afresh)", loaded.error());
+            return 2;
+        }
+        if (loaded.value() && loaded.value()->runId == control->run_id()) {
+            body = loaded.value();
+            spdlog::info("agent {}: takes its robot back at ({:.2f}, {:.2f}), where its beacon of tick {} put it",
+                         self, body->x, body->y, body->tick);
+        }
+    }
+    std::optional<BodyFile> bodyFile;
+    if (!options_.bodyPath.empty()) {
+        auto opened = BodyFile::open(options_.bodyPath);
+        if (!opened) {
+            spdlog::error("{}", opened.error());
+            return 1;
+        }
+        bodyFile.emplace(std::move(opened).value());
+    }
+
     const core::ForceLaw law(spec.dvf);
     core::BoundaryField boundary(spec.map);
-    core::DvfRobot robot(self, startPosition(spec, self), spec.dvf);
+    core::DvfRobot robot(self, body ? Vec2(body->x, body->y) : startPosition(spec, self), spec.dvf);
+    const double distanceBefore = body ? body->distance : 0.0;  // moved by this robot's earlier process
     core::Rng rng(spec.seed, self);
     core::ActuatorDelay actuator(spec.noise.actuatorDelayTicks);
     const double sigma = spec.noise.rangeNoiseFactor * spec.dvf.perceptionCells;
@@ -255,8 +282,8 @@ int AgentApp::run() {
         return 1;
     }
 
-    std::uint64_t seq = 0;
-    Vec2 lastMove = Vec2::Zero();
+    std::uint64_t seq = body ? body->seq : 0;
+    Vec2 lastMove = body ? Vec2(body->vx, body->vy) : Vec2::Zero();
     const auto publishBeacon = [&](long long tick) {
         msg::Beacon beacon;
         beacon.agent_id(self);
@@ -433,6 +460,15 @@ int AgentApp::run() {
         robot.move(lastMove);
 
         publishBeacon(tick);
+        if (bodyFile) {
+            const BodyState now{control->run_id(), tick,          robot.position().x(),
+                                robot.position().y(), lastMove.x(), lastMove.y(),
+                                seq,                  distanceBefore + robot.distanceMoved()};
+            if (auto kept = bodyFile->write(now); !kept) {
+                spdlog::error("{}", kept.error());
+                return 1;
+            }
+        }
 
         if (!beacons.moveTo(robot.position(), dds::wallClockNs())) {
             spdlog::error("{}", node.lastError());
@@ -443,7 +479,7 @@ int AgentApp::run() {
             msg::Telemetry t;
             t.agent_id(self);
             t.tick(static_cast<std::uint32_t>(tick));
-            t.distance(robot.distanceMoved());
+            t.distance(distanceBefore + robot.distanceMoved());
             t.neighbours_heard(static_cast<std::uint32_t>(heard.size()));
             std::uint32_t fresh = 0;
             for (const auto& [other, h] : heard) {
@@ -466,6 +502,9 @@ int AgentApp::run() {
             counters.overruns += static_cast<std::uint32_t>(due - tick - 1);
         }
         tick = std::max(tick + 1, due);
+    }
+    if (bodyFile) {
+        bodyFile->remove();  // an agent that ends, rather than dies, leaves no robot to take back
     }
     return 0;
 }

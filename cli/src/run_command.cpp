@@ -334,7 +334,8 @@ int runDistributed(const RunOptions& options) {
                                           std::to_string(spec.seed),
                                           "--max-ticks",
                                           std::to_string(spec.maxTicks)};
-    worldArgs.insert(worldArgs.end(), {"--participant-id", "0"});
+    worldArgs.insert(worldArgs.end(),
+                     {"--participant-id", "0", "--state", (runDir / "logs" / "world.state").string()});
     if (options.joinTimeoutSeconds) {
         worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(*options.joinTimeoutSeconds)});
     }
@@ -343,9 +344,11 @@ int runDistributed(const RunOptions& options) {
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
         worldArgs.push_back(a);
     }
-    const int world =
-        supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
-                         (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
+    const auto startWorld = [&] {
+        return supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
+                                (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
+    };
+    int world = startWorld();
     std::vector<std::string> monitorArgs = {bin + "/swarm-monitor",
                                             "--out",
                                             runDir.string(),
@@ -379,7 +382,8 @@ int runDistributed(const RunOptions& options) {
     for (int i = 0; i < spec.agents && !app::stopRequested(); ++i) {
         supervisor.start(
             "agent-" + std::to_string(i),
-            with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2)},
+            with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2),
+                  "--body", (logDir / ("agent-" + std::to_string(i) + ".body")).string()},
                  agentHost(i)),
             (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath,
             kAgentNiceness);
@@ -404,6 +408,7 @@ int runDistributed(const RunOptions& options) {
     auto lastScan = started - std::chrono::seconds(1);
     std::optional<std::chrono::steady_clock::time_point> monitorDeadline;
     int monitorRestarts = 0;
+    int worldRestarts = 0;
     bool done = false;
     while (!done) {
         for (const int index : supervisor.reap()) {
@@ -419,6 +424,14 @@ int runDistributed(const RunOptions& options) {
             } else if (index == monitor) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;
+            } else if (index == world && diedBySignal(c) && worldRestarts < kMaxRestarts &&
+                       !app::stopRequested()) {
+                // Started again with the same arguments, it resumes the run from its state (docs/dds.md).
+                ++worldRestarts;
+                std::printf("swarm run: the world died (status %d); restarting it, it resumes the run\n",
+                            c.status);
+                std::fflush(stdout);
+                world = startWorld();
             } else if (index == world) {
                 monitorDeadline =
                     std::chrono::steady_clock::now() + std::chrono::milliseconds(kMonitorGraceMs);

@@ -1,5 +1,7 @@
 #include "swarm/cli/supervisor.hpp"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <sched.h>
 #include <sys/prctl.h>
@@ -28,6 +30,9 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
         args.push_back(const_cast<char*>(a.c_str()));
     }
     args.push_back(nullptr);
+    // A child started again (a restarted world) continues its log rather than erasing its predecessor's.
+    const bool again = std::any_of(children_.begin(), children_.end(), [&](const Child& c) { return c.name == name; });
+    const int logFlags = O_WRONLY | O_CREAT | (again ? O_APPEND : O_TRUNC);
     const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) {
@@ -47,7 +52,7 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
             _exit(127);
         }
         if (!logFile.empty()) {
-            const int fd = open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            const int fd = open(logFile.c_str(), logFlags, 0644);
             if (fd >= 0) {
                 dup2(fd, STDOUT_FILENO);
                 dup2(fd, STDERR_FILENO);

@@ -20,7 +20,7 @@ std::string checkpointPath(const std::string& dir) {
 core::Result<bool> saveCheckpoint(const Checkpoint& c, const std::string& path) {
     std::ostringstream out;
     out.precision(17);
-    out << kFormat << "\nrun_id " << c.runId << "\nboot_ns " << c.bootNs << "\nrestarts " << c.restarts
+    out << kFormat << "\nrun_id " << c.runId << "\nboot_ns " << c.bootNs << "\nrestarts " << c.restarts << "\nworld_restarts " << c.worldRestarts
         << "\nbeacons_at_monitor " << c.beaconsAtMonitor << "\nin_range_expected " << c.inRangeExpected
         << "\nin_range_heard " << c.inRangeHeard << "\n";
     if (c.allJoinedSeconds) {
@@ -72,6 +72,8 @@ core::Result<std::optional<Checkpoint>> loadCheckpoint(const std::string& path) 
             row >> c.bootNs;
         } else if (key == "restarts") {
             row >> c.restarts;
+        } else if (key == "world_restarts") {
+            row >> c.worldRestarts;
         } else if (key == "beacons_at_monitor") {
             row >> c.beaconsAtMonitor;
         } else if (key == "in_range_expected") {

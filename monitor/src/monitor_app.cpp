@@ -186,7 +186,8 @@ int MonitorApp::run() {
     std::optional<dds::BeaconCheck> beaconCheck;  // made with the beacon readers, once the map is known
     dds::Roster roster;                           // who the world let in, and as which robot
     dds::Refusals refusals;                       // every sample refused here, for summary.json
-    dds::StateIntake state(controlReader, tileReader, assignmentReader, refusals, "monitor");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.departures(), refusals,
+                           "monitor");
     std::optional<double> allJoinedSeconds = checkpoint.allJoinedSeconds;
     run.summary.convergenceTick = checkpoint.convergenceTick;
     beaconsAtMonitor = checkpoint.beaconsAtMonitor;
@@ -199,7 +200,11 @@ int MonitorApp::run() {
 
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
         const long long now = dds::wallClockNs();
+        const int worldRestartsBefore = state.worldRestarts();
         state.take(control, area, roster);
+        if (state.worldRestarts() != worldRestartsBefore) {
+            event(std::max(0LL, sampledTick), "world restarted");
+        }
         if (!spec && control) {
             auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
                                                 {}, config::MapSource::External);
@@ -463,6 +468,7 @@ int MonitorApp::run() {
                 return 1;
             }
             checkpoint.allJoinedSeconds = allJoinedSeconds;
+            checkpoint.worldRestarts = (resumed ? resumed->worldRestarts : 0) + state.worldRestarts();
             checkpoint.convergenceTick = run.summary.convergenceTick;
             checkpoint.beaconsAtMonitor = beaconsAtMonitor;
             checkpoint.inRangeExpected = inRangeExpected;
@@ -541,7 +547,8 @@ int MonitorApp::run() {
         net.inRangeDelivery = static_cast<double>(inRangeHeard) / static_cast<double>(inRangeExpected);
     }
     s.network = net;
-    s.continuity = record::RecordContinuity{checkpoint.restarts, record::ticksMissing(run.series)};
+    s.continuity = record::RecordContinuity{checkpoint.restarts, checkpoint.worldRestarts,
+                                            record::ticksMissing(run.series)};
     for (const auto& [id, t] : tracks) {
         if (t.alive) {
             run.finalPositions.push_back({id, t.pos});

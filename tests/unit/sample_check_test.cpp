@@ -83,9 +83,24 @@ TEST(SpeakerFault, TelemetryIsHeldToTheRosterAsBeaconsAre) {
 
 TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {
     WorldSource world;
-    EXPECT_TRUE(world.believe(kRobot));
-    EXPECT_FALSE(world.believe(kStranger));
-    EXPECT_TRUE(world.believe(kRobot));
+    const Departures none;
+    EXPECT_TRUE(world.believe(kRobot, none));
+    EXPECT_FALSE(world.believe(kStranger, none));
+    EXPECT_TRUE(world.believe(kRobot, none));
+    EXPECT_EQ(world.successions(), 0);
+}
+
+TEST(WorldSource, OnceTheWorldHasLeftTheDomainTheNextToSpeakIsTheWorld) {
+    WorldSource world;
+    Departures departed;
+    EXPECT_TRUE(world.believe(kRobot, departed));
+    departed.add(kRobot);
+    EXPECT_TRUE(world.believe(kStranger, departed)) << "the restarted world";
+    EXPECT_EQ(world.successions(), 1);
+    EXPECT_FALSE(world.believe(kRobot, departed)) << "the world that left does not come back";
+    SenderKey third = kStranger;
+    third[0] ^= 0xFF;
+    EXPECT_FALSE(world.believe(third, departed)) << "while the new world is there";
 }
 
 TEST(BeaconCheck, NamesEachFaultAsSummaryJsonDoes) {

@@ -2,7 +2,16 @@
 
 namespace swarm::world {
 
-std::uint32_t JoinBook::join(std::int32_t requestedId) {
+JoinBook::JoinBook(const std::map<std::string, std::uint32_t>& idsByToken) : idsByToken_(idsByToken) {
+    for (const auto& [token, id] : idsByToken) {
+        joined_.insert(id);
+    }
+}
+
+std::uint32_t JoinBook::join(std::int32_t requestedId, const std::string& token) {
+    if (const auto known = idsByToken_.find(token); known != idsByToken_.end()) {
+        return known->second;
+    }
     std::uint32_t id = 0;
     if (requestedId >= 0) {
         id = static_cast<std::uint32_t>(requestedId);
@@ -13,6 +22,7 @@ std::uint32_t JoinBook::join(std::int32_t requestedId) {
         id = nextFreeId_;
     }
     joined_.insert(id);
+    idsByToken_[token] = id;
     return id;
 }
 

@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <filesystem>
+#include <thread>
+
 #include "swarm/app/process.hpp"
 #include "swarm/core/dynamics.hpp"
 #include "swarm/core/file.hpp"
@@ -10,6 +13,7 @@
 #include "swarm/dds/topics.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "swarm/world/join_book.hpp"
+#include "swarm/world/world_state.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::world {
@@ -19,6 +23,41 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 constexpr long long kPollNs = 10'000'000;
 constexpr long long kLingerNs = 1'000'000'000;  // time for reliable samples to reach everyone before exit
+// A resumed world speaks only once every process has dropped the world before it (its lease, and a
+// second of slack): until then they take it for a stranger and refuse what it says (WorldSource).
+constexpr long long kPredecessorGoneNs = (dds::kLeaseSeconds + 1) * 1'000'000'000LL;
+
+/// Robots the scenario has failed so far, in id order.
+std::vector<std::uint32_t> failedIds(const std::vector<bool>& alive) {
+    std::vector<std::uint32_t> failed;
+    for (std::uint32_t i = 0; i < alive.size(); ++i) {
+        if (!alive[i]) {
+            failed.push_back(i);
+        }
+    }
+    return failed;
+}
+
+/// The state a resumed world starts from, or nullopt for a new run (a state of another run, or of one that
+/// is over, is left to be replaced). Fails only on a state file that cannot be read.
+core::Result<std::optional<WorldState>> stateToResume(const std::string& path, std::uint64_t digest,
+                                                      const config::ScenarioSpec& spec, bool settles,
+                                                      double joinTimeoutSeconds) {
+    if (path.empty()) {
+        return std::optional<WorldState>();
+    }
+    auto loaded = loadWorldState(path);
+    if (!loaded || !loaded.value()) {
+        return loaded;
+    }
+    const WorldState& state = *loaded.value();
+    if (!state.resumableBy(digest, spec.seed, settles ? std::nullopt : std::optional<int>(spec.agents),
+                           dds::wallClockNs(), static_cast<long long>(joinTimeoutSeconds * 1e9))) {
+        spdlog::info("world: {} is of another run, or of one that is over: a new run starts", path);
+        return std::optional<WorldState>();
+    }
+    return loaded;
+}
 }  // namespace
 
 int WorldApp::run() {
@@ -34,6 +73,17 @@ int WorldApp::run() {
     }
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
+    const bool settles = options_.joinSettleSeconds.has_value();
+    const double joinTimeoutSeconds = options_.joinTimeoutSeconds.value_or(
+        defaultJoinTimeoutSeconds(loaded.value().agents));
+    const std::uint64_t digest = digestOf(scenarioText.value());
+    const auto resumable =
+        stateToResume(options_.statePath, digest, loaded.value(), settles, joinTimeoutSeconds);
+    if (!resumable) {
+        spdlog::error("{} (remove it to start a new run)", resumable.error());
+        return 2;
+    }
+    const std::optional<WorldState> resumed = resumable.value();
 
     auto created = dds::Node::create(options_.network, "world");
     if (!created) {
@@ -65,15 +115,16 @@ int WorldApp::run() {
     core::AreaGrid area = spec.map;
     core::Rng worldRng(spec.seed, sim::kWorldStream);
     std::uint32_t mapVersion = 0;
-    for (auto& tile : dds::cutTiles(area, mapVersion)) {
-        tileWriter->write(&tile);
-    }
 
     msg::RunControl control;
     control.run_key(0);
-    control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
-                                                std::to_string(bootNs / 1'000'000)
-                                          : options_.runId);
+    if (resumed) {
+        control.run_id(resumed->runId);
+    } else {
+        control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
+                                                    std::to_string(bootNs / 1'000'000)
+                                              : options_.runId);
+    }
     control.scenario_text(scenarioText.value());
     control.agents(static_cast<std::uint32_t>(spec.agents));
     control.seed(spec.seed);
@@ -83,8 +134,60 @@ int WorldApp::run() {
     control.link(dds::toMessage(spec.link));
     control.last_change_tick(spec.lastScheduledChangeTick());
     control.state(msg::RunState::WAITING);
-    const bool settles = options_.joinSettleSeconds.has_value();
-    if (settles) {
+
+    JoinBook joins = resumed ? JoinBook(resumed->idsByToken) : JoinBook();
+    std::vector<bool> alive;  // the scenario's failures, once the run has started
+    long long appliedTick = 0;
+    if (resumed) {
+        spdlog::info("world: resuming run {} ({} joined{}); speaking in {} s, once every process has dropped "
+                     "the world before",
+                     resumed->runId, joins.joinedCount(), resumed->startNs > 0 ? ", running" : "",
+                     kPredecessorGoneNs / 1'000'000'000);
+        const long long speakAt = dds::wallClockNs() + kPredecessorGoneNs;
+        while (!app::stopRequested() && dds::wallClockNs() < speakAt) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        if (resumed->startNs > 0) {
+            // The area, the failures and the random stream at this tick, replayed as they happened.
+            spec.agents = resumed->agents;
+            control.agents(static_cast<std::uint32_t>(spec.agents));
+            control.start_ns(resumed->startNs);
+            control.state(msg::RunState::RUNNING);
+            sim::initialPositions(spec, worldRng);
+            alive.assign(static_cast<std::size_t>(spec.agents), true);
+            const long long tick = app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(dds::wallClockNs());
+            for (long long t = 1; t <= tick; ++t) {
+                mapVersion += sim::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng)
+                                      .changedCells.empty()
+                                  ? 0
+                                  : 1;
+            }
+            appliedTick = std::max(0LL, tick);
+            control.failed_agents(failedIds(alive));
+            spdlog::info("world: run {} resumed at tick {}: area version {}, {} robots failed so far",
+                         control.run_id(), appliedTick, mapVersion, control.failed_agents().size());
+        }
+    }
+    for (auto& tile : dds::cutTiles(area, mapVersion)) {
+        tileWriter->write(&tile);
+    }
+    WorldState durable{control.run_id(), digest,          spec.seed,       spec.agents,
+                       control.start_ns(), 0,             control.tick_ns(), spec.maxTicks,
+                       joins.idsByToken()};
+    const auto keepState = [&] {
+        if (options_.statePath.empty()) {
+            return;
+        }
+        durable.agents = spec.agents;
+        durable.startNs = control.start_ns();
+        durable.savedNs = dds::wallClockNs();
+        durable.idsByToken = joins.idsByToken();
+        if (auto saved = saveWorldState(durable, options_.statePath); !saved) {
+            spdlog::warn("world: {} (a restarted world could not resume this run)", saved.error());
+        }
+    };
+    keepState();
+    if (settles && control.state() == msg::RunState::WAITING) {
         spdlog::info(
             "world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
             "join), {} area cells",
@@ -95,13 +198,8 @@ int WorldApp::run() {
                      options_.network.domain, spec.agents, area.insideCount());
     }
 
-    JoinBook joins;
     dds::Refusals refusals;  // join requests for ids the run does not have
     long long lastJoinNs = 0;
-    std::vector<bool> alive;  // the scenario's failures, once the run has started
-    long long appliedTick = 0;
-    const double joinTimeoutSeconds =
-        options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec.agents));
     int status = 0;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
         dds::takeAll<msg::JoinRequest>(
@@ -117,9 +215,10 @@ int WorldApp::run() {
                 lastJoinNs = dds::wallClockNs();
                 msg::Assignment a;
                 a.token(j.token());
-                a.agent_id(joins.join(j.requested_id()));
+                a.agent_id(joins.join(j.requested_id(), j.token()));
                 a.participant(dds::senderOf(info));  // only this participant's beacons speak for the id
                 assignmentWriter->write(&a);
+                keepState();
             });
         const long long now = dds::wallClockNs();
         if (control.state() == msg::RunState::WAITING && !settles &&
@@ -149,6 +248,7 @@ int WorldApp::run() {
             control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
             control.state(msg::RunState::RUNNING);
             controlWriter->write(&control);
+            keepState();
             spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joins.joinedCount(),
                          spec.agents, startDelaySeconds);
         }
@@ -171,13 +271,7 @@ int WorldApp::run() {
                 controlChanged = controlChanged || changes.failuresApplied;
             }
             if (controlChanged) {
-                std::vector<std::uint32_t> failed;
-                for (std::uint32_t i = 0; i < alive.size(); ++i) {
-                    if (!alive[i]) {
-                        failed.push_back(i);
-                    }
-                }
-                control.failed_agents(failed);
+                control.failed_agents(failedIds(alive));
                 controlWriter->write(&control);
                 spdlog::info("world: tick {}: {} robots failed so far", tick, control.failed_agents().size());
             }
@@ -189,6 +283,10 @@ int WorldApp::run() {
     }
     control.state(msg::RunState::STOPPED);
     controlWriter->write(&control);
+    if (!options_.statePath.empty()) {
+        std::error_code ec;
+        std::filesystem::remove(options_.statePath, ec);  // the run is over: nothing to resume
+    }
     const long long lingerUntil = dds::wallClockNs() + kLingerNs;
     while (dds::wallClockNs() < lingerUntil) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <mutex>
 
 #include "swarm/dds/topics.hpp"
@@ -95,6 +96,21 @@ core::Result<bool> validate(const NetworkOptions& options) {
     return true;
 }
 
+/// Records the participants discovery reports gone (removed cleanly, or dropped when the lease ran out).
+class Node::DepartureListener : public fdds::DomainParticipantListener {
+  public:
+    void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
+        using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+        if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+            SenderKey key{};
+            std::copy(info.info.m_guid.guidPrefix.value, info.info.m_guid.guidPrefix.value + key.size(),
+                      key.begin());
+            departures.add(key);
+        }
+    }
+    Departures departures;
+};
+
 core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, const std::string& name) {
     if (auto valid = validate(options); !valid) {
         return core::Error{valid.error()};
@@ -124,7 +140,7 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     // A dead process's participant is dropped after the lease; the monitor detects dead agents faster
     // through beacon deadlines, so this only bounds how long a dead participant is remembered.
-    discovery.leaseDuration = {5, 0};
+    discovery.leaseDuration = {kLeaseSeconds, 0};
     discovery.leaseDuration_announcementperiod = {1, 0};
     if (options.discoveryServer) {
         const ServerAddress address = *parseServer(*options.discoveryServer);
@@ -137,13 +153,22 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
         discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
         discovery.m_DiscoveryServers.push_back(server);
     }
-    fdds::DomainParticipant* participant =
-        fdds::DomainParticipantFactory::get_instance()->create_participant(options.domain, qos);
+    auto listener = std::make_unique<DepartureListener>();
+    // With no status in the mask the listener hears only discovery; data stays with each reader.
+    fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
+        options.domain, qos, listener.get(), fdds::StatusMask::none());
     if (participant == nullptr) {
         return core::Error{"Fast DDS could not create participant \"" + name + "\" on domain " +
                            std::to_string(options.domain)};
     }
-    return std::unique_ptr<Node>(new Node(participant));
+    return std::unique_ptr<Node>(new Node(participant, std::move(listener)));
+}
+
+Node::Node(fdds::DomainParticipant* participant, std::unique_ptr<DepartureListener> listener)
+    : departureListener_(std::move(listener)), participant_(participant) {}
+
+const Departures& Node::departures() const {
+    return departureListener_->departures;
 }
 
 Node::~Node() {

@@ -80,7 +80,21 @@ bool Refusals::count(SampleFault fault, const SenderKey& sender) {
     return reported_.emplace(sender, static_cast<int>(fault)).second;
 }
 
-bool WorldSource::believe(const SenderKey& sender) {
+void Departures::add(const SenderKey& participant) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    left_.insert(participant);
+}
+
+bool Departures::contains(const SenderKey& participant) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return left_.count(participant) > 0;
+}
+
+bool WorldSource::believe(const SenderKey& sender, const Departures& departed) {
+    if (world_ && *world_ != sender && departed.contains(*world_) && !departed.contains(sender)) {
+        world_ = sender;
+        ++successions_;
+    }
     if (!world_) {
         world_ = sender;
     }

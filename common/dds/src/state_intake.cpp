@@ -11,9 +11,14 @@ namespace fdds = eprosima::fastdds::dds;
 std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& control, AreaAssembler& area,
                                                Roster& roster) {
     takeAll<msg::RunControl>(controlReader_, [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
-        if (fromWorld(info, "run control")) {
-            control = c;
+        if (!fromWorld(info, "run control")) {
+            return;
         }
+        if (control && c.run_id() != control->run_id()) {
+            refuse(SampleFault::ForeignState, senderOf(info), "run control of another run");
+            return;
+        }
+        control = c;
     });
     takeAll<msg::AreaTile>(
         tileReader_, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) { applyTile(area, t, info); });
@@ -29,7 +34,12 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
 
 bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what) {
     const SenderKey sender = senderOf(info);
-    if (world_.believe(sender)) {
+    const int before = world_.successions();
+    if (world_.believe(sender, departures_)) {
+        if (world_.successions() != before) {
+            spdlog::info("{}: the run's world left the domain; participant {} speaks for it now", who_,
+                         hexOf(sender));
+        }
         return true;
     }
     refuse(SampleFault::ForeignState, sender, what);

@@ -304,7 +304,7 @@ std::string summaryJson(const RunSummary& s) {
     }
     if (s.continuity) {
         out << ",\n  \"record\": {\"monitor_restarts\": " << s.continuity->monitorRestarts
-            << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
+            << ", \"world_restarts\": " << s.continuity->worldRestarts << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
     }
     out << "\n}\n";
     return out.str();

@@ -14,6 +14,9 @@ struct AgentOptions {
     dds::NetworkOptions network;
     std::optional<std::uint32_t> id;  ///< none: ask the world for one
     double maxSeconds = 3600;         ///< hard bound on the process's life
+    /// Where the robot's body is kept (body.hpp): an agent started again with the same id and path takes
+    /// its robot back from there. Empty: kept nowhere.
+    std::string bodyPath;
 };
 
 class AgentApp {

@@ -28,13 +28,16 @@ struct WorldOptions {
     /// discovery takes longer to settle the more participants there are (docs/dds.md).
     std::optional<double> startDelaySeconds;
     double maxSeconds = 3600;  ///< hard bound on the process's life
+    /// Where the world keeps what it needs to resume its run after a crash (world_state.hpp); a world
+    /// started again with the same arguments finds it there and resumes. Empty: kept nowhere.
+    std::string statePath;
 };
 
 class WorldApp {
   public:
     explicit WorldApp(WorldOptions options) : options_(std::move(options)) {}
     /// 0 after a normal end, 1 on a DDS failure or when the swarm did not assemble in time, 2 on a bad
-    /// scenario (nothing started).
+    /// scenario or an unreadable state file (nothing started).
     int run();
 
   private:

@@ -71,6 +71,9 @@ class Decoding : public PubSubType {
     }
 };
 
+/// How long a participant that stopped announcing itself (a killed process) is still taken for present.
+inline constexpr int kLeaseSeconds = 5;
+
 class Node {
   public:
     /// Creates the participant `name`. Fails with a message (bad options, unreadable QoS file, or a
@@ -103,11 +106,16 @@ class Node {
 
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     const std::string& lastError() const { return lastError_; }
+    /// The participants discovery has reported gone from the domain since this Node began.
+    const Departures& departures() const;
 
   private:
-    explicit Node(eprosima::fastdds::dds::DomainParticipant* participant) : participant_(participant) {}
+    class DepartureListener;
+    Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<DepartureListener> listener);
     eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 
+    // Declared first: the listener outlives the participant it listens to (~Node deletes the participant).
+    std::unique_ptr<DepartureListener> departureListener_;
     eprosima::fastdds::dds::DomainParticipant* participant_;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
     std::string lastError_;

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <string>
@@ -87,17 +88,35 @@ class BeaconCheck {
 std::optional<SampleFault> speakerFault(std::uint32_t agentId, const SenderKey& sender, const Roster& roster,
                                         std::uint32_t agents);
 
+/// Participants that have left the domain (lease expired, or gone cleanly), as discovery reported them.
+/// Filled from a middleware thread, read from the main loop.
+class Departures {
+  public:
+    void add(const SenderKey& participant);
+    bool contains(const SenderKey& participant) const;
+
+  private:
+    mutable std::mutex mutex_;
+    std::set<SenderKey> left_;
+};
+
 /// The run's world: the participant whose run control, area tiles and assignments are believed. The
 /// first of those samples a process takes names it (the world is the first participant of a run and
 /// publishes them durably, so that sample is the world's unless another participant spoke before the world
-/// existed: only DDS Security closes that gap); every later one must come from the same participant.
+/// existed: only DDS Security closes that gap); every later one must come from the same participant, until
+/// that participant has left the domain: then the first to speak after it is the world (a restarted world,
+/// which waits a lease before it speaks; docs/dds.md, "When a process dies").
 class WorldSource {
   public:
-    /// True when `sender` is the run's world (naming it when none is known yet).
-    bool believe(const SenderKey& sender);
+    /// True when `sender` is the run's world (naming it when none is known yet, or when the one known has
+    /// left).
+    bool believe(const SenderKey& sender, const Departures& departed);
+    /// How many times a world that left was followed by another.
+    int successions() const { return successions_; }
 
   private:
     std::optional<SenderKey> world_;
+    int successions_ = 0;
 };
 
 }  // namespace swarm::dds

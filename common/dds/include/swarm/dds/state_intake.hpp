@@ -16,14 +16,16 @@
 namespace swarm::dds {
 
 /// Reads the world's three state topics. Every refusal is counted in the given Refusals and the first of
-/// each sender and fault logged, as `who`.
+/// each sender and fault logged, as `who`. Run control of another run id than the first is refused too.
 class StateIntake {
   public:
     StateIntake(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
-                eprosima::fastdds::dds::DataReader* assignments, Refusals& refusals, std::string who)
+                eprosima::fastdds::dds::DataReader* assignments, const Departures& departures,
+                Refusals& refusals, std::string who)
         : controlReader_(control),
           tileReader_(tiles),
           assignmentReader_(assignments),
+          departures_(departures),
           refusals_(refusals),
           who_(std::move(who)) {}
 
@@ -32,6 +34,8 @@ class StateIntake {
     /// believed, in which an agent finds its own.
     std::vector<msg::Assignment> take(std::optional<msg::RunControl>& control, AreaAssembler& area,
                                       Roster& roster);
+    /// How many times the run's world was followed by a restarted one (WorldSource).
+    int worldRestarts() const { return world_.successions(); }
 
   private:
     bool fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what);
@@ -42,6 +46,7 @@ class StateIntake {
     eprosima::fastdds::dds::DataReader* controlReader_;
     eprosima::fastdds::dds::DataReader* tileReader_;
     eprosima::fastdds::dds::DataReader* assignmentReader_;
+    const Departures& departures_;
     WorldSource world_;
     Refusals& refusals_;
     std::string who_;

@@ -100,6 +100,7 @@ std::vector<PartitionEffect> partitionEffects(const std::vector<TickSample>& ser
 /// How whole a distributed run's record is (docs/records.md, "Written as the run goes").
 struct RecordContinuity {
     int monitorRestarts = 0;  ///< monitors started after the first, each continuing the record
+    int worldRestarts = 0;    ///< worlds that resumed the run after the one before had left
     int ticksMissing = 0;     ///< ticks between the first and the last sample that have none
 };
 

@@ -1,0 +1,82 @@
+#include "swarm/agent/body.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "swarm/core/file.hpp"
+
+namespace swarm::agent {
+
+namespace {
+constexpr const char* kFormat = "swarm-agent-body 1";
+// Every record has this size, padded with spaces: a shorter one written in place would leave the tail
+// of a longer one behind.
+constexpr std::size_t kRecordBytes = 512;
+}  // namespace
+
+core::Result<BodyFile> BodyFile::open(const std::string& path) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return core::Error{path + ": cannot create the robot's body file"};
+    }
+    return BodyFile(fd, path);
+}
+
+BodyFile::BodyFile(BodyFile&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
+    other.fd_ = -1;
+}
+
+BodyFile::~BodyFile() {
+    if (fd_ >= 0) {
+        ::close(fd_);
+    }
+}
+
+core::Result<bool> BodyFile::write(const BodyState& b) {
+    char record[kRecordBytes];
+    const int n = std::snprintf(record, sizeof record, "%s\n%.200s %lld %.17g %.17g %.17g %.17g %llu %.17g\n",
+                                kFormat, b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy,
+                                static_cast<unsigned long long>(b.seq), b.distance);
+    if (n < 0 || static_cast<std::size_t>(n) >= sizeof record) {
+        return core::Error{path_ + ": the body record does not fit"};
+    }
+    std::fill(record + n, record + sizeof record, ' ');
+    if (::pwrite(fd_, record, sizeof record, 0) != static_cast<ssize_t>(sizeof record)) {
+        return core::Error{path_ + ": write failed"};
+    }
+    return true;
+}
+
+void BodyFile::remove() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+}
+
+core::Result<std::optional<BodyState>> BodyFile::load(const std::string& path) {
+    if (!std::filesystem::exists(path)) {
+        return std::optional<BodyState>();
+    }
+    const auto text = core::readInputFile(path, "the robot's body file");
+    if (!text) {
+        return core::Error{text.error()};
+    }
+    std::istringstream in(text.value());
+    std::string format;
+    std::getline(in, format);
+    BodyState b;
+    unsigned long long seq = 0;
+    in >> b.runId >> b.tick >> b.x >> b.y >> b.vx >> b.vy >> seq >> b.distance;
+    if (format != kFormat || !in) {
+        return core::Error{path + ": not a robot's body record"};
+    }
+    b.seq = seq;
+    return std::optional<BodyState>(b);
+}
+
+}  // namespace swarm::agent
