@@ -8,6 +8,7 @@ add_executable(swarm_unit_tests
   unit/boundary_test.cpp
   unit/cli_test.cpp
   unit/delay_line_test.cpp
+  unit/durable_state_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
   unit/join_book_test.cpp
@@ -26,7 +27,7 @@ add_executable(swarm_unit_tests
   unit/thread_id_cache_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world swarm::monitor
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world swarm::monitor swarm::agent
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

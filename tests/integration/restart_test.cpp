@@ -2,7 +2,12 @@
 // process dies"). Each test on its own DDS domain.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
+#include "swarm/config/scenario.hpp"
 #include "swarm/record/run_record.hpp"
+#include "swarm/sim/simulation.hpp"
 #include "test_processes.hpp"
 
 using namespace swarm_test;
@@ -68,4 +73,117 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
     EXPECT_EQ(occurrences(events, " join agent="), 12u) << events;  // nobody joined twice
     EXPECT_FALSE(fs::exists(run / "monitor.state"));
     EXPECT_TRUE(processesWith({"--domain 78"}).empty());
+}
+
+TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsInTheSimulator) {
+    const fs::path dir = scratch("world-restart");
+    // Every change comes after the world's death and restart (about 8 s from tick 20 on).
+    std::ofstream(dir / "late.textproto")
+        << "name: \"late\"\nmap: \"" << kSource << "/maps/star.pgm\"\nagents: 12\nseed: 4\nmax_ticks: 400\n"
+        << "dynamics { events: 2 first_tick: 140 every_ticks: 20 grow_probability: 0.5 }\n"
+        << "failure { tick: 170 count: 2 }\n";
+    const auto spec = swarm::config::loadScenario((dir / "late.textproto").string());
+    ASSERT_TRUE(spec) << spec.error();
+    const auto simulated = swarm::sim::runScenario(spec.value(), false);
+
+    const fs::path run = dir / "run";
+    const pid_t pid = spawnSwarm({"run", (dir / "late.textproto").string(), "--domain", "79", "--out",
+                                  run.string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string log;
+    const auto start = waitForLine(run / "logs" / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 60s, log);
+    ASSERT_TRUE(start.has_value()) << log;
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + 2.0));
+    const auto worlds = processesWith({"swarm-world", "--domain 79"});
+    ASSERT_EQ(worlds.size(), 1u);
+    kill(worlds[0], SIGKILL);
+
+    EXPECT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
+    EXPECT_NE(readAll(dir / "swarm.log").find("restarting it, it resumes the run"), std::string::npos);
+    EXPECT_NE(readAll(run / "logs" / "world.log").find("resumed at tick"), std::string::npos)
+        << readAll(run / "logs" / "world.log");
+    const std::string summary = readAll(run / "summary.json");
+    const std::string events = readAll(run / "events.log");
+    EXPECT_EQ(jsonNumber(summary, "world_restarts"), 1) << summary;
+    // The same run went on: the area grew into the simulator's cells, the scheduled failures happened, and
+    // nobody else was lost (the agents never noticed more than a pause).
+    EXPECT_EQ(jsonNumber(summary, "area_cells"), simulated.summary.final.areaCells) << summary;
+    EXPECT_NE(events.find("map version=2"), std::string::npos) << events;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
+    EXPECT_EQ(occurrences(events, " lost agent="), 2u) << events;
+    EXPECT_EQ(occurrences(events, "reason=failed_by_scenario"), 2u) << events;
+    EXPECT_EQ(occurrences(events, " run id="), 1u) << events;
+    EXPECT_GE(jsonNumber(summary, "convergence_tick"), 171) << summary;
+    EXPECT_FALSE(fs::exists(run / "logs" / "world.state"));
+    EXPECT_TRUE(processesWith({"--domain 79"}).empty());
+}
+
+TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeacon) {
+    const fs::path dir = scratch("agent-restart");
+    std::string log;
+    const pid_t pid = startCircleRun(dir, 12, 80, "shm", log);
+    ASSERT_GT(pid, 0) << log;
+    const fs::path run = dir / "run";
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    while (rows(run / "metrics.csv") < 40 && std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(50ms);
+    }
+    const auto victims = processesWith({"swarm-agent", "--domain 80", "--id 5 "});
+    ASSERT_EQ(victims.size(), 1u);
+    std::string cmdline = readAll(fs::path("/proc") / std::to_string(victims[0]) / "cmdline");
+    kill(victims[0], SIGKILL);
+    ASSERT_TRUE(waitForLine(run / "events.log", std::regex("lost agent=5 "), 10s, log)) << log;
+
+    // Started again by hand, with the arguments it had.
+    std::vector<std::string> argv;
+    for (std::size_t at = 0, end = 0; at < cmdline.size(); at = end + 1) {
+        end = cmdline.find('\0', at);
+        argv.push_back(cmdline.substr(at, end - at));
+    }
+    const std::string body = readAll(run / "logs" / "agent-5.body");
+    std::istringstream fields(body.substr(body.find('\n') + 1));
+    std::string runId;
+    long long tick = 0;
+    double x = 0;
+    double y = 0;
+    fields >> runId >> tick >> x >> y;
+    ASSERT_TRUE(fields) << body;
+    const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
+    ASSERT_TRUE(waitForLine(dir / "agent-5-again.log", std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"),
+                            30s, log))
+        << log;
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "takes its robot back at (%.2f, %.2f)", x, y);
+    EXPECT_NE(log.find(expected), std::string::npos) << log << "\nbody: " << body;
+    ASSERT_TRUE(waitForLine(run / "events.log", std::regex("rejoin agent=5"), 30s, log)) << log;
+
+    EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
+    EXPECT_EQ(waitFor(again, 30s), 0) << readAll(dir / "agent-5-again.log");
+    const std::string summary = readAll(run / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 12) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    // Where the record first shows the robot back is a move or two from where it was lost.
+    const auto back = swarm::record::readRunDirectory(run.string());
+    ASSERT_TRUE(back) << back.error();
+    std::optional<swarm::core::Vec2> whenLost;
+    std::optional<swarm::core::Vec2> whenBack;
+    bool seenLost = false;
+    for (const auto& frame : back.value().frames) {
+        for (const auto& r : frame.robots) {
+            if (r.id != 5) {
+                continue;
+            }
+            if (!r.alive && !seenLost) {
+                seenLost = true;
+            } else if (r.alive && seenLost && !whenBack) {
+                whenBack = r.pos;
+            } else if (r.alive && !seenLost) {
+                whenLost = r.pos;
+            }
+        }
+    }
+    ASSERT_TRUE(whenLost && whenBack);
+    EXPECT_LT((*whenBack - *whenLost).norm(), 2.0) << "not from a new start";
+    EXPECT_FALSE(fs::exists(run / "logs" / "agent-5.body"));
+    EXPECT_TRUE(processesWith({"--domain 80"}).empty());
 }
