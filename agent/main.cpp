@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
                                    "File that keeps where the robot is, so that an agent started again with this "
                                    "--id takes it back (default /tmp/swarm-dvf-state/agent-dDOMAIN-ID.body)")
                         ->needs(idOpt);
+    cli.add_option("--rejoin-after", options.rejoinAfterSeconds,
+                   "Join again as a new participant when the world's state has not come after this many seconds")
+        ->check(CLI::Range(1.0, 3600.0));
     CLI11_PARSE(cli, argc, argv);
     if (*idOpt) {
         options.id = id;

@@ -8,7 +8,7 @@
 # that cannot keep up skips ticks instead of running longer), host CPU, PSS per agent process, and the
 # UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors).
 #
-#   bench/distributed_scale.sh [--runs R] [--ticks T] [--transport shm|udp] [--discovery-server] N [N ...]
+#   bench/distributed_scale.sh [--runs R] [--ticks T] [--transport shm|udp] [--discovery-server] [--secure] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,6 +23,7 @@ while [ $# -gt 0 ]; do
     --ticks) ticks="$2"; shift 2 ;;
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
+    --secure) flags+=(--secure); shift ;;
     -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     -*) echo "distributed_scale.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: $1 is not a number of agents" >&2; exit 2; }

@@ -11,6 +11,7 @@ add_library(swarm_commands
   src/paper_reference.cpp
   src/replay_command.cpp
   src/run_command.cpp
+  src/security_kit.cpp
   src/sim_command.cpp
   src/stats.cpp
   src/supervisor.cpp

@@ -83,6 +83,12 @@ int main(int argc, char** argv) {
     for (CLI::Option* kernelFlag : swarm::app::addKernelImpairmentFlags(*runCmd, run.kernel)) {
         kernelFlag->needs(netnsFlag);
     }
+    auto* secureFlag = runCmd->add_flag(
+        "--secure", run.secure,
+        "DDS Security: a CA for this run, a certificate per process, everything encrypted, each role's "
+        "writes only (docs/security.md)");
+    runCmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")
+        ->needs(secureFlag);
 
     swarm::cli::BenchPaperOptions bench;
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");

@@ -48,6 +48,14 @@ struct Counters {
     std::uint32_t overruns = 0;
 };
 
+/// Whether any reader (of another participant, for topics we do not read ourselves) matches `writer`.
+bool matched(fdds::DataWriter* writer) {
+    fdds::PublicationMatchedStatus status;
+    return writer->get_publication_matched_status(status) ==
+               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+           status.current_count > 0;
+}
+
 std::string processToken() {
     char host[256] = {};
     gethostname(host, sizeof host - 1);
@@ -168,7 +176,24 @@ class BeaconLinks {
 
 int AgentApp::run() {
     const long long deadlineNs = dds::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
+    for (int attempt = 1;; ++attempt) {
+        const int status = runOnce(deadlineNs);
+        if (status != kNotJoined) {
+            return status;
+        }
+        spdlog::warn(
+            "agent: the world or the monitor had not heard it {:.0f} s after joining (attempt {}): "
+            "joining again as a new participant",
+            *options_.rejoinAfterSeconds, attempt);
+    }
+}
+
+int AgentApp::runOnce(long long deadlineNs) {
     const auto timeLeft = [&] { return !app::stopRequested() && dds::wallClockNs() < deadlineNs; };
+    const long long giveUpNs =
+        options_.rejoinAfterSeconds
+            ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
+            : deadlineNs;
 
     const std::string name =
         options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
@@ -207,8 +232,7 @@ int AgentApp::run() {
     dds::Roster roster;  // who the world let in, and as which robot
     dds::AreaAssembler area;
     dds::Refusals refusals;  // every sample refused, reported in telemetry
-    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.departures(), refusals,
-                           "agent");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.departures(), refusals, "agent");
     const auto pollState = [&] {
         for (const msg::Assignment& a : state.take(control, area, roster)) {
             if (a.token() == join.token()) {
@@ -221,6 +245,9 @@ int AgentApp::run() {
         pollState();
         if (control && control->state() == msg::RunState::STOPPED) {
             return 0;
+        }
+        if (dds::wallClockNs() > giveUpNs) {
+            return kNotJoined;
         }
         stateArrives.waitFor(kStateWaitNs);
     }
@@ -253,8 +280,9 @@ int AgentApp::run() {
         }
         if (loaded.value() && loaded.value()->runId == control->run_id()) {
             body = loaded.value();
-            spdlog::info("agent {}: takes its robot back at ({:.2f}, {:.2f}), where its beacon of tick {} put it",
-                         self, body->x, body->y, body->tick);
+            spdlog::info(
+                "agent {}: takes its robot back at ({:.2f}, {:.2f}), where its beacon of tick {} put it",
+                self, body->x, body->y, body->tick);
         }
     }
     std::optional<BodyFile> bodyFile;
@@ -338,6 +366,10 @@ int AgentApp::run() {
     std::vector<core::Perceived> perceived;
     long long tick = std::max<long long>(1, clock.tickAt(dds::wallClockNs()) + 1);
     long long lastTelemetryTick = 0;
+    const long long firstTick = tick;
+    bool monitorHeard = false;  // the monitor has matched our telemetry once (it may leave at the end)
+    const long long rejoinTicks =
+        static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control->tick_ns();
 
     while (timeLeft()) {
         app::sleepUntil(clock.tickStartNs(tick));
@@ -461,9 +493,14 @@ int AgentApp::run() {
 
         publishBeacon(tick);
         if (bodyFile) {
-            const BodyState now{control->run_id(), tick,          robot.position().x(),
-                                robot.position().y(), lastMove.x(), lastMove.y(),
-                                seq,                  distanceBefore + robot.distanceMoved()};
+            const BodyState now{control->run_id(),
+                                tick,
+                                robot.position().x(),
+                                robot.position().y(),
+                                lastMove.x(),
+                                lastMove.y(),
+                                seq,
+                                distanceBefore + robot.distanceMoved()};
             if (auto kept = bodyFile->write(now); !kept) {
                 spdlog::error("{}", kept.error());
                 return 1;
@@ -495,6 +532,13 @@ int AgentApp::run() {
             t.beacon_ages(counters.received);
             t.samples_rejected(refusals.byFault());
             telemetryWriter->write(&t);
+        }
+        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at all.
+        if (options_.rejoinAfterSeconds && !monitorHeard) {
+            monitorHeard = matched(telemetryWriter);
+            if (!monitorHeard && tick >= firstTick + rejoinTicks) {
+                return kNotJoined;
+            }
         }
         // The next tick; ticks whose start has already passed are skipped and counted.
         const long long due = clock.tickAt(dds::wallClockNs()) + 1;

@@ -24,6 +24,7 @@
 #include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/netns_lab.hpp"
 #include "swarm/cli/network_choice.hpp"
+#include "swarm/cli/security_kit.hpp"
 #include "swarm/cli/supervisor.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
@@ -38,6 +39,11 @@ constexpr int kStopGraceMs = 3000;
 constexpr int kMonitorGraceMs = 10000;
 // A monitor or world that keeps dying is not helped by more restarts.
 constexpr int kMaxRestarts = 3;
+// Secured participants that discover several others at once lost handshakes in Fast DDS 2.9.1
+// (docs/security.md): agents of a secured run start one at a time.
+constexpr int kSecureAgentStaggerMs = 300;
+// ... and an agent that has not heard the world this long after joining joins again.
+constexpr int kSecureRejoinAfterSeconds = 8;
 // Agents run at a lower CPU priority than the world, the monitor and the discovery server: those few
 // processes serve every agent, and when hundreds of agents share two cores a fair share starved them
 // (at 200 agents the world's sockets dropped 95 000 datagrams while the agents assembled; docs/dds.md).
@@ -181,9 +187,23 @@ int runDistributed(const RunOptions& options) {
         return kExitBadInput;
     }
     // --netns runs UDP (shared memory would bypass the kernel); otherwise the flags, or the swarm's size.
+    if (options.secure && options.transport == dds::Transport::Shm) {
+        // Measured at 12 agents: in 3 of 8 secured runs on shared memory two agents never completed the
+        // handshake with the world (no error from Fast DDS), where 8 of 8 over UDP did (docs/security.md).
+        std::cerr << "--secure runs over UDP: with shared memory, Fast DDS 2.9.1 lost the authentication of "
+                     "some agents (leave --transport out, or give udp)\n";
+        return kExitBadInput;
+    }
+    // Secured runs are UDP with simple discovery (docs/security.md), whatever the swarm's size.
     const NetworkChoice choice =
-        chooseNetwork(spec.agents, options.transport, options.discoveryServer, options.netns);
+        chooseNetwork(spec.agents, options.secure ? std::optional(dds::Transport::Udp) : options.transport,
+                      options.discoveryServer, options.netns);
     network.transport = choice.transport;
+    if (options.secure && choice.discoveryServer) {
+        // The server would need a certificate of its own and fast-discovery-server a profile to load it.
+        std::cerr << "--secure runs with simple discovery only, not with --discovery-server\n";
+        return kExitBadInput;
+    }
     network.qosFile = fs::absolute(network.qosFile).string();  // the children run in logs/
 
     // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
@@ -239,6 +259,22 @@ int runDistributed(const RunOptions& options) {
     if (ec) {
         std::cerr << runDir.string() << ": cannot create the run directory: " << ec.message() << "\n";
         return kExitFailure;
+    }
+    const fs::path keysDir = runDir / "keys";
+    if (options.secure) {
+        std::vector<std::string> identities = {"world", "monitor"};
+        for (int i = 0; i < spec.agents; ++i) {
+            identities.push_back("agent-" + std::to_string(i));
+        }
+        if (auto made = makeSecurityKit(keysDir.string(), network.domain, identities); !made) {
+            std::cerr << made.error() << "\n";
+            return kExitFailure;
+        }
+        std::printf(
+            "swarm run: DDS Security: a certificate authority for this run and %zu certificates in %s "
+            "(%s)\n",
+            identities.size(), keysDir.string().c_str(),
+            options.keepKeys ? "kept after the run" : "removed after the run; --keep-keys keeps them");
     }
     const std::string bin = selfDir();
     for (const char* program : {"swarm-world", "swarm-agent", "swarm-monitor"}) {
@@ -306,6 +342,13 @@ int runDistributed(const RunOptions& options) {
         }
         common.push_back("--discovery-server");
         common.push_back(host.address + ":" + std::to_string(port));
+    }
+    if (options.secure) {
+        common.insert(common.end(), {"--security-dir", keysDir.string()});
+    }
+    std::vector<std::string> agentExtra;
+    if (options.secure) {
+        agentExtra = {"--rejoin-after", std::to_string(kSecureRejoinAfterSeconds)};
     }
     const auto with = [&](std::vector<std::string> argv, const Host& host) {
         argv.insert(argv.begin() + 1, common.begin(), common.end());
@@ -380,13 +423,20 @@ int runDistributed(const RunOptions& options) {
     int monitor = startMonitor(false);
     // A stop request while hundreds of agents are being started must not wait for the last one.
     for (int i = 0; i < spec.agents && !app::stopRequested(); ++i) {
-        supervisor.start(
-            "agent-" + std::to_string(i),
-            with({bin + "/swarm-agent", "--id", std::to_string(i), "--participant-id", std::to_string(i + 2),
-                  "--body", (logDir / ("agent-" + std::to_string(i) + ".body")).string()},
-                 agentHost(i)),
-            (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath,
-            kAgentNiceness);
+        std::vector<std::string> agentArgs = {bin + "/swarm-agent",
+                                              "--id",
+                                              std::to_string(i),
+                                              "--participant-id",
+                                              std::to_string(i + 2),
+                                              "--body",
+                                              (logDir / ("agent-" + std::to_string(i) + ".body")).string()};
+        agentArgs.insert(agentArgs.end(), agentExtra.begin(), agentExtra.end());
+        supervisor.start("agent-" + std::to_string(i), with(agentArgs, agentHost(i)),
+                         (logDir / ("agent-" + std::to_string(i) + ".log")).string(), agentHost(i).netnsPath,
+                         kAgentNiceness);
+        if (options.secure) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(kSecureAgentStaggerMs));
+        }
     }
     // The delayer serves every agent namespace; without it their queued packets would be dropped.
     int delayer = -1;
@@ -417,8 +467,9 @@ int runDistributed(const RunOptions& options) {
                 !app::stopRequested()) {
                 // The world still runs the run: a new monitor continues the record (docs/dds.md).
                 ++monitorRestarts;
-                std::printf("swarm run: the monitor died (status %d); restarting it, it continues the record\n",
-                            c.status);
+                std::printf(
+                    "swarm run: the monitor died (status %d); restarting it, it continues the record\n",
+                    c.status);
                 std::fflush(stdout);
                 monitor = startMonitor(true);
             } else if (index == monitor) {
@@ -483,6 +534,9 @@ int runDistributed(const RunOptions& options) {
     // Also after UDP runs: the discovery server uses shared memory of its own.
     for (int d = network.domain; d < network.domain + domainsSpanned; ++d) {
         supervisor.removeSharedMemory(d);
+    }
+    if (options.secure && !options.keepKeys) {
+        fs::remove_all(keysDir, ec);
     }
     if (options.netns && lab.tearDown() != 0) {
         std::cerr << "swarm run: some network namespaces could not be deleted (ip netns list)\n";

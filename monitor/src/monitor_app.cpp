@@ -515,6 +515,7 @@ int MonitorApp::run() {
     net.transport = dds::transportName(options_.network.transport);
     net.discovery = options_.network.discoveryServer ? "server" : "simple";
     net.ddsChosenBy = options_.ddsChosenBy;
+    net.security = options_.network.securityDir ? "dds-security" : "none";
     double ageSumMs = 0.0;
     std::uint64_t ages = 0;
     for (const auto& [id, t] : telemetry) {

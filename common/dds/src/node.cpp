@@ -14,6 +14,7 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <mutex>
 
+#include "swarm/dds/security.hpp"
 #include "swarm/dds/topics.hpp"
 
 namespace swarm::dds {
@@ -153,13 +154,22 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
         discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
         discovery.m_DiscoveryServers.push_back(server);
     }
+    if (options.securityDir) {
+        for (auto& [property, value] : securityProperties(*options.securityDir, name)) {
+            qos.properties().properties().emplace_back(property, value);
+        }
+    }
     auto listener = std::make_unique<DepartureListener>();
     // With no status in the mask the listener hears only discovery; data stays with each reader.
     fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
         options.domain, qos, listener.get(), fdds::StatusMask::none());
     if (participant == nullptr) {
+        // Fast DDS says nothing more; with security, a missing file or a certificate without a grant.
         return core::Error{"Fast DDS could not create participant \"" + name + "\" on domain " +
-                           std::to_string(options.domain)};
+                           std::to_string(options.domain) +
+                           (options.securityDir ? " (are " + certificatePath(*options.securityDir, name) +
+                                                      " and its permissions there, of this run's CA?)"
+                                                : "")};
     }
     return std::unique_ptr<Node>(new Node(participant, std::move(listener)));
 }

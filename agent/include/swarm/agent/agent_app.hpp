@@ -17,6 +17,9 @@ struct AgentOptions {
     /// Where the robot's body is kept (body.hpp): an agent started again with the same id and path takes
     /// its robot back from there. Empty: kept nowhere.
     std::string bodyPath;
+    /// Join again as a new participant when the world's state has not come this long after joining (a
+    /// secured run: Fast DDS 2.9.1 sometimes loses a handshake; docs/security.md). Unset: wait.
+    std::optional<double> rejoinAfterSeconds;
 };
 
 class AgentApp {
@@ -27,6 +30,10 @@ class AgentApp {
     int run();
 
   private:
+    static constexpr int kNotJoined = -1;  // runOnce: no state from the world within rejoinAfterSeconds
+    /// One participant's life: join, wait for the state, run; kNotJoined when the state did not come.
+    int runOnce(long long deadlineNs);
+
     AgentOptions options_;
 };
 

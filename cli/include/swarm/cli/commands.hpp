@@ -50,6 +50,8 @@ struct RunOptions {
     bool netns = false;
     record::KernelImpairment kernel;
     std::optional<int> webPort;  ///< the monitor serves the live dashboard on 127.0.0.1:webPort
+    bool secure = false;         ///< DDS Security with keys made for the run (docs/security.md)
+    bool keepKeys = false;       ///< leave RUN_DIR/keys after the run
 };
 /// `swarm run`: world, monitor and one agent process per robot.
 int runDistributed(const RunOptions& options);

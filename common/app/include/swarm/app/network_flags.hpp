@@ -32,6 +32,10 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     cli.add_option("--qos", network.qosFile, "Fast DDS XML QoS profiles")->check(CLI::ExistingFile);
     cli.add_option("--participant-id", network.participantId, "RTPS participant id (default: automatic)")
         ->check(CLI::Range(0, 10000));
+    cli.add_option("--security-dir", network.securityDir,
+                   "DDS Security: the run's keys (swarm run --secure makes them); authenticate by this "
+                   "process's name")
+        ->check(CLI::ExistingDirectory);
 }
 
 }  // namespace swarm::app

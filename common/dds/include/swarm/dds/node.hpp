@@ -44,6 +44,8 @@ struct NetworkOptions {
     /// RTPS participant id (sets the ports: 7410 + 250 * domain + 2 * id). Automatic ids probe ports
     /// and give up after 100 tries, so runs of more than ~100 processes per host give explicit ids.
     std::optional<int> participantId;
+    /// DDS Security (security.hpp): the run's keys; the participant authenticates as its Node's name.
+    std::optional<std::string> securityDir;
 };
 
 /// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
