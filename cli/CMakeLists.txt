@@ -20,7 +20,7 @@ add_library(swarm::commands ALIAS swarm_commands)
 target_include_directories(swarm_commands PUBLIC include)
 target_compile_features(swarm_commands PUBLIC cxx_std_20)
 target_compile_definitions(swarm_commands PRIVATE SWARM_DEFAULT_DATA_DIR="${SWARM_DATA_DIR}")
-target_link_libraries(swarm_commands PUBLIC swarm::config swarm::dds swarm::record swarm::render swarm::app PRIVATE swarm::sim swarm::web swarm::warnings Threads::Threads)
+target_link_libraries(swarm_commands PUBLIC swarm::config swarm::dds swarm::record swarm::render swarm::app PRIVATE swarm::sim swarm::web swarm::world swarm::warnings Threads::Threads)
 
 add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm::commands swarm::app CLI11::CLI11 swarm::warnings)

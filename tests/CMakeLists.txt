@@ -22,6 +22,7 @@ add_executable(swarm_unit_tests
   unit/run_journal_test.cpp
   unit/run_record_test.cpp
   unit/scenario_test.cpp
+  unit/security_documents_test.cpp
   unit/simulation_test.cpp
   unit/spatial_index_test.cpp
   unit/thread_id_cache_test.cpp

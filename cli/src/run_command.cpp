@@ -28,6 +28,7 @@
 #include "swarm/cli/supervisor.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/world/join_book.hpp"
 
 namespace swarm::cli {
 namespace {
@@ -381,6 +382,11 @@ int runDistributed(const RunOptions& options) {
                      {"--participant-id", "0", "--state", (runDir / "logs" / "world.state").string()});
     if (options.joinTimeoutSeconds) {
         worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(*options.joinTimeoutSeconds)});
+    } else if (options.secure) {
+        // The world's default, plus the staggered start and two agents' worth of joining again.
+        const double seconds = world::defaultJoinTimeoutSeconds(spec.agents) +
+                               spec.agents * kSecureAgentStaggerMs / 1000.0 + 2.0 * kSecureRejoinAfterSeconds;
+        worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(seconds)});
     }
     // The world publishes the link model (with these overrides) to every agent in the run control.
     for (const std::string& a : app::linkArguments(options.overrides.lossProbability,

@@ -56,6 +56,9 @@ expect 2 "--join-timeout: Value -3 not in range 1.0+ to 3600" -- run circle --jo
 expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
 expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
 expect 2 "--netns does not work with --discovery-server" -- run circle --netns --discovery-server
+expect 2 "--secure runs over UDP" -- run circle --secure --transport shm
+expect 2 "--secure runs with simple discovery only" -- run circle --secure --discovery-server
+expect 2 "--keep-keys requires --secure" -- run circle --keep-keys
 expect 0 "wrote $work/noise" -- bench noise --reps 1 --distributed-reps 0 --results "$work/noise"
 expect 0 "wrote $work/pics/" -- replay "$work/run" --png --out "$work/pics"
 expect 2 "summary.json: cannot open it" -- replay "$work/nothing"
