@@ -3,9 +3,10 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
+#include <map>
 
 #include "swarm/core/file.hpp"
 
@@ -40,9 +41,9 @@ BodyFile::~BodyFile() {
 
 core::Result<bool> BodyFile::write(const BodyState& b) {
     char record[kRecordBytes];
-    const int n = std::snprintf(record, sizeof record, "%s\n%.200s %lld %.17g %.17g %.17g %.17g %llu %.17g\n",
-                                kFormat, b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy,
-                                static_cast<unsigned long long>(b.seq), b.distance);
+    const int n = std::snprintf(
+        record, sizeof record, "%s\nbody %.200s %lld %.17g %.17g %.17g %.17g %llu %.17g\n", kFormat,
+        b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy, static_cast<unsigned long long>(b.seq), b.distance);
     if (n < 0 || static_cast<std::size_t>(n) >= sizeof record) {
         return core::Error{path_ + ": the body record does not fit"};
     }
@@ -59,23 +60,22 @@ void BodyFile::remove() {
 }
 
 core::Result<std::optional<BodyState>> BodyFile::load(const std::string& path) {
-    if (!std::filesystem::exists(path)) {
-        return std::optional<BodyState>();
-    }
-    const auto text = core::readInputFile(path, "the robot's body file");
-    if (!text) {
-        return core::Error{text.error()};
-    }
-    std::istringstream in(text.value());
-    std::string format;
-    std::getline(in, format);
     BodyState b;
-    unsigned long long seq = 0;
-    in >> b.runId >> b.tick >> b.x >> b.y >> b.vx >> b.vy >> seq >> b.distance;
-    if (format != kFormat || !in) {
-        return core::Error{path + ": not a robot's body record"};
+    const std::map<std::string, core::ValueReader> readers = {
+        {"body",
+         [&b](std::istream& in) {
+             return static_cast<bool>(in >> b.runId >> b.tick >> b.x >> b.y >> b.vx >> b.vy >> b.seq >>
+                                      b.distance);
+         }},
+        {"", [](std::istream&) { return true; }},  // the padding after the record
+    };
+    const auto present = core::readStateFile(path, kFormat, "a robot's body record", readers);
+    if (!present || !present.value()) {
+        return present ? core::Result<std::optional<BodyState>>(std::nullopt) : core::Error{present.error()};
     }
-    b.seq = seq;
+    if (b.runId.empty()) {
+        return core::Error{path + ": not a robot's body record (no body line)"};
+    }
     return std::optional<BodyState>(b);
 }
 

@@ -1,18 +1,14 @@
 #include "swarm/cli/security_kit.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/dds/security.hpp"
-
-extern char** environ;
 
 namespace swarm::cli {
 
@@ -23,34 +19,16 @@ namespace fs = std::filesystem;
 constexpr const char* kCurve = "prime256v1";  // ECDSA P-256: what PKI-DH takes besides RSA-2048
 constexpr const char* kDays = "7";
 
-/// Runs `openssl ARGS` with its output appended to dir/openssl.log; fails naming the command.
+/// Runs `openssl ARGS` (runTool) with its output appended to dir/openssl.log; fails naming the command.
 core::Result<bool> openssl(const std::string& dir, const std::vector<std::string>& args) {
     std::vector<std::string> argv = {"openssl"};
     argv.insert(argv.end(), args.begin(), args.end());
-    std::vector<char*> raw;
-    for (std::string& a : argv) {
-        raw.push_back(a.data());
-    }
-    raw.push_back(nullptr);
-    const std::string log = (fs::path(dir) / "openssl.log").string();
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0600);
-    posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
-    pid_t pid = -1;
-    const int spawned = posix_spawnp(&pid, "openssl", &files, nullptr, raw.data(), environ);
-    posix_spawn_file_actions_destroy(&files);
-    if (spawned != 0) {
-        return core::Error{"cannot run openssl (apt-get install openssl): " + std::string(strerror(spawned))};
-    }
-    int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        std::string command = "openssl";
-        for (const std::string& a : args) {
-            command += " " + a;
-        }
-        return core::Error{command + " failed (see " + log + ")"};
+    const ToolResult r = runTool(argv);
+    std::ofstream(fs::path(dir) / "openssl.log", std::ios::app) << "$ " << commandLine(argv) << "\n" << r.output;
+    if (r.status != 0) {
+        return core::Error{commandLine(argv) + " failed" +
+                           (r.status == 127 ? " (is openssl installed? apt-get install openssl)" : "") +
+                           ": " + r.output};
     }
     return true;
 }

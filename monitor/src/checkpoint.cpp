@@ -1,8 +1,7 @@
 #include "swarm/monitor/checkpoint.hpp"
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <map>
 #include <sstream>
 
 #include "swarm/core/file.hpp"
@@ -20,9 +19,9 @@ std::string checkpointPath(const std::string& dir) {
 core::Result<bool> saveCheckpoint(const Checkpoint& c, const std::string& path) {
     std::ostringstream out;
     out.precision(17);
-    out << kFormat << "\nrun_id " << c.runId << "\nboot_ns " << c.bootNs << "\nrestarts " << c.restarts << "\nworld_restarts " << c.worldRestarts
-        << "\nbeacons_at_monitor " << c.beaconsAtMonitor << "\nin_range_expected " << c.inRangeExpected
-        << "\nin_range_heard " << c.inRangeHeard << "\n";
+    out << kFormat << "\nrun_id " << c.runId << "\nboot_ns " << c.bootNs << "\nrestarts " << c.restarts
+        << "\nworld_restarts " << c.worldRestarts << "\nbeacons_at_monitor " << c.beaconsAtMonitor
+        << "\nin_range_expected " << c.inRangeExpected << "\nin_range_heard " << c.inRangeHeard << "\n";
     if (c.allJoinedSeconds) {
         out << "all_joined_seconds " << *c.allJoinedSeconds << "\n";
     }
@@ -33,79 +32,41 @@ core::Result<bool> saveCheckpoint(const Checkpoint& c, const std::string& path) 
         out << "refused " << dds::faultName(static_cast<dds::SampleFault>(k)) << " " << c.refusedAtMonitor[k]
             << "\n";
     }
-    const std::string partial = path + ".partial";
-    {
-        std::ofstream file(partial, std::ios::trunc);
-        file << out.str();
-        if (!file.flush()) {
-            return core::Error{partial + ": write failed"};
-        }
-    }
-    if (std::rename(partial.c_str(), path.c_str()) != 0) {
-        return core::Error{path + ": cannot replace it"};
-    }
-    return true;
+    return core::replaceFile(path, out.str());
 }
 
 core::Result<std::optional<Checkpoint>> loadCheckpoint(const std::string& path) {
-    if (!std::filesystem::exists(path)) {
-        return std::optional<Checkpoint>();
-    }
-    const auto text = core::readInputFile(path, "the monitor's checkpoint");
-    if (!text) {
-        return core::Error{text.error()};
-    }
-    std::istringstream lines(text.value());
-    std::string line;
-    if (!std::getline(lines, line) || line != kFormat) {
-        return core::Error{path + ": not a monitor checkpoint (its first line is not \"" + kFormat + "\")"};
-    }
     Checkpoint c;
-    for (int number = 2; std::getline(lines, line); ++number) {
-        std::istringstream row(line);
-        std::string key;
-        row >> key;
-        bool known = true;
-        if (key == "run_id") {
-            row >> c.runId;
-        } else if (key == "boot_ns") {
-            row >> c.bootNs;
-        } else if (key == "restarts") {
-            row >> c.restarts;
-        } else if (key == "world_restarts") {
-            row >> c.worldRestarts;
-        } else if (key == "beacons_at_monitor") {
-            row >> c.beaconsAtMonitor;
-        } else if (key == "in_range_expected") {
-            row >> c.inRangeExpected;
-        } else if (key == "in_range_heard") {
-            row >> c.inRangeHeard;
-        } else if (key == "all_joined_seconds") {
-            c.allJoinedSeconds.emplace();
-            row >> *c.allJoinedSeconds;
-        } else if (key == "convergence_tick") {
-            c.convergenceTick.emplace();
-            row >> *c.convergenceTick;
-        } else if (key == "refused") {
-            std::string fault;
-            std::uint64_t count = 0;
-            row >> fault >> count;
-            known = false;
-            for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
-                if (fault == dds::faultName(static_cast<dds::SampleFault>(k))) {
-                    c.refusedAtMonitor[k] = count;
-                    known = true;
-                }
-            }
-        } else {
-            known = false;
-        }
-        if (!known || !row || c.restarts < 0) {
-            return core::Error{path + ":" + std::to_string(number) + ": not a checkpoint line: " + line};
-        }
+    std::map<std::string, core::ValueReader> readers = {
+        {"run_id", core::into(c.runId)},
+        {"boot_ns", core::into(c.bootNs)},
+        {"restarts", core::into(c.restarts)},
+        {"world_restarts", core::into(c.worldRestarts)},
+        {"beacons_at_monitor", core::into(c.beaconsAtMonitor)},
+        {"in_range_expected", core::into(c.inRangeExpected)},
+        {"in_range_heard", core::into(c.inRangeHeard)},
+        {"all_joined_seconds", core::into(c.allJoinedSeconds)},
+        {"convergence_tick", core::into(c.convergenceTick)},
+        {"refused",
+         [&c](std::istream& in) {
+             std::string fault;
+             std::uint64_t count = 0;
+             in >> fault >> count;
+             for (int k = 0; in && k < dds::kSampleFaultKinds; ++k) {
+                 if (fault == dds::faultName(static_cast<dds::SampleFault>(k))) {
+                     c.refusedAtMonitor[k] = count;
+                     return true;
+                 }
+             }
+             return false;
+         }},
+    };
+    const auto present = core::readStateFile(path, kFormat, "a monitor checkpoint", readers);
+    if (!present || !present.value()) {
+        return present ? core::Result<std::optional<Checkpoint>>(std::nullopt) : core::Error{present.error()};
     }
-    if (c.runId.empty()) {
-        return core::Error{path + ": names no run_id"};
+    if (c.runId.empty() || c.restarts < 0 || c.worldRestarts < 0) {
+        return core::Error{path + ": names no run_id, or counts restarts below 0"};
     }
     return std::optional<Checkpoint>(std::move(c));
 }

@@ -142,11 +142,12 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     }
     const std::string body = readAll(run / "logs" / "agent-5.body");
     std::istringstream fields(body.substr(body.find('\n') + 1));
+    std::string key;
     std::string runId;
     long long tick = 0;
     double x = 0;
     double y = 0;
-    fields >> runId >> tick >> x >> y;
+    fields >> key >> runId >> tick >> x >> y;
     ASSERT_TRUE(fields) << body;
     const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
     ASSERT_TRUE(waitForLine(dir / "agent-5-again.log", std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"),

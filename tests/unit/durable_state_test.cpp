@@ -79,7 +79,7 @@ TEST(WorldState, AMalformedStateIsAnErrorNamingTheLine) {
     std::ofstream(path) << "swarm-world-state 1\nrun_id r\nagents many\n";
     const auto bad = world::loadWorldState(path);
     ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("world.state:3: not a world state line: agents many"), std::string::npos)
+    EXPECT_NE(bad.error().find("world.state:3: not a line of a world state: agents many"), std::string::npos)
         << bad.error();
     EXPECT_FALSE(world::loadWorldState((dir / "none").string()).value().has_value());
 }
@@ -108,8 +108,9 @@ TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
 TEST(RobotBody, AFileThatIsNotABodyIsAnError) {
     const auto dir = test::scratchDir("body-bad");
     const std::string path = (dir / "agent-5.body").string();
-    std::ofstream(path) << "swarm-agent-body 1\nrun-1 ten\n";
+    std::ofstream(path) << "swarm-agent-body 1\nbody run-1 ten\n";
     const auto bad = agent::BodyFile::load(path);
     ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("not a robot's body record"), std::string::npos) << bad.error();
+    EXPECT_NE(bad.error().find("agent-5.body:2: not a line of a robot's body record: body run-1 ten"), std::string::npos)
+        << bad.error();
 }

@@ -1,9 +1,7 @@
 #include "swarm/world/world_state.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <map>
 #include <sstream>
 
 #include "swarm/core/file.hpp"
@@ -39,80 +37,44 @@ std::uint64_t digestOf(const std::string& text) {
 }
 
 core::Result<bool> saveWorldState(const WorldState& s, const std::string& path) {
-    std::error_code ec;
-    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
     std::ostringstream out;
-    out << kFormat << "\nrun_id " << s.runId << "\nscenario_digest " << s.scenarioDigest << "\nseed " << s.seed
-        << "\nagents " << s.agents << "\nstart_ns " << s.startNs << "\nsaved_ns " << s.savedNs << "\ntick_ns " << s.tickNs << "\nmax_ticks "
-        << s.maxTicks << "\n";
+    out << kFormat << "\nrun_id " << s.runId << "\nscenario_digest " << s.scenarioDigest << "\nseed "
+        << s.seed << "\nagents " << s.agents << "\nstart_ns " << s.startNs << "\nsaved_ns " << s.savedNs
+        << "\ntick_ns " << s.tickNs << "\nmax_ticks " << s.maxTicks << "\n";
     for (const auto& [token, id] : s.idsByToken) {
         if (plainToken(token)) {
             out << "joined " << id << " " << token << "\n";
         }
     }
-    const std::string partial = path + ".partial";
-    {
-        std::ofstream file(partial, std::ios::trunc);
-        file << out.str();
-        if (!file.flush()) {
-            return core::Error{partial + ": write failed"};
-        }
-    }
-    if (std::rename(partial.c_str(), path.c_str()) != 0) {
-        return core::Error{path + ": cannot replace it"};
-    }
-    return true;
+    return core::replaceFile(path, out.str());
 }
 
 core::Result<std::optional<WorldState>> loadWorldState(const std::string& path) {
-    if (!std::filesystem::exists(path)) {
-        return std::optional<WorldState>();
-    }
-    const auto text = core::readInputFile(path, "the world's state");
-    if (!text) {
-        return core::Error{text.error()};
-    }
-    std::istringstream lines(text.value());
-    std::string line;
-    if (!std::getline(lines, line) || line != kFormat) {
-        return core::Error{path + ": not a world state (its first line is not \"" + kFormat + "\")"};
-    }
     WorldState s;
-    for (int number = 2; std::getline(lines, line); ++number) {
-        std::istringstream row(line);
-        std::string key;
-        row >> key;
-        bool known = true;
-        if (key == "run_id") {
-            row >> s.runId;
-        } else if (key == "scenario_digest") {
-            row >> s.scenarioDigest;
-        } else if (key == "seed") {
-            row >> s.seed;
-        } else if (key == "agents") {
-            row >> s.agents;
-        } else if (key == "start_ns") {
-            row >> s.startNs;
-        } else if (key == "saved_ns") {
-            row >> s.savedNs;
-        } else if (key == "tick_ns") {
-            row >> s.tickNs;
-        } else if (key == "max_ticks") {
-            row >> s.maxTicks;
-        } else if (key == "joined") {
-            std::uint32_t id = 0;
-            std::string token;
-            row >> id >> token;
-            s.idsByToken[token] = id;
-        } else {
-            known = false;
-        }
-        if (!known || !row || s.agents < 0 || s.tickNs < 0 || s.maxTicks < 0) {
-            return core::Error{path + ":" + std::to_string(number) + ": not a world state line: " + line};
-        }
+    const std::map<std::string, core::ValueReader> readers = {
+        {"run_id", core::into(s.runId)},
+        {"scenario_digest", core::into(s.scenarioDigest)},
+        {"seed", core::into(s.seed)},
+        {"agents", core::into(s.agents)},
+        {"start_ns", core::into(s.startNs)},
+        {"saved_ns", core::into(s.savedNs)},
+        {"tick_ns", core::into(s.tickNs)},
+        {"max_ticks", core::into(s.maxTicks)},
+        {"joined",
+         [&s](std::istream& in) {
+             std::uint32_t id = 0;
+             std::string token;
+             in >> id >> token;
+             s.idsByToken[token] = id;
+             return static_cast<bool>(in);
+         }},
+    };
+    const auto present = core::readStateFile(path, kFormat, "a world state", readers);
+    if (!present || !present.value()) {
+        return present ? core::Result<std::optional<WorldState>>(std::nullopt) : core::Error{present.error()};
     }
-    if (s.runId.empty()) {
-        return core::Error{path + ": names no run_id"};
+    if (s.runId.empty() || s.agents < 0 || s.tickNs <= 0 || s.maxTicks < 0) {
+        return core::Error{path + ": names no run_id, or a count, tick or limit out of range"};
     }
     return std::optional<WorldState>(std::move(s));
 }

@@ -1,8 +1,10 @@
 #include "swarm/core/file.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <system_error>
 
 namespace swarm::core {
@@ -18,7 +20,8 @@ Result<std::string> readInputFile(const std::string& path, const std::string& wh
         return Error{path + ": " + what + " is a directory; a file is expected"};
     }
     if (!fs::is_regular_file(status)) {
-        return Error{path + ": " + what + " is not a regular file (a device, pipe or socket); a file is expected"};
+        return Error{path + ": " + what +
+                     " is not a regular file (a device, pipe or socket); a file is expected"};
     }
     const std::uintmax_t size = fs::file_size(path, error);
     if (error) {
@@ -42,6 +45,49 @@ Result<std::string> readInputFile(const std::string& path, const std::string& wh
         return Error{path + ": cannot read " + what + " (it ended early or changed while being read)"};
     }
     return content;
+}
+
+Result<bool> replaceFile(const std::string& path, const std::string& content) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
+    const std::string partial = path + ".partial";
+    {
+        std::ofstream file(partial, std::ios::trunc | std::ios::binary);
+        file << content;
+        if (!file.flush()) {
+            return Error{partial + ": write failed"};
+        }
+    }
+    if (std::rename(partial.c_str(), path.c_str()) != 0) {
+        return Error{path + ": cannot replace it"};
+    }
+    return true;
+}
+
+Result<bool> readStateFile(const std::string& path, const std::string& format, const std::string& what,
+                           const std::map<std::string, ValueReader>& readers) {
+    if (!std::filesystem::exists(path)) {
+        return false;
+    }
+    const auto text = readInputFile(path, what);
+    if (!text) {
+        return Error{text.error()};
+    }
+    std::istringstream in(text.value());
+    std::string line;
+    if (!std::getline(in, line) || line != format) {
+        return Error{path + ": not " + what + " (its first line is not \"" + format + "\")"};
+    }
+    for (int number = 2; std::getline(in, line); ++number) {
+        std::istringstream row(line);
+        std::string key;
+        row >> key;
+        const auto reader = readers.find(key);
+        if (reader == readers.end() || !reader->second(row)) {
+            return Error{path + ":" + std::to_string(number) + ": not a line of " + what + ": " + line};
+        }
+    }
+    return true;
 }
 
 }  // namespace swarm::core
