@@ -35,6 +35,9 @@ gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 # The command line as a user meets it: exit codes and messages of the real binary.
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:swarm> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
+# Every process of a short run, under this build's sanitizers if it has any.
+add_test(NAME cli.distributed_run_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/distributed_run.sh $<TARGET_FILE:swarm>)
+set_tests_properties(cli.distributed_run_clean PROPERTIES LABELS cli RUN_SERIAL TRUE TIMEOUT 200)
 
 # Real processes over real Fast DDS. One at a time: they check the whole host for leftovers.
 add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_samples_test.cpp
