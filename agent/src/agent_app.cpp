@@ -273,12 +273,12 @@ int AgentApp::runOnce(long long deadlineNs) {
     // A robot of this run whose process died is taken back where its last beacon put it.
     std::optional<BodyState> body;
     if (!options_.bodyPath.empty()) {
+        // The file is this process's own, not the user's: one it cannot read (an older format, a leftover of
+        // another run) is replaced, not obeyed.
         auto loaded = BodyFile::load(options_.bodyPath);
         if (!loaded) {
-            spdlog::error("{} (remove it to start the robot afresh)", loaded.error());
-            return 2;
-        }
-        if (loaded.value() && loaded.value()->runId == control->run_id()) {
+            spdlog::warn("agent {}: {}; the robot starts afresh", self, loaded.error());
+        } else if (loaded.value() && loaded.value()->runId == control->run_id()) {
             body = loaded.value();
             spdlog::info(
                 "agent {}: takes its robot back at ({:.2f}, {:.2f}), where its beacon of tick {} put it",

@@ -188,3 +188,22 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     EXPECT_FALSE(fs::exists(run / "logs" / "agent-5.body"));
     EXPECT_TRUE(processesWith({"--domain 80"}).empty());
 }
+
+TEST(ProcessDeath, StateFilesAProcessCannotReadAreReplacedNotObeyed) {
+    const fs::path dir = scratch("stale-state");
+    const fs::path logs = dir / "run" / "logs";
+    fs::create_directories(logs);
+    // What an older build, or a crash of another run, could have left where this run keeps its state.
+    std::ofstream(logs / "agent-2.body") << "swarm-agent-body 1\nrun-old 20 43.7 35.2 0 0 24 3.8\n";
+    std::ofstream(logs / "world.state") << "swarm-world-state 1\nrun_id r\nagents many\n";
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "83", "--max-ticks", "60", "--out",
+                                  (dir / "run").string(), "--quiet", "--max-seconds", "90"},
+                                 dir / "swarm.log");
+    EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
+    EXPECT_EQ(jsonNumber(readAll(dir / "run" / "summary.json"), "alive"), 6);
+    EXPECT_NE(readAll(logs / "agent-2.log").find("the robot starts afresh"), std::string::npos)
+        << readAll(logs / "agent-2.log");
+    EXPECT_NE(readAll(logs / "world.log").find("a new run starts"), std::string::npos) << readAll(logs / "world.log");
+    EXPECT_FALSE(fs::exists(logs / "agent-2.body")) << "replaced, then removed at the end";
+    EXPECT_TRUE(processesWith({"--domain 83"}).empty());
+}

@@ -39,7 +39,7 @@ std::vector<std::uint32_t> failedIds(const std::vector<bool>& alive) {
 }
 
 /// The state a resumed world starts from, or nullopt for a new run (a state of another run, or of one that
-/// is over, is left to be replaced). Fails only on a state file that cannot be read.
+/// is over, is left to be replaced). Fails on a state file that cannot be read.
 core::Result<std::optional<WorldState>> stateToResume(const std::string& path, std::uint64_t digest,
                                                       const config::ScenarioSpec& spec, bool settles,
                                                       double joinTimeoutSeconds) {
@@ -80,10 +80,10 @@ int WorldApp::run() {
     const auto resumable =
         stateToResume(options_.statePath, digest, loaded.value(), settles, joinTimeoutSeconds);
     if (!resumable) {
-        spdlog::error("{} (remove it to start a new run)", resumable.error());
-        return 2;
+        // The world's own file, not the user's: one it cannot read is replaced by the new run's.
+        spdlog::warn("world: {}; a new run starts", resumable.error());
     }
-    const std::optional<WorldState> resumed = resumable.value();
+    const std::optional<WorldState> resumed = resumable ? resumable.value() : std::nullopt;
 
     auto created = dds::Node::create(options_.network, "world");
     if (!created) {

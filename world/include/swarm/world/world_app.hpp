@@ -37,7 +37,7 @@ class WorldApp {
   public:
     explicit WorldApp(WorldOptions options) : options_(std::move(options)) {}
     /// 0 after a normal end, 1 on a DDS failure or when the swarm did not assemble in time, 2 on a bad
-    /// scenario or an unreadable state file (nothing started).
+    /// scenario (nothing started).
     int run();
 
   private:
