@@ -16,21 +16,23 @@ int main(int argc, char** argv) {
     auto* idOpt = cli.add_option("--id", id, "Robot id (default: ask the world for one)");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
-    auto* bodyOpt = cli.add_option("--body", options.bodyPath,
-                                   "File that keeps where the robot is, so that an agent started again with this "
-                                   "--id takes it back (default /tmp/swarm-dvf-state/agent-dDOMAIN-ID.body)")
-                        ->needs(idOpt);
-    cli.add_option("--rejoin-after", options.rejoinAfterSeconds,
-                   "Join again as a new participant when the world's state has not come after this many seconds")
+    auto* bodyOpt =
+        cli.add_option("--body", options.bodyPath,
+                       "File that keeps where the robot is, so that an agent started again with this "
+                       "--id takes it back (default /tmp/swarm-dvf-state/agent-dDOMAIN-ID.body)")
+            ->needs(idOpt);
+    cli.add_option(
+           "--rejoin-after", options.rejoinAfterSeconds,
+           "Join again as a new participant when the world's state has not come after this many seconds")
         ->check(CLI::Range(1.0, 3600.0));
     CLI11_PARSE(cli, argc, argv);
     if (*idOpt) {
         options.id = id;
         if (!*bodyOpt) {
-            options.bodyPath = (std::filesystem::temp_directory_path() / "swarm-dvf-state" /
-                                ("agent-d" + std::to_string(options.network.domain) + "-" + std::to_string(id) +
-                                 ".body"))
-                                   .string();
+            options.bodyPath =
+                (std::filesystem::temp_directory_path() / "swarm-dvf-state" /
+                 ("agent-d" + std::to_string(options.network.domain) + "-" + std::to_string(id) + ".body"))
+                    .string();
         }
     }
     if (auto valid = swarm::dds::validate(options.network); !valid) {

@@ -24,9 +24,11 @@ int main(int argc, char** argv) {
     // The run id is written into state files as one word.
     cli.add_option("--run-id", options.runId, "Name of the run (letters, digits and ._:-)")
         ->check([](const std::string& id) {
-            const bool plain = !id.empty() && id.size() <= 100 && std::all_of(id.begin(), id.end(), [](char c) {
-                return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' || c == '-';
-            });
+            const bool plain =
+                !id.empty() && id.size() <= 100 && std::all_of(id.begin(), id.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' ||
+                           c == '-';
+                });
             return plain ? std::string() : "a run id is 1 to 100 letters, digits and . _ : -";
         });
     cli.add_option("--join-timeout", options.joinTimeoutSeconds,
@@ -45,9 +47,10 @@ int main(int argc, char** argv) {
             ->check(CLI::NonNegativeNumber);
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(CLI::PositiveNumber);
-    auto* stateOpt = cli.add_option("--state", options.statePath,
-                                    "File that lets a world started again with these arguments resume the run "
-                                    "(default /tmp/swarm-dvf-state/world-dDOMAIN.state)");
+    auto* stateOpt =
+        cli.add_option("--state", options.statePath,
+                       "File that lets a world started again with these arguments resume the run "
+                       "(default /tmp/swarm-dvf-state/world-dDOMAIN.state)");
     swarm::app::addLinkFlags(cli, options.overrides.lossProbability, options.overrides.latencyMs,
                              options.overrides.jitterMs);
     CLI11_PARSE(cli, argc, argv);

@@ -533,7 +533,8 @@ int AgentApp::runOnce(long long deadlineNs) {
             t.samples_rejected(refusals.byFault());
             telemetryWriter->write(&t);
         }
-        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at all.
+        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
+        // all.
         if (options_.rejoinAfterSeconds && !monitorHeard) {
             monitorHeard = matched(telemetryWriter);
             if (!monitorHeard && tick >= firstTick + rejoinTicks) {

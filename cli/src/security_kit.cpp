@@ -24,7 +24,8 @@ core::Result<bool> openssl(const std::string& dir, const std::vector<std::string
     std::vector<std::string> argv = {"openssl"};
     argv.insert(argv.end(), args.begin(), args.end());
     const ToolResult r = runTool(argv);
-    std::ofstream(fs::path(dir) / "openssl.log", std::ios::app) << "$ " << commandLine(argv) << "\n" << r.output;
+    std::ofstream(fs::path(dir) / "openssl.log", std::ios::app) << "$ " << commandLine(argv) << "\n"
+                                                                << r.output;
     if (r.status != 0) {
         return core::Error{commandLine(argv) + " failed" +
                            (r.status == 127 ? " (is openssl installed? apt-get install openssl)" : "") +
@@ -49,8 +50,9 @@ core::Result<bool> signWithCa(const std::string& dir, const std::string& xml, co
     if (auto w = writePrivate(unsigned_, xml); !w) {
         return w;
     }
-    auto signedOk = openssl(dir, {"smime", "-sign", "-text", "-in", unsigned_, "-out", out, "-signer",
-                                  dds::caCertificatePath(dir), "-inkey", (fs::path(dir) / "ca.key").string()});
+    auto signedOk =
+        openssl(dir, {"smime", "-sign", "-text", "-in", unsigned_, "-out", out, "-signer",
+                      dds::caCertificatePath(dir), "-inkey", (fs::path(dir) / "ca.key").string()});
     fs::remove(unsigned_);
     return signedOk;
 }
@@ -78,7 +80,8 @@ core::Result<bool> addIdentity(const std::string& dir, int domain, const std::st
     return signWithCa(dir, dds::permissionsXml(identity, *role, domain), dds::permissionsPath(dir, identity));
 }
 
-core::Result<bool> makeSecurityKit(const std::string& dir, int domain, const std::vector<std::string>& identities) {
+core::Result<bool> makeSecurityKit(const std::string& dir, int domain,
+                                   const std::vector<std::string>& identities) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || ::chmod(dir.c_str(), 0700) != 0) {
@@ -91,8 +94,9 @@ core::Result<bool> makeSecurityKit(const std::string& dir, int domain, const std
         if (auto r = openssl(dir, {"ecparam", "-name", kCurve, "-genkey", "-noout", "-out", caKey}); !r) {
             return r;
         }
-        if (auto r = openssl(dir, {"req", "-x509", "-new", "-key", caKey, "-subj", "/O=swarm-dvf/CN=swarm-dvf run CA",
-                                   "-days", kDays, "-out", dds::caCertificatePath(dir)});
+        if (auto r = openssl(
+                dir, {"req", "-x509", "-new", "-key", caKey, "-subj", "/O=swarm-dvf/CN=swarm-dvf run CA",
+                      "-days", kDays, "-out", dds::caCertificatePath(dir)});
             !r) {
             return r;
         }

@@ -1,13 +1,12 @@
 #include "swarm/cli/supervisor.hpp"
 
-#include <algorithm>
-
 #include <fcntl.h>
 #include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -31,7 +30,8 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
     }
     args.push_back(nullptr);
     // A child started again (a restarted world) continues its log rather than erasing its predecessor's.
-    const bool again = std::any_of(children_.begin(), children_.end(), [&](const Child& c) { return c.name == name; });
+    const bool again =
+        std::any_of(children_.begin(), children_.end(), [&](const Child& c) { return c.name == name; });
     const int logFlags = O_WRONLY | O_CREAT | (again ? O_APPEND : O_TRUNC);
     const pid_t parent = getpid();
     const pid_t pid = fork();

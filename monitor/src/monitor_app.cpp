@@ -474,8 +474,8 @@ int MonitorApp::run() {
             checkpoint.inRangeExpected = inRangeExpected;
             checkpoint.inRangeHeard = inRangeHeard;
             for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
-                checkpoint.refusedAtMonitor[k] =
-                    (resumed ? resumed->refusedAtMonitor[k] : 0) + refusals.of(static_cast<dds::SampleFault>(k));
+                checkpoint.refusedAtMonitor[k] = (resumed ? resumed->refusedAtMonitor[k] : 0) +
+                                                 refusals.of(static_cast<dds::SampleFault>(k));
             }
             if (auto saved = saveCheckpoint(checkpoint, checkpointPath(options_.outDir)); !saved) {
                 spdlog::error("{}", saved.error());

@@ -52,7 +52,8 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
     kill(monitors[0], SIGKILL);
 
     EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
-    EXPECT_NE(readAll(dir / "swarm.log").find("restarting it"), std::string::npos) << readAll(dir / "swarm.log");
+    EXPECT_NE(readAll(dir / "swarm.log").find("restarting it"), std::string::npos)
+        << readAll(dir / "swarm.log");
     const std::string summary = readAll(run / "summary.json");
     EXPECT_EQ(jsonNumber(summary, "monitor_restarts"), 1) << summary;
     EXPECT_GT(jsonNumber(summary, "ticks_missing"), 0) << summary;
@@ -150,8 +151,8 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     fields >> key >> runId >> tick >> x >> y;
     ASSERT_TRUE(fields) << body;
     const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
-    ASSERT_TRUE(waitForLine(dir / "agent-5-again.log", std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"),
-                            30s, log))
+    ASSERT_TRUE(waitForLine(dir / "agent-5-again.log",
+                            std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"), 30s, log))
         << log;
     char expected[64];
     std::snprintf(expected, sizeof expected, "takes its robot back at (%.2f, %.2f)", x, y);
@@ -196,14 +197,15 @@ TEST(ProcessDeath, StateFilesAProcessCannotReadAreReplacedNotObeyed) {
     // What an older build, or a crash of another run, could have left where this run keeps its state.
     std::ofstream(logs / "agent-2.body") << "swarm-agent-body 1\nrun-old 20 43.7 35.2 0 0 24 3.8\n";
     std::ofstream(logs / "world.state") << "swarm-world-state 1\nrun_id r\nagents many\n";
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "83", "--max-ticks", "60", "--out",
-                                  (dir / "run").string(), "--quiet", "--max-seconds", "90"},
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "6", "--domain", "83", "--max-ticks", "60",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "90"},
                                  dir / "swarm.log");
     EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
     EXPECT_EQ(jsonNumber(readAll(dir / "run" / "summary.json"), "alive"), 6);
     EXPECT_NE(readAll(logs / "agent-2.log").find("the robot starts afresh"), std::string::npos)
         << readAll(logs / "agent-2.log");
-    EXPECT_NE(readAll(logs / "world.log").find("a new run starts"), std::string::npos) << readAll(logs / "world.log");
+    EXPECT_NE(readAll(logs / "world.log").find("a new run starts"), std::string::npos)
+        << readAll(logs / "world.log");
     EXPECT_FALSE(fs::exists(logs / "agent-2.body")) << "replaced, then removed at the end";
     EXPECT_TRUE(processesWith({"--domain 83"}).empty());
 }

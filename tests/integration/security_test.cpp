@@ -1,6 +1,8 @@
 // `swarm run --secure` (docs/security.md): a secured run converges as a plain one does; a participant
 // without a certificate, or with one of another CA, gets nothing and stops nothing; an agent's certificate
 // cannot write run control. Each test on its own DDS domain.
+#include "swarm/dds/security.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -8,7 +10,6 @@
 
 #include "swarm/cli/security_kit.hpp"
 #include "swarm/dds/node.hpp"
-#include "swarm/dds/security.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm_msgsPubSubTypes.h"
 #include "test_processes.hpp"
@@ -47,8 +48,9 @@ class Outsider {
         }
         node_ = std::move(created).value();
         auto* subscriber = node_->subscriber();
-        telemetry_ = node_->reader(subscriber, node_->topic<msg::TelemetryPubSubType>(swarm::dds::kTelemetryTopic),
-                                   swarm::dds::kEventReaderProfile);
+        telemetry_ =
+            node_->reader(subscriber, node_->topic<msg::TelemetryPubSubType>(swarm::dds::kTelemetryTopic),
+                          swarm::dds::kEventReaderProfile);
         for (int cy = -1; cy <= 5; ++cy) {
             for (int cx = -1; cx <= 5; ++cx) {
                 beacons_.push_back(node_->reader(
@@ -135,14 +137,15 @@ TEST(Security, OutsidersHearNothingAndStopNothingAndAnAgentCertificateCannotWrit
         auto agent = swarm::dds::Node::create(network, "agent-3");
         ASSERT_TRUE(agent) << agent.error();
         auto* publisher = agent.value()->publisher();
-        EXPECT_NE(agent.value()->writer(publisher,
-                                        agent.value()->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(0, 0)),
-                                        swarm::dds::kBeaconWriterProfile),
+        EXPECT_NE(agent.value()->writer(
+                      publisher, agent.value()->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(0, 0)),
+                      swarm::dds::kBeaconWriterProfile),
                   nullptr);
-        EXPECT_EQ(agent.value()->writer(
-                      publisher, agent.value()->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
-                      swarm::dds::kStateWriterProfile),
-                  nullptr);
+        EXPECT_EQ(
+            agent.value()->writer(
+                publisher, agent.value()->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
+                swarm::dds::kStateWriterProfile),
+            nullptr);
     }
     // No certificate at all; and certificates of a CA of its own as the world (to stop the run) and as the
     // monitor (to listen), each with the permissions that CA signed for the role.

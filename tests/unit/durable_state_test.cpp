@@ -111,6 +111,7 @@ TEST(RobotBody, AFileThatIsNotABodyIsAnError) {
     std::ofstream(path) << "swarm-agent-body 1\nbody run-1 ten\n";
     const auto bad = agent::BodyFile::load(path);
     ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("agent-5.body:2: not a line of a robot's body record: body run-1 ten"), std::string::npos)
+    EXPECT_NE(bad.error().find("agent-5.body:2: not a line of a robot's body record: body run-1 ten"),
+              std::string::npos)
         << bad.error();
 }

@@ -148,6 +148,7 @@ TEST(MonitorCheckpoint, NoneIsNothingAndAMalformedOneIsAnErrorNamingTheLine) {
     std::ofstream(path) << "swarm-monitor-checkpoint 1\nrun_id r\nrestarts lots\n";
     const auto bad = monitor::loadCheckpoint(path);
     ASSERT_FALSE(bad);
-    EXPECT_NE(bad.error().find("monitor.state:3: not a line of a monitor checkpoint: restarts lots"), std::string::npos)
+    EXPECT_NE(bad.error().find("monitor.state:3: not a line of a monitor checkpoint: restarts lots"),
+              std::string::npos)
         << bad.error();
 }

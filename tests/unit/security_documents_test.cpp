@@ -1,7 +1,6 @@
-#include "swarm/dds/security.hpp"
-
 #include <gtest/gtest.h>
 
+#include "swarm/dds/security.hpp"
 #include "swarm/dds/topics.hpp"
 
 using namespace swarm::dds;

@@ -74,8 +74,8 @@ int WorldApp::run() {
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
     const bool settles = options_.joinSettleSeconds.has_value();
-    const double joinTimeoutSeconds = options_.joinTimeoutSeconds.value_or(
-        defaultJoinTimeoutSeconds(loaded.value().agents));
+    const double joinTimeoutSeconds =
+        options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(loaded.value().agents));
     const std::uint64_t digest = digestOf(scenarioText.value());
     const auto resumable =
         stateToResume(options_.statePath, digest, loaded.value(), settles, joinTimeoutSeconds);
@@ -139,10 +139,11 @@ int WorldApp::run() {
     std::vector<bool> alive;  // the scenario's failures, once the run has started
     long long appliedTick = 0;
     if (resumed) {
-        spdlog::info("world: resuming run {} ({} joined{}); speaking in {} s, once every process has dropped "
-                     "the world before",
-                     resumed->runId, joins.joinedCount(), resumed->startNs > 0 ? ", running" : "",
-                     kPredecessorGoneNs / 1'000'000'000);
+        spdlog::info(
+            "world: resuming run {} ({} joined{}); speaking in {} s, once every process has dropped "
+            "the world before",
+            resumed->runId, joins.joinedCount(), resumed->startNs > 0 ? ", running" : "",
+            kPredecessorGoneNs / 1'000'000'000);
         const long long speakAt = dds::wallClockNs() + kPredecessorGoneNs;
         while (!app::stopRequested() && dds::wallClockNs() < speakAt) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -155,7 +156,8 @@ int WorldApp::run() {
             control.state(msg::RunState::RUNNING);
             sim::initialPositions(spec, worldRng);
             alive.assign(static_cast<std::size_t>(spec.agents), true);
-            const long long tick = app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(dds::wallClockNs());
+            const long long tick =
+                app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(dds::wallClockNs());
             for (long long t = 1; t <= tick; ++t) {
                 mapVersion += sim::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng)
                                       .changedCells.empty()
@@ -171,8 +173,8 @@ int WorldApp::run() {
     for (auto& tile : dds::cutTiles(area, mapVersion)) {
         tileWriter->write(&tile);
     }
-    WorldState durable{control.run_id(), digest,          spec.seed,       spec.agents,
-                       control.start_ns(), 0,             control.tick_ns(), spec.maxTicks,
+    WorldState durable{control.run_id(),   digest, spec.seed,         spec.agents,
+                       control.start_ns(), 0,      control.tick_ns(), spec.maxTicks,
                        joins.idsByToken()};
     const auto keepState = [&] {
         if (options_.statePath.empty()) {

@@ -111,7 +111,8 @@ std::string permissionsXml(const std::string& identity, Role role, int domain) {
             subscribe = {kJoinRequestTopic};
             break;
         case Role::Monitor:
-            subscribe = {kRunControlTopic, kAreaTileTopic, kAssignmentTopic, kTelemetryTopic, kAllBeaconTopics};
+            subscribe = {kRunControlTopic, kAreaTileTopic, kAssignmentTopic, kTelemetryTopic,
+                         kAllBeaconTopics};
             break;
         case Role::Agent:
             publish = {kAllBeaconTopics, kTelemetryTopic, kJoinRequestTopic};

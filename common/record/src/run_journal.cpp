@@ -142,8 +142,9 @@ core::Result<bool> RunJournal::appendArea(const AreaVersion& area) {
         return w;
     }
     const std::string header = areas_ ? "" : "tick,version,file\n";
-    return append(areas_, kAreaIndex,
-                  header + std::to_string(area.tick) + ',' + std::to_string(area.version) + ',' + file + '\n');
+    return append(
+        areas_, kAreaIndex,
+        header + std::to_string(area.tick) + ',' + std::to_string(area.version) + ',' + file + '\n');
 }
 
 core::Result<bool> RunJournal::appendEvent(const std::string& line) {

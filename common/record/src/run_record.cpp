@@ -9,11 +9,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "record_files.hpp"
 #include "swarm/core/file.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/core/pgm.hpp"
 #include "swarm/record/run_journal.hpp"
-#include "record_files.hpp"
 
 namespace swarm::record {
 namespace {
@@ -137,8 +137,6 @@ void appendPositionRecord(std::string& out, int tick, const RobotState& r) {
     appendU32(out, (r.alive ? kAliveFlag : 0U) | (r.converged ? kConvergedFlag : 0U));
 }
 
-
-
 std::string number(double v) {
     if (!std::isfinite(v)) {
         return "null";
@@ -154,7 +152,6 @@ std::string number(double v) {
     }
     return buffer;
 }
-
 
 core::Result<std::vector<TickSample>> parseMetrics(const std::string& text, const std::string& file) {
     std::vector<TickSample> series;
@@ -207,8 +204,8 @@ core::Result<std::vector<AreaVersion>> parseAreas(const std::string& index, cons
         std::istringstream row(line);
         row >> a.tick >> comma >> a.version >> comma >> file;
         if (!row && !row.eof()) {
-            return core::Error{where("areas.csv") + ":" + std::to_string(number) + ": not an area row: " +
-                               line};
+            return core::Error{where("areas.csv") + ":" + std::to_string(number) +
+                               ": not an area row: " + line};
         }
         const auto pgm = read(file);
         if (!pgm) {
@@ -255,7 +252,8 @@ std::string summaryJson(const RunSummary& s) {
     out << "],\n"
         << "  \"link_configured\": {\"loss\": " << files::number(s.link.lossProbability)
         << ", \"burst_start\": " << files::number(s.link.burstStart)
-        << ", \"burst_end\": " << files::number(s.link.burstEnd) << ", \"latency_ms\": " << files::number(s.link.latencyMs)
+        << ", \"burst_end\": " << files::number(s.link.burstEnd)
+        << ", \"latency_ms\": " << files::number(s.link.latencyMs)
         << ", \"jitter_ms\": " << files::number(s.link.jitterMs)
         << ", \"range_cells\": " << files::number(s.link.rangeCells) << "}";
     if (s.network) {
@@ -272,10 +270,10 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
             << "    \"beacon_age_p50_ms\": " << files::number(n.beaconAgeP50Ms) << ",\n"
             << "    \"beacon_age_p99_ms\": " << files::number(n.beaconAgeP99Ms) << ",\n"
-            << "    \"all_joined_seconds\": " << (n.allJoinedSeconds ? files::number(*n.allJoinedSeconds) : "null")
-            << ",\n"
-            << "    \"in_range_delivery\": " << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null")
-            << ",\n"
+            << "    \"all_joined_seconds\": "
+            << (n.allJoinedSeconds ? files::number(*n.allJoinedSeconds) : "null") << ",\n"
+            << "    \"in_range_delivery\": "
+            << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null") << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
             << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
             << ", \"by_agents\": " << countsObject(n.rejectedByAgents) << "}\n  }";
@@ -300,12 +298,14 @@ std::string summaryJson(const RunSummary& s) {
     if (s.kernel) {
         const KernelImpairment& k = *s.kernel;
         out << ",\n  \"kernel_configured\": {\"loss\": " << files::number(k.lossProbability)
-            << ", \"delay_ms\": " << files::number(k.delayMs) << ", \"jitter_ms\": " << files::number(k.jitterMs)
+            << ", \"delay_ms\": " << files::number(k.delayMs)
+            << ", \"jitter_ms\": " << files::number(k.jitterMs)
             << ", \"tc_netem_in_kernel\": " << (k.netemInKernel ? "true" : "false") << "}";
     }
     if (s.continuity) {
         out << ",\n  \"record\": {\"monitor_restarts\": " << s.continuity->monitorRestarts
-            << ", \"world_restarts\": " << s.continuity->worldRestarts << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
+            << ", \"world_restarts\": " << s.continuity->worldRestarts
+            << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
     }
     out << "\n}\n";
     return out.str();
@@ -374,8 +374,8 @@ std::string metricsCsvRow(const TickSample& t) {
     std::ostringstream out;
     out << t.tick << ',' << files::number(m.coverageRate) << ',' << files::number(m.entropy) << ','
         << files::number(m.entropyNormalized) << ',' << files::number(m.nearestNeighbourMean) << ','
-        << files::number(m.nearestNeighbourCv) << ',' << files::number(t.totalDistance) << ',' << t.converged << ','
-        << t.alive << ',' << m.areaCells << ',' << t.areaVersion;
+        << files::number(m.nearestNeighbourCv) << ',' << files::number(t.totalDistance) << ',' << t.converged
+        << ',' << t.alive << ',' << m.areaCells << ',' << t.areaVersion;
     return out.str();
 }
 

@@ -12,7 +12,8 @@ namespace swarm::cli {
 
 /// Makes the keys of a run on `domain` in `dir` for `identities` (world, monitor, agent-N: dds::roleOf).
 /// Fails with openssl's complaint (its output is in dir/openssl.log) or with a name that has no role.
-core::Result<bool> makeSecurityKit(const std::string& dir, int domain, const std::vector<std::string>& identities);
+core::Result<bool> makeSecurityKit(const std::string& dir, int domain,
+                                   const std::vector<std::string>& identities);
 
 /// One identity more in the keys of `dir` (a certificate from the same CA): for tests that need an
 /// intruder with a real certificate.

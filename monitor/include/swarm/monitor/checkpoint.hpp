@@ -15,8 +15,8 @@ namespace swarm::monitor {
 
 struct Checkpoint {
     std::string runId;
-    long long bootNs = 0;  ///< the first monitor's start: events' t_s and all_joined_seconds count from it
-    int restarts = 0;      ///< monitors started after the first
+    long long bootNs = 0;   ///< the first monitor's start: events' t_s and all_joined_seconds count from it
+    int restarts = 0;       ///< monitors started after the first
     int worldRestarts = 0;  ///< worlds that took over from one that left the domain, as monitors saw it
     std::optional<double> allJoinedSeconds;
     std::optional<int> convergenceTick;

@@ -22,7 +22,7 @@ std::optional<Role> roleOf(const std::string& identity);
 
 /// Files of a run's security directory (the keys of `swarm run --secure`).
 std::string caCertificatePath(const std::string& dir);
-std::string governancePath(const std::string& dir);                            ///< signed by the CA
+std::string governancePath(const std::string& dir);  ///< signed by the CA
 std::string certificatePath(const std::string& dir, const std::string& identity);
 std::string privateKeyPath(const std::string& dir, const std::string& identity);
 std::string permissionsPath(const std::string& dir, const std::string& identity);  ///< signed by the CA
