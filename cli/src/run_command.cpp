@@ -207,9 +207,12 @@ int runDistributed(const RunOptions& options) {
     }
     network.qosFile = fs::absolute(network.qosFile).string();  // the children run in logs/
 
-    // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2); ids past
-    // 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
-    const int processes = spec.agents + 2;
+    // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2, and after them
+    // one for each restart of the monitor and of the world: a restarted process does not take the ports of
+    // the dead one, which the others still know until its lease ends); ids past 120 use the next domain's
+    // ports, so a big run holds the locks of as many domains as it spans.
+    const int processes = spec.agents + 2 + 2 * kMaxRestarts;
+    const int firstRestartId = spec.agents + 2;
     const int domainsSpanned =
         (processes + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
     std::vector<std::unique_ptr<DomainLock>> domainLocks;
@@ -378,8 +381,7 @@ int runDistributed(const RunOptions& options) {
                                           std::to_string(spec.seed),
                                           "--max-ticks",
                                           std::to_string(spec.maxTicks)};
-    worldArgs.insert(worldArgs.end(),
-                     {"--participant-id", "0", "--state", (runDir / "logs" / "world.state").string()});
+    worldArgs.insert(worldArgs.end(), {"--state", (runDir / "logs" / "world.state").string()});
     if (options.joinTimeoutSeconds) {
         worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(*options.joinTimeoutSeconds)});
     } else if (options.secure) {
@@ -393,16 +395,16 @@ int runDistributed(const RunOptions& options) {
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
         worldArgs.push_back(a);
     }
-    const auto startWorld = [&] {
-        return supervisor.start("world", with(worldArgs, infrastructureHost(kWorldHost)),
-                                (logDir / "world.log").string(), infrastructureHost(kWorldHost).netnsPath);
+    const auto startWorld = [&](std::optional<int> participantId) {
+        std::vector<std::string> argv = with(worldArgs, infrastructureHost(kWorldHost));
+        argv.insert(argv.end(), {"--participant-id", std::to_string(participantId.value_or(0))});
+        return supervisor.start("world", argv, (logDir / "world.log").string(),
+                                infrastructureHost(kWorldHost).netnsPath);
     };
-    int world = startWorld();
+    int world = startWorld(std::nullopt);
     std::vector<std::string> monitorArgs = {bin + "/swarm-monitor",
                                             "--out",
                                             runDir.string(),
-                                            "--participant-id",
-                                            "1",
                                             "--dds-chosen-by",
                                             choice.automatic ? "auto" : "flags"};
     if (options.quiet) {
@@ -419,14 +421,16 @@ int runDistributed(const RunOptions& options) {
             monitorArgs.push_back("--kernel-netem");
         }
     }
-    const auto startMonitor = [&](bool resume) {
+    // A restarted monitor (participantId set) continues the record.
+    const auto startMonitor = [&](std::optional<int> participantId) {
         std::vector<std::string> argv = with(monitorArgs, infrastructureHost(kMonitorHost));
-        if (resume) {
+        argv.insert(argv.end(), {"--participant-id", std::to_string(participantId.value_or(1))});
+        if (participantId) {
             argv.push_back("--resume");
         }
         return supervisor.start("monitor", argv, "", infrastructureHost(kMonitorHost).netnsPath);
     };
-    int monitor = startMonitor(false);
+    int monitor = startMonitor(std::nullopt);
     // A stop request while hundreds of agents are being started must not wait for the last one.
     for (int i = 0; i < spec.agents && !app::stopRequested(); ++i) {
         std::vector<std::string> agentArgs = {bin + "/swarm-agent",
@@ -472,23 +476,21 @@ int runDistributed(const RunOptions& options) {
             if (index == monitor && diedBySignal(c) && !monitorDeadline && monitorRestarts < kMaxRestarts &&
                 !app::stopRequested()) {
                 // The world still runs the run: a new monitor continues the record (docs/dds.md).
-                ++monitorRestarts;
                 std::printf(
                     "swarm run: the monitor died (status %d); restarting it, it continues the record\n",
                     c.status);
                 std::fflush(stdout);
-                monitor = startMonitor(true);
+                monitor = startMonitor(firstRestartId + monitorRestarts++);
             } else if (index == monitor) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;
             } else if (index == world && diedBySignal(c) && worldRestarts < kMaxRestarts &&
                        !app::stopRequested()) {
                 // Started again with the same arguments, it resumes the run from its state (docs/dds.md).
-                ++worldRestarts;
                 std::printf("swarm run: the world died (status %d); restarting it, it resumes the run\n",
                             c.status);
                 std::fflush(stdout);
-                world = startWorld();
+                world = startWorld(firstRestartId + kMaxRestarts + worldRestarts++);
             } else if (index == world) {
                 monitorDeadline =
                     std::chrono::steady_clock::now() + std::chrono::milliseconds(kMonitorGraceMs);
