@@ -29,9 +29,17 @@ std::string wholeLines(const std::string& text) {
     return end == std::string::npos ? "" : text.substr(0, end + 1);
 }
 
-/// Lines of metrics.csv so far.
-std::size_t rows(const fs::path& metrics) {
-    return occurrences(readAll(metrics), "\n");
+/// Starts `swarm run circle` with 12 agents on `domain` into DIR/run (startCircleRun) and waits until the
+/// monitor has recorded `ticks` ticks; the pid of swarm run, or -1 with what was seen in `log`.
+pid_t startAndRecord(const fs::path& dir, int domain, std::size_t ticks, std::string& log) {
+    const pid_t pid = startCircleRun(dir, 12, domain, "shm", log);
+    const fs::path metrics = dir / "run" / "metrics.csv";
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    while (pid > 0 && occurrences(readAll(metrics), "\n") < ticks + 1 &&
+           std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(50ms);
+    }
+    return pid;
 }
 
 }  // namespace
@@ -39,13 +47,9 @@ std::size_t rows(const fs::path& metrics) {
 TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapStated) {
     const fs::path dir = scratch("monitor-restart");
     std::string log;
-    const pid_t pid = startCircleRun(dir, 12, 78, "shm", log);
+    const pid_t pid = startAndRecord(dir, 78, 29, log);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
-    const auto until = std::chrono::steady_clock::now() + 60s;
-    while (rows(run / "metrics.csv") < 30 && std::chrono::steady_clock::now() < until) {
-        std::this_thread::sleep_for(50ms);
-    }
     const std::string before = wholeLines(readAll(run / "metrics.csv"));
     const auto monitors = processesWith({"swarm-monitor", "--domain 78"});
     ASSERT_EQ(monitors.size(), 1u);
@@ -122,13 +126,9 @@ TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsI
 TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeacon) {
     const fs::path dir = scratch("agent-restart");
     std::string log;
-    const pid_t pid = startCircleRun(dir, 12, 80, "shm", log);
+    const pid_t pid = startAndRecord(dir, 80, 39, log);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
-    const auto until = std::chrono::steady_clock::now() + 60s;
-    while (rows(run / "metrics.csv") < 40 && std::chrono::steady_clock::now() < until) {
-        std::this_thread::sleep_for(50ms);
-    }
     const auto victims = processesWith({"swarm-agent", "--domain 80", "--id 5 "});
     ASSERT_EQ(victims.size(), 1u);
     std::string cmdline = readAll(fs::path("/proc") / std::to_string(victims[0]) / "cmdline");
