@@ -48,12 +48,13 @@ struct Counters {
     std::uint32_t overruns = 0;
 };
 
-/// Whether any reader (of another participant, for topics we do not read ourselves) matches `writer`.
-bool matched(fdds::DataWriter* writer) {
+/// How many readers `writer` is matched with now (0 when the middleware cannot say).
+int matchedReaders(fdds::DataWriter* writer) {
     fdds::PublicationMatchedStatus status;
     return writer->get_publication_matched_status(status) ==
-               eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
-           status.current_count > 0;
+                   eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK
+               ? status.current_count
+               : 0;
 }
 
 std::string processToken() {
@@ -153,12 +154,7 @@ class BeaconLinks {
     fdds::Topic* topic(const std::string& name) { return node_.topic<msg::BeaconPubSubType>(name); }
 
     /// Our own reader of our own cell always matches our writer; anything more is someone else.
-    static bool matchedBeyondOurselves(fdds::DataWriter* writer) {
-        fdds::PublicationMatchedStatus status;
-        return writer->get_publication_matched_status(status) ==
-                   eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
-               status.current_count >= 2;
-    }
+    static bool matchedBeyondOurselves(fdds::DataWriter* writer) { return matchedReaders(writer) >= 2; }
 
     dds::Node& node_;
     double cellSize_;
@@ -536,7 +532,7 @@ int AgentApp::runOnce(long long deadlineNs) {
         // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
         // all.
         if (options_.rejoinAfterSeconds && !monitorHeard) {
-            monitorHeard = matched(telemetryWriter);
+            monitorHeard = matchedReaders(telemetryWriter) > 0;
             if (!monitorHeard && tick >= firstTick + rejoinTicks) {
                 return kNotJoined;
             }
