@@ -5,6 +5,8 @@
 #include <filesystem>
 
 #include "swarm/agent/agent_app.hpp"
+#include "swarm/app/command_line.hpp"
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 
@@ -25,7 +27,13 @@ int main(int argc, char** argv) {
            "--rejoin-after", options.rejoinAfterSeconds,
            "Join again as a new participant when the world's state has not come after this many seconds")
         ->check(CLI::Range(1.0, 3600.0));
-    CLI11_PARSE(cli, argc, argv);
+    cli.add_option("--spare-participant-id", options.spareParticipantId,
+                   "Participant id to take instead of --participant-id when this robot's last process died "
+                   "with it (the others still know that one's ports for a while)")
+        ->check(CLI::Range(0, 10000));
+    if (const auto end = swarm::app::parseCommandLine(cli, argc, argv)) {
+        return *end;
+    }
     if (*idOpt) {
         options.id = id;
         if (!*bodyOpt) {
@@ -37,7 +45,7 @@ int main(int argc, char** argv) {
     }
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
-        return 2;
+        return swarm::app::kExitBadInput;
     }
     swarm::app::installStopHandlers();
     swarm::agent::AgentApp app(options);

@@ -24,7 +24,9 @@ int main(int argc, char** argv) {
         swarm::config::ScenarioSpec spec = loaded.value();
         spec.stopAtConvergence = false;
         spec.maxTicks = ticks;
-        spec.dvf.holdWhenConverged = hold;
+        auto dvf = std::get<swarm::core::DvfParams>(spec.controller);  // the throughput of DVF
+        dvf.holdWhenConverged = hold;
+        spec.controller = dvf;
         swarm::sim::Simulation sim(spec);
         const auto start = std::chrono::steady_clock::now();
         while (sim.step()) {

@@ -2,6 +2,7 @@
 add_library(swarm_commands
   src/bench_loss.cpp
   src/bench_noise.cpp
+  src/bench_baselines.cpp
   src/bench_paper.cpp
   src/bench_runner.cpp
   src/delay_line.cpp

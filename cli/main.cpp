@@ -2,10 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "swarm/app/command_line.hpp"
 #include "swarm/app/network_flags.hpp"
+#include "swarm/app/run_scenario.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/network_choice.hpp"
+#include "swarm/cli/security_kit.hpp"
 #include "swarm/core/limits.hpp"
 
 int main(int argc, char** argv) {
@@ -36,6 +39,7 @@ int main(int argc, char** argv) {
         simCmd->add_option("--out", outDir, "Write summary.json, final_positions.csv, metrics.csv here");
     swarm::app::addLinkFlags(*simCmd, sim.overrides.lossProbability, sim.overrides.latencyMs,
                              sim.overrides.jitterMs);
+    swarm::app::addControllerFlag(*simCmd, sim.overrides.controller);
 
     swarm::cli::RunOptions run;
     run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
                                               std::to_string(swarm::cli::kDiscoveryServerFromAgents) +
                                               " agents, else udp with a discovery server; udp with --netns)")
                              ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
+    swarm::app::addControllerFlag(*runCmd, run.overrides.controller);
     runCmd->add_flag("--discovery-server", run.discoveryServer,
                      "Start a Fast DDS Discovery Server (implies udp)");
     runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
@@ -118,6 +123,25 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({3, 5, 20}));
 
     swarm::cli::BenchLossOptions loss;
+    swarm::cli::BenchBaselinesOptions baselines;
+    CLI::App* baselinesCmd = benchCmd->add_subcommand(
+        "baselines", "Table 8's problems with every controller (DVF and the paper's baselines)");
+    baselinesCmd->add_option("--reps", baselines.reps, "Seeds per problem and controller")
+        ->check(CLI::Range(1, 10000));
+    baselinesCmd
+        ->add_option(
+            "--distributed-reps", baselines.distributedReps,
+            "Also run each problem and controller this many times as real processes (0: simulator only)")
+        ->check(CLI::Range(0, 1000));
+    baselinesCmd->add_option("--threads", baselines.threads, "Worker threads (default: one per core)")
+        ->check(CLI::Range(0, 256));
+    baselinesCmd->add_option("--results", baselines.resultsDir,
+                             "Where to write the tables (default: docs/results)");
+    baselinesCmd->add_option("--runs", baselines.runsDir,
+                             "Distributed run directories (default: runs/bench-baselines)");
+    baselinesCmd
+        ->add_option("--problem", baselines.problems, "Only these of problems 1, 2, 4, 5, 6, 19 (repeatable)")
+        ->check(CLI::IsMember({1, 2, 4, 5, 6, 19}));
     CLI::App* lossCmd =
         benchCmd->add_subcommand("loss", "Coverage and convergence as beacon loss and latency grow");
     lossCmd->add_option("scenario", loss.scenario, "Scenario (default paper/p03)");
@@ -141,6 +165,18 @@ int main(int argc, char** argv) {
         ->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
         ->check(CLI::NonNegativeNumber);
 
+    swarm::cli::KeysOptions keys;
+    CLI::App* keysCmd = app.add_subcommand(
+        "keys",
+        "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
+    keysCmd->add_option("dir", keys.dir, "The folder to make (mode 0700)")->required();
+    keysCmd->add_option("--domain", keys.domain, "The run's DDS domain id (default 0)")
+        ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
+    keysCmd
+        ->add_option("--agents", keys.agents,
+                     "Also make agent-0 .. agent-(N-1), for agents started with --id")
+        ->check(CLI::Range(0, swarm::cli::kMaxRunAgents));
+
     swarm::cli::ImpairOptions impair;
     CLI::App* impairCmd = app.add_subcommand(
         "impair",
@@ -151,11 +187,8 @@ int main(int argc, char** argv) {
     impairCmd->add_option("--seed", impair.seed, "Random seed of the delays");
     impairCmd->add_option("command", impair.command, "The command to run, after --");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e);
-        return code == 0 ? swarm::cli::kExitOk : swarm::cli::kExitBadInput;
+    if (const auto end = swarm::app::parseCommandLine(app, argc, argv)) {
+        return *end;
     }
     if (simCmd->parsed()) {
         if (*mapOpt)
@@ -194,11 +227,17 @@ int main(int argc, char** argv) {
     if (replayCmd->parsed()) {
         return swarm::cli::runReplay(replay);
     }
+    if (keysCmd->parsed()) {
+        return swarm::cli::runKeys(keys);
+    }
     if (impairCmd->parsed()) {
         return swarm::cli::runImpair(impair);
     }
     if (noiseCmd->parsed()) {
         return swarm::cli::runBenchNoise(noise);
+    }
+    if (baselinesCmd->parsed()) {
+        return swarm::cli::runBenchBaselines(baselines);
     }
     if (lossCmd->parsed()) {
         return swarm::cli::runBenchLoss(loss);

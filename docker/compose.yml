@@ -5,6 +5,8 @@
 #
 # (or `docker compose` where Compose v2 is installed). The monitor writes its run directory to the
 # `runs` volume and serves the dashboard on http://127.0.0.1:${SWARM_WEB_PORT:-8080}/.
+# DDS Security: `swarm keys DIR --domain D`, then SWARM_KEYS=DIR SWARM_DOMAIN=D (each container gets only
+# its own kind's keys, read-only; unset, the empty docker/no-keys: not secured).
 # The Compose Specification, with no `version` key: Debian's docker-compose 1.29 reads it (as 3.9), and so
 # does Compose v2 and later, which warns about a version key. Both honour ip_range and scale.
 
@@ -46,6 +48,8 @@ services:
     networks:
       swarm:
         ipv4_address: ${SWARM_NET:-172.28}.0.2
+    volumes:
+      - ${SWARM_KEYS:-./no-keys}/world:/keys:ro
 
   monitor:
     <<: *swarm-service
@@ -61,6 +65,7 @@ services:
       - "127.0.0.1:${SWARM_WEB_PORT:-8080}:8080"
     volumes:
       - runs:/runs
+      - ${SWARM_KEYS:-./no-keys}/monitor:/keys:ro
 
   agent:
     <<: *swarm-service
@@ -71,6 +76,8 @@ services:
     scale: ${SWARM_AGENTS:-20}
     networks:
       - swarm
+    volumes:
+      - ${SWARM_KEYS:-./no-keys}/agent:/keys:ro
 
 # World and monitor have fixed addresses; agents get theirs from the upper half, so "from another
 # agent" is one source match (the same plan as `swarm run --netns`).

@@ -46,7 +46,7 @@ build_images() {
 wait_for_start() {
   local until=$(($(date +%s) + $1)) line
   while [ "$(date +%s)" -lt "$until" ]; do
-    line="$(dc logs --no-color world 2>/dev/null | grep -o 'tick 0 in [0-9.]* s' | head -n1 || true)"
+    line="$(dc logs --no-color world 2>/dev/null | grep -o 'tick 0 in [0-9.]* s' | sed -n 1p || true)"
     if [ -n "$line" ]; then
       echo "$line" | awk '{print $4}'
       return 0
@@ -75,7 +75,7 @@ wait_for_record() {
   fi
   mkdir -p "$scratch/$2"
   docker cp "$monitor:/runs/." "$scratch/$2/" >/dev/null
-  run="$(dirname "$(find "$scratch/$2" -name summary.json | head -n1)")"
+  run="$(dirname "$(find "$scratch/$2" -name summary.json | sed -n 1p)")"
   [ -f "$run/summary.json" ] || { echo "no summary.json in the monitor's run volume" >&2; return 1; }
 }
 

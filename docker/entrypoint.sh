@@ -57,6 +57,14 @@ kernel_args() {
   echo "$args"
 }
 
+# DDS Security when SWARM_KEYS has put this kind of process's keys on /keys (`swarm keys` makes them);
+# nothing when /keys is the empty docker/no-keys.
+security_args() {  # security_args IDENTITY
+  [ -f /keys/ca.pem ] || return 0
+  [ -f "/keys/$1.pem" ] || fail "SWARM_KEYS: /keys holds no certificate for '$1' (make the keys with: swarm keys DIR --domain D)"
+  echo "--security-dir /keys --security-identity $1"
+}
+
 run() {
   echo "entrypoint: $role: $*"
   exec "$@"
@@ -64,7 +72,11 @@ run() {
 
 # Each check runs on its own line: a failure inside a $(...) used as an argument would not stop us.
 case "$role" in
-  world | monitor | agent) net="$(network_args)" ;;
+  world | monitor | agent)
+    net="$(network_args)"
+    security="$(security_args "$role")"
+    net="$net $security"
+    ;;
 esac
 case "$role" in
   world)
@@ -96,6 +108,8 @@ case "$role" in
     ;;
   agent)
     kernel="$(kernel_args)"
+    # Secured, a handshake Fast DDS 2.9.1 lost is made good by joining again (docs/security.md).
+    [ -z "$security" ] || net="$net --rejoin-after 8"
     if [ -z "$kernel" ]; then
       # shellcheck disable=SC2086
       run swarm-agent $net

@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 
+#include "swarm/app/command_line.hpp"
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/monitor/monitor_app.hpp"
@@ -32,7 +34,9 @@ int main(int argc, char** argv) {
     const auto kernelFlags = swarm::app::addKernelImpairmentFlags(cli, kernel);
     bool netem = false;
     cli.add_flag("--kernel-netem", netem, "Record that the kernel has tc netem");
-    CLI11_PARSE(cli, argc, argv);
+    if (const auto end = swarm::app::parseCommandLine(cli, argc, argv)) {
+        return *end;
+    }
     options.progress = !quiet;
     if (std::any_of(kernelFlags.begin(), kernelFlags.end(),
                     [](const CLI::Option* o) { return o->count() > 0; })) {
@@ -41,7 +45,7 @@ int main(int argc, char** argv) {
     }
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
-        return 2;
+        return swarm::app::kExitBadInput;
     }
     swarm::app::installStopHandlers();
     swarm::monitor::MonitorApp app(options);

@@ -5,10 +5,14 @@ add_executable(swarm_unit_tests
   unit/area_grid_test.cpp
   unit/area_tiles_test.cpp
   unit/sample_check_test.cpp
+  unit/sample_file_test.cpp
+  unit/baselines_test.cpp
+  unit/agent_parts_test.cpp
   unit/boundary_test.cpp
   unit/cli_test.cpp
   unit/delay_line_test.cpp
   unit/durable_state_test.cpp
+  unit/controller_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
   unit/join_book_test.cpp
@@ -16,8 +20,11 @@ add_executable(swarm_unit_tests
   unit/metrics_test.cpp
   unit/network_choice_test.cpp
   unit/noise_test.cpp
+  unit/perception_test.cpp
   unit/pgm_test.cpp
+  unit/pheromone_tiles_test.cpp
   unit/render_test.cpp
+  unit/result_test.cpp
   unit/rng_test.cpp
   unit/run_journal_test.cpp
   unit/run_record_test.cpp
@@ -59,7 +66,8 @@ gtest_discover_tests(swarm_scale_tests PROPERTIES LABELS scale RUN_SERIAL TRUE T
 
 # The container swarm of docker/compose.yml on this machine's Docker engine (builds the images); skipped
 # with the reason where no engine answers. Alone: it loads both cores and checks the engine's leftovers.
-add_test(NAME docker.compose_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_swarm_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME docker.compose_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_swarm_test.sh ${PROJECT_SOURCE_DIR}
+                                          $<TARGET_FILE:swarm>)
 set_tests_properties(docker.compose_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 2700)
 
 # Standard DDS: a participant of another implementation (Eclipse Cyclone DDS, types from its own idlc)

@@ -6,8 +6,12 @@
 #include <cctype>
 #include <filesystem>
 
+#include "swarm/app/command_line.hpp"
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
+#include "swarm/app/run_scenario.hpp"
+#include "swarm/core/limits.hpp"
 #include "swarm/world/world_app.hpp"
 
 int main(int argc, char** argv) {
@@ -17,10 +21,12 @@ int main(int argc, char** argv) {
     cli.add_option("scenario", options.scenarioPath, "Scenario file")->required();
     int agents = 0;
     std::uint64_t seed = 0;
-    auto* agentsOpt = cli.add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, 100000));
+    auto* agentsOpt =
+        cli.add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, swarm::core::kMaxAgents));
     auto* seedOpt = cli.add_option("--seed", seed, "Random seed");
     int maxTicks = 0;
-    auto* ticksOpt = cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, 10000000));
+    auto* ticksOpt =
+        cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, swarm::core::kMaxTicks));
     // The run id is written into state files as one word.
     cli.add_option("--run-id", options.runId, "Name of the run (letters, digits and ._:-)")
         ->check([](const std::string& id) {
@@ -53,7 +59,10 @@ int main(int argc, char** argv) {
                        "(default /tmp/swarm-dvf-state/world-dDOMAIN.state)");
     swarm::app::addLinkFlags(cli, options.overrides.lossProbability, options.overrides.latencyMs,
                              options.overrides.jitterMs);
-    CLI11_PARSE(cli, argc, argv);
+    swarm::app::addControllerFlag(cli, options.overrides.controller);
+    if (const auto end = swarm::app::parseCommandLine(cli, argc, argv)) {
+        return *end;
+    }
     if (*agentsOpt)
         options.overrides.agents = agents;
     if (*seedOpt)
@@ -71,7 +80,7 @@ int main(int argc, char** argv) {
     }
     if (auto valid = swarm::dds::validate(options.network); !valid) {
         spdlog::error("{}", valid.error());
-        return 2;
+        return swarm::app::kExitBadInput;
     }
     swarm::app::installStopHandlers();
     swarm::world::WorldApp app(options);

@@ -13,7 +13,7 @@
 namespace swarm::agent {
 
 namespace {
-constexpr const char* kFormat = "swarm-agent-body 1";
+constexpr const char* kFormat = "swarm-agent-body 2";
 // Every record has this size, padded with spaces: a shorter one written in place would leave the tail
 // of a longer one behind.
 constexpr std::size_t kRecordBytes = 512;
@@ -39,11 +39,12 @@ BodyFile::~BodyFile() {
     }
 }
 
-core::Result<bool> BodyFile::write(const BodyState& b) {
+core::Status BodyFile::write(const BodyState& b) {
     char record[kRecordBytes];
-    const int n = std::snprintf(
-        record, sizeof record, "%s\nbody %.200s %lld %.17g %.17g %.17g %.17g %llu %.17g\n", kFormat,
-        b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy, static_cast<unsigned long long>(b.seq), b.distance);
+    const int n =
+        std::snprintf(record, sizeof record, "%s\nbody %.200s %lld %.17g %.17g %.17g %.17g %llu %.17g %d\n",
+                      kFormat, b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy,
+                      static_cast<unsigned long long>(b.seq), b.distance, b.participantId);
     if (n < 0 || static_cast<std::size_t>(n) >= sizeof record) {
         return core::Error{path_ + ": the body record does not fit"};
     }
@@ -51,12 +52,18 @@ core::Result<bool> BodyFile::write(const BodyState& b) {
     if (::pwrite(fd_, record, sizeof record, 0) != static_cast<ssize_t>(sizeof record)) {
         return core::Error{path_ + ": write failed"};
     }
-    return true;
+    return {};
 }
 
 void BodyFile::remove() {
     std::error_code ec;
     std::filesystem::remove(path_, ec);
+}
+
+std::optional<int> participantIdAfter(const std::optional<BodyState>& predecessor, std::optional<int> primary,
+                                      std::optional<int> spare) {
+    const bool primaryDied = predecessor && primary && predecessor->participantId == *primary;
+    return primaryDied && spare ? spare : primary;
 }
 
 core::Result<std::optional<BodyState>> BodyFile::load(const std::string& path) {
@@ -65,7 +72,7 @@ core::Result<std::optional<BodyState>> BodyFile::load(const std::string& path) {
         {"body",
          [&b](std::istream& in) {
              return static_cast<bool>(in >> b.runId >> b.tick >> b.x >> b.y >> b.vx >> b.vy >> b.seq >>
-                                      b.distance);
+                                      b.distance >> b.participantId);
          }},
         {"", [](std::istream&) { return true; }},  // the padding after the record
     };

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/app/command_line.hpp"
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/delay_line.hpp"
@@ -106,7 +108,9 @@ int main(int argc, char** argv) {
         "Jitter (standard deviation), e.g. 20ms");
     cli.add_option("--seed", seed, "Random seed of the delays");
     cli.add_option("--max-seconds", maxSeconds, "Stop after this long")->check(CLI::PositiveNumber);
-    CLI11_PARSE(cli, argc, argv);
+    if (const auto end = swarm::app::parseCommandLine(cli, argc, argv)) {
+        return *end;
+    }
 
     swarm::app::installStopHandlers();
     if (namespaces.empty()) {
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < namespaces.size(); ++i) {
         contexts[i] = {&line, static_cast<int>(i)};
         if (!openQueue(namespaces[i], queueNumber, &contexts[i], queues[i], own)) {
-            return 1;
+            return swarm::app::kExitFailure;
         }
         polls.push_back({queues[i].fd, POLLIN, 0});
     }
@@ -165,5 +169,5 @@ int main(int argc, char** argv) {
         nfq_close(q.handle);
     }
     close(own);
-    return 0;
+    return swarm::app::kExitOk;
 }

@@ -46,26 +46,12 @@ std::optional<Outcome> runDistributedOnce(const std::string& scenarioText, std::
     RunOptions run;
     run.scenario = scenario.string();
     run.overrides.seed = seed;
-    run.outDir = (dir / "run").string();
-    run.quiet = true;
     run.maxSeconds = 600;
-    run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
     if (kernel) {
         run.netns = true;
         run.kernel.lossProbability = kernelLoss;
     }
-    if (runDistributed(run) != kExitOk) {
-        return std::nullopt;
-    }
-    std::ifstream in(dir / "run" / "summary.json");
-    std::ostringstream text;
-    text << in.rdbuf();
-    const std::string json = text.str();
-    const auto number = [&](const char* key) { return record::summaryNumber(json, key).value_or(0.0); };
-    const auto convergence = record::summaryNumber(json, "convergence_tick");
-    return Outcome{number("coverage_rate"), number("entropy"), number("entropy_normalized"),
-                   number("total_distance"),
-                   convergence ? std::optional<int>(static_cast<int>(*convergence)) : std::nullopt};
+    return distributedOutcome(run, dir);
 }
 
 }  // namespace

@@ -5,12 +5,32 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <thread>
 
 #include "swarm/cli/commands.hpp"
+#include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace swarm::cli {
+
+std::optional<Outcome> distributedOutcome(RunOptions run, const std::filesystem::path& dir) {
+    run.outDir = (dir / "run").string();
+    run.quiet = true;
+    run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
+    if (runDistributed(run) != kExitOk) {
+        return std::nullopt;
+    }
+    std::ifstream in(dir / "run" / "summary.json");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string json = text.str();
+    const auto number = [&](const char* key) { return record::summaryNumber(json, key).value_or(0.0); };
+    const auto convergence = record::summaryNumber(json, "convergence_tick");
+    return Outcome{number("coverage_rate"), number("entropy"), number("entropy_normalized"),
+                   number("total_distance"),
+                   convergence ? std::optional<int>(static_cast<int>(*convergence)) : std::nullopt};
+}
 
 std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int reps,
                          std::vector<std::vector<Outcome>>& outcomes) {

@@ -21,10 +21,10 @@ constexpr const char* kBridge = "br0";
 constexpr const char* kAgentSubnet = "10.77.128.0/17";
 
 /// Runs a setup step; a failure becomes a message with the command and what it printed.
-core::Result<bool> step(const std::vector<std::string>& argv, const std::string& input = "") {
+core::Status step(const std::vector<std::string>& argv, const std::string& input = "") {
     const ToolResult r = runTool(argv, input);
     if (r.status == 0) {
-        return true;
+        return {};
     }
     std::string message = "swarm run --netns: `" + commandLine(argv) + "` failed";
     if (!input.empty()) {
@@ -132,8 +132,8 @@ core::Result<std::string> NetnsLab::ensureNeighbourCapacity(int hosts) {
            std::to_string(hosts) + " hosts need about " + std::to_string(hosts * (hosts + 4)) + " entries)";
 }
 
-core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts,
-                                    int agents, const record::KernelImpairment& impairment) {
+core::Status NetnsLab::create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts, int agents,
+                              const record::KernelImpairment& impairment) {
     lab.tearDown();
     lab.prefix_ = kNamePrefix + std::to_string(getpid()) + "-";
     lab.infrastructure_ = static_cast<int>(infrastructureHosts.size());
@@ -144,7 +144,7 @@ core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string
     for (int i = 0; i < agents; ++i) {
         names.push_back(lab.prefix_ + "agent-" + std::to_string(i));
     }
-    const auto fail = [&lab](core::Result<bool> r) {
+    const auto fail = [&lab](core::Status r) {
         lab.tearDown();
         return r;
     };
@@ -188,7 +188,7 @@ core::Result<bool> NetnsLab::create(NetnsLab& lab, const std::vector<std::string
             }
         }
     }
-    return true;
+    return {};
 }
 
 int NetnsLab::tearDown() {

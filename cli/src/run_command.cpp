@@ -20,6 +20,7 @@
 
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
+#include "swarm/app/run_scenario.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/cli/kernel_impairment.hpp"
 #include "swarm/cli/netns_lab.hpp"
@@ -208,11 +209,12 @@ int runDistributed(const RunOptions& options) {
     network.qosFile = fs::absolute(network.qosFile).string();  // the children run in logs/
 
     // Every process gets an explicit participant id (world 0, monitor 1, agent i: i + 2, and after them
-    // one for each restart of the monitor and of the world: a restarted process does not take the ports of
-    // the dead one, which the others still know until its lease ends); ids past 120 use the next domain's
-    // ports, so a big run holds the locks of as many domains as it spans.
-    const int processes = spec.agents + 2 + 2 * kMaxRestarts;
+    // one for each restart of the monitor and of the world, then a spare for each agent: a restarted
+    // process does not take the ports of the dead one, which the others still know until its lease ends);
+    // ids past 120 use the next domain's ports, so a big run holds the locks of as many domains as it spans.
     const int firstRestartId = spec.agents + 2;
+    const int firstSpareAgentId = firstRestartId + 2 * kMaxRestarts;
+    const int processes = firstSpareAgentId + spec.agents;
     const int domainsSpanned =
         (processes + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
     std::vector<std::unique_ptr<DomainLock>> domainLocks;
@@ -390,6 +392,9 @@ int runDistributed(const RunOptions& options) {
                                spec.agents * kSecureAgentStaggerMs / 1000.0 + 2.0 * kSecureRejoinAfterSeconds;
         worldArgs.insert(worldArgs.end(), {"--join-timeout", std::to_string(seconds)});
     }
+    if (options.overrides.controller) {
+        worldArgs.insert(worldArgs.end(), {"--controller", *options.overrides.controller});
+    }
     // The world publishes the link model (with these overrides) to every agent in the run control.
     for (const std::string& a : app::linkArguments(options.overrides.lossProbability,
                                                    options.overrides.latencyMs, options.overrides.jitterMs)) {
@@ -402,11 +407,8 @@ int runDistributed(const RunOptions& options) {
                                 infrastructureHost(kWorldHost).netnsPath);
     };
     int world = startWorld(std::nullopt);
-    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor",
-                                            "--out",
-                                            runDir.string(),
-                                            "--dds-chosen-by",
-                                            choice.automatic ? "auto" : "flags"};
+    std::vector<std::string> monitorArgs = {bin + "/swarm-monitor", "--out", runDir.string(),
+                                            "--dds-chosen-by", choice.automatic ? "auto" : "flags"};
     if (options.quiet) {
         monitorArgs.push_back("--quiet");
     }
@@ -438,6 +440,8 @@ int runDistributed(const RunOptions& options) {
                                               std::to_string(i),
                                               "--participant-id",
                                               std::to_string(i + 2),
+                                              "--spare-participant-id",
+                                              std::to_string(firstSpareAgentId + i),
                                               "--body",
                                               (logDir / ("agent-" + std::to_string(i) + ".body")).string()};
         agentArgs.insert(agentArgs.end(), agentExtra.begin(), agentExtra.end());
@@ -473,14 +477,19 @@ int runDistributed(const RunOptions& options) {
     while (!done) {
         for (const int index : supervisor.reap()) {
             const Supervisor::Child& c = supervisor.children()[static_cast<std::size_t>(index)];
-            if (index == monitor && diedBySignal(c) && !monitorDeadline && monitorRestarts < kMaxRestarts &&
+            if (index == monitor && diedBySignal(c) && monitorRestarts < kMaxRestarts &&
                 !app::stopRequested()) {
-                // The world still runs the run: a new monitor continues the record (docs/dds.md).
+                // A new monitor continues the record (docs/dds.md); after the world's end, it writes the
+                // summary from it, within a grace of its own.
                 std::printf(
                     "swarm run: the monitor died (status %d); restarting it, it continues the record\n",
                     c.status);
                 std::fflush(stdout);
                 monitor = startMonitor(firstRestartId + monitorRestarts++);
+                if (monitorDeadline) {
+                    monitorDeadline =
+                        std::chrono::steady_clock::now() + std::chrono::milliseconds(kMonitorGraceMs);
+                }
             } else if (index == monitor) {
                 done = true;
                 exitCode = c.status == 0 ? kExitOk : kExitFailure;

@@ -33,9 +33,9 @@ int runSim(const SimOptions& options) {
         return kExitBadInput;
     }
     const config::ScenarioSpec& s = spec.value();
-    std::printf("swarm sim: %s: %d robots on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
-                s.agents, s.mapPath.c_str(), s.map.width(), s.map.height(), s.map.insideCount(),
-                static_cast<unsigned long long>(s.seed));
+    std::printf("swarm sim: %s: %d robots (%s) on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
+                s.agents, core::controllerName(s.controller).c_str(), s.mapPath.c_str(), s.map.width(),
+                s.map.height(), s.map.insideCount(), static_cast<unsigned long long>(s.seed));
     app::ProgressLine progress("swarm sim " + s.name);
     const record::RunRecord run =
         sim::runScenario(s, options.outDir.has_value(), [&](const sim::Simulation& sim) {

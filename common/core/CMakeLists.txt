@@ -1,13 +1,19 @@
 # The algorithm core: Eigen and the standard library only (no DDS, no Protobuf, no logging).
 add_library(swarm_core
   src/area_grid.cpp
+  src/baselines.cpp
   src/boundary.cpp
+  src/controller.cpp
+  src/controllers.cpp
+  src/disperse.cpp
   src/dvf.cpp
   src/dynamics.cpp
   src/file.cpp
   src/link_model.cpp
   src/metrics.cpp
   src/noise.cpp
+  src/perception.cpp
+  src/pheromone.cpp
   src/pgm.cpp
   src/rng.cpp
   src/spatial_index.cpp

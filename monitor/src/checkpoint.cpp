@@ -16,7 +16,15 @@ std::string checkpointPath(const std::string& dir) {
     return (std::filesystem::path(dir) / "monitor.state").string();
 }
 
-core::Result<bool> saveCheckpoint(const Checkpoint& c, const std::string& path) {
+std::string savedControlPath(const std::string& dir) {
+    return (std::filesystem::path(dir) / "monitor.control").string();
+}
+
+std::string savedTelemetryPath(const std::string& dir) {
+    return (std::filesystem::path(dir) / "monitor.telemetry").string();
+}
+
+core::Status saveCheckpoint(const Checkpoint& c, const std::string& path) {
     std::ostringstream out;
     out.precision(17);
     out << kFormat << "\nrun_id " << c.runId << "\nboot_ns " << c.bootNs << "\nrestarts " << c.restarts

@@ -11,12 +11,15 @@
 #include <mutex>
 #include <sstream>
 
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/app/progress.hpp"
+#include "swarm/app/run_scenario.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/link_settings.hpp"
+#include "swarm/dds/sample_file.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/monitor/checkpoint.hpp"
@@ -106,6 +109,50 @@ std::map<std::uint32_t, Track> tracksFromFrame(const record::Frame& frame, long 
     return tracks;
 }
 
+/// Whether the run `control` describes is over at `nowNs`: the world stopped it, or its clock has passed
+/// max_ticks (the world stops then).
+bool runIsOver(const msg::RunControl& control, long long nowNs) {
+    if (control.state() == msg::RunState::STOPPED) {
+        return true;
+    }
+    return control.state() == msg::RunState::RUNNING &&
+           app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(nowNs) >
+               static_cast<long long>(control.max_ticks());
+}
+
+/// The run control and telemetry a dead monitor had taken (checkpoint.hpp); nothing for a new record.
+struct SavedSamples {
+    std::optional<msg::RunControl> control;
+    std::map<std::uint32_t, msg::Telemetry> telemetry;
+};
+
+core::Result<SavedSamples> loadSavedSamples(const std::string& dir) {
+    SavedSamples saved;
+    auto controls = dds::loadSamples<msg::RunControlPubSubType>(savedControlPath(dir));
+    if (!controls) {
+        return core::Error{controls.error()};
+    }
+    if (!controls.value().empty()) {
+        saved.control = controls.value().back();
+    }
+    auto telemetry = dds::loadSamples<msg::TelemetryPubSubType>(savedTelemetryPath(dir));
+    if (!telemetry) {
+        return core::Error{telemetry.error()};
+    }
+    for (const msg::Telemetry& t : telemetry.value()) {
+        saved.telemetry[t.agent_id()] = t;
+    }
+    return saved;
+}
+
+core::Status saveTelemetry(const std::map<std::uint32_t, msg::Telemetry>& telemetry, const std::string& dir) {
+    std::vector<msg::Telemetry> all;
+    for (const auto& [id, t] : telemetry) {
+        all.push_back(t);
+    }
+    return dds::saveSamples<msg::TelemetryPubSubType>(all, savedTelemetryPath(dir));
+}
+
 }  // namespace
 
 int MonitorApp::run() {
@@ -115,15 +162,22 @@ int MonitorApp::run() {
     Checkpoint checkpoint;
     checkpoint.bootNs = startNs;
     std::optional<Checkpoint> resumed;
+    SavedSamples saved;
     if (options_.resume) {
         auto loaded = loadCheckpoint(checkpointPath(options_.outDir));
         if (!loaded) {
             spdlog::error("{}", loaded.error());
-            return 2;
+            return app::kExitBadInput;
         }
         resumed = loaded.value();
         checkpoint = resumed.value_or(checkpoint);
         ++checkpoint.restarts;
+        auto samples = loadSavedSamples(options_.outDir);
+        if (!samples) {
+            spdlog::error("{}", samples.error());
+            return app::kExitBadInput;
+        }
+        saved = std::move(samples).value();
     }
     const long long bootNs = checkpoint.bootNs;
     // Declared before the Node: readers use it until the Node has deleted them.
@@ -131,7 +185,7 @@ int MonitorApp::run() {
     auto created = dds::Node::create(options_.network, "monitor");
     if (!created) {
         spdlog::error("{}", created.error());
-        return 1;
+        return app::kExitFailure;
     }
     dds::Node& node = *created.value();
     auto* stateSubscriber = node.subscriber();
@@ -149,7 +203,7 @@ int MonitorApp::run() {
                     dds::kStateReaderProfile);
     if (!controlReader || !tileReader || !telemetryReader || !assignmentReader) {
         spdlog::error("{}", node.lastError());
-        return 1;
+        return app::kExitFailure;
     }
 
     record::RunRecord run;
@@ -170,10 +224,13 @@ int MonitorApp::run() {
         }
     };
 
-    std::optional<msg::RunControl> control;
+    // A restarted monitor starts from what its predecessor had taken: the world may be gone.
+    std::optional<msg::RunControl> control = saved.control;
+    std::optional<msg::RunControl> controlSaved = saved.control;
     dds::AreaAssembler area;
     std::map<std::uint32_t, Track> tracks;
-    std::map<std::uint32_t, msg::Telemetry> telemetry;
+    std::map<std::uint32_t, msg::Telemetry> telemetry = saved.telemetry;
+    bool telemetryUnsaved = false;  // taken since monitor.telemetry was last written (agents send 1 Hz)
     // The dashboard (with --web) serves from its own thread what this loop puts in its state.
     std::unique_ptr<web::DashboardState> dashboardState;
     std::unique_ptr<web::DashboardServer> dashboard;
@@ -186,8 +243,7 @@ int MonitorApp::run() {
     std::optional<dds::BeaconCheck> beaconCheck;  // made with the beacon readers, once the map is known
     dds::Roster roster;                           // who the world let in, and as which robot
     dds::Refusals refusals;                       // every sample refused here, for summary.json
-    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.departures(), refusals,
-                           "monitor");
+    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.presence(), refusals, "monitor");
     std::optional<double> allJoinedSeconds = checkpoint.allJoinedSeconds;
     run.summary.convergenceTick = checkpoint.convergenceTick;
     beaconsAtMonitor = checkpoint.beaconsAtMonitor;
@@ -197,6 +253,7 @@ int MonitorApp::run() {
     long long sampledTick = -1;
     std::uint32_t mapVersionSeen = 0;
     bool ended = false;
+    int ticksMissingAtEnd = 0;  // a monitor started after the run's end has none of its last ticks
 
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs && !ended) {
         const long long now = dds::wallClockNs();
@@ -205,22 +262,26 @@ int MonitorApp::run() {
         if (state.worldRestarts() != worldRestartsBefore) {
             event(std::max(0LL, sampledTick), "world restarted");
         }
+        if (control && control != controlSaved) {
+            if (auto kept = dds::saveSamples<msg::RunControlPubSubType>({*control},
+                                                                        savedControlPath(options_.outDir));
+                !kept) {
+                spdlog::error("{}", kept.error());
+                return app::kExitFailure;
+            }
+            controlSaved = control;
+        }
         if (!spec && control) {
-            auto parsed = config::parseScenario(control->scenario_text(), "run_control:" + control->run_id(),
-                                                {}, config::MapSource::External);
+            auto parsed = app::scenarioOfRun(*control);
             if (!parsed) {
-                spdlog::error("the world's scenario does not parse: {}", parsed.error());
-                return 1;
+                spdlog::error("{}", parsed.error());
+                return app::kExitFailure;
             }
             spec = std::move(parsed).value();
-            spec->agents = static_cast<int>(control->agents());
-            spec->seed = control->seed();
-            spec->rCovCells = control->r_cov();
-            spec->maxTicks = static_cast<int>(control->max_ticks());
             if (resumed && resumed->runId != control->run_id()) {
                 spdlog::error("{} holds the record of run {}; the world on this domain runs {}",
                               options_.outDir, resumed->runId, control->run_id());
-                return 2;
+                return app::kExitBadInput;
             }
             checkpoint.runId = control->run_id();
             auto opened = options_.resume ? record::RunJournal::resume(options_.outDir, run)
@@ -241,6 +302,17 @@ int MonitorApp::run() {
                 event(ticking ? app::RunClock{control->start_ns(), control->tick_ns()}.tickAt(now) : 0,
                       "monitor restarted restarts=" + std::to_string(checkpoint.restarts) +
                           " record_until_tick=" + std::to_string(sampledTick));
+                if (runIsOver(*control, now)) {
+                    // Its predecessor died after the run's end: what is left to do is the summary, with
+                    // the ticks after its last sample (to max_ticks, or to now if that is earlier) missing.
+                    const long long endTick = std::min<long long>(
+                        control->max_ticks(),
+                        app::RunClock{control->start_ns(), control->tick_ns()}.tickAt(now));
+                    ticksMissingAtEnd = static_cast<int>(std::max(0LL, endTick - std::max(0LL, sampledTick)));
+                    event(sampledTick, "run over before this monitor started ticks_missing_at_end=" +
+                                           std::to_string(ticksMissingAtEnd));
+                    ended = true;
+                }
             } else {
                 event(0, "run id=" + control->run_id() + " agents=" + std::to_string(control->agents()));
             }
@@ -253,7 +325,7 @@ int MonitorApp::run() {
                                                           *options_.webPort, web::defaultWebDir());
                 if (!server) {
                     spdlog::error("{}", server.error());
-                    return 1;
+                    return app::kExitFailure;
                 }
                 dashboard = std::move(server).value();
                 std::printf("monitor: dashboard at %s\n", dashboard->url().c_str());
@@ -276,10 +348,10 @@ int MonitorApp::run() {
         // is known.
         if (beaconReaders.empty() && spec && area.complete()) {
             beaconCheck = dds::BeaconCheck::forRun(area.grid().width(), area.grid().height(),
-                                                   spec->dvf.speedCellsPerTick,
+                                                   spec->robot.speedCellsPerTick,
                                                    static_cast<std::uint32_t>(spec->agents));
             const auto [maxX, maxY] =
-                dds::beaconCell(area.grid().width(), area.grid().height(), spec->dvf.perceptionCells);
+                dds::beaconCell(area.grid().width(), area.grid().height(), spec->robot.perceptionCells);
             for (int cy = -1; cy <= maxY; ++cy) {
                 for (int cx = -1; cx <= maxX; ++cx) {
                     fdds::DataReader* r = node.reader(
@@ -287,7 +359,7 @@ int MonitorApp::run() {
                         dds::kBeaconReaderProfile, &deadlines);
                     if (r == nullptr) {
                         spdlog::error("{}", node.lastError());
-                        return 1;
+                        return app::kExitFailure;
                     }
                     beaconReaders.push_back(r);
                 }
@@ -297,7 +369,8 @@ int MonitorApp::run() {
             dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
                 const dds::SenderKey sender = dds::senderOf(info);
                 if (const auto fault =
-                        beaconCheck->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy()}, sender, roster)) {
+                        beaconCheck->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()}, sender,
+                                           roster, std::max(0LL, running ? clock.tickAt(now) : 0))) {
                     if (refusals.count(*fault, sender)) {
                         spdlog::warn(
                             "monitor: refused a beacon for robot {} from participant {}: {} (counted)",
@@ -338,10 +411,10 @@ int MonitorApp::run() {
                 return;  // whose ids are the run's is not known yet; telemetry is sent again each second
             }
             const dds::SenderKey sender = dds::senderOf(info);
-            const auto fault = std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
-                                   ? dds::speakerFault(t.agent_id(), sender, roster,
-                                                       static_cast<std::uint32_t>(spec->agents))
-                                   : dds::SampleFault::NotFinite;
+            const auto fault =
+                std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
+                    ? roster.admit(t.agent_id(), sender, static_cast<std::uint32_t>(spec->agents))
+                    : dds::SampleFault::NotFinite;
             if (fault) {
                 if (refusals.count(*fault, sender)) {
                     spdlog::warn("monitor: refused telemetry for robot {} from participant {}: {} (counted)",
@@ -350,6 +423,7 @@ int MonitorApp::run() {
                 return;
             }
             telemetry[t.agent_id()] = t;
+            telemetryUnsaved = true;
             // Ground truth for delivery: who the monitor sees within d_max of this agent right now.
             const auto self = tracks.find(t.agent_id());
             // Counted from 5 s after every agent was heard: the delivery of a settled swarm, not of
@@ -359,7 +433,7 @@ int MonitorApp::run() {
                 std::uint64_t expected = 0;
                 for (const auto& [id, other] : tracks) {
                     expected += id != t.agent_id() && other.alive &&
-                                (other.pos - self->second.pos).norm() <= spec->dvf.perceptionCells;
+                                (other.pos - self->second.pos).norm() <= spec->robot.perceptionCells;
                 }
                 inRangeExpected += expected;
                 inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), expected);
@@ -432,7 +506,7 @@ int MonitorApp::run() {
                 run.areas.push_back({static_cast<int>(tick), static_cast<int>(area.version()), area.grid()});
                 if (auto r = journal->appendArea(run.areas.back()); !r) {
                     spdlog::error("{}", r.error());
-                    return 1;
+                    return app::kExitFailure;
                 }
                 if (dashboardState) {
                     dashboardState->setMap(area.grid(), static_cast<int>(area.version()));
@@ -465,7 +539,7 @@ int MonitorApp::run() {
             }
             if (!recorded) {
                 spdlog::error("{}", recorded.error());
-                return 1;
+                return app::kExitFailure;
             }
             checkpoint.allJoinedSeconds = allJoinedSeconds;
             checkpoint.worldRestarts = (resumed ? resumed->worldRestarts : 0) + state.worldRestarts();
@@ -477,9 +551,16 @@ int MonitorApp::run() {
                 checkpoint.refusedAtMonitor[k] = (resumed ? resumed->refusedAtMonitor[k] : 0) +
                                                  refusals.of(static_cast<dds::SampleFault>(k));
             }
-            if (auto saved = saveCheckpoint(checkpoint, checkpointPath(options_.outDir)); !saved) {
-                spdlog::error("{}", saved.error());
-                return 1;
+            if (auto kept = saveCheckpoint(checkpoint, checkpointPath(options_.outDir)); !kept) {
+                spdlog::error("{}", kept.error());
+                return app::kExitFailure;
+            }
+            if (telemetryUnsaved) {
+                if (auto kept = saveTelemetry(telemetry, options_.outDir); !kept) {
+                    spdlog::error("{}", kept.error());
+                    return app::kExitFailure;
+                }
+                telemetryUnsaved = false;
             }
             char detail[160];
             std::snprintf(detail, sizeof detail,
@@ -497,12 +578,14 @@ int MonitorApp::run() {
     }
     if (!spec || run.series.empty()) {
         spdlog::warn("monitor: stopped before the run started; no summary written");
-        return 3;
+        return app::kExitNothingRecorded;
     }
 
     record::RunSummary& s = run.summary;
     s.scenario = spec->name;
     s.mode = "distributed";
+    s.controller = core::controllerName(spec->controller);
+    s.controllerParameters = spec->controllerParameters;
     s.seed = spec->seed;
     s.agents = spec->agents;
     s.rCovCells = spec->rCovCells;
@@ -532,6 +615,7 @@ int MonitorApp::run() {
         const auto fault = static_cast<dds::SampleFault>(k);
         net.rejectedAtMonitor[dds::faultName(fault)] = checkpoint.refusedAtMonitor[k];
         net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
+        net.rejectedAtWorld[dds::faultName(fault)] = control->rejected_at_world()[k];
     }
     const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
     net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;
@@ -549,7 +633,7 @@ int MonitorApp::run() {
     }
     s.network = net;
     s.continuity = record::RecordContinuity{checkpoint.restarts, checkpoint.worldRestarts,
-                                            record::ticksMissing(run.series)};
+                                            record::ticksMissing(run.series) + ticksMissingAtEnd};
     for (const auto& [id, t] : tracks) {
         if (t.alive) {
             run.finalPositions.push_back({id, t.pos});
@@ -562,13 +646,16 @@ int MonitorApp::run() {
     }
     if (!written) {
         spdlog::error("{}", written.error());
-        return 1;
+        return app::kExitFailure;
     }
     std::error_code ec;
-    std::filesystem::remove(checkpointPath(options_.outDir), ec);  // the summary holds it all now
+    for (const std::string& kept : {checkpointPath(options_.outDir), savedControlPath(options_.outDir),
+                                    savedTelemetryPath(options_.outDir)}) {
+        std::filesystem::remove(kept, ec);  // the summary holds it all now
+    }
     if (auto drawn = render::writeRunPictures(run, options_.outDir); !drawn) {
         spdlog::error("{}", drawn.error());
-        return 1;
+        return app::kExitFailure;
     }
     progress.finish();
     if (options_.progress) {
@@ -576,7 +663,7 @@ int MonitorApp::run() {
                     s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive,
                     s.agents, options_.outDir.c_str());
     }
-    return 0;
+    return app::kExitOk;
 }
 
 }  // namespace swarm::monitor

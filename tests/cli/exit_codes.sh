@@ -24,6 +24,14 @@ expect() {  # expect CODE PATTERN -- ARGS...
   fi
 }
 
+expect_daemon() {  # expect_daemon PROGRAM CODE PATTERN -- ARGS...: the same, of a program beside swarm
+  local saved="$swarm"
+  swarm="$(dirname "$saved")/$1"
+  shift
+  expect "$@"
+  swarm="$saved"
+}
+
 printf 'agents: 3\nmap: "%s/maps/circle.pgm"\ndvf { speed: -0.5 }\n' "$src" >"$work/neg.textproto"
 printf 'agents: 3\nmap: "%s/maps/circle.pgm"\nbogus: 1\n' "$src" >"$work/unknown.textproto"
 printf 'agents: 3\nmap: "%s/maps"\n' "$src" >"$work/dirmap.textproto"
@@ -36,6 +44,11 @@ expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- sim "$work
 expect 2 "unknown.textproto:3:[0-9]+: .*bogus" -- sim "$work/unknown.textproto"
 expect 2 "nope.textproto: cannot open the scenario file" -- sim "$work/nope.textproto"
 expect 2 "--agents" -- sim circle --agents 0
+expect 2 "--controller: ants not in \{dvf,vfa,oavfa,kmeans-dcc,baps,disperse\}" -- sim circle --controller ants
+expect 2 "--controller: ants not in" -- run circle --agents 3 --controller ants
+expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50 --controller kmeans-dcc
+expect 2 "--problem: 3 not in" -- bench baselines --problem 3
+expect 0 "12 robots \(disperse\)" -- sim paper/p10 --agents 12 --max-ticks 100 --controller disperse
 expect 2 "nothing.pgm: cannot open the map file" -- sim circle --map "$work/nothing.pgm"
 expect 2 "subcommand" --
 expect 2 "maps: the map file is a directory" -- sim "$work/dirmap.textproto"
@@ -59,6 +72,9 @@ expect 2 "--netns does not work with --discovery-server" -- run circle --netns -
 expect 2 "--secure runs over UDP" -- run circle --secure --transport shm
 expect 2 "--secure runs with simple discovery only" -- run circle --secure --discovery-server
 expect 2 "--keep-keys requires --secure" -- run circle --keep-keys
+expect 0 "world/, monitor/, agent/ \(agent and agent-0 .. agent-1\)" -- keys "$work/keys" --domain 9 --agents 2
+expect 2 "holds keys already" -- keys "$work/keys" --domain 9
+expect 2 "--domain" -- keys "$work/other-keys" --domain 500
 expect 0 "wrote $work/noise" -- bench noise --reps 1 --distributed-reps 0 --results "$work/noise"
 expect 0 "wrote $work/pics/" -- replay "$work/run" --png --out "$work/pics"
 expect 2 "summary.json: cannot open it" -- replay "$work/nothing"
@@ -68,6 +84,11 @@ expect 2 "--from '10.0.0' is not an IPv4 subnet" -- impair --kernel-loss 20% --f
 expect 2 "nosuch-program: no such program on PATH" -- impair --kernel-loss 20% --from 10.0.0.0/8 -- nosuch-program
 expect 2 "20x: not a probability" -- impair --kernel-loss 20x --from 10.0.0.0/8 -- true
 expect 3 "" -- impair --from 10.0.0.0/8 -- sh -c "exit 3"
+# Every program ends a refused flag with 2, not CLI11's own codes, and --help with 0 (README, "Exit status").
+for daemon in swarm-world swarm-agent swarm-monitor swarm-netdelay; do
+  expect_daemon "$daemon" 2 "bogus|is required" -- --bogus
+  expect_daemon "$daemon" 0 "Usage" -- --help
+done
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
 echo "$passed passed, $failed failed"

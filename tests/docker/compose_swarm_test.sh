@@ -6,12 +6,17 @@
 #   3. again, sized by SWARM_AGENTS=20, with 20 % kernel loss and 100 ms kernel delay inside every agent container; 3 agent
 #      containers are killed at about tick 20: the monitor reports each of them, the other 17
 #      converge, and the loss the agents measured is the 20 % the kernel applied;
-#   4. tear down: no container, network or volume of the test's project is left.
+#   4. secured: keys from `swarm keys`, SWARM_KEYS, 6 agents: every container holds its own kind's keys
+#      only, and the swarm converges with the record saying dds-security;
+#   5. tear down: no container, network or volume of the test's project is left.
 # Exits 77 (ctest: skipped) with the reason when no Docker engine or Compose is there.
-# Usage: [SWARM_COMPOSE="docker-compose"] tests/docker/compose_swarm_test.sh [REPOSITORY_ROOT]
+# Usage: [SWARM_COMPOSE="docker-compose"] tests/docker/compose_swarm_test.sh [REPOSITORY_ROOT [SWARM_BINARY]]
 set -euo pipefail
+# Pipes here end in `sed -n`, never `head`: head's early exit kills the writer with SIGPIPE, and pipefail
+# then ends the test at that line without a word (seen once, at `dc ps -q agent | head -n1`, in two runs).
 
 root="$(cd "${1:-$(dirname "${BASH_SOURCE[0]}")/../..}" && pwd)"
+swarm="${2:-$root/build/bin/swarm}"
 skip() {
   echo "SKIPPED: $*"
   exit 77
@@ -27,7 +32,8 @@ scratch="$(mktemp -d /tmp/swarm-docker-test-XXXXXX)"
 export SWARM_NET="${SWARM_TEST_NET:-172.29}"
 SWARM_WEB_PORT="$(free_port)"
 export SWARM_WEB_PORT SWARM_SCENARIO=circle SWARM_MAX_SECONDS=600
-unset SWARM_AGENTS SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY SWARM_KERNEL_JITTER SWARM_LOSS SWARM_LATENCY SWARM_JITTER
+unset SWARM_AGENTS SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY SWARM_KERNEL_JITTER SWARM_LOSS SWARM_LATENCY SWARM_JITTER \
+  SWARM_KEYS SWARM_DOMAIN
 agents=20
 
 failures=0
@@ -107,24 +113,27 @@ swarm_down
 export SWARM_AGENTS=$agents SWARM_KERNEL_LOSS=20% SWARM_KERNEL_DELAY=100ms
 dc up -d >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
 delay="$(wait_for_start 120)" || fatal "the impaired swarm did not start"
-agent="$(dc ps -q agent | head -n1)"
-check "the agent's kernel drops 20 % of UDP from the other agents" \
-  sh -c "docker exec $agent iptables -S SWARM-IMPAIR | grep -q -- '-s $SWARM_NET.128.0/17 -p udp -m statistic --mode random --probability 0.2'"
-check "the agent's kernel queues UDP from the other agents for swarm-netdelay" \
-  sh -c "docker exec $agent iptables -S SWARM-IMPAIR | grep -q -- '-j NFQUEUE --queue-num 0'"
-# About tick 20 (the circle's ticks are 100 ms).
-sleep "$(python3 -c "print($delay + 2)")"
+# The kill comes right after tick 0, everything slow before it done first: the run ends when the
+# agents converge (77 ticks, 7.7 s, at the fastest seen), and a kill after that is no kill at all.
+containers=($(dc ps -q agent))
 victims=()
-for container in $(dc ps -q agent | head -n3); do
-  id="$(docker logs "$container" 2>&1 | sed -n 's/.*agent \([0-9]*\): joined run.*/\1/p' | head -n1)"
+for container in "${containers[@]:0:3}"; do
+  id="$(docker logs "$container" 2>&1 | sed -n 's/.*agent \([0-9]*\): joined run.*/\1/p' | sed -n 1p)"
   [ -n "$id" ] || fatal "agent container $container never said which id it has"
-  docker kill "$container" >/dev/null
   victims+=("$id")
 done
+sleep "$(python3 -c "print($delay + 0.5)")"
+docker kill "${containers[@]:0:3}" >/dev/null
+survivor="${containers[3]}"
+check "the agent's kernel drops 20 % of UDP from the other agents" \
+  sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '-s $SWARM_NET.128.0/17 -p udp -m statistic --mode random --probability 0.2'"
+check "the agent's kernel queues UDP from the other agents for swarm-netdelay" \
+  sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '-j NFQUEUE --queue-num 0'"
 echo "killed the agent containers of agents ${victims[*]}"
 wait_for_record 300 impaired || fatal "no record of the impaired swarm"
 for id in "${victims[@]}"; do
-  check "the monitor reported agent $id lost" grep -q "lost agent=$id " "$run/events.log"
+  lost="$(grep "lost agent=$id " "$run/events.log" || true)"
+  check "the monitor reported agent $id lost (${lost:-no such event})" test -n "$lost"
 done
 check "the other 17 converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
 check "17 agents alive at the end ($(summary alive))" test "$(summary alive)" = 17
@@ -136,13 +145,30 @@ added="$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]
 check "beacons are older by about the kernel's 100 ms ($clean_age ms -> $age ms: +$added ms)" between 60 "$added" 160
 check "the run record names the kernel impairment" grep -q '"kernel_configured": {"loss": 0.2, "delay_ms": 100,' "$run/summary.json"
 # Stopped, each agent's swarm-netdelay says what it held.
-survivor="$(dc ps -q agent | tail -n1)"
 dc stop --timeout 10 >/dev/null 2>&1
 held="$(docker logs "$survivor" 2>&1 | grep -o 'delayed [0-9]* packets, mean [0-9.]* ms' || true)"
 check "an agent's swarm-netdelay held its packets 100 ms ($held)" \
   sh -c "echo '$held' | awk '{ exit !(\$2 > 1000 && \$5 > 99 && \$5 < 101) }'"
 
-# --- 4. nothing left behind -------------------------------------------------------------------
+# --- 4. DDS Security: keys from swarm keys, given with SWARM_KEYS ------------------------------
+swarm_down
+unset SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY
+"$swarm" keys "$scratch/keys" --domain 0 >"$scratch/keys.log" 2>&1 || fatal "swarm keys failed: $(cat "$scratch/keys.log")"
+export SWARM_KEYS="$scratch/keys" SWARM_AGENTS=6
+dc up -d >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
+wait_for_start 180 >/dev/null || fatal "the secured swarm did not start"
+agent="$(dc ps -q agent | sed -n 1p)"
+agent_keys="$(docker exec "$agent" ls /keys 2>&1 | tr '\n' ' ')"
+check "an agent container holds the agents' keys and neither the CA's key nor the world's ($agent_keys)" \
+  sh -c "echo '$agent_keys' | grep -q 'agent.pem' && ! echo '$agent_keys' | grep -qE 'ca.key|world'"
+check "the world authenticated as world" sh -c "docker logs $(dc ps -q world) 2>&1 | grep -q -- '--security-identity world'"
+wait_for_record 300 secured || fatal "no record of the secured swarm"
+check "the secured swarm converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
+check "6 agents alive at the end ($(summary alive))" test "$(summary alive)" = 6
+check "the record says the run was secured ($(summary security))" test "$(summary security)" = dds-security
+unset SWARM_KEYS SWARM_AGENTS
+
+# --- 5. nothing left behind -------------------------------------------------------------------
 swarm_down
 label="label=com.docker.compose.project=$project"
 check "no container left" test -z "$(docker ps -aq --filter "$label")"

@@ -69,7 +69,8 @@ class Intruder {
 
     /// What took the run over before samples were checked (issue 12): a STOPPED run control, every area
     /// tile again as the next map version with nothing inside, robot 3 given to this participant, a join
-    /// as robot 500, and telemetry for robot 3 (a NaN distance) and robot 4.
+    /// as robot 500 and one as robot 3 (a live robot's id), and telemetry for robot 3 (a NaN distance)
+    /// and robot 4.
     void takeOver(std::uint32_t mapVersion) {
         msg::RunControl stop;
         stop.state(msg::RunState::STOPPED);
@@ -85,6 +86,9 @@ class Intruder {
         msg::JoinRequest join;
         join.token("intruder");
         join.requested_id(500);
+        joinWriter_->write(&join);
+        join.token("intruder-as-3");
+        join.requested_id(3);
         joinWriter_->write(&join);
         msg::Telemetry telemetry;
         telemetry.agent_id(3);
@@ -149,7 +153,8 @@ TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
     ASSERT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
 
     const std::string summary = readAll(dir / "run" / "summary.json");
-    EXPECT_EQ(jsonNumber(summary, "alive"), kAgents) << "no phantom robot: " << summary;
+    EXPECT_EQ(jsonNumber(summary, "alive"), kAgents)
+        << "no phantom robot, and robot 3 not taken over by the intruder's join: " << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "total_distance"))) << summary;
     // Converged: the intruder's STOPPED, sent from before tick 0 on, would have ended the run at once.
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
@@ -168,6 +173,11 @@ TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
         EXPECT_GT(jsonNumber(atMonitor, fault), 0) << fault << " at the monitor: " << summary;
         EXPECT_GT(jsonNumber(byAgents, fault), 0) << fault << " by the agents: " << summary;
     }
+    const std::string atWorld = rejectedGroup(summary, "at_world");
+    EXPECT_GT(jsonNumber(atWorld, "unknown_id"), 0) << "the join as robot 500: " << summary;
+    EXPECT_GT(jsonNumber(atWorld, "impersonation"), 0) << "the join as live robot 3: " << summary;
+    EXPECT_NE(readAll(dir / "run" / "logs" / "world.log").find("robot 3 is held by participant"),
+              std::string::npos);
     EXPECT_EQ(jsonNumber(atMonitor, "bad_tile"), 0)
         << "foreign tiles are refused before their shape is looked at";
     EXPECT_TRUE(processesWith({"--domain 76"}).empty());

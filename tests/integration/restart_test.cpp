@@ -51,16 +51,15 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
     const std::string before = wholeLines(readAll(run / "metrics.csv"));
-    const auto monitors = processesWith({"swarm-monitor", "--domain 78"});
-    ASSERT_EQ(monitors.size(), 1u);
-    kill(monitors[0], SIGKILL);
+    const pid_t monitor = theProcessWith({"swarm-monitor", "--domain 78"});
+    ASSERT_GT(monitor, 0);
+    kill(monitor, SIGKILL);
 
     EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
     EXPECT_NE(readAll(dir / "swarm.log").find("restarting it"), std::string::npos)
         << readAll(dir / "swarm.log");
     const std::string summary = readAll(run / "summary.json");
     EXPECT_EQ(jsonNumber(summary, "monitor_restarts"), 1) << summary;
-    EXPECT_GT(jsonNumber(summary, "ticks_missing"), 0) << summary;
     EXPECT_EQ(jsonNumber(summary, "alive"), 12) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
     // The same coverage as the run that was not disturbed (36.31 % with this seed; swarm sim 36.32 %).
@@ -72,12 +71,54 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
     const auto back = swarm::record::readRunDirectory(run.string());
     ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(back.value().frames.size(), back.value().series.size());
+    // The gap is stated as it is in the record: usually a second or two of ticks, none when the new monitor
+    // came back within a tick (seen once: it sampled the very tick after the last one recorded).
+    EXPECT_EQ(jsonNumber(summary, "ticks_missing"), swarm::record::ticksMissing(back.value().series))
+        << summary;
     const std::string events = readAll(run / "events.log");
     EXPECT_EQ(occurrences(events, "monitor restarted restarts=1"), 1u) << events;
     EXPECT_EQ(occurrences(events, " run id="), 1u) << events;
     EXPECT_EQ(occurrences(events, " join agent="), 12u) << events;  // nobody joined twice
     EXPECT_FALSE(fs::exists(run / "monitor.state"));
     EXPECT_TRUE(processesWith({"--domain 78"}).empty());
+}
+
+TEST(ProcessDeath, AMonitorThatDiesAfterTheWorldHasEndedIsRestartedAndWritesTheSummaryFromItsRecord) {
+    const fs::path dir = scratch("monitor-after-world");
+    std::string log;
+    const pid_t pid = startAndRecord(dir, 84, 30, log);
+    ASSERT_GT(pid, 0) << log;
+    const fs::path run = dir / "run";
+    const pid_t monitor = theProcessWith({"swarm-monitor", "--domain 84"});
+    ASSERT_GT(monitor, 0);
+    // Frozen, it samples no more; the world runs the run out (150 ticks), says so and exits.
+    kill(monitor, SIGSTOP);
+    ASSERT_TRUE(waitForLine(run / "logs" / "world.log", std::regex("world: run .* stopped"), 60s, log))
+        << log;
+    std::this_thread::sleep_for(1500ms);  // the world's participant is gone with it
+    const std::string before = wholeLines(readAll(run / "metrics.csv"));
+    kill(monitor, SIGKILL);
+
+    EXPECT_EQ(waitFor(pid, 60s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(run / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "monitor_restarts"), 1) << summary;
+    const std::string events = readAll(run / "events.log");
+    EXPECT_NE(events.find("run over before this monitor started"), std::string::npos) << events;
+    // Nothing was sampled after the world had gone: the record ends where the first monitor left it, and
+    // the ticks from there to the run's end are said to be missing.
+    EXPECT_EQ(readAll(run / "metrics.csv"), before);
+    const auto back = swarm::record::readRunDirectory(run.string());
+    ASSERT_TRUE(back) << back.error();
+    const int lastTick = back.value().series.back().tick;
+    EXPECT_EQ(jsonNumber(summary, "ticks"), lastTick) << summary;
+    EXPECT_EQ(jsonNumber(summary, "ticks_missing"), 150 - lastTick) << summary;
+    // The agents' counters and the world's come from what the first monitor had taken.
+    EXPECT_GT(jsonNumber(summary, "beacons_received_by_agents"), 0) << summary;
+    EXPECT_NE(summary.find("\"at_world\""), std::string::npos) << summary;
+    for (const char* kept : {"monitor.state", "monitor.control", "monitor.telemetry"}) {
+        EXPECT_FALSE(fs::exists(run / kept)) << kept;
+    }
+    EXPECT_TRUE(processesWith({"--domain 84"}).empty());
 }
 
 TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsInTheSimulator) {
@@ -99,9 +140,9 @@ TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsI
     const auto start = waitForLine(run / "logs" / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 60s, log);
     ASSERT_TRUE(start.has_value()) << log;
     std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + 2.0));
-    const auto worlds = processesWith({"swarm-world", "--domain 79"});
-    ASSERT_EQ(worlds.size(), 1u);
-    kill(worlds[0], SIGKILL);
+    const pid_t world = theProcessWith({"swarm-world", "--domain 79"});
+    ASSERT_GT(world, 0);
+    kill(world, SIGKILL);
 
     EXPECT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
     EXPECT_NE(readAll(dir / "swarm.log").find("restarting it, it resumes the run"), std::string::npos);
@@ -150,10 +191,13 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     double y = 0;
     fields >> key >> runId >> tick >> x >> y;
     ASSERT_TRUE(fields) << body;
+    // Its arguments name a spare participant id, which it takes because its predecessor died with the first.
     const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
+    const ChildGuard reapAgain(again);
     ASSERT_TRUE(waitForLine(dir / "agent-5-again.log",
                             std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"), 30s, log))
         << log;
+    EXPECT_NE(log.find("died as participant id 7; this one takes the spare id"), std::string::npos) << log;
     char expected[64];
     std::snprintf(expected, sizeof expected, "takes its robot back at (%.2f, %.2f)", x, y);
     EXPECT_NE(log.find(expected), std::string::npos) << log << "\nbody: " << body;

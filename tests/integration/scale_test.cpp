@@ -10,8 +10,9 @@ using namespace swarm_test;
 TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     const fs::path dir = scratch("scale-100");
     const auto shmBefore = sharedMemoryFiles();
+    // Domains 86 and 87: a hundred agents, their spare participant ids and the rest span two.
     const pid_t pid =
-        spawnSwarm({"run", kSource + "/bench/scale.textproto", "--agents", "100", "--domain", "75",
+        spawnSwarm({"run", kSource + "/bench/scale.textproto", "--agents", "100", "--domain", "86",
                     "--max-ticks", "150", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "240"},
                    dir / "swarm.log");
     ASSERT_EQ(waitFor(pid, 300s), 0) << readAll(dir / "swarm.log");
@@ -23,6 +24,6 @@ TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.99) << summary;
     EXPECT_NE(summary.find("\"dds_chosen_by\": \"auto\""), std::string::npos) << summary;
     EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=100"), std::string::npos);
-    EXPECT_TRUE(processesWith({"--domain 75"}).empty());
+    EXPECT_TRUE(processesWith({"--domain 86"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }

@@ -122,8 +122,10 @@ TEST(Security, ASecuredRunConvergesAsThePlainOneDoesAndLeavesNoKeys) {
 TEST(Security, OutsidersHearNothingAndStopNothingAndAnAgentCertificateCannotWriteRunControl) {
     const fs::path dir = scratch("secure-outsiders");
     const fs::path run = dir / "run";
+    // Room for an agent whose handshake Fast DDS lost to join again (at 8 s) and be heard before the tick
+    // limit: at 150 ticks, one such agent was still unheard at the end (1 run of 5, docs/security.md).
     const pid_t pid = spawnSwarm({"run", "circle", "--agents", "12", "--domain", "82", "--secure", "--out",
-                                  run.string(), "--quiet", "--max-seconds", "120", "--max-ticks", "150"},
+                                  run.string(), "--quiet", "--max-seconds", "120", "--max-ticks", "300"},
                                  dir / "swarm.log");
     std::string log;
     ASSERT_TRUE(waitForLine(run / "logs" / "world.log", std::regex("tick 0 in"), 60s, log)) << log;

@@ -495,3 +495,43 @@ TEST(SwarmRunDashboard, TheBrowserShowsTwentyAgentsAndTheirCoverageChanging) {
     EXPECT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
     EXPECT_TRUE(fs::exists(dir / "run" / "snapshot_end.png"));
 }
+
+TEST(SwarmRun, EachBaselineControllerRunsAsProcessesAndMeasuresWhatTheSimulatorDoes) {
+    // BAPS's robots only move when their pheromone meets (spread out, each stands on its own), so BAPS
+    // starts concentrated, on the problem whose area also grows under it: the world's field covers both. So
+    // does disperse, the example of docs/controllers.md's "Your own controller", which only parts robots.
+    const std::pair<std::string, std::string> runs[] = {{"vfa", "paper/p01"},
+                                                        {"oavfa", "paper/p01"},
+                                                        {"kmeans-dcc", "paper/p01"},
+                                                        {"baps", "paper/p10"},
+                                                        {"disperse", "paper/p10"}};
+    for (const auto& [controller, scenario] : runs) {
+        const fs::path dir = scratch("baseline-" + controller);
+        const pid_t pid =
+            spawnSwarm({"run", scenario, "--controller", controller, "--agents", "12", "--max-ticks", "300",
+                        "--domain", "88", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
+                       dir / "swarm.log");
+        ASSERT_EQ(waitFor(pid, 180s), 0) << readAll(dir / "swarm.log");
+        const std::string summary = readAll(dir / "run" / "summary.json");
+        EXPECT_NE(summary.find("\"controller\": \"" + controller + "\""), std::string::npos) << summary;
+        EXPECT_EQ(jsonNumber(summary, "alive"), 12) << summary;
+        // It converged, or ran to its tick limit; either way its coverage is the simulator's within 3 points.
+        EXPECT_TRUE(!std::isnan(jsonNumber(summary, "convergence_tick")) ||
+                    jsonNumber(summary, "ticks") == 300)
+            << summary;
+        swarm::config::Overrides same;
+        same.agents = 12;
+        same.maxTicks = 300;
+        same.controller = controller;
+        const auto spec =
+            swarm::config::loadScenario(kSource + "/scenarios/" + scenario + ".textproto", same);
+        ASSERT_TRUE(spec) << spec.error();
+        const auto simulated = swarm::sim::runScenario(spec.value(), false);
+        EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), simulated.summary.final.coverageRate, 0.03)
+            << controller << ": " << summary;
+        // And it moved as the simulated robots do, not sat where it started (a BAPS robot alone stands).
+        EXPECT_GT(jsonNumber(summary, "total_distance"), 0.5 * simulated.summary.totalDistance)
+            << controller << ": " << summary;
+        EXPECT_TRUE(processesWith({"--domain 88"}).empty());
+    }
+}

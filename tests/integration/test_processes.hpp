@@ -76,6 +76,13 @@ inline std::vector<pid_t> processesWith(const std::vector<std::string>& words) {
     return pids;
 }
 
+/// The pid of the one process whose command line contains every one of `words`; -1 when there is none, or
+/// more than one.
+inline pid_t theProcessWith(const std::vector<std::string>& words) {
+    const std::vector<pid_t> pids = processesWith(words);
+    return pids.size() == 1 ? pids[0] : -1;
+}
+
 inline std::set<std::string> sharedMemoryFiles() {
     std::set<std::string> files;
     for (const auto& entry : fs::directory_iterator("/dev/shm")) {
@@ -122,6 +129,25 @@ inline int waitFor(pid_t pid, std::chrono::seconds limit) {
     waitpid(pid, &status, 0);
     return -1;
 }
+
+/// A child the test started by hand, killed and reaped if the test ends before it did (a failed ASSERT), so
+/// that no process of the test outlives it.
+class ChildGuard {
+  public:
+    explicit ChildGuard(pid_t pid) : pid_(pid) {}
+    ~ChildGuard() {
+        int status = 0;
+        if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, &status, 0);
+        }
+    }
+    ChildGuard(const ChildGuard&) = delete;
+    ChildGuard& operator=(const ChildGuard&) = delete;
+
+  private:
+    pid_t pid_;
+};
 
 /// Polls `file` until `pattern` appears or `limit` passes; returns the first match.
 inline std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern,

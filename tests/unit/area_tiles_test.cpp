@@ -105,7 +105,8 @@ TEST(BeaconTopics, EveryTopicNameIsOneOtherDdsImplementationsAccept) {
     using swarm::dds::isPortableTopicName;
     for (const char* fixed :
          {swarm::dds::kAreaTileTopic, swarm::dds::kRunControlTopic, swarm::dds::kTelemetryTopic,
-          swarm::dds::kJoinRequestTopic, swarm::dds::kAssignmentTopic}) {
+          swarm::dds::kJoinRequestTopic, swarm::dds::kAssignmentTopic, swarm::dds::kPheromoneDepositTopic,
+          swarm::dds::kPheromoneTileTopic}) {
         EXPECT_TRUE(isPortableTopicName(fixed)) << fixed;
     }
     for (int x = -1; x <= 12; ++x) {

@@ -22,7 +22,7 @@ world::WorldState runningState() {
     s.savedNs = s.startNs;
     s.tickNs = 100'000'000;
     s.maxTicks = 400;  // over at start + 40 s
-    s.idsByToken = {{"host:10:77", 0}, {"host:11:78", 5}};
+    s.joins = {{"host:10:77", 0, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12}}, {"host:11:78", 5, {0xff, 0xa0}}};
     return s;
 }
 
@@ -40,19 +40,23 @@ TEST(WorldState, ReadsBackWhatWasSaved) {
     EXPECT_EQ(s.scenarioDigest, runningState().scenarioDigest);
     EXPECT_EQ(s.startNs, runningState().startNs);
     EXPECT_EQ(s.maxTicks, 400);
-    EXPECT_EQ(s.idsByToken, runningState().idsByToken);
+    ASSERT_EQ(s.joins.size(), 2u);
+    EXPECT_EQ(s.joins[1].token, "host:11:78");
+    EXPECT_EQ(s.joins[1].id, 5u);
+    EXPECT_EQ(s.joins[0].participant, runningState().joins[0].participant);
+    EXPECT_EQ(s.joins[1].participant, runningState().joins[1].participant);
 }
 
 TEST(WorldState, ATokenALineCannotHoldIsNotWritten) {
     const auto dir = test::scratchDir("world-state-token");
     world::WorldState s = runningState();
-    s.idsByToken["evil\nrun_id other"] = 3;
+    s.joins.push_back({"evil\nrun_id other", 3, {}});
     const std::string path = (dir / "world.state").string();
     ASSERT_TRUE(world::saveWorldState(s, path));
     const auto back = world::loadWorldState(path);
     ASSERT_TRUE(back) << back.error();
     EXPECT_EQ(back.value()->runId, "run-d5-1");
-    EXPECT_EQ(back.value()->idsByToken, runningState().idsByToken);
+    EXPECT_EQ(back.value()->joins.size(), 2u);
 }
 
 TEST(WorldState, OnlyTheSameScenarioAndSeedResumeARunThatCouldStillBeGoing) {
@@ -82,6 +86,10 @@ TEST(WorldState, AMalformedStateIsAnErrorNamingTheLine) {
     EXPECT_NE(bad.error().find("world.state:3: not a line of a world state: agents many"), std::string::npos)
         << bad.error();
     EXPECT_FALSE(world::loadWorldState((dir / "none").string()).value().has_value());
+    std::ofstream(path) << "swarm-world-state 1\nrun_id r\njoined 3 host:1:2 not-a-participant\n";
+    const auto noParticipant = world::loadWorldState(path);
+    ASSERT_FALSE(noParticipant);
+    EXPECT_NE(noParticipant.error().find("world.state:3:"), std::string::npos) << noParticipant.error();
 }
 
 TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
@@ -90,7 +98,7 @@ TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
     auto file = agent::BodyFile::open(path);
     ASSERT_TRUE(file) << file.error();
     ASSERT_TRUE(file.value().write({"a-much-longer-run-id-than-the-next", 9, 1.5, 2.5, 0.1, 0.2, 19, 3.0}));
-    ASSERT_TRUE(file.value().write({"run-1", 10, 47.711202252775742, 20.25, -0.3, 0.4, 20, 3.5}));
+    ASSERT_TRUE(file.value().write({"run-1", 10, 47.711202252775742, 20.25, -0.3, 0.4, 20, 3.5, 7}));
     const auto back = agent::BodyFile::load(path);
     ASSERT_TRUE(back) << back.error();
     ASSERT_TRUE(back.value().has_value());
@@ -101,6 +109,7 @@ TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
     EXPECT_EQ(b.vx, -0.3);
     EXPECT_EQ(b.seq, 20U);
     EXPECT_EQ(b.distance, 3.5);
+    EXPECT_EQ(b.participantId, 7);
     file.value().remove();
     EXPECT_FALSE(agent::BodyFile::load(path).value().has_value());
 }
@@ -108,10 +117,23 @@ TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
 TEST(RobotBody, AFileThatIsNotABodyIsAnError) {
     const auto dir = test::scratchDir("body-bad");
     const std::string path = (dir / "agent-5.body").string();
-    std::ofstream(path) << "swarm-agent-body 1\nbody run-1 ten\n";
+    std::ofstream(path) << "swarm-agent-body 2\nbody run-1 ten\n";
     const auto bad = agent::BodyFile::load(path);
     ASSERT_FALSE(bad);
     EXPECT_NE(bad.error().find("agent-5.body:2: not a line of a robot's body record: body run-1 ten"),
               std::string::npos)
         << bad.error();
+}
+
+TEST(RobotBody, AProcessWhosePredecessorDiedWithItsParticipantIdTakesTheSpareOne) {
+    agent::BodyState died;
+    died.runId = "run-1";
+    died.participantId = 7;
+    EXPECT_EQ(agent::participantIdAfter(died, 7, 40), 40);
+    died.participantId = 40;  // the spare's process died in its turn: back to the first, long free by then
+    EXPECT_EQ(agent::participantIdAfter(died, 7, 40), 7);
+    EXPECT_EQ(agent::participantIdAfter(std::nullopt, 7, 40), 7);  // no predecessor
+    died.participantId = 7;
+    EXPECT_EQ(agent::participantIdAfter(died, 7, std::nullopt), 7);              // no spare given
+    EXPECT_EQ(agent::participantIdAfter(died, std::nullopt, 40), std::nullopt);  // automatic ids
 }

@@ -15,11 +15,17 @@ struct Fixture {
     AreaGrid grid = AreaGrid(100, 100, 1);
     BoundaryField boundary{grid};
     DvfParams params;
+    RobotParams robot;
     ForceLaw law{params};
     Rng rng{1, 0};
 
     ForceResult force(const Vec2& self, std::vector<Perceived> neighbours) {
-        return computeForce(self, params.perceptionCells, neighbours, grid, boundary, law, params, rng);
+        return computeForce(self, robot.perceptionCells, neighbours, grid, boundary, law, params,
+                            robot.perceptionCells, rng);
+    }
+    /// What a robot at (50, 50) knows when it perceives `neighbours`.
+    RobotView view(const std::vector<Perceived>& neighbours, bool surroundingsChanged = false) const {
+        return RobotView{0, {50, 50}, neighbours, grid, boundary, surroundingsChanged};
     }
 };
 
@@ -128,41 +134,52 @@ TEST(MoveHistory, BackAndForthConvergesAfterQMovesButAStraightLineDoesNot) {
     EXPECT_FALSE(straight.converged(0.5));
 }
 
-TEST(DvfRobot, ConvergedRobotHoldsUntilItsAreaChangesOrARepellerVanishes) {
+TEST(DvfController, ConvergedRobotHoldsUntilItsAreaChangesOrARepellerVanishes) {
     Fixture f;
     f.params.historyMoves = 4;
-    DvfRobot robot(0, {50, 50}, f.params);
+    DvfController dvf(f.params, f.robot);
     const std::vector<Perceived> neighbours = {{1, {53, 50}}, {2, {50, 57}}};
     for (int i = 0; i < 4; ++i) {
-        EXPECT_NE(robot.decide(neighbours, f.grid, f.boundary, f.law, false, f.rng), Vec2::Zero());
-        robot.move(Vec2(i % 2 == 0 ? 0.2 : -0.2, 0));
+        EXPECT_NE(dvf.decide(f.view(neighbours), f.rng), Vec2::Zero());
+        dvf.moved(Vec2(i % 2 == 0 ? 0.2 : -0.2, 0));
     }
-    ASSERT_TRUE(robot.converged());
-    EXPECT_EQ(robot.decide(neighbours, f.grid, f.boundary, f.law, false, f.rng), Vec2::Zero());
-    EXPECT_TRUE(robot.converged());
+    ASSERT_TRUE(dvf.converged());
+    EXPECT_EQ(dvf.decide(f.view(neighbours), f.rng), Vec2::Zero());
+    EXPECT_TRUE(dvf.converged());
 
-    EXPECT_NE(robot.decide(neighbours, f.grid, f.boundary, f.law, true, f.rng), Vec2::Zero());
-    EXPECT_FALSE(robot.converged());
+    EXPECT_NE(dvf.decide(f.view(neighbours, true), f.rng), Vec2::Zero());
+    EXPECT_FALSE(dvf.converged());
 
     for (int i = 0; i < 4; ++i) {
-        robot.decide(neighbours, f.grid, f.boundary, f.law, false, f.rng);
-        robot.move(Vec2(i % 2 == 0 ? 0.2 : -0.2, 0));
+        dvf.decide(f.view(neighbours), f.rng);
+        dvf.moved(Vec2(i % 2 == 0 ? 0.2 : -0.2, 0));
     }
-    ASSERT_TRUE(robot.converged());
+    ASSERT_TRUE(dvf.converged());
     const std::vector<Perceived> repellerGone = {{2, {50, 57}}};
-    robot.decide(repellerGone, f.grid, f.boundary, f.law, false, f.rng);
-    EXPECT_FALSE(robot.converged());
+    dvf.decide(f.view(repellerGone), f.rng);
+    EXPECT_FALSE(dvf.converged());
 }
 
-TEST(DvfRobot, DAlphaGrowsByTheStepWhileNobodyIsPerceived) {
+TEST(DvfController, DAlphaGrowsByTheStepWhileNobodyIsPerceivedAndIsBroadcastFirst) {
     Fixture f;
-    DvfRobot robot(0, {50, 50}, f.params);
-    robot.decide(std::vector<Perceived>{{1, {53, 50}}}, f.grid, f.boundary, f.law, false, f.rng);
-    EXPECT_DOUBLE_EQ(robot.dAlpha(), 3.0);
-    robot.decide({}, f.grid, f.boundary, f.law, false, f.rng);
-    EXPECT_DOUBLE_EQ(robot.dAlpha(), 4.0);
+    DvfController dvf(f.params, f.robot);
+    dvf.decide(f.view({{1, {53, 50}}}), f.rng);
+    EXPECT_DOUBLE_EQ(dvf.dAlpha(), 3.0);
+    dvf.decide(f.view({}), f.rng);
+    EXPECT_DOUBLE_EQ(dvf.dAlpha(), 4.0);
+    EXPECT_EQ(dvf.broadcast(), (Broadcast{4.0, 0.0, 0.0, 0.0}));
     for (int i = 0; i < 30; ++i) {
-        robot.decide({}, f.grid, f.boundary, f.law, false, f.rng);
+        dvf.decide(f.view({}), f.rng);
     }
-    EXPECT_DOUBLE_EQ(robot.dAlpha(), f.params.perceptionCells);
+    EXPECT_DOUBLE_EQ(dvf.dAlpha(), f.robot.perceptionCells);
+}
+
+TEST(DvfController, MovesAtTheRobotsTopSpeedAlongTheForce) {
+    Fixture f;
+    f.robot.speedCellsPerTick = 0.35;
+    DvfController dvf(f.params, f.robot);
+    // Distances 3 and 7 (d_alpha 5): only the robot at (53, 50) pushes, straight to -x.
+    const Vec2 step = dvf.decide(f.view({{1, {53, 50}}, {2, {50, 57}}}), f.rng);
+    EXPECT_NEAR(step.x(), -0.35, 1e-12);
+    EXPECT_NEAR(step.y(), 0.0, 1e-12);
 }

@@ -10,57 +10,83 @@ namespace {
 
 const SenderKey kRobot{1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};
 const SenderKey kStranger{9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9};
-const Roster kRoster{{3, kRobot}, {4, kRobot}};  // one participant may have joined twice, as two robots
+/// Robots 3 and 4 assigned to one participant (it may have joined twice, as two robots).
+Roster twoRobots() {
+    return Roster{{3, kRobot}, {4, kRobot}};
+}
 
 BeaconCheck onAHundredCellMap() {
     return BeaconCheck(100, 100, 0.4, 10);
 }  // a run of robots 0..9
 
 TEST(BeaconCheck, BelievesABeaconOnTheMapWithAShortMoveFromItsRobotsParticipant) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_FALSE(check.check({3, 50.0, 20.5, 0.2, 0.0}, kRobot, kRoster));
+    EXPECT_FALSE(check.check({3, 50.0, 20.5, 0.2, 0.0}, kRobot, roster, 0));
 }
 
 TEST(BeaconCheck, RefusesNumbersThatAreNotFinite) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
-    EXPECT_EQ(check.check({3, nan, 20, 0, 0}, kRobot, kRoster), SampleFault::NotFinite);
-    EXPECT_EQ(check.check({3, 20, inf, 0, 0}, kRobot, kRoster), SampleFault::NotFinite);
-    EXPECT_EQ(check.check({3, 20, 20, nan, 0}, kRobot, kRoster), SampleFault::NotFinite);
+    EXPECT_EQ(check.check({3, nan, 20, 0, 0}, kRobot, roster, 0), SampleFault::NotFinite);
+    EXPECT_EQ(check.check({3, 20, inf, 0, 0}, kRobot, roster, 0), SampleFault::NotFinite);
+    EXPECT_EQ(check.check({3, 20, 20, nan, 0}, kRobot, roster, 0), SampleFault::NotFinite);
 }
 
 TEST(BeaconCheck, RefusesPositionsMoreThanACellOffTheMap) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_FALSE(check.check({3, 100.5, -0.5, 0, 0}, kRobot, kRoster));
-    EXPECT_EQ(check.check({3, 1e9, 20, 0, 0}, kRobot, kRoster), SampleFault::OffMap);
-    EXPECT_EQ(check.check({3, 20, -1.5, 0, 0}, kRobot, kRoster), SampleFault::OffMap);
+    EXPECT_FALSE(check.check({3, 100.5, -0.5, 0, 0}, kRobot, roster, 0));
+    EXPECT_EQ(check.check({3, 1e9, 20, 0, 0}, kRobot, roster, 0), SampleFault::OffMap);
+    EXPECT_EQ(check.check({3, 20, -1.5, 0, 0}, kRobot, roster, 0), SampleFault::OffMap);
 }
 
 TEST(BeaconCheck, RefusesAMoveLongerThanTheRobotsCanMake) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_EQ(check.check({3, 20, 20, 30.0, 40.0}, kRobot, kRoster), SampleFault::ImplausibleMove);
+    EXPECT_EQ(check.check({3, 20, 20, 30.0, 40.0}, kRobot, roster, 0), SampleFault::ImplausibleMove);
+}
+
+TEST(BeaconCheck, RefusesABeaconFromMoreThanATickAhead) {
+    Roster roster = twoRobots();
+    const BeaconCheck check = onAHundredCellMap();
+    EXPECT_FALSE(check.check({3, 20, 20, 0, 0, 41}, kRobot, roster, 40));  // its clock a tick ahead of ours
+    EXPECT_FALSE(check.check({3, 20, 20, 0, 0, 2}, kRobot, roster, 40));   // old: the perception's to judge
+    EXPECT_EQ(check.check({3, 20, 20, 0, 0, 42}, kRobot, roster, 40), SampleFault::BadTick);
+    EXPECT_EQ(check.check({3, 20, 20, 0, 0, 4'000'000'000LL}, kRobot, roster, 40), SampleFault::BadTick);
 }
 
 TEST(BeaconCheck, RefusesARobotIdNeitherAssignedNorOfTheRun) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_EQ(check.check({503, 20, 20, 0, 0}, kRobot, kRoster), SampleFault::UnknownId);
-    EXPECT_EQ(check.check({10, 20, 20, 0, 0}, kRobot, kRoster), SampleFault::UnknownId);
-    EXPECT_EQ(check.check({12, 20, 20, 0, 0}, kRobot, Roster{{12, kRobot}}), std::nullopt)
+    EXPECT_EQ(check.check({503, 20, 20, 0, 0}, kRobot, roster, 0), SampleFault::UnknownId);
+    EXPECT_EQ(check.check({10, 20, 20, 0, 0}, kRobot, roster, 0), SampleFault::UnknownId);
+    Roster lateJoiner{{12, kRobot}};
+    EXPECT_EQ(check.check({12, 20, 20, 0, 0}, kRobot, lateJoiner, 0), std::nullopt)
         << "a late joiner beyond the run's count, once assigned, is believed";
 }
 
-TEST(BeaconCheck, BelievesARobotOfTheRunWhoseAssignmentHasNotArrivedYet) {
+TEST(BeaconCheck, BelievesTheFirstSpeakerForARobotOfTheRunWhoseAssignmentHasNotArrivedYet) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_FALSE(check.check({7, 20, 20, 0, 0}, kStranger, kRoster));
-    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kStranger, Roster{{7, kRobot}}), SampleFault::Impersonation)
-        << "and holds it to its assignment once that is here";
+    EXPECT_FALSE(check.check({7, 20, 20, 0, 0}, kStranger, roster, 0));
+    EXPECT_FALSE(check.check({7, 20, 20.2, 0, 0}, kStranger, roster, 0));
+    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kRobot, roster, 0), SampleFault::Impersonation)
+        << "a second participant for the same unassigned id";
+    roster.assign(7, kRobot);
+    EXPECT_FALSE(check.check({7, 20, 20, 0, 0}, kRobot, roster, 0))
+        << "the world's word replaces the first speaker";
+    EXPECT_EQ(check.check({7, 20, 20, 0, 0}, kStranger, roster, 0), SampleFault::Impersonation);
 }
 
 TEST(BeaconCheck, RefusesARobotIdSpokenForByAnotherParticipant) {
+    Roster roster = twoRobots();
     const BeaconCheck check = onAHundredCellMap();
-    EXPECT_EQ(check.check({3, 21, 20, 0, 0}, kStranger, kRoster), SampleFault::Impersonation);
-    EXPECT_FALSE(check.check({3, 21, 20, 0, 0}, kStranger, Roster{{3, kStranger}}))
+    EXPECT_EQ(check.check({3, 21, 20, 0, 0}, kStranger, roster, 0), SampleFault::Impersonation);
+    roster.assign(3, kStranger);
+    EXPECT_FALSE(check.check({3, 21, 20, 0, 0}, kStranger, roster, 0))
         << "a restarted robot is a new participant, and the world's new assignment says so";
 }
 
@@ -74,16 +100,17 @@ TEST(Refusals, CountEveryRefusalAndReportTheFirstOfEachSenderAndFaultOnly) {
     EXPECT_EQ(refusals.of(SampleFault::OffMap) + refusals.of(SampleFault::NotFinite), 4u);
 }
 
-TEST(SpeakerFault, TelemetryIsHeldToTheRosterAsBeaconsAre) {
-    EXPECT_FALSE(speakerFault(3, kRobot, kRoster, 10));
-    EXPECT_EQ(speakerFault(3, kStranger, kRoster, 10), SampleFault::Impersonation);
-    EXPECT_FALSE(speakerFault(7, kStranger, kRoster, 10)) << "of the run, not assigned yet";
-    EXPECT_EQ(speakerFault(10, kStranger, kRoster, 10), SampleFault::UnknownId);
+TEST(Roster, AdmitsTelemetryAsItAdmitsBeacons) {
+    Roster roster = twoRobots();
+    EXPECT_FALSE(roster.admit(3, kRobot, 10));
+    EXPECT_EQ(roster.admit(3, kStranger, 10), SampleFault::Impersonation);
+    EXPECT_FALSE(roster.admit(7, kStranger, 10)) << "of the run, not assigned yet";
+    EXPECT_EQ(roster.admit(10, kStranger, 10), SampleFault::UnknownId);
 }
 
 TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {
     WorldSource world;
-    const Departures none;
+    const Presence none;
     EXPECT_TRUE(world.believe(kRobot, none));
     EXPECT_FALSE(world.believe(kStranger, none));
     EXPECT_TRUE(world.believe(kRobot, none));
@@ -92,15 +119,39 @@ TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {
 
 TEST(WorldSource, OnceTheWorldHasLeftTheDomainTheNextToSpeakIsTheWorld) {
     WorldSource world;
-    Departures departed;
-    EXPECT_TRUE(world.believe(kRobot, departed));
-    departed.add(kRobot);
-    EXPECT_TRUE(world.believe(kStranger, departed)) << "the restarted world";
+    Presence presence;
+    presence.arrived(kRobot);
+    EXPECT_TRUE(world.believe(kRobot, presence));
+    presence.left(kRobot);
+    EXPECT_TRUE(world.believe(kStranger, presence)) << "the restarted world";
     EXPECT_EQ(world.successions(), 1);
-    EXPECT_FALSE(world.believe(kRobot, departed)) << "the world that left does not come back";
+    EXPECT_FALSE(world.believe(kRobot, presence)) << "the world that left does not come back";
     SenderKey third = kStranger;
     third[0] ^= 0xFF;
-    EXPECT_FALSE(world.believe(third, departed)) << "while the new world is there";
+    EXPECT_FALSE(world.believe(third, presence)) << "while the new world is there";
+}
+
+TEST(SenderKey, ReadsBackTheHexItIsWrittenAsAndNothingElse) {
+    EXPECT_EQ(senderKeyFromHex(hexOf(kStranger)), kStranger);
+    EXPECT_FALSE(senderKeyFromHex(""));
+    EXPECT_FALSE(senderKeyFromHex(hexOf(kStranger) + "0"));
+    EXPECT_FALSE(senderKeyFromHex("zz" + hexOf(kStranger).substr(2)));
+    EXPECT_FALSE(senderKeyFromHex("AB" + hexOf(kStranger).substr(2))) << "hexOf writes lower case";
+}
+
+TEST(Presence, AParticipantIsHereFromItsDiscoveryUntilItLeavesAndHasLeftUntilItIsFoundAgain) {
+    Presence presence;
+    EXPECT_FALSE(presence.isHere(kRobot));
+    EXPECT_FALSE(presence.hasLeft(kRobot)) << "never seen is not gone";
+    presence.arrived(kRobot);
+    EXPECT_TRUE(presence.isHere(kRobot));
+    presence.left(kRobot);
+    EXPECT_FALSE(presence.isHere(kRobot));
+    EXPECT_TRUE(presence.hasLeft(kRobot));
+    presence.arrived(kRobot);  // a partition that healed
+    EXPECT_TRUE(presence.isHere(kRobot));
+    EXPECT_FALSE(presence.hasLeft(kRobot));
+    EXPECT_FALSE(presence.isHere(kStranger));
 }
 
 TEST(BeaconCheck, NamesEachFaultAsSummaryJsonDoes) {
@@ -111,6 +162,7 @@ TEST(BeaconCheck, NamesEachFaultAsSummaryJsonDoes) {
     EXPECT_STREQ(faultName(SampleFault::Impersonation), "impersonation");
     EXPECT_STREQ(faultName(SampleFault::ForeignState), "foreign_state");
     EXPECT_STREQ(faultName(SampleFault::BadTile), "bad_tile");
+    EXPECT_STREQ(faultName(SampleFault::BadTick), "bad_tick");
 }
 
 }  // namespace

@@ -23,11 +23,13 @@ TEST(Scenario, UnsetFieldsTakeTheTableOneDefaults) {
     ASSERT_TRUE(spec) << spec.error();
     const config::ScenarioSpec& s = spec.value();
     EXPECT_EQ(s.agents, 10);
-    EXPECT_DOUBLE_EQ(s.dvf.speedCellsPerTick, 0.2);
-    EXPECT_DOUBLE_EQ(s.dvf.perceptionCells, 20);
-    EXPECT_DOUBLE_EQ(s.dvf.forceBase, 0.6);
-    EXPECT_DOUBLE_EQ(s.dvf.epsilonCells, 0.5);
-    EXPECT_DOUBLE_EQ(s.dvf.densityLambda, 5);
+    EXPECT_DOUBLE_EQ(s.robot.speedCellsPerTick, 0.2);
+    EXPECT_DOUBLE_EQ(s.robot.perceptionCells, 20);
+    ASSERT_TRUE(std::holds_alternative<swarm::core::DvfParams>(s.controller));
+    const auto& dvf = std::get<swarm::core::DvfParams>(s.controller);
+    EXPECT_DOUBLE_EQ(dvf.forceBase, 0.6);
+    EXPECT_DOUBLE_EQ(dvf.epsilonCells, 0.5);
+    EXPECT_DOUBLE_EQ(dvf.densityLambda, 5);
     EXPECT_DOUBLE_EQ(s.rCovCells, 8);
     EXPECT_DOUBLE_EQ(s.tickMs, 100);
     EXPECT_EQ(s.map.width(), 100);
@@ -75,6 +77,45 @@ TEST(Scenario, NegativeSpeedSaysWhereWhatAndWhatIsAllowed) {
     ASSERT_FALSE(spec);
     EXPECT_TRUE(contains(spec.error(), kPath + ":4:3: dvf.speed = -1 is not allowed")) << spec.error();
     EXPECT_TRUE(contains(spec.error(), "(0, 10]")) << spec.error();
+}
+
+TEST(Scenario, TheRobotsSpeedAndRangeAreTheirOwnAndOlderScenariosSetThemInDvf) {
+    const std::string head = "map: \"../maps/circle.pgm\"\nagents: 10\n";
+    const auto own = parse(head + "robot {\n  speed: 0.5\n  perception_range: 12\n}\n");
+    ASSERT_TRUE(own) << own.error();
+    EXPECT_DOUBLE_EQ(own.value().robot.speedCellsPerTick, 0.5);
+    EXPECT_DOUBLE_EQ(own.value().robot.perceptionCells, 12);
+
+    const auto older = parse(head + "dvf {\n  speed: 0.3\n  d_max: 15\n  epsilon: 0.4\n}\n");
+    ASSERT_TRUE(older) << older.error();
+    EXPECT_DOUBLE_EQ(older.value().robot.speedCellsPerTick, 0.3);
+    EXPECT_DOUBLE_EQ(older.value().robot.perceptionCells, 15);
+    EXPECT_DOUBLE_EQ(std::get<core::DvfParams>(older.value().controller).epsilonCells, 0.4);
+
+    const auto chosen = parse(head + "controller {\n  dvf {\n    epsilon: 0.7\n    d_max: 9\n  }\n}\n");
+    ASSERT_TRUE(chosen) << chosen.error();
+    EXPECT_DOUBLE_EQ(std::get<core::DvfParams>(chosen.value().controller).epsilonCells, 0.7);
+    EXPECT_DOUBLE_EQ(chosen.value().robot.perceptionCells, 9);
+}
+
+TEST(Scenario, TwoDifferentSpeedsOrTwoControllersAreRejected) {
+    const std::string head = "map: \"../maps/circle.pgm\"\nagents: 10\n";
+    const auto twoSpeeds = parse(head + "robot {\n  speed: 0.5\n}\ndvf {\n  speed: 0.3\n}\n");
+    ASSERT_FALSE(twoSpeeds);
+    EXPECT_TRUE(
+        contains(twoSpeeds.error(), ":7:3: dvf.speed = 0.3 is not allowed: robot.speed = 0.5 says otherwise"))
+        << twoSpeeds.error();
+    const auto sameSpeed = parse(head + "robot {\n  speed: 0.5\n}\ndvf {\n  speed: 0.5\n}\n");
+    EXPECT_TRUE(sameSpeed) << sameSpeed.error();
+
+    const auto badRange = parse(head + "robot {\n  perception_range: 0\n}\n");
+    ASSERT_FALSE(badRange);
+    EXPECT_TRUE(contains(badRange.error(), ":4:3: robot.perception_range = 0 is not allowed"))
+        << badRange.error();
+
+    const auto both = parse(head + "dvf { }\ncontroller {\n  dvf { }\n}\n");
+    ASSERT_FALSE(both);
+    EXPECT_TRUE(contains(both.error(), "dvf { } and controller { } are both set")) << both.error();
 }
 
 TEST(Scenario, ZeroAgentsAndMissingAgentsAreRejected) {

@@ -9,6 +9,7 @@ TEST(SecurityDocuments, EachProcessNameHasItsRoleAndNothingElseHasOne) {
     EXPECT_EQ(roleOf("world"), Role::World);
     EXPECT_EQ(roleOf("monitor"), Role::Monitor);
     EXPECT_EQ(roleOf("agent-17"), Role::Agent);
+    EXPECT_EQ(roleOf("agent"), Role::Agent) << "shared by a container swarm's agents";
     EXPECT_FALSE(roleOf("agent-"));
     EXPECT_FALSE(roleOf("agent-1x"));
     EXPECT_FALSE(roleOf("intruder"));

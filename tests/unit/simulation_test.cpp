@@ -70,7 +70,7 @@ TEST(Simulation, LoneRobotThatNeverMovesConvergesAfterQTicks) {
     spec.placement.positions = {{50, 50}};  // 45 cells from the edge: no force within d_max
     const auto run = sim::runScenario(spec, false);
     ASSERT_TRUE(run.summary.convergenceTick.has_value());
-    EXPECT_EQ(*run.summary.convergenceTick, spec.dvf.historyMoves);
+    EXPECT_EQ(*run.summary.convergenceTick, std::get<swarm::core::DvfParams>(spec.controller).historyMoves);
     EXPECT_DOUBLE_EQ(run.summary.totalDistance, 0.0);
 }
 

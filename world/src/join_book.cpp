@@ -2,38 +2,90 @@
 
 namespace swarm::world {
 
-JoinBook::JoinBook(const std::map<std::string, std::uint32_t>& idsByToken) : idsByToken_(idsByToken) {
-    for (const auto& [token, id] : idsByToken) {
-        joined_.insert(id);
+JoinBook::JoinBook(const std::vector<Grant>& granted) {
+    for (const Grant& g : granted) {
+        grant(g.id, g.token, g.participant);
     }
 }
 
-std::uint32_t JoinBook::join(std::int32_t requestedId, const std::string& token) {
+JoinBook::Answer JoinBook::ask(std::int32_t requestedId, const std::string& token, const dds::SenderKey& from,
+                               const dds::Presence& presence) {
+    const std::uint32_t id = idFor(requestedId, token);
+    if (const auto held = holders_.find(id); held != holders_.end() && held->second.participant != from &&
+                                             presence.isHere(held->second.participant)) {
+        std::erase_if(waiting_, [&token](const Request& r) { return r.token == token; });  // asked again
+        waiting_.push_back({requestedId, token, from});
+        return Held{id, held->second.participant};
+    }
+    return grant(id, token, from);
+}
+
+std::vector<Grant> JoinBook::grantFreed(const dds::Presence& presence) {
+    std::vector<Grant> freed;
+    for (auto it = waiting_.begin(); it != waiting_.end();) {
+        const std::uint32_t id = idFor(it->requestedId, it->token);
+        const auto held = holders_.find(id);
+        if (held != holders_.end() && held->second.participant != it->from &&
+            presence.isHere(held->second.participant)) {
+            ++it;
+            continue;
+        }
+        freed.push_back(grant(id, it->token, it->from));
+        it = waiting_.erase(it);
+    }
+    return freed;
+}
+
+std::uint32_t JoinBook::idFor(std::int32_t requestedId, const std::string& token) {
     if (const auto known = idsByToken_.find(token); known != idsByToken_.end()) {
         return known->second;
     }
-    std::uint32_t id = 0;
     if (requestedId >= 0) {
-        id = static_cast<std::uint32_t>(requestedId);
-    } else {
-        while (joined_.count(nextFreeId_) > 0) {
-            ++nextFreeId_;
-        }
-        id = nextFreeId_;
+        return static_cast<std::uint32_t>(requestedId);
     }
-    joined_.insert(id);
+    while (holders_.count(nextFreeId_) > 0) {
+        ++nextFreeId_;
+    }
+    return nextFreeId_;
+}
+
+Grant JoinBook::grant(std::uint32_t id, const std::string& token, const dds::SenderKey& from) {
+    if (const auto previous = holders_.find(id); previous != holders_.end()) {
+        idsByToken_.erase(previous->second.token);  // the process that held it has gone
+    }
+    Grant g{token, id, from};
+    holders_[id] = g;
     idsByToken_[token] = id;
-    return id;
+    return g;
+}
+
+std::optional<dds::SampleFault> JoinBook::speaksFor(std::uint32_t id, const dds::SenderKey& sender) const {
+    const auto held = holders_.find(id);
+    if (held == holders_.end()) {
+        return dds::SampleFault::UnknownId;
+    }
+    if (held->second.participant != sender) {
+        return dds::SampleFault::Impersonation;
+    }
+    return std::nullopt;
 }
 
 std::vector<std::uint32_t> JoinBook::missing(int expected) const {
     std::vector<std::uint32_t> ids;
     for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(expected); ++id) {
-        if (joined_.count(id) == 0) {
+        if (holders_.count(id) == 0) {
             ids.push_back(id);
         }
     }
     return ids;
+}
+
+std::vector<Grant> JoinBook::granted() const {
+    std::vector<Grant> all;
+    for (const auto& [id, g] : holders_) {
+        all.push_back(g);
+    }
+    return all;
 }
 
 double defaultJoinTimeoutSeconds(int agents) {

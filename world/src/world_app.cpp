@@ -5,14 +5,19 @@
 #include <filesystem>
 #include <thread>
 
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
+#include "swarm/app/run_scenario.hpp"
+#include "swarm/core/controllers.hpp"
 #include "swarm/core/dynamics.hpp"
 #include "swarm/core/file.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/link_settings.hpp"
+#include "swarm/dds/pheromone_tiles.hpp"
 #include "swarm/dds/topics.hpp"
-#include "swarm/sim/simulation.hpp"
+#include "swarm/schedule/schedule.hpp"
 #include "swarm/world/join_book.hpp"
+#include "swarm/world/pheromone_keeper.hpp"
 #include "swarm/world/world_state.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
@@ -37,6 +42,100 @@ std::vector<std::uint32_t> failedIds(const std::vector<bool>& alive) {
     }
     return failed;
 }
+
+/// Answers the join requests that came since the last call, and the waiting ones whose id has been freed
+/// since: an assignment for each join granted; a refusal counted (and logged once per sender) for a join
+/// as an id the run does not have (`idLimit`: the run's count, none while it takes as many as join) or as
+/// one that a participant still on the domain holds. True when any join was granted.
+bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, const dds::Presence& presence,
+                 std::optional<int> idLimit, JoinBook& book, dds::Refusals& refusals) {
+    std::vector<Grant> granted = book.grantFreed(presence);
+    for (const Grant& g : granted) {
+        spdlog::info("world: robot {}'s holder has left the domain; participant {} is robot {} now", g.id,
+                     dds::hexOf(g.participant), g.id);
+    }
+    dds::takeAll<msg::JoinRequest>(requests, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
+        const dds::SenderKey from = dds::senderOf(info);
+        if (idLimit && j.requested_id() >= *idLimit) {
+            if (refusals.count(dds::SampleFault::UnknownId, from)) {
+                spdlog::warn("world: refused a join as robot {} of a run of {} from participant {} (counted)",
+                             j.requested_id(), *idLimit, dds::hexOf(from));
+            }
+            return;
+        }
+        const JoinBook::Answer answer = book.ask(j.requested_id(), j.token(), from, presence);
+        if (const auto* held = std::get_if<Held>(&answer)) {
+            if (refusals.count(dds::SampleFault::Impersonation, from)) {
+                spdlog::warn(
+                    "world: robot {} is held by participant {}, which is still on the domain; the join of "
+                    "participant {} waits until that one has left (counted)",
+                    held->id, dds::hexOf(held->holder), dds::hexOf(from));
+            }
+            return;
+        }
+        granted.push_back(std::get<Grant>(answer));
+    });
+    for (const Grant& g : granted) {
+        msg::Assignment a;
+        a.token(g.token);
+        a.agent_id(g.id);
+        a.participant(g.participant);  // only this participant's beacons speak for the id
+        assignments->write(&a);
+    }
+    return !granted.empty();
+}
+
+/// A BAPS run's shared pheromone field over DDS: the robots' deposits in, from the participants that joined
+/// as them, and the field's tiles out, each time the PheromoneKeeper has stepped it.
+class PheromoneService {
+  public:
+    PheromoneService(dds::Node& node, fdds::Publisher* publisher, fdds::Subscriber* subscriber,
+                     const core::AreaGrid& area, const core::PheromoneParams& params)
+        : keeper_(area, params),
+          deposits_(node.reader(subscriber,
+                                node.topic<msg::PheromoneDepositPubSubType>(dds::kPheromoneDepositTopic),
+                                dds::kEventReaderProfile)),
+          tiles_(node.writer(publisher, node.topic<msg::PheromoneTilePubSubType>(dds::kPheromoneTileTopic),
+                             dds::kStateWriterProfile)) {}
+
+    bool ready() const { return deposits_ != nullptr && tiles_ != nullptr; }
+
+    /// Takes the deposits that came, refusing (and counting) those of a participant that is not the
+    /// robot's or that the keeper refuses; steps the field through every tick that is half over by `nowNs`
+    /// (its deposits are in by then, and the tiles reach the agents before the next tick) and publishes it.
+    void serve(const app::RunClock& clock, long long nowNs, const core::AreaGrid& area, const JoinBook& joins,
+               dds::Refusals& refusals) {
+        const long long tick = clock.tickAt(nowNs);
+        dds::takeAll<msg::PheromoneDeposit>(
+            deposits_, [&](const msg::PheromoneDeposit& d, const fdds::SampleInfo& info) {
+                const dds::SenderKey from = dds::senderOf(info);
+                auto fault = joins.speaksFor(d.agent_id(), from);
+                if (!fault) {
+                    fault = keeper_.offer(d.agent_id(), d.tick(), {d.x(), d.y()}, tick);
+                }
+                if (fault && refusals.count(*fault, from)) {
+                    spdlog::warn(
+                        "world: refused a pheromone deposit for robot {} from participant {}: {} (counted)",
+                        d.agent_id(), dds::hexOf(from), dds::faultName(*fault));
+                }
+            });
+        const long long halfOver = clock.tickAt(nowNs - clock.tickNs / 2);
+        if (keeper_.stepThrough(halfOver, area)) {
+            for (auto& t :
+                 dds::cutPheromoneTiles(keeper_.field(), static_cast<std::uint32_t>(halfOver), sent_)) {
+                tiles_->write(&t);
+            }
+        }
+    }
+
+    std::uint64_t lateDeposits() const { return keeper_.lateDeposits(); }
+
+  private:
+    PheromoneKeeper keeper_;
+    fdds::DataReader* deposits_;
+    fdds::DataWriter* tiles_;
+    std::vector<bool> sent_;  // which tiles last went out holding pheromone
+};
 
 /// The state a resumed world starts from, or nullopt for a new run (a state of another run, or of one that
 /// is over, is left to be replaced). Fails on a state file that cannot be read.
@@ -64,12 +163,12 @@ int WorldApp::run() {
     auto loaded = config::loadScenario(options_.scenarioPath, options_.overrides);
     if (!loaded) {
         spdlog::error("{}", loaded.error());
-        return 2;
+        return app::kExitBadInput;
     }
     const auto scenarioText = core::readInputFile(options_.scenarioPath, "the scenario file");
     if (!scenarioText) {
         spdlog::error("{}", scenarioText.error());
-        return 2;
+        return app::kExitBadInput;
     }
     const long long bootNs = dds::wallClockNs();
     const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
@@ -88,7 +187,7 @@ int WorldApp::run() {
     auto created = dds::Node::create(options_.network, "world");
     if (!created) {
         spdlog::error("{}", created.error());
-        return 1;
+        return app::kExitFailure;
     }
     dds::Node& node = *created.value();
     auto* statePublisher = node.publisher();
@@ -106,14 +205,14 @@ int WorldApp::run() {
                     dds::kStateReaderProfile);
     if (!controlWriter || !tileWriter || !assignmentWriter || !joinReader) {
         spdlog::error("{}", node.lastError());
-        return 1;
+        return app::kExitFailure;
     }
 
     // The world's random stream advances exactly as in the simulator: placement first, then each
     // scheduled change in tick order, so the area evolves identically in both.
     config::ScenarioSpec spec = std::move(loaded).value();
     core::AreaGrid area = spec.map;
-    core::Rng worldRng(spec.seed, sim::kWorldStream);
+    core::Rng worldRng(spec.seed, schedule::kWorldStream);
     std::uint32_t mapVersion = 0;
 
     msg::RunControl control;
@@ -132,10 +231,20 @@ int WorldApp::run() {
     control.max_ticks(static_cast<std::uint32_t>(spec.maxTicks));
     control.r_cov(spec.rCovCells);
     control.link(dds::toMessage(spec.link));
+    control.controller(core::controllerName(spec.controller));
     control.last_change_tick(spec.lastScheduledChangeTick());
     control.state(msg::RunState::WAITING);
 
-    JoinBook joins = resumed ? JoinBook(resumed->idsByToken) : JoinBook();
+    std::optional<PheromoneService> pheromone;
+    if (const auto params = core::sharedPheromone(spec.controller)) {
+        pheromone.emplace(node, statePublisher, eventSubscriber, area, *params);
+        if (!pheromone->ready()) {
+            spdlog::error("{}", node.lastError());
+            return app::kExitFailure;
+        }
+    }
+
+    JoinBook joins = resumed ? JoinBook(resumed->joins) : JoinBook();
     std::vector<bool> alive;  // the scenario's failures, once the run has started
     long long appliedTick = 0;
     if (resumed) {
@@ -154,15 +263,16 @@ int WorldApp::run() {
             control.agents(static_cast<std::uint32_t>(spec.agents));
             control.start_ns(resumed->startNs);
             control.state(msg::RunState::RUNNING);
-            sim::initialPositions(spec, worldRng);
+            schedule::initialPositions(spec, worldRng);
             alive.assign(static_cast<std::size_t>(spec.agents), true);
             const long long tick =
                 app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(dds::wallClockNs());
             for (long long t = 1; t <= tick; ++t) {
-                mapVersion += sim::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng)
-                                      .changedCells.empty()
-                                  ? 0
-                                  : 1;
+                mapVersion +=
+                    schedule::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng)
+                            .changedCells.empty()
+                        ? 0
+                        : 1;
             }
             appliedTick = std::max(0LL, tick);
             control.failed_agents(failedIds(alive));
@@ -173,9 +283,8 @@ int WorldApp::run() {
     for (auto& tile : dds::cutTiles(area, mapVersion)) {
         tileWriter->write(&tile);
     }
-    WorldState durable{control.run_id(),   digest, spec.seed,         spec.agents,
-                       control.start_ns(), 0,      control.tick_ns(), spec.maxTicks,
-                       joins.idsByToken()};
+    WorldState durable{control.run_id(),  digest,        spec.seed,      spec.agents, control.start_ns(), 0,
+                       control.tick_ns(), spec.maxTicks, joins.granted()};
     const auto keepState = [&] {
         if (options_.statePath.empty()) {
             return;
@@ -183,7 +292,7 @@ int WorldApp::run() {
         durable.agents = spec.agents;
         durable.startNs = control.start_ns();
         durable.savedNs = dds::wallClockNs();
-        durable.idsByToken = joins.idsByToken();
+        durable.joins = joins.granted();
         if (auto saved = saveWorldState(durable, options_.statePath); !saved) {
             spdlog::warn("world: {} (a restarted world could not resume this run)", saved.error());
         }
@@ -200,28 +309,30 @@ int WorldApp::run() {
                      options_.network.domain, spec.agents, area.insideCount());
     }
 
-    dds::Refusals refusals;  // join requests for ids the run does not have
+    dds::Refusals refusals;  // join requests for ids the run does not have, or held by another participant
+    std::array<std::uint64_t, dds::kSampleFaultKinds> refusalsPublished{};
+    long long refusalsPublishedNs = 0;
+    // The world's refusals reach the record through the run control: at most once a second, when they
+    // changed (a flood of joins must not become a flood of run controls), and with the last one.
+    const auto publishRefusals = [&] {
+        const long long now = dds::wallClockNs();
+        if (refusals.byFault() == refusalsPublished || now - refusalsPublishedNs < 1'000'000'000LL) {
+            return;
+        }
+        refusalsPublished = refusals.byFault();
+        refusalsPublishedNs = now;
+        control.rejected_at_world(refusalsPublished);
+        controlWriter->write(&control);
+    };
     long long lastJoinNs = 0;
-    int status = 0;
+    int status = app::kExitOk;
     while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
-        dds::takeAll<msg::JoinRequest>(
-            joinReader, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
-                if (!settles && j.requested_id() >= spec.agents) {
-                    if (refusals.count(dds::SampleFault::UnknownId, dds::senderOf(info))) {
-                        spdlog::warn(
-                            "world: refused a join as robot {} of a run of {} from participant {} (counted)",
-                            j.requested_id(), spec.agents, dds::hexOf(dds::senderOf(info)));
-                    }
-                    return;
-                }
-                lastJoinNs = dds::wallClockNs();
-                msg::Assignment a;
-                a.token(j.token());
-                a.agent_id(joins.join(j.requested_id(), j.token()));
-                a.participant(dds::senderOf(info));  // only this participant's beacons speak for the id
-                assignmentWriter->write(&a);
-                keepState();
-            });
+        if (answerJoins(joinReader, assignmentWriter, node.presence(),
+                        settles ? std::nullopt : std::optional<int>(spec.agents), joins, refusals)) {
+            lastJoinNs = dds::wallClockNs();
+            keepState();
+        }
+        publishRefusals();
         const long long now = dds::wallClockNs();
         if (control.state() == msg::RunState::WAITING && !settles &&
             static_cast<int>(joins.joinedCount()) < spec.agents &&
@@ -231,7 +342,7 @@ int WorldApp::run() {
             spdlog::error(
                 "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: {}",
                 joins.joinedCount(), spec.agents, joinTimeoutSeconds, listIds(missing));
-            status = 1;
+            status = app::kExitFailure;
             break;
         }
         const bool assembled =
@@ -244,7 +355,7 @@ int WorldApp::run() {
                 control.agents(static_cast<std::uint32_t>(spec.agents));
             }
             // As in the simulator: placement draws from the world's stream before any scheduled change.
-            sim::initialPositions(spec, worldRng);
+            schedule::initialPositions(spec, worldRng);
             alive.assign(static_cast<std::size_t>(spec.agents), true);
             const double startDelaySeconds = options_.startDelaySeconds.value_or(1.0 + 0.05 * spec.agents);
             control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
@@ -257,11 +368,14 @@ int WorldApp::run() {
         if (control.state() == msg::RunState::RUNNING) {
             const app::RunClock clock{control.start_ns(), control.tick_ns()};
             const long long tick = clock.tickAt(now);
+            if (tick > static_cast<long long>(spec.maxTicks)) {
+                break;  // tick max_ticks has run, as the simulator runs it: the run is over
+            }
             bool controlChanged = false;
             for (long long t = appliedTick + 1; t <= tick; ++t) {
                 appliedTick = t;
-                const sim::ScheduledChanges changes =
-                    sim::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng);
+                const schedule::ScheduledChanges changes =
+                    schedule::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng);
                 if (!changes.changedCells.empty()) {
                     ++mapVersion;
                     for (auto& tile : dds::cutTiles(area, mapVersion, &changes.changedCells)) {
@@ -277,13 +391,14 @@ int WorldApp::run() {
                 controlWriter->write(&control);
                 spdlog::info("world: tick {}: {} robots failed so far", tick, control.failed_agents().size());
             }
-            if (tick >= static_cast<long long>(spec.maxTicks)) {
-                break;
+            if (pheromone) {
+                pheromone->serve(clock, now, area, joins, refusals);
             }
         }
         app::sleepUntil(now + kPollNs);
     }
     control.state(msg::RunState::STOPPED);
+    control.rejected_at_world(refusals.byFault());
     controlWriter->write(&control);
     if (!options_.statePath.empty()) {
         std::error_code ec;
@@ -292,6 +407,11 @@ int WorldApp::run() {
     const long long lingerUntil = dds::wallClockNs() + kLingerNs;
     while (dds::wallClockNs() < lingerUntil) {
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (pheromone && pheromone->lateDeposits() > 0) {
+        spdlog::info(
+            "world: {} pheromone deposits came after the world had stepped their tick (laid a step late)",
+            pheromone->lateDeposits());
     }
     spdlog::info("world: run {} stopped", control.run_id());
     return status;

@@ -36,14 +36,14 @@ std::uint64_t digestOf(const std::string& text) {
     return h;
 }
 
-core::Result<bool> saveWorldState(const WorldState& s, const std::string& path) {
+core::Status saveWorldState(const WorldState& s, const std::string& path) {
     std::ostringstream out;
     out << kFormat << "\nrun_id " << s.runId << "\nscenario_digest " << s.scenarioDigest << "\nseed "
         << s.seed << "\nagents " << s.agents << "\nstart_ns " << s.startNs << "\nsaved_ns " << s.savedNs
         << "\ntick_ns " << s.tickNs << "\nmax_ticks " << s.maxTicks << "\n";
-    for (const auto& [token, id] : s.idsByToken) {
-        if (plainToken(token)) {
-            out << "joined " << id << " " << token << "\n";
+    for (const Grant& g : s.joins) {
+        if (plainToken(g.token)) {
+            out << "joined " << g.id << " " << g.token << " " << dds::hexOf(g.participant) << "\n";
         }
     }
     return core::replaceFile(path, out.str());
@@ -62,11 +62,16 @@ core::Result<std::optional<WorldState>> loadWorldState(const std::string& path) 
         {"max_ticks", core::into(s.maxTicks)},
         {"joined",
          [&s](std::istream& in) {
-             std::uint32_t id = 0;
-             std::string token;
-             in >> id >> token;
-             s.idsByToken[token] = id;
-             return static_cast<bool>(in);
+             Grant g;
+             std::string participant;
+             in >> g.id >> g.token >> participant;
+             const auto key = dds::senderKeyFromHex(participant);
+             if (!in || !key) {
+                 return false;
+             }
+             g.participant = *key;
+             s.joins.push_back(std::move(g));
+             return true;
          }},
     };
     const auto present = core::readStateFile(path, kFormat, "a world state", readers);

@@ -2,6 +2,7 @@
 
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
+#include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -105,10 +106,6 @@ core::Vec2 toVec(const proto::Point& p) {
 
 void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
              core::DvfParams& out) {
-    check.check(in.speed() > 0 && in.speed() <= 10, tree, in, "speed", "dvf.speed", show(in.speed()),
-                "the speed V must be in (0, 10] cells per tick");
-    check.check(in.d_max() > 0 && in.d_max() <= 1000, tree, in, "d_max", "dvf.d_max", show(in.d_max()),
-                "the perception range must be in (0, 1000] cells");
     check.check(in.a() > 0 && in.a() < 1, tree, in, "a", "dvf.a", show(in.a()),
                 "the force constant a must be in (0, 1) (Eq. 8)");
     check.check(in.d_alpha_step() >= 0, tree, in, "d_alpha_step", "dvf.d_alpha_step", show(in.d_alpha_step()),
@@ -119,14 +116,266 @@ void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Ch
                 "dvf.history_moves", std::to_string(in.history_moves()), "q must be in 1..10000 moves");
     check.check(in.lambda() > 1, tree, in, "lambda", "dvf.lambda", show(in.lambda()),
                 "the density constant lambda must be > 1 (Eq. 12)");
-    out.speedCellsPerTick = in.speed();
-    out.perceptionCells = in.d_max();
     out.forceBase = in.a();
     out.dAlphaStepCells = in.d_alpha_step();
     out.epsilonCells = in.epsilon();
     out.historyMoves = static_cast<int>(in.history_moves());
     out.densityLambda = in.lambda();
     out.holdWhenConverged = in.hold_when_converged();
+}
+
+/// One robot-wide value: robot's own field, else the one older scenarios set in dvf (same default), never
+/// two different ones.
+double readRobotValue(const proto::Robot& robot, const pb::TextFormat::ParseInfoTree* robotTree,
+                      const std::string& robotField, const proto::Dvf& dvf,
+                      const pb::TextFormat::ParseInfoTree* dvfTree, const std::string& dvfField,
+                      Checker& check, bool (*allowed)(double), const std::string& rule) {
+    const pb::Reflection& robotFields = *robot.GetReflection();
+    const pb::Reflection& dvfFields = *dvf.GetReflection();
+    const pb::FieldDescriptor* inRobot = robot.GetDescriptor()->FindFieldByName(robotField);
+    const pb::FieldDescriptor* inDvf = dvf.GetDescriptor()->FindFieldByName(dvfField);
+    const double fromRobot = robotFields.GetDouble(robot, inRobot);
+    const double fromDvf = dvfFields.GetDouble(dvf, inDvf);
+    const bool setInRobot = robotFields.HasField(robot, inRobot);
+    if (setInRobot && dvfFields.HasField(dvf, inDvf)) {
+        check.check(
+            fromRobot == fromDvf, dvfTree, dvf, dvfField, "dvf." + dvfField, show(fromDvf),
+            "robot." + robotField + " = " + show(fromRobot) + " says otherwise; set it in robot { } only");
+    }
+    if (setInRobot || !dvfFields.HasField(dvf, inDvf)) {
+        check.check(allowed(fromRobot), robotTree, robot, robotField, "robot." + robotField, show(fromRobot),
+                    rule);
+        return fromRobot;
+    }
+    check.check(allowed(fromDvf), dvfTree, dvf, dvfField, "dvf." + dvfField, show(fromDvf), rule);
+    return fromDvf;
+}
+
+core::SettleParams readSettle(const proto::Settle& in, const pb::TextFormat::ParseInfoTree* tree,
+                              Checker& check, const std::string& prefix) {
+    check.check(in.epsilon() > 0, tree, in, "epsilon", prefix + ".settle.epsilon", show(in.epsilon()),
+                "the convergence threshold must be > 0 cells");
+    check.check(in.history_moves() >= 1 && in.history_moves() <= 10000, tree, in, "history_moves",
+                prefix + ".settle.history_moves", std::to_string(in.history_moves()),
+                "q must be in 1..10000 moves");
+    return {in.epsilon(), static_cast<int>(in.history_moves()), in.hold_when_converged()};
+}
+
+/// VFA's fields, which OAVFA shares (Vfa or Oavfa messages).
+template <typename Message>
+core::VirtualForceParams readVirtualForce(const Message& in, const pb::TextFormat::ParseInfoTree* tree,
+                                          Checker& check, const std::string& prefix) {
+    check.check(in.threshold() > 0 && in.threshold() <= 1000, tree, in, "threshold", prefix + ".threshold",
+                show(in.threshold()), "the spacing threshold must be in (0, 1000] cells");
+    check.check(in.attraction() >= 0, tree, in, "attraction", prefix + ".attraction", show(in.attraction()),
+                "the attraction weight must be >= 0");
+    check.check(in.repulsion() >= 0, tree, in, "repulsion", prefix + ".repulsion", show(in.repulsion()),
+                "the repulsion weight must be >= 0");
+    core::VirtualForceParams out;
+    out.thresholdCells = in.threshold();
+    out.attraction = in.attraction();
+    out.repulsion = in.repulsion();
+    out.settle =
+        readSettle(in.settle(), tree != nullptr ? nested(*tree, in, "settle") : nullptr, check, prefix);
+    return out;
+}
+
+/// The controller the scenario chose, with its parameters.
+core::ControllerSpec readController(const proto::Controller& in, const proto::Dvf& dvf,
+                                    const pb::TextFormat::ParseInfoTree* tree,
+                                    const pb::TextFormat::ParseInfoTree* dvfTree, Checker& check) {
+    const auto caseTree = [&](const std::string& field) {
+        return tree != nullptr ? nested(*tree, in, field) : nullptr;
+    };
+    switch (in.kind_case()) {
+        case proto::Controller::kVfa:
+            return readVirtualForce(in.vfa(), caseTree("vfa"), check, "vfa");
+        case proto::Controller::kOavfa: {
+            core::VirtualForceParams oavfa = readVirtualForce(in.oavfa(), caseTree("oavfa"), check, "oavfa");
+            check.check(in.oavfa().obstacle_repulsion() > 0, caseTree("oavfa"), in.oavfa(),
+                        "obstacle_repulsion", "oavfa.obstacle_repulsion",
+                        show(in.oavfa().obstacle_repulsion()),
+                        "OAVFA's obstacle repulsion must be > 0 (0 is VFA: choose vfa)");
+            oavfa.obstacleRepulsion = in.oavfa().obstacle_repulsion();
+            return oavfa;
+        }
+        case proto::Controller::kKmeansDcc: {
+            const proto::KMeansDcc& k = in.kmeans_dcc();
+            const auto* kTree = caseTree("kmeans_dcc");
+            check.check(k.window_ticks() >= 1 && k.window_ticks() <= 1000, kTree, k, "window_ticks",
+                        "kmeans_dcc.window_ticks", std::to_string(k.window_ticks()),
+                        "the sliding window must be 1..1000 ticks (1: Lloyd's CVT step)");
+            check.check(k.gain() > 0 && k.gain() <= 10, kTree, k, "gain", "kmeans_dcc.gain", show(k.gain()),
+                        "the gain must be in (0, 10]");
+            core::KMeansDccParams out;
+            out.windowTicks = static_cast<int>(k.window_ticks());
+            out.gain = k.gain();
+            out.settle = readSettle(k.settle(), kTree != nullptr ? nested(*kTree, k, "settle") : nullptr,
+                                    check, "kmeans_dcc");
+            return out;
+        }
+        case proto::Controller::kBaps: {
+            const proto::Baps& b = in.baps();
+            const auto* bTree = caseTree("baps");
+            check.check(b.deposit() > 0, bTree, b, "deposit", "baps.deposit", show(b.deposit()),
+                        "the deposit must be > 0");
+            check.check(b.evaporation() >= 0 && b.evaporation() < 1, bTree, b, "evaporation",
+                        "baps.evaporation", show(b.evaporation()),
+                        "the evaporation must be in [0, 1) per tick");
+            check.check(b.diffusion() >= 0 && b.diffusion() <= 0.25, bTree, b, "diffusion", "baps.diffusion",
+                        show(b.diffusion()),
+                        "the diffusion must be in [0, 0.25] (above, the field oscillates)");
+            check.check(b.sense_range() >= 1 && b.sense_range() <= 100, bTree, b, "sense_range",
+                        "baps.sense_range", show(b.sense_range()),
+                        "the sensing range must be in [1, 100] cells");
+            check.check(b.stand_below() >= 0, bTree, b, "stand_below", "baps.stand_below",
+                        show(b.stand_below()), "the gradient below which a robot stands must be >= 0");
+            core::BapsParams out;
+            out.field = {b.deposit(), b.evaporation(), b.diffusion()};
+            out.senseCells = b.sense_range();
+            out.standBelow = b.stand_below();
+            out.settle = readSettle(b.settle(), bTree != nullptr ? nested(*bTree, b, "settle") : nullptr,
+                                    check, "baps");
+            return out;
+        }
+        case proto::Controller::kDisperse: {
+            const proto::Disperse& d = in.disperse();
+            const auto* dTree = caseTree("disperse");
+            check.check(d.spacing() > 0 && d.spacing() <= 1000, dTree, d, "spacing", "disperse.spacing",
+                        show(d.spacing()), "the spacing must be in (0, 1000] cells");
+            core::DisperseParams out;
+            out.spacingCells = d.spacing();
+            out.settle = readSettle(d.settle(), dTree != nullptr ? nested(*dTree, d, "settle") : nullptr,
+                                    check, "disperse");
+            return out;
+        }
+        case proto::Controller::kDvf:
+        case proto::Controller::KIND_NOT_SET:
+            break;
+    }
+    core::DvfParams params;
+    readDvf(dvf, dvfTree, check, params);
+    return params;
+}
+
+/// Gives every field `message` leaves unset its default, in its sub-messages too (oneofs and repeated fields
+/// are left as they are): the parameters a run really used.
+void fillDefaults(pb::Message& message) {
+    const pb::Descriptor* type = message.GetDescriptor();
+    const pb::Reflection* fields = message.GetReflection();
+    for (int i = 0; i < type->field_count(); ++i) {
+        const pb::FieldDescriptor* f = type->field(i);
+        if (f->is_repeated() || f->real_containing_oneof() != nullptr) {
+            continue;
+        }
+        if (f->cpp_type() == pb::FieldDescriptor::CPPTYPE_MESSAGE) {
+            fillDefaults(*fields->MutableMessage(&message, f));
+        } else if (!fields->HasField(message, f)) {
+            switch (f->cpp_type()) {
+                case pb::FieldDescriptor::CPPTYPE_DOUBLE:
+                    fields->SetDouble(&message, f, f->default_value_double());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_FLOAT:
+                    fields->SetFloat(&message, f, f->default_value_float());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_INT32:
+                    fields->SetInt32(&message, f, f->default_value_int32());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_UINT32:
+                    fields->SetUInt32(&message, f, f->default_value_uint32());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_INT64:
+                    fields->SetInt64(&message, f, f->default_value_int64());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_UINT64:
+                    fields->SetUInt64(&message, f, f->default_value_uint64());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_BOOL:
+                    fields->SetBool(&message, f, f->default_value_bool());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_ENUM:
+                    fields->SetEnum(&message, f, f->default_value_enum());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_STRING:
+                    fields->SetString(&message, f, f->default_value_string());
+                    break;
+                case pb::FieldDescriptor::CPPTYPE_MESSAGE:
+                    break;
+            }
+        }
+    }
+}
+
+/// The parameters of the controller `name` as `chosen` (the scenario's Controller, or one with only that
+/// case set when --controller chose another) gives them, defaults filled in, as JSON.
+std::string controllerParametersJson(const std::string& name, proto::Controller chosen,
+                                     const proto::Dvf& topLevelDvf) {
+    std::string caseName = name;
+    std::replace(caseName.begin(), caseName.end(), '-', '_');
+    const pb::FieldDescriptor* field = proto::Controller::descriptor()->FindFieldByName(caseName);
+    if (field == nullptr) {
+        return "null";  // not every name is a case of its own: none is yet, but the record must not lie
+    }
+    const bool dvfAtTopLevel = name == "dvf" && !chosen.has_dvf();
+    pb::Message* params = chosen.GetReflection()->MutableMessage(&chosen, field);
+    if (dvfAtTopLevel) {
+        params->CopyFrom(topLevelDvf);
+    }
+    fillDefaults(*params);
+    if (name == "dvf") {
+        // The older home of the robot's speed and range: the robot's, recorded as such, not DVF's.
+        chosen.mutable_dvf()->clear_speed();
+        chosen.mutable_dvf()->clear_d_max();
+    }
+    std::string json;
+    pb::util::JsonPrintOptions options;
+    options.preserve_proto_field_names = true;
+    if (!pb::util::MessageToJsonString(*params, &json, options).ok()) {
+        return "null";
+    }
+    return json;
+}
+
+/// The robot's parameters and the controller, with its own (`dvf` at the top level is controller { dvf }).
+void readRobotAndController(const proto::Scenario& scenario, const pb::TextFormat::ParseInfoTree& tree,
+                            Checker& check, const std::optional<std::string>& chosenByFlag,
+                            core::RobotParams& robot, core::ControllerSpec& controller,
+                            std::string& controllerParameters) {
+    if (scenario.has_dvf() && scenario.has_controller()) {
+        check.fail("dvf { } and controller { } are both set: choose the controller in controller { } only");
+    }
+    const bool chosen = scenario.controller().has_dvf();
+    const proto::Dvf& dvf = chosen ? scenario.controller().dvf() : scenario.dvf();
+    const pb::TextFormat::ParseInfoTree* controllerTree = nested(tree, scenario, "controller");
+    const pb::TextFormat::ParseInfoTree* dvfTree = !chosen ? nested(tree, scenario, "dvf")
+                                                   : controllerTree != nullptr
+                                                       ? nested(*controllerTree, scenario.controller(), "dvf")
+                                                       : nullptr;
+    const auto* robotTree = nested(tree, scenario, "robot");
+    robot.speedCellsPerTick = readRobotValue(
+        scenario.robot(), robotTree, "speed", dvf, dvfTree, "speed", check,
+        [](double v) { return v > 0 && v <= 10; }, "the speed must be in (0, 10] cells per tick");
+    robot.perceptionCells = readRobotValue(
+        scenario.robot(), robotTree, "perception_range", dvf, dvfTree, "d_max", check,
+        [](double v) { return v > 0 && v <= 1000; }, "the perception range must be in (0, 1000] cells");
+    controller = readController(scenario.controller(), dvf, controllerTree, dvfTree, check);
+    bool replaced = false;
+    if (chosenByFlag && *chosenByFlag != core::controllerName(controller)) {
+        // Another controller than the file's: its defaults (the file's parameters are for the file's choice).
+        if (const auto byName = core::defaultController(*chosenByFlag)) {
+            controller = *byName;
+            replaced = true;
+        } else {
+            std::string names;
+            for (const std::string& name : core::controllerNames()) {
+                names += (names.empty() ? "" : ", ") + name;
+            }
+            check.fail("--controller " + *chosenByFlag + " is not a controller: one of " + names);
+        }
+    }
+    controllerParameters =
+        controllerParametersJson(core::controllerName(controller),
+                                 replaced ? proto::Controller() : scenario.controller(), scenario.dvf());
 }
 
 void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
@@ -247,7 +496,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
                 "r_cov", "r_cov", show(spec.rCovCells), "the coverage radius must be in (0, 1000] cells");
     spec.stopAtConvergence = scenario.stop_at_convergence();
 
-    readDvf(scenario.dvf(), nested(tree, scenario, "dvf"), check, spec.dvf);
+    readRobotAndController(scenario, tree, check, overrides.controller, spec.robot, spec.controller,
+                           spec.controllerParameters);
     readNoise(scenario.noise(), nested(tree, scenario, "noise"), check, spec.tickMs, spec.noise);
     readDynamics(scenario.dynamics(), nested(tree, scenario, "dynamics"), check, spec.dynamics);
     readLink(scenario.link(), nested(tree, scenario, "link"), check, overrides, spec.link);

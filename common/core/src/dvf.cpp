@@ -23,9 +23,10 @@ double ForceLaw::magnitude(double distance, double dAlpha) const {
 
 ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
                          const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
-                         const DvfParams& params, Rng& rng, std::vector<std::uint32_t>* repellerIds) {
+                         const DvfParams& params, double dMaxCells, Rng& rng,
+                         std::vector<std::uint32_t>* repellerIds) {
     ForceResult result;
-    const double dMax = params.perceptionCells;
+    const double dMax = dMaxCells;
     // Each distance is needed twice; the scratch buffer keeps the hot loop free of allocations.
     thread_local std::vector<double> distances;
     distances.resize(neighbours.size());
@@ -92,12 +93,7 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
 
 Vec2 commandedHeading(const Vec2& self, const ForceResult& force, const AreaGrid& grid) {
     if (!grid.insideAt(self)) {
-        if (const auto target = grid.nearestInside(self)) {
-            const Vec2 toward = AreaGrid::centre(*target) - self;
-            const double d = toward.norm();
-            return d > 1e-12 ? Vec2(toward / d) : Vec2::Zero();
-        }
-        return Vec2::Zero();
+        return headingIntoArea(self, grid);
     }
     const double magnitude = force.force.norm();
     return magnitude > 1e-12 ? Vec2(force.force / magnitude) : Vec2::Zero();
@@ -123,8 +119,8 @@ void MoveHistory::clear() {
 namespace {
 
 bool allStillPerceived(const std::vector<std::uint32_t>& sortedIds, std::span<const Perceived> neighbours,
-                       const Vec2& self, const DvfParams& params) {
-    const double reachSq = params.perceptionCells * params.perceptionCells;
+                       const Vec2& self, double reachCells) {
+    const double reachSq = reachCells * reachCells;
     std::size_t found = 0;
     for (const Perceived& n : neighbours) {
         if ((n.pos - self).squaredNorm() <= reachSq &&
@@ -137,38 +133,39 @@ bool allStillPerceived(const std::vector<std::uint32_t>& sortedIds, std::span<co
 
 }  // namespace
 
-DvfRobot::DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params)
-    : id_(id),
-      position_(start),
-      params_(params),
-      dAlpha_(params.perceptionCells),
+std::unique_ptr<Controller> DvfParams::make(const RobotParams& robot) const {
+    return std::make_unique<DvfController>(*this, robot);
+}
+
+DvfController::DvfController(const DvfParams& params, const RobotParams& robot)
+    : params_(params),
+      robot_(robot),
+      law_(params),
+      dAlpha_(robot.perceptionCells),
       history_(params.historyMoves) {}
 
-Vec2 DvfRobot::decide(std::span<const Perceived> neighbours, const AreaGrid& grid,
-                      const BoundaryField& boundary, const ForceLaw& law, bool surroundingsChanged,
-                      Rng& rng) {
+Vec2 DvfController::decide(const RobotView& view, Rng& rng) {
     if (converged_ && params_.holdWhenConverged) {
         // Algorithm 2 stops a converged robot; we release it when its surroundings change, so that
         // it can follow a dynamic area and fill the gap a failed neighbour leaves (Sec. 3.1, 4.3).
         // Neighbours that merely come and go at the edge of d_max must not release it, or robots
         // oscillating there would wake each other for ever.
-        const bool released = surroundingsChanged || !grid.insideAt(position_) ||
-                              !allStillPerceived(repellersAtConvergence_, neighbours, position_, params_);
+        const bool released = view.surroundingsChanged || !view.map.insideAt(view.position) ||
+                              !allStillPerceived(repellersAtConvergence_, view.neighbours, view.position,
+                                                 robot_.perceptionCells);
         if (!released) {
             return Vec2::Zero();
         }
         converged_ = false;
         history_.clear();
     }
-    lastForce_ =
-        computeForce(position_, dAlpha_, neighbours, grid, boundary, law, params_, rng, &repellerIds_);
+    lastForce_ = computeForce(view.position, dAlpha_, view.neighbours, view.map, view.boundary, law_, params_,
+                              robot_.perceptionCells, rng, &repellerIds_);
     dAlpha_ = lastForce_.dAlpha;
-    return commandedHeading(position_, lastForce_, grid);
+    return robot_.speedCellsPerTick * commandedHeading(view.position, lastForce_, view.map);  // Eq. 11
 }
 
-void DvfRobot::move(const Vec2& displacement) {
-    position_ += displacement;
-    distance_ += displacement.norm();
+void DvfController::moved(const Vec2& displacement) {
     if (converged_ && params_.holdWhenConverged) {
         return;
     }

@@ -47,7 +47,7 @@ Result<std::string> readInputFile(const std::string& path, const std::string& wh
     return content;
 }
 
-Result<bool> replaceFile(const std::string& path, const std::string& content) {
+Status replaceFile(const std::string& path, const std::string& content) {
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(path).parent_path(), ec);
     const std::string partial = path + ".partial";
@@ -61,8 +61,18 @@ Result<bool> replaceFile(const std::string& path, const std::string& content) {
     if (std::rename(partial.c_str(), path.c_str()) != 0) {
         return Error{path + ": cannot replace it"};
     }
-    return true;
+    return {};
 }
+
+namespace {
+
+/// "PATH:NUMBER: not a line of WHAT: LINE".
+std::string notALineOf(const std::string& path, int number, const std::string& what,
+                       const std::string& line) {
+    return path + ":" + std::to_string(number) + ": not a line of " + what + ": " + line;
+}
+
+}  // namespace
 
 Result<bool> readStateFile(const std::string& path, const std::string& format, const std::string& what,
                            const std::map<std::string, ValueReader>& readers) {
@@ -84,7 +94,7 @@ Result<bool> readStateFile(const std::string& path, const std::string& format, c
         row >> key;
         const auto reader = readers.find(key);
         if (reader == readers.end() || !reader->second(row)) {
-            return Error{path + ":" + std::to_string(number) + ": not a line of " + what + ": " + line};
+            return Error{notALineOf(path, number, what, line)};
         }
     }
     return true;

@@ -109,7 +109,7 @@ Result<AreaGrid> parsePgm(const std::string& data, const std::string& path) {
     return grid;
 }
 
-Result<bool> savePgm(const AreaGrid& grid, const std::string& path) {
+Status savePgm(const AreaGrid& grid, const std::string& path) {
     std::ofstream out(path);
     if (!out) {
         return Error{path + ": cannot write the map file"};
@@ -124,7 +124,7 @@ Result<bool> savePgm(const AreaGrid& grid, const std::string& path) {
     if (!out) {
         return Error{path + ": write failed"};
     }
-    return true;
+    return {};
 }
 
 }  // namespace swarm::core

@@ -55,12 +55,12 @@ std::optional<ServerAddress> parseServer(const std::string& text) {
 
 /// Loads the XML profiles once per process, never a DEFAULT_FASTRTPS_PROFILES.xml lying in the
 /// working directory (it would silently change QoS).
-core::Result<bool> loadProfiles(const std::string& file) {
+core::Status loadProfiles(const std::string& file) {
     static std::mutex mutex;
     static std::string loaded;
     std::lock_guard<std::mutex> lock(mutex);
     if (loaded == file) {
-        return true;
+        return {};
     }
     ::setenv("SKIP_DEFAULT_XML_FILE", "1", 1);
     auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -68,12 +68,12 @@ core::Result<bool> loadProfiles(const std::string& file) {
         return core::Error{file + ": cannot load the DDS QoS profiles (missing file or invalid XML)"};
     }
     loaded = file;
-    return true;
+    return {};
 }
 
 }  // namespace
 
-core::Result<bool> validate(const NetworkOptions& options) {
+core::Status validate(const NetworkOptions& options) {
     if (options.domain < 0 || options.domain > kMaxDomainId) {
         return core::Error{"DDS domain " + std::to_string(options.domain) + " is not allowed: use 0.." +
                            std::to_string(kMaxDomainId)};
@@ -94,22 +94,25 @@ core::Result<bool> validate(const NetworkOptions& options) {
     if (options.transport == Transport::Udp && options.interfaces.empty()) {
         return core::Error{"the udp transport needs at least one interface address"};
     }
-    return true;
+    return {};
 }
 
-/// Records the participants discovery reports gone (removed cleanly, or dropped when the lease ran out).
-class Node::DepartureListener : public fdds::DomainParticipantListener {
+/// Records the participants discovery reports found, and gone (removed cleanly, or dropped when the lease
+/// ran out).
+class Node::PresenceListener : public fdds::DomainParticipantListener {
   public:
     void on_participant_discovery(fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override {
         using Status = rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
-        if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
-            SenderKey key{};
-            std::copy(info.info.m_guid.guidPrefix.value, info.info.m_guid.guidPrefix.value + key.size(),
-                      key.begin());
-            departures.add(key);
+        SenderKey key{};
+        std::copy(info.info.m_guid.guidPrefix.value, info.info.m_guid.guidPrefix.value + key.size(),
+                  key.begin());
+        if (info.status == Status::DISCOVERED_PARTICIPANT) {
+            presence.arrived(key);
+        } else if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+            presence.left(key);
         }
     }
-    Departures departures;
+    Presence presence;
 };
 
 core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, const std::string& name) {
@@ -154,12 +157,13 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
         discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
         discovery.m_DiscoveryServers.push_back(server);
     }
+    const std::string identity = options.securityIdentity.value_or(name);
     if (options.securityDir) {
-        for (auto& [property, value] : securityProperties(*options.securityDir, name)) {
+        for (auto& [property, value] : securityProperties(*options.securityDir, identity)) {
             qos.properties().properties().emplace_back(property, value);
         }
     }
-    auto listener = std::make_unique<DepartureListener>();
+    auto listener = std::make_unique<PresenceListener>();
     // With no status in the mask the listener hears only discovery; data stays with each reader.
     fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
         options.domain, qos, listener.get(), fdds::StatusMask::none());
@@ -167,18 +171,18 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
         // Fast DDS says nothing more; with security, a missing file or a certificate without a grant.
         return core::Error{"Fast DDS could not create participant \"" + name + "\" on domain " +
                            std::to_string(options.domain) +
-                           (options.securityDir ? " (are " + certificatePath(*options.securityDir, name) +
+                           (options.securityDir ? " (are " + certificatePath(*options.securityDir, identity) +
                                                       " and its permissions there, of this run's CA?)"
                                                 : "")};
     }
     return std::unique_ptr<Node>(new Node(participant, std::move(listener)));
 }
 
-Node::Node(fdds::DomainParticipant* participant, std::unique_ptr<DepartureListener> listener)
-    : departureListener_(std::move(listener)), participant_(participant) {}
+Node::Node(fdds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener)
+    : presenceListener_(std::move(listener)), participant_(participant) {}
 
-const Departures& Node::departures() const {
-    return departureListener_->departures;
+const Presence& Node::presence() const {
+    return presenceListener_->presence;
 }
 
 Node::~Node() {
@@ -298,6 +302,12 @@ long long wallClockNs() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(
                std::chrono::system_clock::now().time_since_epoch())
         .count();
+}
+
+int matchedReaders(eprosima::fastdds::dds::DataWriter* writer) {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    return writer->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK ? status.current_count
+                                                                                      : 0;
 }
 
 SenderKey senderOf(const fdds::SampleInfo& info) {

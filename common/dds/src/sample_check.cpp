@@ -24,6 +24,8 @@ const char* faultName(SampleFault fault) {
             return "foreign_state";
         case SampleFault::BadTile:
             return "bad_tile";
+        case SampleFault::BadTick:
+            return "bad_tick";
     }
     return "unknown";
 }
@@ -38,6 +40,31 @@ std::string hexOf(const SenderKey& key) {
     return hex;
 }
 
+std::optional<SenderKey> senderKeyFromHex(const std::string& hex) {
+    SenderKey key{};
+    if (hex.size() != 2 * key.size()) {
+        return std::nullopt;
+    }
+    const auto digit = [](char c) -> int {
+        if (c >= '0' && c <= '9') {
+            return c - '0';
+        }
+        if (c >= 'a' && c <= 'f') {
+            return c - 'a' + 10;
+        }
+        return -1;
+    };
+    for (std::size_t i = 0; i < key.size(); ++i) {
+        const int high = digit(hex[2 * i]);
+        const int low = digit(hex[2 * i + 1]);
+        if (high < 0 || low < 0) {
+            return std::nullopt;
+        }
+        key[i] = static_cast<std::uint8_t>(high * 16 + low);
+    }
+    return key;
+}
+
 BeaconCheck BeaconCheck::forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick,
                                 std::uint32_t agents) {
     return BeaconCheck(mapWidthCells, mapHeightCells, 1.5 * speedCellsPerTick, agents);
@@ -48,7 +75,7 @@ BeaconCheck::BeaconCheck(double mapWidthCells, double mapHeightCells, double max
     : width_(mapWidthCells), height_(mapHeightCells), maxMove_(maxMoveCells), agents_(agents) {}
 
 std::optional<SampleFault> BeaconCheck::check(const BeaconClaim& claim, const SenderKey& sender,
-                                              const Roster& roster) const {
+                                              Roster& roster, long long nowTick) const {
     if (!std::isfinite(claim.x) || !std::isfinite(claim.y) || !std::isfinite(claim.vx) ||
         !std::isfinite(claim.vy)) {
         return SampleFault::NotFinite;
@@ -60,19 +87,27 @@ std::optional<SampleFault> BeaconCheck::check(const BeaconClaim& claim, const Se
     if (std::hypot(claim.vx, claim.vy) > maxMove_) {
         return SampleFault::ImplausibleMove;
     }
-    return speakerFault(claim.agentId, sender, roster, agents_);
+    if (claim.tick > nowTick + 1) {
+        return SampleFault::BadTick;
+    }
+    return roster.admit(claim.agentId, sender, agents_);
 }
 
-std::optional<SampleFault> speakerFault(std::uint32_t agentId, const SenderKey& sender, const Roster& roster,
-                                        std::uint32_t agents) {
-    const auto assigned = roster.find(agentId);
-    if (assigned == roster.end()) {
-        return agentId < agents ? std::nullopt : std::optional(SampleFault::UnknownId);
+void Roster::assign(std::uint32_t agentId, const SenderKey& participant) {
+    assigned_[agentId] = participant;
+    firstSpeakers_.erase(agentId);
+}
+
+std::optional<SampleFault> Roster::admit(std::uint32_t agentId, const SenderKey& sender,
+                                         std::uint32_t agents) {
+    if (const auto assigned = assigned_.find(agentId); assigned != assigned_.end()) {
+        return assigned->second == sender ? std::nullopt : std::optional(SampleFault::Impersonation);
     }
-    if (assigned->second != sender) {
-        return SampleFault::Impersonation;
+    if (agentId >= agents) {
+        return SampleFault::UnknownId;
     }
-    return std::nullopt;
+    const auto first = firstSpeakers_.try_emplace(agentId, sender).first;
+    return first->second == sender ? std::nullopt : std::optional(SampleFault::Impersonation);
 }
 
 bool Refusals::count(SampleFault fault, const SenderKey& sender) {
@@ -80,18 +115,30 @@ bool Refusals::count(SampleFault fault, const SenderKey& sender) {
     return reported_.emplace(sender, static_cast<int>(fault)).second;
 }
 
-void Departures::add(const SenderKey& participant) {
+void Presence::arrived(const SenderKey& participant) {
     std::lock_guard<std::mutex> lock(mutex_);
+    here_.insert(participant);
+    left_.erase(participant);
+}
+
+void Presence::left(const SenderKey& participant) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    here_.erase(participant);
     left_.insert(participant);
 }
 
-bool Departures::contains(const SenderKey& participant) const {
+bool Presence::isHere(const SenderKey& participant) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return here_.count(participant) > 0;
+}
+
+bool Presence::hasLeft(const SenderKey& participant) const {
     std::lock_guard<std::mutex> lock(mutex_);
     return left_.count(participant) > 0;
 }
 
-bool WorldSource::believe(const SenderKey& sender, const Departures& departed) {
-    if (world_ && *world_ != sender && departed.contains(*world_) && !departed.contains(sender)) {
+bool WorldSource::believe(const SenderKey& sender, const Presence& presence) {
+    if (world_ && *world_ != sender && presence.hasLeft(*world_) && !presence.hasLeft(sender)) {
         world_ = sender;
         ++successions_;
     }

@@ -46,6 +46,9 @@ std::optional<Role> roleOf(const std::string& identity) {
     if (identity == "monitor") {
         return Role::Monitor;
     }
+    if (identity == "agent") {  // the one identity every agent of a container swarm shares
+        return Role::Agent;
+    }
     if (identity.rfind("agent-", 0) == 0 && identity.size() > 6 &&
         identity.find_first_not_of("0123456789", 6) == std::string::npos) {
         return Role::Agent;

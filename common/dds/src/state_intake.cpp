@@ -25,7 +25,7 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
     std::vector<msg::Assignment> believed;
     takeAll<msg::Assignment>(assignmentReader_, [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
         if (fromWorld(info, "an assignment")) {
-            roster[a.agent_id()] = a.participant();
+            roster.assign(a.agent_id(), a.participant());
             believed.push_back(a);
         }
     });
@@ -35,7 +35,7 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
 bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what) {
     const SenderKey sender = senderOf(info);
     const int before = world_.successions();
-    if (world_.believe(sender, departures_)) {
+    if (world_.believe(sender, presence_)) {
         if (world_.successions() != before) {
             spdlog::info("{}: the run's world left the domain; participant {} speaks for it now", who_,
                          hexOf(sender));
@@ -51,6 +51,15 @@ void StateIntake::applyTile(AreaAssembler& area, const msg::AreaTile& tile,
     if (fromWorld(info, "an area tile") && area.apply(tile) == TileOutcome::Malformed) {
         refuse(SampleFault::BadTile, senderOf(info), "an area tile");
     }
+}
+
+void StateIntake::takePheromone(eprosima::fastdds::dds::DataReader* reader, PheromoneAssembler& field) {
+    takeAll<msg::PheromoneTile>(
+        reader, [&](const msg::PheromoneTile& tile, const eprosima::fastdds::dds::SampleInfo& info) {
+            if (fromWorld(info, "a pheromone tile") && field.apply(tile) == TileOutcome::Malformed) {
+                refuse(SampleFault::BadTile, senderOf(info), "a pheromone tile");
+            }
+        });
 }
 
 void StateIntake::refuse(SampleFault fault, const SenderKey& sender, const char* what) {

@@ -122,7 +122,7 @@ core::Result<RunJournal> RunJournal::resume(const std::string& dir, RunRecord& p
     return journal;
 }
 
-core::Result<bool> RunJournal::appendFrame(const Frame& frame) {
+core::Status RunJournal::appendFrame(const Frame& frame) {
     std::string bytes;
     for (const RobotState& r : frame.robots) {
         files::appendPositionRecord(bytes, frame.tick, r);
@@ -130,11 +130,11 @@ core::Result<bool> RunJournal::appendFrame(const Frame& frame) {
     return append(positions_, kPositions, bytes);
 }
 
-core::Result<bool> RunJournal::appendSample(const TickSample& sample) {
+core::Status RunJournal::appendSample(const TickSample& sample) {
     return append(metrics_, kMetrics, metricsCsvRow(sample) + "\n");
 }
 
-core::Result<bool> RunJournal::appendArea(const AreaVersion& area) {
+core::Status RunJournal::appendArea(const AreaVersion& area) {
     std::error_code ec;
     fs::create_directories(fs::path(dir_) / "areas", ec);
     const std::string file = "areas/v" + std::to_string(area.version) + ".pgm";
@@ -147,20 +147,20 @@ core::Result<bool> RunJournal::appendArea(const AreaVersion& area) {
         header + std::to_string(area.tick) + ',' + std::to_string(area.version) + ',' + file + '\n');
 }
 
-core::Result<bool> RunJournal::appendEvent(const std::string& line) {
+core::Status RunJournal::appendEvent(const std::string& line) {
     return append(events_, kEvents, line + "\n");
 }
 
-core::Result<bool> RunJournal::flush() {
+core::Status RunJournal::flush() {
     for (File* f : {&metrics_, &positions_, &areas_, &events_}) {
         if (*f && std::fflush(f->get()) != 0) {
             return core::Error{dir_ + ": the record could not be written (disk full?)"};
         }
     }
-    return true;
+    return {};
 }
 
-core::Result<bool> RunJournal::append(File& file, const char* name, const std::string& bytes) {
+core::Status RunJournal::append(File& file, const char* name, const std::string& bytes) {
     const std::string path = (fs::path(dir_) / name).string();
     if (!file) {
         file.reset(std::fopen(path.c_str(), "wb"));
@@ -171,7 +171,7 @@ core::Result<bool> RunJournal::append(File& file, const char* name, const std::s
     if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
         return core::Error{path + ": write failed"};
     }
-    return true;
+    return {};
 }
 
 }  // namespace swarm::record

@@ -229,6 +229,9 @@ std::string summaryJson(const RunSummary& s) {
     out << "{\n"
         << "  \"scenario\": " << quoted(s.scenario) << ",\n"
         << "  \"mode\": " << quoted(s.mode) << ",\n"
+        << "  \"controller\": " << quoted(s.controller) << ",\n"
+        << "  \"controller_parameters\": "
+        << (s.controllerParameters.empty() ? "null" : s.controllerParameters) << ",\n"
         << "  \"seed\": " << s.seed << ",\n"
         << "  \"agents\": " << s.agents << ",\n"
         << "  \"alive\": " << s.alive << ",\n"
@@ -276,7 +279,8 @@ std::string summaryJson(const RunSummary& s) {
             << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null") << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
             << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
-            << ", \"by_agents\": " << countsObject(n.rejectedByAgents) << "}\n  }";
+            << ", \"by_agents\": " << countsObject(n.rejectedByAgents)
+            << ", \"at_world\": " << countsObject(n.rejectedAtWorld) << "}\n  }";
     }
     if (!s.partitions.empty()) {
         out << ",\n  \"partitions\": [";
@@ -379,15 +383,15 @@ std::string metricsCsvRow(const TickSample& t) {
     return out.str();
 }
 
-core::Result<bool> writeRunEnd(const RunRecord& record, const std::string& dir) {
-    const auto write = [&](const std::string& name, const std::string& content) -> core::Result<bool> {
+core::Status writeRunEnd(const RunRecord& record, const std::string& dir) {
+    const auto write = [&](const std::string& name, const std::string& content) -> core::Status {
         const std::string path = (std::filesystem::path(dir) / name).string();
         std::ofstream out(path);
         out << content;
         if (!out) {
             return core::Error{path + ": write failed"};
         }
-        return true;
+        return {};
     };
     if (auto r = write("summary.json", summaryJson(record.summary)); !r) {
         return r;
@@ -400,7 +404,7 @@ core::Result<bool> writeRunEnd(const RunRecord& record, const std::string& dir) 
     return write("final_positions.csv", positions.str());
 }
 
-core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir) {
+core::Status writeRunDirectory(const RunRecord& record, const std::string& dir) {
     auto journal = RunJournal::create(dir);
     if (!journal) {
         return core::Error{journal.error()};
@@ -453,6 +457,7 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     RunSummary& s = record.summary;
     s.scenario = summaryString(*summary, "scenario");
     s.mode = summaryString(*summary, "mode");
+    s.controller = summaryString(*summary, "controller");
     const auto agents = summaryCount(*summary, "agents", core::kMaxAgents, where("summary.json"));
     const auto ticks = summaryCount(*summary, "ticks", core::kMaxTicks, where("summary.json"));
     const auto rCov = summaryPositive(*summary, "r_cov", where("summary.json"));

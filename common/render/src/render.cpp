@@ -23,13 +23,13 @@ constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63,
 using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
 using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
-core::Result<bool> writePng(cairo_surface_t* surface, const std::string& path) {
+core::Status writePng(cairo_surface_t* surface, const std::string& path) {
     cairo_surface_flush(surface);
     const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
     if (status != CAIRO_STATUS_SUCCESS) {
         return core::Error{path + ": cannot write the PNG: " + cairo_status_to_string(status)};
     }
-    return true;
+    return {};
 }
 
 void setColour(cairo_t* cr, const Rgb& c, double alpha = 1.0) {
@@ -91,7 +91,7 @@ int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels) {
     return std::max(1, targetPixels / side);
 }
 
-core::Result<bool> writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell) {
+core::Status writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell) {
     if (scene.grid == nullptr || scene.grid->width() <= 0 || scene.grid->height() <= 0) {
         return core::Error{path + ": nothing to draw (no map)"};
     }
@@ -165,7 +165,7 @@ core::Result<bool> writeScenePng(const Scene& scene, const std::string& path, in
     return writePng(surface.get(), path);
 }
 
-core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int width, int height) {
+core::Status writePlotPng(const Plot& plot, const std::string& path, int width, int height) {
     double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
     for (const Series& s : plot.series) {
         for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -324,7 +324,7 @@ Scene sceneAt(const record::RunRecord& record, int tick) {
     return scene;
 }
 
-core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::string& dir) {
+core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir) {
     namespace fs = std::filesystem;
     if (record.frames.empty() || record.areas.empty() || record.series.empty()) {
         return core::Error{dir + ": the record has no positions or no series to draw"};

@@ -1,131 +1,52 @@
 #include "swarm/sim/simulation.hpp"
 
 #include <algorithm>
-#include <numbers>
-
-#include "swarm/core/dynamics.hpp"
 
 namespace swarm::sim {
 
 using core::Vec2;
 
-namespace {
-
-constexpr int kPlacementTries = 1000;
-
-Vec2 randomInsidePoint(const std::vector<core::Cell>& cells, core::Rng& rng) {
-    const core::Cell cell = cells[rng.below(cells.size())];
-    return {cell.col + rng.uniform01(), cell.row + rng.uniform01()};
-}
-
-}  // namespace
-
-std::vector<Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& rng) {
-    using Kind = config::Placement::Kind;
-    if (spec.placement.kind == Kind::Explicit) {
-        return spec.placement.positions;
-    }
-    const std::vector<core::Cell> cells = spec.map.insideCells();
-    std::vector<Vec2> positions;
-    positions.reserve(spec.agents);
-    if (spec.placement.kind == Kind::Random) {
-        for (int i = 0; i < spec.agents; ++i) {
-            positions.push_back(randomInsidePoint(cells, rng));
-        }
-        return positions;
-    }
-    // Concentrated: uniform in a disc, kept inside the area where the disc allows it.
-    const Vec2 centre = spec.placement.centre.value_or(randomInsidePoint(cells, rng));
-    const double radius = spec.placement.radiusCells;
-    for (int i = 0; i < spec.agents; ++i) {
-        Vec2 p = centre;
-        for (int attempt = 0; attempt < kPlacementTries; ++attempt) {
-            const double r = radius * std::sqrt(rng.uniform01());
-            const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
-            p = centre + r * Vec2(std::cos(angle), std::sin(angle));
-            if (spec.map.insideAt(p)) {
-                break;
-            }
-        }
-        positions.push_back(p);
-    }
-    return positions;
-}
-
 Simulation::Simulation(const config::ScenarioSpec& spec)
     : spec_(spec),
-      law_(spec.dvf),
       area_(spec.map),
       boundary_(area_),
-      worldRng_(spec.seed, kWorldStream),
-      index_(spec.map.width(), spec.map.height(), spec.dvf.perceptionCells) {
-    const std::vector<Vec2> start = initialPositions(spec, worldRng_);
+      worldRng_(spec.seed, schedule::kWorldStream),
+      index_(spec.map.width(), spec.map.height(), spec.robot.perceptionCells) {
+    const std::vector<Vec2> start = schedule::initialPositions(spec, worldRng_);
     const std::size_t n = start.size();
     robots_.reserve(n);
     robotRngs_.reserve(n);
-    actuators_.reserve(n);
     for (std::size_t i = 0; i < n; ++i) {
-        robots_.emplace_back(static_cast<std::uint32_t>(i), start[i], spec.dvf);
+        robots_.emplace_back(static_cast<std::uint32_t>(i), start[i], spec.robot,
+                             core::makeController(spec.controller, spec.robot),
+                             spec.noise.actuatorDelayTicks);
         robotRngs_.emplace_back(spec.seed, i);
-        actuators_.emplace_back(spec.noise.actuatorDelayTicks);
+        perceptions_.emplace_back(static_cast<std::uint32_t>(i), spec.robot, spec.noise, spec.link,
+                                  spec.partitions, spec.tickMs);
     }
     alive_.assign(n, true);
     surroundingsChanged_.assign(n, false);
-    if (spec.link.any()) {
-        links_.resize(n);
-        inFlight_.resize(n);
-        heard_.resize(n);
+    commands_.assign(n, Vec2::Zero());
+    pheromoneParams_ = core::sharedPheromone(spec.controller);
+    if (pheromoneParams_) {
+        pheromone_.emplace(area_);
     }
-    headings_.assign(n, Vec2::Zero());
     finished_ = n == 0;
-}
-
-ScheduledChanges applyScheduledChanges(const config::ScenarioSpec& spec, int now, core::AreaGrid& area,
-                                       std::vector<bool>& alive, core::Rng& worldRng) {
-    ScheduledChanges changes;
-    if (spec.dynamics.isEventTick(now)) {
-        for (int s = 0; s < spec.dynamics.stepsPerEvent; ++s) {
-            const auto step = core::spreadArea(area, spec.dynamics.growProbability,
-                                               spec.dynamics.shrinkProbability, worldRng);
-            changes.changedCells.insert(changes.changedCells.end(), step.begin(), step.end());
-        }
-    }
-    for (const config::Failure& failure : spec.failures) {
-        if (failure.tick != now) {
-            continue;
-        }
-        changes.failuresApplied = true;
-        for (const std::uint32_t id : failure.ids) {
-            alive[id] = false;
-        }
-        for (int k = 0; k < failure.count; ++k) {
-            std::vector<std::size_t> living;
-            for (std::size_t i = 0; i < alive.size(); ++i) {
-                if (alive[i]) {
-                    living.push_back(i);
-                }
-            }
-            if (living.empty()) {
-                break;
-            }
-            alive[living[worldRng.below(living.size())]] = false;
-        }
-    }
-    return changes;
 }
 
 void Simulation::applySchedule(int now) {
     // A healed partition concerns everyone: robots may now hear neighbours they could not.
     std::fill(surroundingsChanged_.begin(), surroundingsChanged_.end(),
               core::anyHeals(spec_.partitions, now));
-    const ScheduledChanges changes = applyScheduledChanges(spec_, now, area_, alive_, worldRng_);
+    const schedule::ScheduledChanges changes =
+        schedule::applyScheduledChanges(spec_, now, area_, alive_, worldRng_);
     const std::vector<core::Cell>& changed = changes.changedCells;
     if (changed.empty()) {
         return;
     }
     boundary_ = core::BoundaryField(area_);
     ++areaVersion_;
-    const double reachSq = spec_.dvf.perceptionCells * spec_.dvf.perceptionCells;
+    const double reachSq = spec_.robot.perceptionCells * spec_.robot.perceptionCells;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         const Vec2& p = robots_[i].position();
         surroundingsChanged_[i] =
@@ -136,60 +57,27 @@ void Simulation::applySchedule(int now) {
 }
 
 void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& out) {
-    out.clear();
     const Vec2& self = positions_[i];
-    const double sigma = spec_.noise.rangeNoiseFactor * spec_.dvf.perceptionCells;
     core::Rng& rng = robotRngs_[i];
+    core::Perception& perception = perceptions_[i];
     const auto selfId = static_cast<std::uint32_t>(i);
-    const auto perceive = [&](std::uint32_t id, const Vec2& pos) {
-        const Vec2 seen = sigma > 0 ? core::perturbRange(self, pos, sigma, rng) : pos;
-        if ((seen - self).norm() <= spec_.dvf.perceptionCells) {
-            out.push_back({id, seen});
-        }
-    };
     if (!spec_.link.any()) {
-        index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
+        // Every beacon of the tick before delivered at once: the robots in range now, sensed directly.
+        out.clear();
+        index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j) {
             if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, selfId, j)) {
-                perceive(j, positions_[j]);
+                perception.sense(j, positions_[j], self, rng, out);
             }
         });
         return;
     }
-    // Every neighbour in range sends this tick's beacon to us over its own link, as the agents do.
-    const double nowMs = now * spec_.tickMs;
-    index_.forEachWithin(self, spec_.dvf.perceptionCells, [&](std::uint32_t j) {
-        if (j == i || !alive_[j] || core::anyCuts(spec_.partitions, now, selfId, j)) {
-            return;
-        }
-        const auto sent = links_[i][j].transmit((positions_[j] - self).norm(), spec_.link, rng);
-        if (sent.delivered) {
-            inFlight_[i].push_back({j, positions_[j], now, nowMs + sent.delayMs});
+    // Every robot in range sends the beacon of the tick before to us over its own link, as the agents do.
+    index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j) {
+        if (j != i && sentBeacon_[j]) {
+            perception.offer({j, positions_[j], now - 1}, self, now, rng);
         }
     });
-    // What has arrived by now replaces what we held, unless an older beacon overtook a newer one.
-    auto& held = heard_[i];
-    auto& flight = inFlight_[i];
-    std::size_t kept = 0;
-    for (const InFlight& beacon : flight) {
-        if (beacon.arrivalMs > nowMs) {
-            flight[kept++] = beacon;
-            continue;
-        }
-        auto [it, fresh] = held.try_emplace(beacon.from);
-        if (fresh || beacon.sentTick > it->second.sentTick) {
-            it->second = {beacon.pos, beacon.sentTick, now};
-        }
-    }
-    flight.resize(kept);
-    // A neighbour silent for longer than stale_ticks is forgotten, like an agent forgets it.
-    for (auto it = held.begin(); it != held.end();) {
-        if (now - it->second.heardTick > spec_.noise.staleTicks) {
-            it = held.erase(it);
-        } else {
-            perceive(it->first, it->second.pos);
-            ++it;
-        }
-    }
+    perception.perceive(self, now, rng, out);
 }
 
 bool Simulation::step() {
@@ -197,6 +85,10 @@ bool Simulation::step() {
         return false;
     }
     const int now = tick_ + 1;
+    if (spec_.link.any()) {
+        sentBeacon_ =
+            alive_;  // a robot failed at this tick still sent the beacon of the tick before, as an agent
+    }
     applySchedule(now);
 
     // Everyone decides from the positions at the start of the tick, then everyone moves.
@@ -209,16 +101,25 @@ bool Simulation::step() {
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         if (alive_[i]) {
             observe(i, now, perceived);
-            headings_[i] =
-                robots_[i].decide(perceived, area_, boundary_, law_, surroundingsChanged_[i], robotRngs_[i]);
+            commands_[i] = robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
+                                             robotRngs_[i], pheromone());
         }
     }
     bool allConverged = true;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         if (alive_[i]) {
-            robots_[i].move(spec_.dvf.speedCellsPerTick * actuators_[i].execute(headings_[i]));  // Eq. 11
+            robots_[i].move(commands_[i]);
             allConverged = allConverged && robots_[i].converged();
         }
+    }
+    if (pheromone_) {
+        // What the robots lay in this tick acts from the next one, after a step of diffusion and evaporation.
+        for (std::size_t i = 0; i < robots_.size(); ++i) {
+            if (alive_[i]) {
+                pheromone_->deposit(robots_[i].position(), pheromoneParams_->depositPerTick, area_);
+            }
+        }
+        pheromone_->step(*pheromoneParams_, area_);
     }
     tick_ = now;
 
@@ -257,7 +158,7 @@ int Simulation::convergedCount() const {
 
 double Simulation::totalDistance() const {
     double sum = 0.0;
-    for (const core::DvfRobot& r : robots_) {
+    for (const core::Robot& r : robots_) {
         sum += r.distanceMoved();
     }
     return sum;
@@ -307,6 +208,8 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSerie
     record::RunSummary& s = record.summary;
     s.scenario = spec.name;
     s.mode = "sim";
+    s.controller = core::controllerName(spec.controller);
+    s.controllerParameters = spec.controllerParameters;
     s.seed = spec.seed;
     s.agents = static_cast<int>(sim.robots().size());
     s.alive = sim.aliveCount();

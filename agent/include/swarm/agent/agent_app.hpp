@@ -1,6 +1,7 @@
 #pragma once
-/// swarm-agent: one robot as one OS process. It hears its neighbours' beacons over DDS, runs the core's
-/// DvfRobot at the run's tick period, and publishes its own beacon and telemetry.
+/// swarm-agent: one robot as one OS process. It hears its neighbours' beacons over DDS, moves its robot
+/// (core::Robot, with the scenario's controller) at the run's tick period, and publishes its own beacon and
+/// telemetry.
 
 #include <cstdint>
 #include <optional>
@@ -20,6 +21,9 @@ struct AgentOptions {
     /// Join again as a new participant when the world's state has not come this long after joining (a
     /// secured run: Fast DDS 2.9.1 sometimes loses a handshake; docs/security.md). Unset: wait.
     std::optional<double> rejoinAfterSeconds;
+    /// The participant id to take instead of network.participantId when this robot's last process died with
+    /// that one (participantIdAfter, body.hpp).
+    std::optional<int> spareParticipantId;
 };
 
 class AgentApp {

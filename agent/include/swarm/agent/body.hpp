@@ -20,9 +20,17 @@ struct BodyState {
     double y = 0.0;
     double vx = 0.0;  ///< the last move, cells
     double vy = 0.0;
-    std::uint64_t seq = 0;  ///< the last beacon's sequence number
-    double distance = 0.0;  ///< cells moved in the run so far
+    std::uint64_t seq = 0;   ///< the last beacon's sequence number
+    double distance = 0.0;   ///< cells moved in the run so far
+    int participantId = -1;  ///< the RTPS participant id of the process that wrote it; -1: automatic
 };
+
+/// The participant id for a robot's process: `primary`, unless the body shows that a process of this robot
+/// died using it; then `spare` (when given). The others still know the dead participant's ports until its
+/// lease ends, and Fast DDS's shared memory transport goes on sending to a port that a new process has
+/// reopened: the new process would hear nothing (docs/dds.md, "When a process dies").
+std::optional<int> participantIdAfter(const std::optional<BodyState>& predecessor, std::optional<int> primary,
+                                      std::optional<int> spare);
 
 class BodyFile {
   public:
@@ -37,7 +45,7 @@ class BodyFile {
     ~BodyFile();
 
     /// Replaces the record; fails when the write did not go through whole.
-    core::Result<bool> write(const BodyState& body);
+    core::Status write(const BodyState& body);
     /// Removes the file (the run is over: nothing to take back).
     void remove();
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "swarm/app/progress.hpp"
+#include "swarm/cli/commands.hpp"
 #include "swarm/cli/stats.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/render/render.hpp"
@@ -22,6 +23,10 @@ struct Outcome {
     double distance = 0.0;
     std::optional<int> convergenceTick;
 };
+
+/// One distributed run (`swarm run`, one process per robot) with `run`'s settings, quiet, its run directory
+/// `dir`; its figures from summary.json, or nothing when the run failed.
+std::optional<Outcome> distributedOutcome(RunOptions run, const std::filesystem::path& dir);
 
 /// One run to do: `spec` with `seed`, its figures written to `out`.
 struct Job {

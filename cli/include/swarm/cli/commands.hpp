@@ -7,15 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "swarm/app/exit_code.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/record/run_record.hpp"
 
 namespace swarm::cli {
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;
-inline constexpr int kExitBadInput = 2;
+using app::kExitBadInput;
+using app::kExitFailure;
+using app::kExitOk;
 
 /// Most agent processes one `swarm run` starts (flag or scenario file); `swarm sim` takes more robots.
 inline constexpr int kMaxRunAgents = 1000;
@@ -62,6 +63,17 @@ struct BenchPaperOptions {
     std::string resultsDir;  ///< default DATA/docs/results
 };
 int runBenchPaper(const BenchPaperOptions& options);
+
+struct BenchBaselinesOptions {
+    int reps = 30;
+    int distributedReps = 0;    ///< runs per problem and controller as real processes (seeds 1..K); 0: none
+    int threads = 0;            ///< 0: one per core
+    std::string resultsDir;     ///< default DATA/docs/results
+    std::string runsDir;        ///< the distributed runs' directories; default runs/bench-baselines
+    std::vector<int> problems;  ///< of Table 8's problems, only these; empty: all six
+};
+/// `swarm bench baselines`: Table 8's problems with every controller, beside the paper's Table 8.
+int runBenchBaselines(const BenchBaselinesOptions& options);
 
 struct BenchLossOptions {
     std::string scenario = "paper/p03";

@@ -33,8 +33,8 @@ class NetnsLab {
 
     /// Makes the bridge and one host per name ("world", "monitor", then "agent-<i>" for agents).
     /// On failure everything made so far is removed and the message names the command that failed.
-    static core::Result<bool> create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts,
-                                     int agents, const record::KernelImpairment& impairment);
+    static core::Status create(NetnsLab& lab, const std::vector<std::string>& infrastructureHosts, int agents,
+                               const record::KernelImpairment& impairment);
 
     NetnsLab() = default;
     ~NetnsLab() { tearDown(); }

@@ -36,4 +36,19 @@ struct PaperNoiseCell {
 inline constexpr std::array<int, 3> kNoiseProblems = {3, 5, 20};
 extern const std::array<std::array<PaperNoiseCell, 10>, 3> kPaperNoiseTables;
 
+/// One method's figures on one problem of Table 8.
+struct PaperMethodCell {
+    double coveragePercent;
+    double uniformity;
+    double distance;
+    double time;
+};
+/// Table 8's methods, in its column order.
+inline constexpr std::array<std::string_view, 5> kTable8Methods = {"BAPS", "K-means-DCC", "VFA", "OAVFA",
+                                                                   "DVF"};
+/// Table 8's problems.
+inline constexpr std::array<int, 6> kTable8Problems = {1, 2, 4, 5, 6, 19};
+/// Rows: kTable8Problems; columns: kTable8Methods.
+extern const std::array<std::array<PaperMethodCell, 5>, 6> kPaperTable8;
+
 }  // namespace swarm::cli

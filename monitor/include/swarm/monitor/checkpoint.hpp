@@ -28,8 +28,13 @@ struct Checkpoint {
 
 /// DIR/monitor.state.
 std::string checkpointPath(const std::string& dir);
+/// DIR/monitor.control: the last run control the monitor took (dds::saveSamples), for a monitor started
+/// again once the world has gone.
+std::string savedControlPath(const std::string& dir);
+/// DIR/monitor.telemetry: every agent's last telemetry, likewise.
+std::string savedTelemetryPath(const std::string& dir);
 /// Replaces the file at `path` in one step (write beside it, then rename): a kill leaves the old or the new.
-core::Result<bool> saveCheckpoint(const Checkpoint& checkpoint, const std::string& path);
+core::Status saveCheckpoint(const Checkpoint& checkpoint, const std::string& path);
 /// The checkpoint at `path`; nullopt when there is none; an error naming the line that is malformed.
 core::Result<std::optional<Checkpoint>> loadCheckpoint(const std::string& path);
 

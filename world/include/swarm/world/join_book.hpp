@@ -1,35 +1,78 @@
 #pragma once
 /// The world's record of who has joined the run: ids given to agents that ask for one, ids claimed by
-/// agents started with --id, and which of the expected ids are still missing. Pure: no DDS, no clock.
+/// agents started with --id, which participant holds each id, and which of the expected ids are still
+/// missing. Pure: no DDS, no clock (who is on the domain comes in as a dds::Presence).
 
 #include <cstdint>
+#include <deque>
 #include <map>
-#include <set>
+#include <optional>
 #include <string>
+#include <variant>
 #include <vector>
+
+#include "swarm/dds/sample_check.hpp"
 
 namespace swarm::world {
 
+/// One join answered: the agent process `token`, speaking through `participant`, is robot `id`.
+struct Grant {
+    std::string token;
+    std::uint32_t id = 0;
+    dds::SenderKey participant{};
+};
+
+/// A join that claims an id another participant holds and is still on the domain with.
+struct Held {
+    std::uint32_t id = 0;
+    dds::SenderKey holder{};
+};
+
+/// A robot id belongs to the participant it was granted to for as long as that participant is on the
+/// domain. A join that claims it meanwhile, by asking for the id or by replaying the holder's token (join
+/// requests are readable by every participant), waits, and is granted once the holder has gone: an agent
+/// started again with its old id takes its robot back, a foreign participant cannot take a live one over
+/// (docs/dds.md, "Bad data from the network").
 class JoinBook {
   public:
+    using Answer = std::variant<Grant, Held>;
+
     JoinBook() = default;
     /// The book of a world resumed from its state (world_state.hpp): these joins were answered already.
-    explicit JoinBook(const std::map<std::string, std::uint32_t>& idsByToken);
+    explicit JoinBook(const std::vector<Grant>& granted);
 
-    /// Records a join request from the agent process `token`: the id it was given before if it asks again
-    /// (its durable request reaches a restarted world too), else `requestedId` >= 0 claims that id and -1
-    /// asks for the lowest free one. Returns the agent's id.
-    std::uint32_t join(std::int32_t requestedId, const std::string& token);
+    /// A join request from the agent process `token`, sent by `from`: the id it was given before if it
+    /// asks again, else `requestedId` >= 0 claims that id and -1 asks for the lowest free one. Held: the
+    /// request waits (grantFreed() answers it later).
+    Answer ask(std::int32_t requestedId, const std::string& token, const dds::SenderKey& from,
+               const dds::Presence& presence);
+    /// The waiting requests whose id's holder has left the domain since, granted now, in the order they
+    /// came (later ones for the same id wait on).
+    std::vector<Grant> grantFreed(const dds::Presence& presence);
 
-    std::size_t joinedCount() const { return joined_.size(); }
+    /// Whether `sender` may speak for robot `id` (a deposit on the pheromone field): nullopt when the join in
+    /// force for `id` is its; UnknownId when nobody has joined as `id`, Impersonation when another has.
+    std::optional<dds::SampleFault> speaksFor(std::uint32_t id, const dds::SenderKey& sender) const;
+
+    std::size_t joinedCount() const { return holders_.size(); }
+    std::size_t waitingCount() const { return waiting_.size(); }
     /// The ids in 0..expected-1 that have not joined, in ascending order.
     std::vector<std::uint32_t> missing(int expected) const;
-    /// Every join answered: token -> id.
-    const std::map<std::string, std::uint32_t>& idsByToken() const { return idsByToken_; }
+    /// Every join in force: one per id.
+    std::vector<Grant> granted() const;
 
   private:
-    std::set<std::uint32_t> joined_;
-    std::map<std::string, std::uint32_t> idsByToken_;
+    struct Request {
+        std::int32_t requestedId;
+        std::string token;
+        dds::SenderKey from;
+    };
+    std::uint32_t idFor(std::int32_t requestedId, const std::string& token);
+    Grant grant(std::uint32_t id, const std::string& token, const dds::SenderKey& from);
+
+    std::map<std::uint32_t, Grant> holders_;           ///< id -> the join in force
+    std::map<std::string, std::uint32_t> idsByToken_;  ///< token -> id, for the joins in force
+    std::deque<Request> waiting_;
     std::uint32_t nextFreeId_ = 0;
 };
 

@@ -1,15 +1,16 @@
 #pragma once
 /// What a world must keep to resume its run after a crash (docs/dds.md, "When a process dies"): the run's
-/// name and clock and who joined as which robot. The area, the failures and the world's random stream are
-/// not kept: they are a pure function of the scenario, the seed and the tick, and are replayed. Pure file
-/// I/O: no DDS.
+/// name and clock and who joined as which robot, through which participant. The area, the failures and the
+/// world's random stream are not kept: they are a pure function of the scenario, the seed and the tick, and
+/// are replayed. Pure file I/O: no DDS.
 
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "swarm/core/result.hpp"
+#include "swarm/world/join_book.hpp"
 
 namespace swarm::world {
 
@@ -22,7 +23,7 @@ struct WorldState {
     long long savedNs = 0;  ///< when this was written
     long long tickNs = 0;
     int maxTicks = 0;
-    std::map<std::string, std::uint32_t> idsByToken;  ///< every join answered: the agent's token -> its id
+    std::vector<Grant> joins;  ///< every join in force
 
     /// Whether a world started with `digest`, `seed` and `agents` at `nowNs` resumes this run: the same
     /// scenario and seed (and count, when `agents` is known), and a run that could still be going: its clock
@@ -36,7 +37,7 @@ struct WorldState {
 std::uint64_t digestOf(const std::string& text);
 
 /// Replaces the file at `path` in one step (write beside it, then rename); creates its folder.
-core::Result<bool> saveWorldState(const WorldState& state, const std::string& path);
+core::Status saveWorldState(const WorldState& state, const std::string& path);
 /// The state at `path`; nullopt when there is none; an error naming the line that is malformed.
 core::Result<std::optional<WorldState>> loadWorldState(const std::string& path);
 

@@ -33,9 +33,13 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     cli.add_option("--participant-id", network.participantId, "RTPS participant id (default: automatic)")
         ->check(CLI::Range(0, 10000));
     cli.add_option("--security-dir", network.securityDir,
-                   "DDS Security: the run's keys (swarm run --secure makes them); authenticate by this "
-                   "process's name")
+                   "DDS Security: the run's keys (swarm run --secure or swarm keys makes them); "
+                   "authenticate by this process's name")
         ->check(CLI::ExistingDirectory);
+    cli.add_option("--security-identity", network.securityIdentity,
+                   "DDS Security: authenticate as this identity of --security-dir instead (world, monitor, "
+                   "agent, agent-N)")
+        ->needs("--security-dir");
 }
 
 }  // namespace swarm::app

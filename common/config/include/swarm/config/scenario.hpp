@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
-#include "swarm/core/dvf.hpp"
+#include "swarm/core/controllers.hpp"
 #include "swarm/core/link_model.hpp"
 #include "swarm/core/noise.hpp"
 #include "swarm/core/result.hpp"
@@ -54,7 +54,11 @@ struct ScenarioSpec {
     core::AreaGrid map;
     int agents = 0;
     Placement placement;
-    core::DvfParams dvf;
+    core::RobotParams robot;
+    core::ControllerSpec controller;  ///< DVF with its defaults unless the scenario chooses
+    /// The controller's parameters as its scenario message with every default filled in, as JSON
+    /// (`{"threshold": 14, ...}`), for the record: what the robots really ran.
+    std::string controllerParameters;
     core::NoiseParams noise;  ///< actuatorDelayTicks already converted from ms with tickMs
     core::LinkParams link;
     std::vector<core::Partition> partitions;
@@ -81,6 +85,8 @@ struct Overrides {
     std::optional<double> lossProbability;
     std::optional<double> latencyMs;
     std::optional<double> jitterMs;
+    std::optional<std::string>
+        controller;  ///< a controller name (core::controllerNames()), with its defaults
 };
 
 /// Reads, defaults and validates a scenario file. A syntax error reads "FILE:LINE:COLUMN: message";

@@ -6,31 +6,29 @@
 /// docs/algorithm.md; the equation numbers below are the paper's.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/boundary.hpp"
+#include "swarm/core/controller.hpp"
 #include "swarm/core/rng.hpp"
 
 namespace swarm::core {
 
-/// Table 1 of the paper, plus the choices it leaves open.
+/// Table 1 of the paper, plus the choices it leaves open. The speed V and the range d_max are the robot's
+/// (RobotParams): DVF moves at the top speed (Eq. 11) and perceives as far as the robot does.
 struct DvfParams {
-    double speedCellsPerTick = 0.2;  ///< V: constant speed (Eq. 11), cells per tick.
-    double perceptionCells = 20.0;   ///< d_max: perception range, cells.
-    double forceBase = 0.6;          ///< a in (0, 1): base of the log force law (Eq. 8, 9).
-    double dAlphaStepCells = 1.0;    ///< Δt: growth of d_α per tick while no neighbour is perceived.
-    double epsilonCells = 0.5;       ///< ε: convergence threshold on |M_α| (Eq. 14), cells.
-    int historyMoves = 10;           ///< q: moves summed into M_α (Eq. 13).
-    double densityLambda = 5.0;      ///< λ > 1: force ratio between adjacent density levels (Eq. 12).
-    bool holdWhenConverged = true;   ///< Algorithm 2: a converged robot stops until its area changes.
-};
+    double forceBase = 0.6;         ///< a in (0, 1): base of the log force law (Eq. 8, 9).
+    double dAlphaStepCells = 1.0;   ///< Δt: growth of d_α per tick while no neighbour is perceived.
+    double epsilonCells = 0.5;      ///< ε: convergence threshold on |M_α| (Eq. 14), cells.
+    int historyMoves = 10;          ///< q: moves summed into M_α (Eq. 13).
+    double densityLambda = 5.0;     ///< λ > 1: force ratio between adjacent density levels (Eq. 12).
+    bool holdWhenConverged = true;  ///< Algorithm 2: a converged robot stops until its area changes.
 
-/// A robot as another robot perceives it: its id and (possibly noisy, possibly stale) position.
-struct Perceived {
-    std::uint32_t id = 0;
-    Vec2 pos = Vec2::Zero();
+    const char* name() const { return "dvf"; }
+    std::unique_ptr<Controller> make(const RobotParams& robot) const;
 };
 
 /// Constants derived once from DvfParams, so the per-tick force loop does no pow() or log(a).
@@ -57,7 +55,7 @@ struct ForceResult {
     Vec2 boundaryPoint = Vec2::Zero();
 };
 
-/// Algorithm 1: the dynamic virtual force on a robot at `self`.
+/// Algorithm 1: the dynamic virtual force on a robot at `self` that perceives up to `dMaxCells`.
 /// `neighbours` are the robots it perceives (any farther than d_max are ignored); `previousDAlpha`
 /// is kept when nobody is perceived (grown by Δt up to d_max). `rng` only breaks the tie of two
 /// robots at the same point. Each repulsion is scaled by the density level under its source (Eq. 12);
@@ -65,7 +63,7 @@ struct ForceResult {
 /// the ids of the robots that pushed.
 ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<const Perceived> neighbours,
                          const AreaGrid& grid, const BoundaryField& boundary, const ForceLaw& law,
-                         const DvfParams& params, Rng& rng,
+                         const DvfParams& params, double dMaxCells, Rng& rng,
                          std::vector<std::uint32_t>* repellerIds = nullptr);
 
 /// The unit direction a robot is commanded to move (Eq. 11's θ), or zero to stand still.
@@ -91,38 +89,33 @@ class MoveHistory {
     Vec2 sum_ = Vec2::Zero();
 };
 
-/// One robot's controller state across ticks (Algorithm 2). The same class drives a robot in the
-/// single-process simulator and in its own agent process.
-class DvfRobot {
+/// DVF as a controller (Algorithm 2): the force of Algorithm 1 at the top speed (Eq. 11), held once the
+/// last q moves sum to at most ε (Eq. 13, 14) until the robot's surroundings change.
+class DvfController final : public Controller {
   public:
-    DvfRobot(std::uint32_t id, const Vec2& start, const DvfParams& params);
+    DvfController(const DvfParams& params, const RobotParams& robot);
 
-    /// One control tick: the commanded unit heading (or zero). `surroundingsChanged` tells a held
-    /// (converged) robot that the area within its d_max changed since the last tick, or that a network
-    /// partition healed (it may now hear robots it could not). A held robot is
-    /// also released when a robot that repelled it at convergence is no longer perceived at all.
-    Vec2 decide(std::span<const Perceived> neighbours, const AreaGrid& grid, const BoundaryField& boundary,
-                const ForceLaw& law, bool surroundingsChanged, Rng& rng);
-    /// Applies the displacement the actuator really made (cells) and updates convergence.
-    void move(const Vec2& displacement);
+    /// Speed times the commanded heading, or zero while held. A held robot is released when its
+    /// surroundings changed, when it is outside the area, or when a robot that repelled it at convergence
+    /// is no longer perceived at all.
+    Vec2 decide(const RobotView& view, Rng& rng) override;
+    void moved(const Vec2& displacement) override;
+    bool converged() const override { return converged_; }
+    /// d_α first.
+    Broadcast broadcast() const override { return {dAlpha_, 0.0, 0.0, 0.0}; }
 
-    std::uint32_t id() const { return id_; }
-    const Vec2& position() const { return position_; }
     double dAlpha() const { return dAlpha_; }
-    bool converged() const { return converged_; }
-    double distanceMoved() const { return distance_; }
     /// The force of the last tick the robot was not held.
     const ForceResult& lastForce() const { return lastForce_; }
 
   private:
-    std::uint32_t id_;
-    Vec2 position_;
     DvfParams params_;
+    RobotParams robot_;
+    ForceLaw law_;
     double dAlpha_;
     bool converged_ = false;
     std::vector<std::uint32_t> repellerIds_;             // this tick's
     std::vector<std::uint32_t> repellersAtConvergence_;  // sorted
-    double distance_ = 0.0;
     MoveHistory history_;
     ForceResult lastForce_;
 };

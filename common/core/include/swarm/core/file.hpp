@@ -24,7 +24,7 @@ Result<std::string> readInputFile(const std::string& path, const std::string& wh
 /// Replaces the file at `path` with `content` in one step (written beside it, then renamed over it), so that
 /// a process killed at any moment leaves the old content or the new; creates the folder. Fails naming the
 /// file.
-Result<bool> replaceFile(const std::string& path, const std::string& content);
+Status replaceFile(const std::string& path, const std::string& content);
 
 /// How one key's value is read from the rest of its line in a state file ("KEY VALUE..."); false when it does
 /// not read.

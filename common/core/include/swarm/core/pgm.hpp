@@ -19,6 +19,6 @@ Result<AreaGrid> loadPgm(const std::string& path);
 Result<AreaGrid> parsePgm(const std::string& data, const std::string& path);
 
 /// Writes a map as a P2 (text) PGM with maxval = the highest level (at least 1).
-Result<bool> savePgm(const AreaGrid& grid, const std::string& path);
+Status savePgm(const AreaGrid& grid, const std::string& path);
 
 }  // namespace swarm::core

@@ -44,8 +44,11 @@ struct NetworkOptions {
     /// RTPS participant id (sets the ports: 7410 + 250 * domain + 2 * id). Automatic ids probe ports
     /// and give up after 100 tries, so runs of more than ~100 processes per host give explicit ids.
     std::optional<int> participantId;
-    /// DDS Security (security.hpp): the run's keys; the participant authenticates as its Node's name.
+    /// DDS Security (security.hpp): the run's keys; the participant authenticates as securityIdentity,
+    /// or as its Node's name.
     std::optional<std::string> securityDir;
+    /// The identity in securityDir to authenticate as (a container swarm's agents share "agent").
+    std::optional<std::string> securityIdentity;
 };
 
 /// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
@@ -55,7 +58,7 @@ inline constexpr int kParticipantIdsPerDomain = 120;
 inline constexpr int kMaxDomainId = 232;
 
 /// Checks options before anything is created: domain range, server address, transport combination.
-core::Result<bool> validate(const NetworkOptions& options);
+core::Status validate(const NetworkOptions& options);
 
 /// The type support fastddsgen generated, except that a payload the CDR decoder throws on (a bad
 /// encapsulation, a boolean that is neither 0 nor 1) is a sample that does not decode, which Fast DDS drops,
@@ -108,20 +111,23 @@ class Node {
 
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     const std::string& lastError() const { return lastError_; }
-    /// The participants discovery has reported gone from the domain since this Node began.
-    const Departures& departures() const;
+    /// Who discovery has found on the domain, and who has left it, since this Node began.
+    const Presence& presence() const;
 
   private:
-    class DepartureListener;
-    Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<DepartureListener> listener);
+    class PresenceListener;
+    Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener);
     eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
 
     // Declared first: the listener outlives the participant it listens to (~Node deletes the participant).
-    std::unique_ptr<DepartureListener> departureListener_;
+    std::unique_ptr<PresenceListener> presenceListener_;
     eprosima::fastdds::dds::DomainParticipant* participant_;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
     std::string lastError_;
 };
+
+/// How many readers `writer` is matched with now (0 when the middleware cannot say).
+int matchedReaders(eprosima::fastdds::dds::DataWriter* writer);
 
 /// The participant a sample came from: its writer's GUID prefix.
 SenderKey senderOf(const eprosima::fastdds::dds::SampleInfo& info);

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -21,19 +22,40 @@ enum class SampleFault {
     UnknownId,        ///< a robot id neither assigned nor of the run
     Impersonation,    ///< a robot id the world gave to another participant
     ForeignState,     ///< run control, an area tile or an assignment not from the run's world
-    BadTile,          ///< an area tile that does not fit the map
+    BadTile,          ///< an area or pheromone tile that does not fit the map
+    BadTick,          ///< a tick the run has not reached, long past, or one its robot has spoken for already
 };
-inline constexpr int kSampleFaultKinds = 7;
+inline constexpr int kSampleFaultKinds = 8;
 const char* faultName(SampleFault fault);
 
 /// The participant a sample came from: the 12-byte prefix of its writer's GUID (a robot that changes
 /// cells writes through two writers of one participant for a while).
 using SenderKey = std::array<std::uint8_t, 12>;
-/// A sender key as 24 hex digits, for logs.
+/// A sender key as 24 hex digits, for logs and state files.
 std::string hexOf(const SenderKey& key);
+/// The key `hex` (24 hex digits, as hexOf writes them) names; nullopt for anything else.
+std::optional<SenderKey> senderKeyFromHex(const std::string& hex);
 
-/// Who speaks for which robot: the world's assignments (robot id -> the participant that joined as it).
-using Roster = std::map<std::uint32_t, SenderKey>;
+/// Who speaks for which robot: the world's word (its assignments: robot id -> the participant that joined
+/// as it) and, for an id of the run that no assignment has reached yet (under load a robot's beacons can
+/// arrive seconds before its assignment: at 100 agents, for seconds), the participant that spoke for it
+/// first. The world's word replaces a first speaker.
+class Roster {
+  public:
+    Roster() = default;
+    Roster(std::initializer_list<std::pair<const std::uint32_t, SenderKey>> assigned) : assigned_(assigned) {}
+
+    /// The world gave `agentId` to `participant`.
+    void assign(std::uint32_t agentId, const SenderKey& participant);
+    /// Whether `sender` may speak for robot `agentId`: the id is assigned to it, or is one of the run's
+    /// (0..`agents`-1), not assigned yet, and `sender` is the first to speak for it (which this call
+    /// records). nullopt: it may.
+    std::optional<SampleFault> admit(std::uint32_t agentId, const SenderKey& sender, std::uint32_t agents);
+
+  private:
+    std::map<std::uint32_t, SenderKey> assigned_;
+    std::map<std::uint32_t, SenderKey> firstSpeakers_;
+};
 
 /// Refused samples, counted per fault. count() says whether a refusal is the first of its sender and
 /// fault, so that each is logged once and a flood of them is not.
@@ -56,13 +78,14 @@ struct BeaconClaim {
     double y = 0.0;
     double vx = 0.0;
     double vy = 0.0;
+    long long tick = 0;  ///< the tick the beacon says it is of
 };
 
 /// Refuses beacons whose numbers are not finite, whose position is off the map (by more than a cell),
-/// whose last move is longer than `maxMoveCells`, that come from another participant than the one the
-/// world gave their robot id to, or whose id is neither assigned nor one of the run's (0..agents-1). An id
-/// of the run not in the roster yet is believed: its assignment can reach us after its first beacons (at
-/// 100 agents under load, for seconds).
+/// whose last move is longer than `maxMoveCells`, whose id is neither assigned nor one of the run's
+/// (0..agents-1), that are of a tick more than one ahead of the reader's (its clock may trail the sender's by
+/// a tick; a beacon from further ahead would sit in the perception's latency queue for ever), or that come
+/// from another participant than the one the roster admits for their id.
 class BeaconCheck {
   public:
     BeaconCheck(double mapWidthCells, double mapHeightCells, double maxMoveCells, std::uint32_t agents);
@@ -72,9 +95,9 @@ class BeaconCheck {
     static BeaconCheck forRun(double mapWidthCells, double mapHeightCells, double speedCellsPerTick,
                               std::uint32_t agents);
 
-    /// nullopt: believe it.
-    std::optional<SampleFault> check(const BeaconClaim& claim, const SenderKey& sender,
-                                     const Roster& roster) const;
+    /// nullopt: believe it. `nowTick`: the reader's tick.
+    std::optional<SampleFault> check(const BeaconClaim& claim, const SenderKey& sender, Roster& roster,
+                                     long long nowTick) const;
 
   private:
     double width_;
@@ -83,20 +106,20 @@ class BeaconCheck {
     std::uint32_t agents_;
 };
 
-/// Whether `sender` may speak for robot `agentId`: the id is assigned to it, or is one of the run's
-/// (0..agents-1) and not assigned yet. nullopt: it may.
-std::optional<SampleFault> speakerFault(std::uint32_t agentId, const SenderKey& sender, const Roster& roster,
-                                        std::uint32_t agents);
-
-/// Participants that have left the domain (lease expired, or gone cleanly), as discovery reported them.
-/// Filled from a middleware thread, read from the main loop.
-class Departures {
+/// Who is on the domain, as discovery reported it: participants found, and those that have left (lease
+/// expired, or gone cleanly). Filled from a middleware thread, read from the main loop.
+class Presence {
   public:
-    void add(const SenderKey& participant);
-    bool contains(const SenderKey& participant) const;
+    void arrived(const SenderKey& participant);
+    void left(const SenderKey& participant);
+    /// Discovered and not left since.
+    bool isHere(const SenderKey& participant) const;
+    /// Left, and not discovered again since.
+    bool hasLeft(const SenderKey& participant) const;
 
   private:
     mutable std::mutex mutex_;
+    std::set<SenderKey> here_;
     std::set<SenderKey> left_;
 };
 
@@ -110,7 +133,7 @@ class WorldSource {
   public:
     /// True when `sender` is the run's world (naming it when none is known yet, or when the one known has
     /// left).
-    bool believe(const SenderKey& sender, const Departures& departed);
+    bool believe(const SenderKey& sender, const Presence& presence);
     /// How many times a world that left was followed by another.
     int successions() const { return successions_; }
 

@@ -17,7 +17,8 @@ enum class Role {
     Agent,    ///< writes beacons, telemetry and join requests; reads beacons and the world's state
 };
 
-/// The role of a participant by its name: "world", "monitor", "agent-N". Anything else has none.
+/// The role of a participant by its name: "world", "monitor", "agent-N", and "agent" (shared by the agents
+/// of a container swarm, `swarm keys`). Anything else has none.
 std::optional<Role> roleOf(const std::string& identity);
 
 /// Files of a run's security directory (the keys of `swarm run --secure`).

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/pheromone_tiles.hpp"
 #include "swarm/dds/sample_check.hpp"
 #include "swarm_msgs.h"
 
@@ -20,12 +21,12 @@ namespace swarm::dds {
 class StateIntake {
   public:
     StateIntake(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
-                eprosima::fastdds::dds::DataReader* assignments, const Departures& departures,
-                Refusals& refusals, std::string who)
+                eprosima::fastdds::dds::DataReader* assignments, const Presence& presence, Refusals& refusals,
+                std::string who)
         : controlReader_(control),
           tileReader_(tiles),
           assignmentReader_(assignments),
-          departures_(departures),
+          presence_(presence),
           refusals_(refusals),
           who_(std::move(who)) {}
 
@@ -34,6 +35,8 @@ class StateIntake {
     /// believed, in which an agent finds its own.
     std::vector<msg::Assignment> take(std::optional<msg::RunControl>& control, AreaAssembler& area,
                                       Roster& roster);
+    /// Takes the pheromone tiles `reader` holds into `field` (BAPS), believed from the run's world only.
+    void takePheromone(eprosima::fastdds::dds::DataReader* reader, PheromoneAssembler& field);
     /// How many times the run's world was followed by a restarted one (WorldSource).
     int worldRestarts() const { return world_.successions(); }
 
@@ -46,7 +49,7 @@ class StateIntake {
     eprosima::fastdds::dds::DataReader* controlReader_;
     eprosima::fastdds::dds::DataReader* tileReader_;
     eprosima::fastdds::dds::DataReader* assignmentReader_;
-    const Departures& departures_;
+    const Presence& presence_;
     WorldSource world_;
     Refusals& refusals_;
     std::string who_;

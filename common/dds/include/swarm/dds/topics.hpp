@@ -13,6 +13,8 @@ inline constexpr const char* kRunControlTopic = "swarm/run_control";
 inline constexpr const char* kTelemetryTopic = "swarm/telemetry";
 inline constexpr const char* kJoinRequestTopic = "swarm/join_request";
 inline constexpr const char* kAssignmentTopic = "swarm/assignment";
+inline constexpr const char* kPheromoneDepositTopic = "swarm/pheromone_deposit";  ///< BAPS runs only
+inline constexpr const char* kPheromoneTileTopic = "swarm/pheromone_tile";        ///< BAPS runs only
 
 inline constexpr const char* kBeaconWriterProfile = "swarm.beacon.writer";
 inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";  ///< the monitor's

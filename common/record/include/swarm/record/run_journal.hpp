@@ -26,15 +26,15 @@ class RunJournal {
 
     /// Every robot's state at one tick (positions.bin). A tick's frame goes before its sample: on resume,
     /// a frame past the last metrics row is taken for one a kill cut off.
-    core::Result<bool> appendFrame(const Frame& frame);
+    core::Status appendFrame(const Frame& frame);
     /// One sampled tick's metrics row.
-    core::Result<bool> appendSample(const TickSample& sample);
+    core::Status appendSample(const TickSample& sample);
     /// The area from `area.tick` on: areas/vVERSION.pgm, then its row in areas.csv.
-    core::Result<bool> appendArea(const AreaVersion& area);
+    core::Status appendArea(const AreaVersion& area);
     /// One events.log line (without the newline).
-    core::Result<bool> appendEvent(const std::string& line);
+    core::Status appendEvent(const std::string& line);
     /// Hands every appended byte to the kernel (a killed process loses nothing appended before this).
-    core::Result<bool> flush();
+    core::Status flush();
 
   private:
     struct CloseFile {
@@ -43,7 +43,7 @@ class RunJournal {
     using File = std::unique_ptr<std::FILE, CloseFile>;
 
     explicit RunJournal(std::string dir) : dir_(std::move(dir)) {}
-    core::Result<bool> append(File& file, const char* name, const std::string& bytes);
+    core::Status append(File& file, const char* name, const std::string& bytes);
 
     std::string dir_;
     File metrics_;
@@ -53,6 +53,6 @@ class RunJournal {
 };
 
 /// summary.json and final_positions.csv: what a record holds only once the run is over.
-core::Result<bool> writeRunEnd(const RunRecord& record, const std::string& dir);
+core::Status writeRunEnd(const RunRecord& record, const std::string& dir);
 
 }  // namespace swarm::record

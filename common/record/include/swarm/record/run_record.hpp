@@ -68,10 +68,12 @@ struct NetworkSummary {
     /// Neighbours within d_max whose beacon of this or the last tick an agent held, over all the
     /// neighbours within d_max the monitor saw (sampled with each telemetry message).
     std::optional<double> inRangeDelivery;
-    /// Beacons refused as not to be believed, per reason (docs/dds.md, "Bad data from the network"): by
-    /// the monitor itself, and by the agents (from their telemetry).
+    /// Samples refused as not to be believed, per reason (docs/dds.md, "Bad data from the network"): by
+    /// the monitor itself, by the agents (from their telemetry), and join requests by the world (from its
+    /// run control; counted since the world's last start).
     std::map<std::string, std::uint64_t> rejectedAtMonitor;
     std::map<std::string, std::uint64_t> rejectedByAgents;
+    std::map<std::string, std::uint64_t> rejectedAtWorld;
 };
 
 /// What the kernel did to packets between agent hosts in a `swarm run --netns` (docs/network.md).
@@ -110,7 +112,11 @@ int ticksMissing(const std::vector<TickSample>& series);
 
 struct RunSummary {
     std::string scenario;
-    std::string mode;  ///< "sim" for swarm sim
+    std::string mode;        ///< "sim" for swarm sim
+    std::string controller;  ///< what the robots ran (core::controllerName)
+    /// Its parameters, defaults filled in, as a JSON object (ScenarioSpec::controllerParameters); empty when
+    /// not known (a summary read back).
+    std::string controllerParameters;
     std::uint64_t seed = 0;
     int agents = 0;  ///< robots at the start
     int alive = 0;   ///< robots at the end
@@ -139,7 +145,7 @@ struct RunRecord {
 /// Writes DIR/summary.json, DIR/final_positions.csv (id,x,y) and DIR/metrics.csv (one row per tick),
 /// DIR/positions.bin and DIR/areas/ when the record has frames and areas (docs/records.md), and
 /// DIR/events.log; creates DIR. Fails with a message naming the file that could not be written.
-core::Result<bool> writeRunDirectory(const RunRecord& record, const std::string& dir);
+core::Status writeRunDirectory(const RunRecord& record, const std::string& dir);
 
 /// Reads back what replay needs: the summary's scenario, mode, agents and r_cov, metrics.csv, positions.bin
 /// and areas/. Fails with a message naming the file that is missing or malformed.

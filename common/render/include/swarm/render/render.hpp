@@ -35,7 +35,7 @@ int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels = 800);
 /// obstacle cells dark grey, area cells lighter the lower their density level, boundary points of the
 /// area (Definition 5) in orange, each robot's coverage disc translucent blue, each robot a dot (green when
 /// converged) with its id, failed robots a red cross. Fails with a message naming the file.
-core::Result<bool> writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell);
+core::Status writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell);
 
 struct Series {
     std::string name;
@@ -57,7 +57,7 @@ struct Plot {
 };
 
 /// Draws `plot` with axes, ticks and a legend into a PNG of width x height pixels.
-core::Result<bool> writePlotPng(const Plot& plot, const std::string& path, int width = 900, int height = 500);
+core::Status writePlotPng(const Plot& plot, const std::string& path, int width = 900, int height = 500);
 
 /// The scene of `record` at its frame nearest `tick` (with the area of that tick), captioned with the
 /// scenario, the tick and the coverage.
@@ -67,6 +67,6 @@ Scene sceneAt(const record::RunRecord& record, int tick);
 /// at the first, middle and last recorded tick, like the paper's Figures 11-16 a/b/c), coverage.png
 /// (coverage over time, Figure 18) and distance.png (total distance over time, Figure 20). Needs the
 /// record's frames, areas and series; fails with a message naming the file.
-core::Result<bool> writeRunPictures(const record::RunRecord& record, const std::string& dir);
+core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir);
 
 }  // namespace swarm::render

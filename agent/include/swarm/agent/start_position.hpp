@@ -1,0 +1,15 @@
+#pragma once
+/// Where a robot starts. Pure.
+
+#include <cstdint>
+
+#include "swarm/config/scenario.hpp"
+
+namespace swarm::agent {
+
+/// Robot `id`'s starting point: the world's placement for ids within the scenario's count (the positions the
+/// simulator uses), a random inside point from the robot's own stream for an id beyond it (a robot that
+/// joined a run that takes as many as join).
+core::Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id);
+
+}  // namespace swarm::agent

@@ -1,0 +1,73 @@
+#include "swarm/agent/beacon_links.hpp"
+
+#include <algorithm>
+
+#include "swarm/dds/topics.hpp"
+#include "swarm_msgsPubSubTypes.h"
+
+namespace swarm::agent {
+
+namespace {
+// How long the writer of a cell just left stays after the new one has been matched (discovery under load).
+constexpr long long kHandoverNs = 1'000'000'000;
+}  // namespace
+
+bool BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
+    const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
+    if (writer_ != nullptr && cell == cell_) {
+        return true;
+    }
+    if (leaving_ != nullptr && cell == leavingCell_) {
+        // Back into the cell just left (a robot on a cell border): its writer is matched already.
+        std::swap(writer_, leaving_);
+        std::swap(cell_, leavingCell_);
+    } else {
+        if (leaving_ != nullptr) {
+            node_.remove(publisher_, leaving_);
+        }
+        leaving_ = writer_;
+        leavingCell_ = cell_;
+        cell_ = cell;
+        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)),
+                               dds::kBeaconWriterProfile);
+    }
+    leftAtNs_ = nowNs;
+    const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell_.first, cell_.second);
+    for (auto it = readers_.begin(); it != readers_.end();) {
+        if (std::find(wanted.begin(), wanted.end(), it->first) == wanted.end()) {
+            node_.remove(subscriber_, it->second);
+            it = readers_.erase(it);
+        } else {
+            ++it;
+        }
+    }
+    for (const std::string& name : wanted) {
+        if (readers_.count(name) == 0) {
+            eprosima::fastdds::dds::DataReader* reader =
+                node_.reader(subscriber_, topic(name), dds::kNeighbourBeaconReaderProfile);
+            if (reader == nullptr) {
+                return false;
+            }
+            readers_[name] = reader;
+        }
+    }
+    return writer_ != nullptr;
+}
+
+void BeaconLinks::write(msg::Beacon& beacon, long long nowNs) {
+    writer_->write(&beacon);
+    if (leaving_ == nullptr) {
+        return;
+    }
+    leaving_->write(&beacon);
+    if (nowNs - leftAtNs_ >= kHandoverNs && matchedBeyondOurselves(writer_)) {
+        node_.remove(publisher_, leaving_);
+        leaving_ = nullptr;
+    }
+}
+
+eprosima::fastdds::dds::Topic* BeaconLinks::topic(const std::string& name) {
+    return node_.topic<msg::BeaconPubSubType>(name);
+}
+
+}  // namespace swarm::agent

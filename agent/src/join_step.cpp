@@ -1,0 +1,31 @@
+#include "swarm/agent/join_step.hpp"
+
+namespace swarm::agent {
+
+msg::JoinRequest JoinStep::request() const {
+    msg::JoinRequest join;
+    join.token(token_);
+    join.requested_id(id_ ? static_cast<std::int32_t>(*id_) : -1);
+    return join;
+}
+
+void JoinStep::assigned(const std::vector<msg::Assignment>& believed) {
+    for (const msg::Assignment& a : believed) {
+        if (a.token() == token_) {
+            id_ = a.agent_id();
+        }
+    }
+}
+
+JoinStep::State JoinStep::state(const std::optional<msg::RunControl>& control, bool mapComplete,
+                                long long nowNs) const {
+    if (control && control->state() == msg::RunState::STOPPED) {
+        return State::RunOver;
+    }
+    if (control && mapComplete && id_) {
+        return State::Ready;
+    }
+    return nowNs > giveUpNs_ ? State::GiveUp : State::Waiting;
+}
+
+}  // namespace swarm::agent

@@ -1,0 +1,38 @@
+#include "swarm/agent/reports.hpp"
+
+namespace swarm::agent {
+
+msg::Beacon beaconOf(std::uint32_t self, const core::Robot& robot, long long tick, std::uint64_t seq,
+                     long long stampNs) {
+    msg::Beacon beacon;
+    beacon.agent_id(self);
+    beacon.seq(seq);
+    beacon.stamp_ns(stampNs);
+    beacon.tick(static_cast<std::uint32_t>(tick));
+    beacon.x(robot.position().x());
+    beacon.y(robot.position().y());
+    beacon.vx(robot.lastMove().x());
+    beacon.vy(robot.lastMove().y());
+    beacon.state(robot.controller().broadcast());
+    beacon.converged(robot.converged());
+    return beacon;
+}
+
+msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& counters,
+                           const dds::Refusals& refusals) {
+    msg::Telemetry t;
+    t.agent_id(robot.self);
+    t.tick(static_cast<std::uint32_t>(robot.tick));
+    t.distance(robot.distance);
+    t.neighbours_heard(static_cast<std::uint32_t>(robot.neighboursHeld));
+    t.in_range_fresh(static_cast<std::uint32_t>(robot.freshInRange));
+    t.beacons_received(counters.received);
+    t.beacons_lost(counters.lost);
+    t.loop_overruns(counters.overruns);
+    t.beacon_age_sum_ms(counters.ageSumMs);
+    t.beacon_ages(counters.received);
+    t.samples_rejected(refusals.byFault());
+    return t;
+}
+
+}  // namespace swarm::agent

@@ -1,0 +1,194 @@
+// The agent's parts, each without DDS: hear (BeaconIntake, BeaconCounters), report (beaconOf, telemetryOf),
+// the tick schedule and the start position. AgentApp only wires them to DDS.
+#include <gtest/gtest.h>
+
+#include "swarm/agent/beacon_counters.hpp"
+#include "swarm/agent/beacon_intake.hpp"
+#include "swarm/agent/join_step.hpp"
+#include "swarm/agent/reports.hpp"
+#include "swarm/agent/start_position.hpp"
+#include "swarm/agent/tick_schedule.hpp"
+#include "swarm/core/controllers.hpp"
+#include "swarm/schedule/schedule.hpp"
+#include "test_support.hpp"
+
+using swarm::agent::BeaconCounters;
+using swarm::core::Beacon;
+using swarm::core::Vec2;
+
+namespace {
+Beacon numbered(std::uint32_t from, std::uint64_t seq, long long stampNs = 0) {
+    Beacon b;
+    b.from = from;
+    b.seq = seq;
+    b.stampNs = stampNs;
+    return b;
+}
+}  // namespace
+
+TEST(BeaconCounters, CountsWhatArrivedItsAgeAndTheGapsRightAfterHearingASender) {
+    BeaconCounters c;
+    c.delivered(numbered(1, 1, 1'000'000'000), 10, 1'120'000'000);  // 120 ms old
+    c.delivered(numbered(1, 2), 11, 0);
+    c.delivered(numbered(1, 5), 12, 0);  // 3 and 4 lost
+    EXPECT_EQ(c.received, 3u);
+    EXPECT_EQ(c.lost, 2u);
+    EXPECT_DOUBLE_EQ(c.ageSumMs, 120.0);
+}
+
+TEST(BeaconCounters, ALongSilenceIsNoLossAndNeitherIsABeaconThatWasNeverForUs) {
+    BeaconCounters c;
+    c.delivered(numbered(1, 1), 10, 0);
+    c.delivered(numbered(1, 30), 10 + BeaconCounters::kLossWindowTicks + 1, 0);  // away, then back
+    c.notForUs(numbered(2, 1), 20);
+    c.notForUs(numbered(2, 2), 21);  // out of range for two beacons, then in range
+    c.delivered(numbered(2, 3), 22, 0);
+    c.delivered(numbered(1, 29), 23, 0);  // older than what we had: no gap, no going back
+    c.delivered(numbered(1, 31), 24, 0);
+    EXPECT_EQ(c.lost, 0u);
+    EXPECT_EQ(c.received, 5u);
+}
+
+namespace {
+
+swarm::dds::SenderKey participant(std::uint8_t n) {
+    swarm::dds::SenderKey key{};
+    key.fill(n);
+    return key;
+}
+
+swarm::msg::Beacon beaconFrom(std::uint32_t id, std::uint64_t seq, double x, long long tick) {
+    swarm::msg::Beacon b;
+    b.agent_id(id);
+    b.seq(seq);
+    b.tick(static_cast<std::uint32_t>(tick));
+    b.x(x);
+    b.y(50.0);
+    return b;
+}
+
+/// Robot 0 of a run of 4 on a 100-cell map, its neighbours' participants 1..3 as the world assigned them.
+struct Hearing {
+    swarm::core::Perception perception{
+        0, swarm::core::RobotParams{}, swarm::core::NoiseParams{}, swarm::core::LinkParams{}, {}, 100.0};
+    swarm::dds::Roster roster{{1, participant(1)}, {2, participant(2)}, {3, participant(3)}};
+    swarm::dds::Refusals refusals;
+    BeaconCounters counters;
+    swarm::agent::BeaconIntake intake{
+        0, swarm::dds::BeaconCheck::forRun(100, 100, 0.2, 4), perception, roster, refusals, counters};
+    swarm::core::Rng rng{1, 0};
+};
+
+}  // namespace
+
+TEST(BeaconIntake, OffersANeighboursBeaconOnceAndRefusesAndCountsWhatCannotBeBelieved) {
+    using swarm::agent::Heard;
+    Hearing h;
+    const Vec2 here(50, 50);
+    EXPECT_EQ(h.intake.take(beaconFrom(0, 1, 50, 5), participant(9), 5, here, h.rng), Heard::Own);
+    EXPECT_EQ(h.intake.take(beaconFrom(1, 7, 55, 5), participant(1), 5, here, h.rng), Heard::Offered);
+    // The same beacon through the other cell's writer of a neighbour changing cells.
+    EXPECT_EQ(h.intake.take(beaconFrom(1, 7, 55, 5), participant(1), 5, here, h.rng), Heard::Repeat);
+    EXPECT_EQ(h.intake.take(beaconFrom(2, 3, 55, 5), participant(1), 5, here, h.rng), Heard::Refused);
+    EXPECT_EQ(h.intake.take(beaconFrom(3, 3, 55, 9), participant(3), 5, here, h.rng), Heard::Refused);
+    EXPECT_EQ(h.refusals.of(swarm::dds::SampleFault::Impersonation), 1u);
+    EXPECT_EQ(h.refusals.of(swarm::dds::SampleFault::BadTick), 1u);
+    // Beyond the perception range of 20: heard by the radio, never on our link.
+    EXPECT_EQ(h.intake.take(beaconFrom(3, 4, 80, 5), participant(3), 5, here, h.rng), Heard::NotForUs);
+    std::vector<swarm::core::Perceived> perceived;
+    h.perception.perceive(here, 6, h.rng, perceived);
+    ASSERT_EQ(perceived.size(), 1u);
+    EXPECT_EQ(perceived[0].id, 1u);
+}
+
+TEST(BeaconIntake, ARestartedNeighbourIsANewParticipantWhoseNumberingStartsAgain) {
+    using swarm::agent::Heard;
+    Hearing h;
+    EXPECT_EQ(h.intake.take(beaconFrom(1, 40, 55, 5), participant(1), 5, {50, 50}, h.rng), Heard::Offered);
+    h.roster.assign(1, participant(4));  // the world gave robot 1 to its new process
+    EXPECT_EQ(h.intake.take(beaconFrom(1, 1, 55, 6), participant(4), 6, {50, 50}, h.rng), Heard::Offered);
+}
+
+TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
+    swarm::core::Robot robot(5, {10, 20}, swarm::core::RobotParams{}, swarm::core::DvfParams{}.make({}), 0.0);
+    robot.move({0.1, -0.2});
+    const auto beacon = swarm::agent::beaconOf(5, robot, 12, 99, 1234);
+    EXPECT_EQ(beacon.agent_id(), 5u);
+    EXPECT_EQ(beacon.tick(), 12u);
+    EXPECT_EQ(beacon.seq(), 99u);
+    EXPECT_EQ(beacon.stamp_ns(), 1234);
+    EXPECT_DOUBLE_EQ(beacon.x(), 10.1);
+    EXPECT_DOUBLE_EQ(beacon.vy(), -0.2);
+    EXPECT_DOUBLE_EQ(beacon.state()[0], robot.controller().broadcast()[0]);  // DVF's d_alpha
+
+    BeaconCounters counters;
+    counters.delivered(numbered(1, 1, 0), 3, 40'000'000);
+    counters.overruns = 2;
+    swarm::dds::Refusals refusals;
+    refusals.count(swarm::dds::SampleFault::OffMap, participant(7));
+    const auto t = swarm::agent::telemetryOf({5, 30, 12.5, 4, 3}, counters, refusals);
+    EXPECT_EQ(t.agent_id(), 5u);
+    EXPECT_EQ(t.tick(), 30u);
+    EXPECT_DOUBLE_EQ(t.distance(), 12.5);
+    EXPECT_EQ(t.neighbours_heard(), 4u);
+    EXPECT_EQ(t.in_range_fresh(), 3u);
+    EXPECT_EQ(t.beacons_received(), 1u);
+    EXPECT_EQ(t.loop_overruns(), 2u);
+    EXPECT_DOUBLE_EQ(t.beacon_age_sum_ms(), 40.0);
+    EXPECT_EQ(t.samples_rejected()[static_cast<int>(swarm::dds::SampleFault::OffMap)], 1u);
+}
+
+TEST(TickSchedule, TheFirstTickIsTheNextToStartAndLateTicksAreSkippedAndCounted) {
+    EXPECT_EQ(swarm::agent::firstTick(-20), 1);       // before the start: tick 1 (tick 0 is the placement)
+    EXPECT_EQ(swarm::agent::firstTick(41), 42);       // a restarted robot joins at the next tick
+    EXPECT_EQ(swarm::agent::nextTick(7, 7).tick, 8);  // on time
+    EXPECT_EQ(swarm::agent::nextTick(7, 7).skipped, 0u);
+    const auto late = swarm::agent::nextTick(7, 10);  // tick 7's work ended in tick 10
+    EXPECT_EQ(late.tick, 11);
+    EXPECT_EQ(late.skipped, 3u);
+}
+
+TEST(StartPosition, RobotsOfTheRunStartWhereTheWorldPlacesThemOthersInsideTheArea) {
+    auto spec = swarm::config::loadScenario(swarm::test::sourcePath("scenarios/circle.textproto"));
+    ASSERT_TRUE(spec) << spec.error();
+    swarm::core::Rng world(spec.value().seed, swarm::schedule::kWorldStream);
+    const auto placed = swarm::schedule::initialPositions(spec.value(), world);
+    EXPECT_EQ(swarm::agent::startPosition(spec.value(), 3), placed[3]);
+    const Vec2 beyond = swarm::agent::startPosition(spec.value(), 200);
+    EXPECT_TRUE(spec.value().map.insideAt(beyond));
+    EXPECT_EQ(swarm::agent::startPosition(spec.value(), 200), beyond);  // the robot's own stream: the same
+}
+
+TEST(JoinStep, WaitsForTheRunTheWholeMapAndItsIdThenIsReady) {
+    using State = swarm::agent::JoinStep::State;
+    swarm::agent::JoinStep joining("host:42:1", std::nullopt, 1000);
+    EXPECT_EQ(joining.request().token(), "host:42:1");
+    EXPECT_EQ(joining.request().requested_id(), -1);  // none: the world gives one
+    std::optional<swarm::msg::RunControl> control;
+    EXPECT_EQ(joining.state(control, false, 10), State::Waiting);
+    control.emplace();
+    control->state(swarm::msg::RunState::WAITING);
+    EXPECT_EQ(joining.state(control, true, 10), State::Waiting);  // no id yet
+    swarm::msg::Assignment other;
+    other.token("host:43:1");
+    other.agent_id(3);
+    swarm::msg::Assignment ours;
+    ours.token("host:42:1");
+    ours.agent_id(7);
+    joining.assigned({other});
+    EXPECT_FALSE(joining.id());
+    joining.assigned({other, ours});
+    EXPECT_EQ(joining.id(), 7u);
+    EXPECT_EQ(joining.state(control, false, 10), State::Waiting);  // the map is not all here
+    EXPECT_EQ(joining.state(control, true, 10), State::Ready);
+}
+
+TEST(JoinStep, AStoppedRunEndsTheWaitAndSilenceGivesUp) {
+    using State = swarm::agent::JoinStep::State;
+    swarm::agent::JoinStep joining("t", 4u, 1000);
+    EXPECT_EQ(joining.request().requested_id(), 4);
+    EXPECT_EQ(joining.state(std::nullopt, false, 1001), State::GiveUp);
+    swarm::msg::RunControl stopped;
+    stopped.state(swarm::msg::RunState::STOPPED);
+    EXPECT_EQ(joining.state(stopped, true, 10), State::RunOver);
+}
