@@ -113,11 +113,11 @@ TEST(Security, ASecuredRunConvergesAsThePlainOneDoesAndLeavesNoKeys) {
     EXPECT_EQ(jsonString(summary, "security"), "dds-security") << summary;
     EXPECT_EQ(jsonNumber(summary, "alive"), 12) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
-    // The plain run with this seed: 36.31 % (swarm sim 36.32 %), from 34.7 % at tick 0. A secured beacon comes
-    // about a tick later (age 119 ms at the agents against 100 ms ticks), so the robots decide on older
+    // The plain run with this seed: 36.31 % (swarm sim 36.32 %), from 34.7 % at tick 0. A secured beacon
+    // comes about a tick later (age 119 ms at the agents against 100 ms ticks), so the robots decide on older
     // neighbours and end elsewhere: 37.42 % in one CI run. Within 3 points, as any distributed run against
-    // the simulator (SwarmRun, five controllers), and moved at least half as far as the plain run (58.8 cells;
-    // the secured one 68.6).
+    // the simulator (SwarmRun, five controllers), and moved at least half as far as the plain run (58.8
+    // cells; the secured one 68.6).
     EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), 0.3632, 0.03) << summary;
     EXPECT_GT(jsonNumber(summary, "total_distance"), 29.0) << summary;
     EXPECT_FALSE(fs::exists(run / "keys"));
