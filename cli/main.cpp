@@ -5,11 +5,13 @@
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/run_scenario.hpp"
+#include "swarm/bench/bench_commands.hpp"
 #include "swarm/cli/commands.hpp"
-#include "swarm/cli/kernel_impairment.hpp"
-#include "swarm/cli/network_choice.hpp"
-#include "swarm/cli/security_kit.hpp"
 #include "swarm/core/limits.hpp"
+#include "swarm/launch/impair.hpp"
+#include "swarm/launch/network_choice.hpp"
+#include "swarm/launch/run_swarm.hpp"
+#include "swarm/launch/security_kit.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"swarm-dvf: Dynamic Virtual Force coverage for robot swarms"};
@@ -41,7 +43,7 @@ int main(int argc, char** argv) {
                              sim.overrides.jitterMs);
     swarm::app::addControllerFlag(*simCmd, sim.overrides.controller);
 
-    swarm::cli::RunOptions run;
+    swarm::launch::RunOptions run;
     run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
     int runAgents = 0;
     std::uint64_t runSeed = 0;
@@ -51,7 +53,7 @@ int main(int argc, char** argv) {
         app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
     runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
     auto* runAgentsOpt = runCmd->add_option("--agents", runAgents, "Number of robot processes")
-                             ->check(CLI::Range(1, swarm::cli::kMaxRunAgents));
+                             ->check(CLI::Range(1, swarm::launch::kMaxRunAgents));
     auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
     auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
                              ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
     auto* transportOpt = runCmd
                              ->add_option("--transport", runTransport,
                                           "Data transport: shm or udp (default: shm under " +
-                                              std::to_string(swarm::cli::kDiscoveryServerFromAgents) +
+                                              std::to_string(swarm::launch::kDiscoveryServerFromAgents) +
                                               " agents, else udp with a discovery server; udp with --netns)")
                              ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
     swarm::app::addControllerFlag(*runCmd, run.overrides.controller);
@@ -95,7 +97,7 @@ int main(int argc, char** argv) {
     runCmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")
         ->needs(secureFlag);
 
-    swarm::cli::BenchPaperOptions bench;
+    swarm::bench::BenchPaperOptions bench;
     CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
     benchCmd->require_subcommand(1);
     CLI::App* paperCmd =
@@ -105,7 +107,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 256));
     paperCmd->add_option("--results", bench.resultsDir, "Where to write the tables (default: docs/results)");
 
-    swarm::cli::BenchNoiseOptions noise;
+    swarm::bench::BenchNoiseOptions noise;
     CLI::App* noiseCmd = benchCmd->add_subcommand(
         "noise", "Table 4's noise on problems 3, 5, 20 (the paper's Tables 5-7): simulated and distributed");
     noiseCmd->add_option("--reps", noise.reps, "Simulated runs per condition")->check(CLI::Range(1, 10000));
@@ -122,8 +124,8 @@ int main(int argc, char** argv) {
     noiseCmd->add_option("--problem", noise.problems, "Only these of problems 3, 5, 20 (repeatable)")
         ->check(CLI::IsMember({3, 5, 20}));
 
-    swarm::cli::BenchLossOptions loss;
-    swarm::cli::BenchBaselinesOptions baselines;
+    swarm::bench::BenchLossOptions loss;
+    swarm::bench::BenchBaselinesOptions baselines;
     CLI::App* baselinesCmd = benchCmd->add_subcommand(
         "baselines", "Table 8's problems with every controller (DVF and the paper's baselines)");
     baselinesCmd->add_option("--reps", baselines.reps, "Seeds per problem and controller")
@@ -165,7 +167,7 @@ int main(int argc, char** argv) {
         ->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
         ->check(CLI::NonNegativeNumber);
 
-    swarm::cli::KeysOptions keys;
+    swarm::launch::KeysOptions keys;
     CLI::App* keysCmd = app.add_subcommand(
         "keys",
         "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
@@ -175,9 +177,9 @@ int main(int argc, char** argv) {
     keysCmd
         ->add_option("--agents", keys.agents,
                      "Also make agent-0 .. agent-(N-1), for agents started with --id")
-        ->check(CLI::Range(0, swarm::cli::kMaxRunAgents));
+        ->check(CLI::Range(0, swarm::launch::kMaxRunAgents));
 
-    swarm::cli::ImpairOptions impair;
+    swarm::launch::ImpairOptions impair;
     CLI::App* impairCmd = app.add_subcommand(
         "impair",
         "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
@@ -220,27 +222,27 @@ int main(int argc, char** argv) {
             run.transport = runTransport;
         if (run.netns && run.transport == swarm::dds::Transport::Shm) {
             std::cerr << "--netns needs --transport udp: shared memory would bypass the kernel's network\n";
-            return swarm::cli::kExitBadInput;
+            return swarm::app::kExitBadInput;
         }
-        return swarm::cli::runDistributed(run);
+        return swarm::launch::runSwarm(run);
     }
     if (replayCmd->parsed()) {
         return swarm::cli::runReplay(replay);
     }
     if (keysCmd->parsed()) {
-        return swarm::cli::runKeys(keys);
+        return swarm::launch::runKeys(keys);
     }
     if (impairCmd->parsed()) {
-        return swarm::cli::runImpair(impair);
+        return swarm::launch::runImpair(impair);
     }
     if (noiseCmd->parsed()) {
-        return swarm::cli::runBenchNoise(noise);
+        return swarm::bench::runBenchNoise(noise);
     }
     if (baselinesCmd->parsed()) {
-        return swarm::cli::runBenchBaselines(baselines);
+        return swarm::bench::runBenchBaselines(baselines);
     }
     if (lossCmd->parsed()) {
-        return swarm::cli::runBenchLoss(loss);
+        return swarm::bench::runBenchLoss(loss);
     }
-    return swarm::cli::runBenchPaper(bench);
+    return swarm::bench::runBenchPaper(bench);
 }

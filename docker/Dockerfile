@@ -21,6 +21,9 @@ COPY common /opt/swarm-dvf/common
 COPY agent /opt/swarm-dvf/agent
 COPY world /opt/swarm-dvf/world
 COPY monitor /opt/swarm-dvf/monitor
+COPY netlab /opt/swarm-dvf/netlab
+COPY launch /opt/swarm-dvf/launch
+COPY bench /opt/swarm-dvf/bench
 COPY cli /opt/swarm-dvf/cli
 COPY scenarios /opt/swarm-dvf/scenarios
 COPY maps /opt/swarm-dvf/maps

@@ -13,6 +13,7 @@ add_executable(swarm_unit_tests
   unit/delay_line_test.cpp
   unit/durable_state_test.cpp
   unit/controller_test.cpp
+  unit/domain_lock_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
   unit/join_book_test.cpp
@@ -35,7 +36,7 @@ add_executable(swarm_unit_tests
   unit/thread_id_cache_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::dds swarm::world swarm::monitor swarm::agent
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::launch swarm::netlab swarm::bench swarm::dds swarm::world swarm::monitor swarm::agent
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -51,7 +52,7 @@ add_executable(swarm_integration_tests integration/swarm_run_test.cpp integratio
                                        integration/restart_test.cpp integration/security_test.cpp)
 target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                            SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::sim swarm::config swarm::warnings GTest::gtest_main)
+target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::launch swarm::netlab swarm::sim swarm::config swarm::warnings GTest::gtest_main)
 add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-monitor)
 gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
                      DISCOVERY_TIMEOUT 60)

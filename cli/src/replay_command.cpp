@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/render/render.hpp"
@@ -50,7 +51,7 @@ int runReplay(const ReplayOptions& options) {
     auto loaded = record::readRunDirectory(options.runDir);
     if (!loaded) {
         std::cerr << loaded.error() << "\n";
-        return kExitBadInput;
+        return app::kExitBadInput;
     }
     const record::RunRecord& run = loaded.value();
     std::printf("swarm replay: %s (%s), %zu ticks recorded (%d..%d), %zu robots, %zu area versions\n",
@@ -59,7 +60,7 @@ int runReplay(const ReplayOptions& options) {
                 run.areas.size());
     if (!options.png && !options.webPort) {
         std::printf("  give --png to draw its pictures again, or --web PORT to play it on the dashboard\n");
-        return kExitOk;
+        return app::kExitOk;
     }
     if (options.png) {
         const std::string out = options.outDir.value_or(options.runDir);
@@ -67,7 +68,7 @@ int runReplay(const ReplayOptions& options) {
         std::filesystem::create_directories(out, ec);
         if (auto drawn = render::writeRunPictures(run, out); !drawn) {
             std::cerr << drawn.error() << "\n";
-            return kExitFailure;
+            return app::kExitFailure;
         }
         std::printf("  wrote %s/{snapshot_start,snapshot_middle,snapshot_end,coverage,distance}.png\n",
                     out.c_str());
@@ -78,7 +79,7 @@ int runReplay(const ReplayOptions& options) {
             web::DashboardServer::start(state, options.webAddress, *options.webPort, web::defaultWebDir());
         if (!server) {
             std::cerr << server.error() << "\n";
-            return kExitFailure;
+            return app::kExitFailure;
         }
         std::printf("  dashboard at %s (Ctrl-C to stop)\n", server.value()->url().c_str());
         std::fflush(stdout);
@@ -91,7 +92,7 @@ int runReplay(const ReplayOptions& options) {
                     static_cast<unsigned long long>(server.value()->stateRequests()), seconds,
                     static_cast<double>(server.value()->stateRequests()) / seconds);
     }
-    return kExitOk;
+    return app::kExitOk;
 }
 
 }  // namespace swarm::cli

@@ -2,35 +2,21 @@
 #include <filesystem>
 #include <iostream>
 
+#include "swarm/app/exit_code.hpp"
 #include "swarm/app/progress.hpp"
 #include "swarm/cli/commands.hpp"
+#include "swarm/config/data_dir.hpp"
 #include "swarm/render/render.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace swarm::cli {
 
-std::string dataDir() {
-    if (const char* env = std::getenv("SWARM_DATA_DIR"); env != nullptr && *env != '\0') {
-        return env;
-    }
-    return SWARM_DEFAULT_DATA_DIR;
-}
-
-std::string resolveScenarioPath(const std::string& scenario) {
-    if (std::filesystem::exists(scenario)) {
-        return scenario;
-    }
-    const std::filesystem::path builtIn =
-        std::filesystem::path(dataDir()) / "scenarios" / (scenario + ".textproto");
-    return std::filesystem::exists(builtIn) ? builtIn.string() : scenario;
-}
-
 int runSim(const SimOptions& options) {
-    const std::string path = resolveScenarioPath(options.scenario);
+    const std::string path = config::resolveScenarioPath(options.scenario);
     core::Result<config::ScenarioSpec> spec = config::loadScenario(path, options.overrides);
     if (!spec) {
         std::cerr << spec.error() << "\n";
-        return kExitBadInput;
+        return app::kExitBadInput;
     }
     const config::ScenarioSpec& s = spec.value();
     std::printf("swarm sim: %s: %d robots (%s) on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
@@ -62,18 +48,18 @@ int runSim(const SimOptions& options) {
     if (options.outDir) {
         if (auto written = record::writeRunDirectory(run, *options.outDir); !written) {
             std::cerr << written.error() << "\n";
-            return kExitFailure;
+            return app::kExitFailure;
         }
         if (auto drawn = render::writeRunPictures(run, *options.outDir); !drawn) {
             std::cerr << drawn.error() << "\n";
-            return kExitFailure;
+            return app::kExitFailure;
         }
         std::printf(
             "  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
             "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
             options.outDir->c_str());
     }
-    return kExitOk;
+    return app::kExitOk;
 }
 
 }  // namespace swarm::cli

@@ -8,9 +8,9 @@
 
 #include <regex>
 
-#include "swarm/cli/security_kit.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/launch/security_kit.hpp"
 #include "swarm_msgsPubSubTypes.h"
 #include "test_processes.hpp"
 
@@ -157,7 +157,7 @@ TEST(Security, OutsidersHearNothingAndStopNothingAndAnAgentCertificateCannotWrit
     // No certificate at all; and certificates of a CA of its own as the world (to stop the run) and as the
     // monitor (to listen), each with the permissions that CA signed for the role.
     const fs::path otherKeys = dir / "other-ca";
-    ASSERT_TRUE(swarm::cli::makeSecurityKit(otherKeys.string(), 82, {"world", "monitor"}));
+    ASSERT_TRUE(swarm::launch::makeSecurityKit(otherKeys.string(), 82, {"world", "monitor"}));
     Outsider plain(82, "outsider", "");
     Outsider forgedWorld(82, "world", otherKeys.string());
     Outsider forgedMonitor(82, "monitor", otherKeys.string());

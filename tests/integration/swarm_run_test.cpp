@@ -18,9 +18,9 @@
 #include <sstream>
 #include <thread>
 
-#include "swarm/cli/netns_lab.hpp"
-#include "swarm/cli/supervisor.hpp"
 #include "swarm/config/scenario.hpp"
+#include "swarm/launch/supervisor.hpp"
+#include "swarm/netlab/netns_lab.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "test_processes.hpp"
@@ -75,14 +75,14 @@ class HandStartedRun {
         return !monitorRunning();
     }
     int monitorStatus() const { return processes_.children()[monitor_].status; }
-    swarm::cli::Supervisor& processes() { return processes_; }
+    swarm::launch::Supervisor& processes() { return processes_; }
 
   private:
     bool monitorRunning() const { return processes_.children()[monitor_].running; }
 
     fs::path dir_;
     int domain_;
-    swarm::cli::Supervisor processes_;
+    swarm::launch::Supervisor processes_;
     int monitor_ = -1;
 };
 
@@ -400,7 +400,7 @@ std::vector<std::string> namespacesWith(const std::string& part) {
 }
 
 TEST(SwarmRunNetns, KernelLossBetweenAgentHostsIsWhatTheAgentsMeasureAndTheSwarmConverges) {
-    if (const std::string why = swarm::cli::NetnsLab::unavailableReason(); !why.empty()) {
+    if (const std::string why = swarm::netlab::NetnsLab::unavailableReason(); !why.empty()) {
         GTEST_SKIP() << "swarm run --netns " << why;
     }
     const fs::path dir = scratch("netns");

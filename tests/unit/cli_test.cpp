@@ -3,9 +3,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "swarm/app/exit_code.hpp"
+#include "swarm/bench/stats.hpp"
 #include "swarm/cli/commands.hpp"
-#include "swarm/cli/kernel_impairment.hpp"
-#include "swarm/cli/stats.hpp"
+#include "swarm/config/data_dir.hpp"
+#include "swarm/netlab/kernel_impairment.hpp"
 #include "test_support.hpp"
 
 using namespace swarm;
@@ -25,7 +27,7 @@ TEST(CliSim, WritesTheRunDirectory) {
     options.scenario = test::sourcePath("scenarios/circle.textproto");
     options.overrides.agents = 12;
     options.outDir = (dir / "run").string();
-    ASSERT_EQ(cli::runSim(options), cli::kExitOk);
+    ASSERT_EQ(cli::runSim(options), app::kExitOk);
     const std::string summary = readAll(dir / "run" / "summary.json");
     for (const char* key : {"\"coverage_rate\"", "\"entropy\"", "\"entropy_normalized\"",
                             "\"total_distance\"", "\"convergence_tick\"", "\"agents\": 12", "\"r_cov\": 8"}) {
@@ -43,24 +45,24 @@ TEST(CliReplay, ARecordedRunIsDrawnAgainExactlyFromItsRecord) {
     cli::SimOptions sim;
     sim.scenario = test::sourcePath("scenarios/paper/p05.textproto");  // a growing area: four map versions
     sim.outDir = (dir / "run").string();
-    ASSERT_EQ(cli::runSim(sim), cli::kExitOk);
+    ASSERT_EQ(cli::runSim(sim), app::kExitOk);
     cli::ReplayOptions replay;
     replay.runDir = (dir / "run").string();
     replay.png = true;
     replay.outDir = (dir / "again").string();
-    ASSERT_EQ(cli::runReplay(replay), cli::kExitOk);
+    ASSERT_EQ(cli::runReplay(replay), app::kExitOk);
     // Positions go through float in positions.bin; the pictures are the same, pixel for pixel.
     for (const char* name :
          {"snapshot_start.png", "snapshot_middle.png", "snapshot_end.png", "coverage.png", "distance.png"}) {
         EXPECT_EQ(readAll(dir / "again" / name), readAll(dir / "run" / name)) << name;
     }
     replay.runDir = (dir / "missing").string();
-    EXPECT_EQ(cli::runReplay(replay), cli::kExitBadInput);
+    EXPECT_EQ(cli::runReplay(replay), app::kExitBadInput);
 }
 
 TEST(CliSim, BuiltInScenarioNamesResolve) {
-    EXPECT_EQ(cli::resolveScenarioPath("paper/p01"),
-              (std::filesystem::path(cli::dataDir()) / "scenarios/paper/p01.textproto").string());
+    EXPECT_EQ(config::resolveScenarioPath("paper/p01"),
+              (std::filesystem::path(config::dataDir()) / "scenarios/paper/p01.textproto").string());
 }
 
 TEST(CliSim, BadScenarioExitsTwoAndWritesNothing) {
@@ -69,17 +71,17 @@ TEST(CliSim, BadScenarioExitsTwoAndWritesNothing) {
     cli::SimOptions options;
     options.scenario = (dir / "bad.textproto").string();
     options.outDir = (dir / "run").string();
-    EXPECT_EQ(cli::runSim(options), cli::kExitBadInput);
+    EXPECT_EQ(cli::runSim(options), app::kExitBadInput);
     EXPECT_FALSE(std::filesystem::exists(dir / "run"));
     options.scenario = (dir / "missing.textproto").string();
-    EXPECT_EQ(cli::runSim(options), cli::kExitBadInput);
+    EXPECT_EQ(cli::runSim(options), app::kExitBadInput);
 }
 
 TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfTheirOwn) {
     record::KernelImpairment both;
     both.lossProbability = 0.2;
     both.delayMs = 100;
-    const std::string rules = cli::impairmentRules(both, "172.28.128.0/17");
+    const std::string rules = netlab::impairmentRules(both, "172.28.128.0/17");
     EXPECT_EQ(
         rules,
         "*filter\n"
@@ -91,13 +93,13 @@ TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfThei
 
     record::KernelImpairment lossOnly;
     lossOnly.lossProbability = 0.05;
-    const std::string loss = cli::impairmentRules(lossOnly, "10.77.128.0/17");
+    const std::string loss = netlab::impairmentRules(lossOnly, "10.77.128.0/17");
     EXPECT_NE(loss.find("--probability 0.05 -j DROP"), std::string::npos) << loss;
     EXPECT_EQ(loss.find("NFQUEUE"), std::string::npos) << "no delayer, no queue: " << loss;
 
     record::KernelImpairment jitterOnly;
     jitterOnly.jitterMs = 10;
-    const std::string jitter = cli::impairmentRules(jitterOnly, "10.77.128.0/17");
+    const std::string jitter = netlab::impairmentRules(jitterOnly, "10.77.128.0/17");
     EXPECT_EQ(jitter.find("DROP"), std::string::npos) << jitter;
     EXPECT_NE(jitter.find("-j NFQUEUE --queue-num 0"), std::string::npos) << jitter;
 }
@@ -106,17 +108,17 @@ TEST(KernelImpairment, TheDelayerServesThisNamespaceWithTheConfiguredLaw) {
     record::KernelImpairment k;
     k.delayMs = 100;
     k.jitterMs = 12.5;
-    EXPECT_EQ(cli::delayerCommand("/opt/bin", k, 7),
+    EXPECT_EQ(netlab::delayerCommand("/opt/bin", k, 7),
               (std::vector<std::string>{"/opt/bin/swarm-netdelay", "--queue", "0", "--delay", "100",
                                         "--jitter", "12.5", "--seed", "7"}));
 }
 
 TEST(Stats, MeanStdAndStudentConfidenceInterval) {
     const double values[] = {1, 2, 3, 4, 5};
-    const cli::Describe d = cli::describe(values);
+    const bench::Describe d = bench::describe(values);
     EXPECT_DOUBLE_EQ(d.mean, 3.0);
     EXPECT_NEAR(d.sd, 1.5811388, 1e-6);
     EXPECT_NEAR(d.ciHigh - d.mean, 2.776 * 1.5811388 / std::sqrt(5.0), 1e-6);
-    EXPECT_NEAR(cli::studentT975(29), 2.045, 1e-9);
-    EXPECT_NEAR(cli::studentT975(120), 1.980, 0.002);
+    EXPECT_NEAR(bench::studentT975(29), 2.045, 1e-9);
+    EXPECT_NEAR(bench::studentT975(120), 1.980, 0.002);
 }

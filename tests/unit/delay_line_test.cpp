@@ -1,4 +1,4 @@
-#include "swarm/cli/delay_line.hpp"
+#include "swarm/netlab/delay_line.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 namespace {
 
-using swarm::cli::DelayLine;
+using swarm::netlab::DelayLine;
 
 constexpr long long kMs = 1'000'000;
 

@@ -1,8 +1,8 @@
-#include "swarm/cli/network_choice.hpp"
+#include "swarm/launch/network_choice.hpp"
 
 #include <gtest/gtest.h>
 
-namespace swarm::cli {
+namespace swarm::launch {
 namespace {
 
 TEST(NetworkChoice, SmallSwarmsRunOnSharedMemoryWithSimpleDiscovery) {
@@ -40,4 +40,4 @@ TEST(NetworkChoice, NetworkNamespacesAlwaysRunUdp) {
 }
 
 }  // namespace
-}  // namespace swarm::cli
+}  // namespace swarm::launch

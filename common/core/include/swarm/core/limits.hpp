@@ -4,7 +4,7 @@
 
 namespace swarm::core {
 
-/// Robots in one simulated run (`swarm run` has its own, lower limit per host: cli/commands.hpp).
+/// Robots in one simulated run (`swarm run` has its own, lower limit per host: launch/run_swarm.hpp).
 inline constexpr int kMaxAgents = 100000;
 /// Ticks in one run.
 inline constexpr int kMaxTicks = 10'000'000;

@@ -1,0 +1,24 @@
+#pragma once
+/// `swarm impair`: kernel-level loss and delay (netlab/kernel_impairment.hpp) in the network namespace it
+/// runs in, around one command, e.g. an agent in a container (docker/compose.yml).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swarm/record/run_record.hpp"
+
+namespace swarm::launch {
+
+struct ImpairOptions {
+    record::KernelImpairment impairment;
+    std::string agentSubnet;           ///< CIDR of the other agents' addresses
+    std::uint64_t seed = 1;            ///< of the delays
+    std::vector<std::string> command;  ///< what runs while the rules are in place
+};
+/// Installs the rules, starts swarm-netdelay when delaying, runs the command and returns its exit code. A
+/// stop signal goes on to the command; if the delayer dies, the command is stopped and the result is a
+/// failure.
+int runImpair(const ImpairOptions& options);
+
+}  // namespace swarm::launch

@@ -1,0 +1,30 @@
+#pragma once
+/// Which transport and discovery `swarm run` uses: what the user asked for, or else what holds for the
+/// swarm's size on one host (measured in docs/dds.md, Scale). Pure: it starts nothing.
+
+#include <optional>
+#include <string>
+
+#include "swarm/dds/node.hpp"
+
+namespace swarm::launch {
+
+/// From this many agents `swarm run` picks UDP with a Discovery Server: simple discovery's
+/// every-participant-to-every-participant traffic made 100 agents on shared memory lose beacons and
+/// overrun ticks, where UDP with a Discovery Server held (docs/dds.md, Scale).
+inline constexpr int kDiscoveryServerFromAgents = 50;
+
+struct NetworkChoice {
+    dds::Transport transport = dds::Transport::Shm;
+    bool discoveryServer = false;
+    bool automatic = false;  ///< chosen by the swarm's size, not by flags
+    /// One line for the user: what was chosen and why ("udp, discovery server (auto: 50+ agents)").
+    std::string describe() const;
+};
+
+/// `transport` and `discoveryServer` are the user's flags (unset: not given). --netns always runs UDP
+/// with simple discovery over its bridge; --discovery-server alone implies UDP.
+NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport, bool discoveryServer,
+                            bool netns);
+
+}  // namespace swarm::launch

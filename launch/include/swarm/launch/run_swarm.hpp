@@ -1,0 +1,40 @@
+#pragma once
+/// `swarm run`: a distributed run on this host. World, monitor and one agent per robot as separate
+/// processes talking Fast DDS on the run's own domain; the launcher only starts, watches and stops them.
+
+#include <optional>
+#include <string>
+
+#include "swarm/config/scenario.hpp"
+#include "swarm/dds/node.hpp"
+#include "swarm/record/run_record.hpp"
+
+namespace swarm::launch {
+
+/// Most agent processes one `swarm run` starts (flag or scenario file); `swarm sim` takes more robots.
+inline constexpr int kMaxRunAgents = 1000;
+
+struct RunOptions {
+    std::string scenario;
+    config::Overrides overrides;
+    std::optional<int> domain;                ///< default: a free one
+    dds::NetworkOptions network;              ///< the domain and transport are set by the run
+    std::optional<dds::Transport> transport;  ///< unset: chosen by the swarm's size (network_choice.hpp)
+    bool discoveryServer = false;             ///< start a Fast DDS Discovery Server for the run
+    std::optional<std::string> outDir;
+    double maxSeconds = 600;
+    std::optional<double> joinTimeoutSeconds;  ///< the world's; default 20 s + 0.1 s per agent
+    bool quiet = false;
+    /// Every process in its own network namespace on one bridge, UDP only, with `kernel` impairment
+    /// between agent hosts (docs/network.md).
+    bool netns = false;
+    record::KernelImpairment kernel;
+    std::optional<int> webPort;  ///< the monitor serves the live dashboard on 127.0.0.1:webPort
+    bool secure = false;         ///< DDS Security with keys made for the run (docs/security.md)
+    bool keepKeys = false;       ///< leave RUN_DIR/keys after the run
+};
+/// `swarm run`: world, monitor and one agent process per robot, started, watched and stopped; returns the
+/// exit code (app::ExitCode).
+int runSwarm(const RunOptions& options);
+
+}  // namespace swarm::launch

@@ -1,0 +1,27 @@
+#include "swarm/launch/network_choice.hpp"
+
+namespace swarm::launch {
+
+std::string NetworkChoice::describe() const {
+    std::string text = transport == dds::Transport::Udp ? "udp" : "shared memory";
+    text += discoveryServer ? ", discovery server" : ", simple discovery";
+    if (automatic) {
+        text += discoveryServer ? " (auto: " + std::to_string(kDiscoveryServerFromAgents) + "+ agents)"
+                                : " (auto: under " + std::to_string(kDiscoveryServerFromAgents) + " agents)";
+    }
+    return text;
+}
+
+NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport, bool discoveryServer,
+                            bool netns) {
+    if (netns) {
+        return {dds::Transport::Udp, discoveryServer, false};
+    }
+    if (transport || discoveryServer) {
+        return {discoveryServer ? dds::Transport::Udp : *transport, discoveryServer, false};
+    }
+    const bool large = agents >= kDiscoveryServerFromAgents;
+    return {large ? dds::Transport::Udp : dds::Transport::Shm, large, true};
+}
+
+}  // namespace swarm::launch

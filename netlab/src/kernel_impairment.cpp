@@ -1,0 +1,71 @@
+#include "swarm/netlab/kernel_impairment.hpp"
+
+#include <filesystem>
+#include <sstream>
+
+#include "swarm/app/tool.hpp"
+
+namespace swarm::netlab {
+
+namespace fs = std::filesystem;
+namespace {
+
+// A chain of our own, hooked into INPUT: installed with --noflush, so rules already there stay, and
+// removing it removes exactly what we added.
+constexpr const char* kChain = "SWARM-IMPAIR";
+
+std::string decimal(double value) {
+    std::ostringstream s;
+    s.precision(6);
+    s << value;
+    return s.str();
+}
+
+}  // namespace
+
+void removeImpairment() {
+    app::runTool({"iptables", "-D", "INPUT", "-j", kChain});
+    app::runTool({"iptables", "-F", kChain});
+    app::runTool({"iptables", "-X", kChain});
+}
+
+core::Status installImpairment(const record::KernelImpairment& impairment, const std::string& agentSubnet) {
+    removeImpairment();  // a chain left by an earlier run that was killed
+    const std::string rules = impairmentRules(impairment, agentSubnet);
+    if (const app::ToolResult r = app::runTool({"iptables-restore", "--noflush"}, rules); r.status != 0) {
+        return core::Error{
+            "iptables-restore failed (root with NET_ADMIN needed; in docker: cap_add NET_ADMIN): " +
+            r.output + "\non input:\n" + rules};
+    }
+    return {};
+}
+
+std::string impairmentRules(const record::KernelImpairment& impairment, const std::string& agentSubnet) {
+    std::string rules = std::string("*filter\n:") + kChain + " - [0:0]\n";
+    if (impairment.lossProbability > 0) {
+        rules += std::string("-A ") + kChain + " -s " + agentSubnet +
+                 " -p udp -m statistic --mode random --probability " + decimal(impairment.lossProbability) +
+                 " -j DROP\n";
+    }
+    if (impairment.delays()) {
+        rules += std::string("-A ") + kChain + " -s " + agentSubnet + " -p udp -j NFQUEUE --queue-num " +
+                 std::to_string(kDelayQueue) + "\n";
+    }
+    rules += std::string("-A INPUT -j ") + kChain + "\nCOMMIT\n";
+    return rules;
+}
+
+std::vector<std::string> delayerCommand(const std::string& binDir, const record::KernelImpairment& impairment,
+                                        std::uint64_t seed) {
+    return {(fs::path(binDir) / "swarm-netdelay").string(),
+            "--queue",
+            std::to_string(kDelayQueue),
+            "--delay",
+            decimal(impairment.delayMs),
+            "--jitter",
+            decimal(impairment.jitterMs),
+            "--seed",
+            std::to_string(seed)};
+}
+
+}  // namespace swarm::netlab
