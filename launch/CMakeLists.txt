@@ -4,7 +4,9 @@ add_library(swarm_launch
   src/domain_lock.cpp
   src/impair.cpp
   src/network_choice.cpp
+  src/process_plan.cpp
   src/run_swarm.cpp
+  src/run_watch.cpp
   src/security_kit.cpp
   src/supervisor.cpp
 )

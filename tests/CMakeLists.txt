@@ -17,6 +17,7 @@ add_executable(swarm_unit_tests
   unit/dvf_test.cpp
   unit/dynamics_test.cpp
   unit/join_book_test.cpp
+  unit/launch_test.cpp
   unit/link_model_test.cpp
   unit/metrics_test.cpp
   unit/network_choice_test.cpp

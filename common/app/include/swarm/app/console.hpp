@@ -1,0 +1,15 @@
+#pragma once
+/// What the `swarm` commands tell the user, one line at a time and flushed at once (the children of a run
+/// write to the same terminal): what is happening on standard output, refusals and failures on standard
+/// error. The daemons log through spdlog instead.
+
+#include <string>
+
+namespace swarm::app {
+
+/// A line on standard output.
+void tell(const std::string& line);
+/// A line on standard error.
+void complain(const std::string& line);
+
+}  // namespace swarm::app
