@@ -20,6 +20,7 @@ add_executable(swarm_unit_tests
   unit/launch_test.cpp
   unit/link_model_test.cpp
   unit/metrics_test.cpp
+  unit/monitor_parts_test.cpp
   unit/network_choice_test.cpp
   unit/noise_test.cpp
   unit/perception_test.cpp

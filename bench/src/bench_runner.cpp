@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/config/data_dir.hpp"
@@ -24,15 +25,14 @@ std::optional<Outcome> distributedOutcome(launch::RunOptions run, const std::fil
     if (launch::runSwarm(run) != app::kExitOk) {
         return std::nullopt;
     }
-    std::ifstream in(dir / "run" / "summary.json");
-    std::ostringstream text;
-    text << in.rdbuf();
-    const std::string json = text.str();
-    const auto number = [&](const char* key) { return record::summaryNumber(json, key).value_or(0.0); };
-    const auto convergence = record::summaryNumber(json, "convergence_tick");
-    return Outcome{number("coverage_rate"), number("entropy"), number("entropy_normalized"),
-                   number("total_distance"),
-                   convergence ? std::optional<int>(static_cast<int>(*convergence)) : std::nullopt};
+    const auto record = record::readRunDirectory((dir / "run").string());
+    if (!record) {
+        app::complain("swarm bench: " + record.error());
+        return std::nullopt;
+    }
+    const record::RunSummary& s = record.value().summary;
+    return Outcome{s.final.coverageRate, s.final.entropy, s.final.entropyNormalized, s.totalDistance,
+                   s.convergenceTick};
 }
 
 std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int reps,

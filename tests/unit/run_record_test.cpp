@@ -86,5 +86,40 @@ TEST(RunRecord, ASummaryWithCountsOutOfRangeOrFieldsMissingIsRefusedByName) {
     const auto noRCov = readWith("\"r_cov\"", "\"r_cov_gone\"");
     ASSERT_FALSE(noRCov);
     EXPECT_NE(noRCov.error().find("summary.json: \"r_cov\" is missing"), std::string::npos) << noRCov.error();
+    const auto noCoverage = readWith("\"coverage_rate\"", "\"coverage_gone\"");
+    ASSERT_FALSE(noCoverage) << "the bench reads its figures from here: a missing one is not a 0";
+    EXPECT_NE(noCoverage.error().find("\"coverage_rate\" is missing"), std::string::npos)
+        << noCoverage.error();
+    const auto noConvergence = readWith("\"convergence_tick\"", "\"convergence_gone\"");
+    ASSERT_FALSE(noConvergence);
+    EXPECT_NE(noConvergence.error().find("\"convergence_tick\" is missing"), std::string::npos);
+    const auto negativeTick = readWith("\"convergence_tick\": ", "\"convergence_tick\": -");
+    ASSERT_FALSE(negativeTick);
     EXPECT_TRUE(readWith("\"agents\": 47", "\"agents\": 47")) << "the unchanged summary still reads";
+}
+
+TEST(RunRecord, TheSummaryReadsBackWithItsFinalFiguresAndANullConvergenceIsNone) {
+    auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
+    ASSERT_TRUE(spec);
+    const record::RunRecord run = sim::runScenario(spec.value(), true);
+    ASSERT_TRUE(run.summary.convergenceTick);
+    const auto dir = test::scratchDir("figures");
+    ASSERT_TRUE(record::writeRunDirectory(run, dir.string()));
+    const auto back = record::readRunDirectory(dir.string());
+    ASSERT_TRUE(back) << back.error();
+    const record::RunSummary& s = back.value().summary;
+    EXPECT_EQ(s.alive, run.summary.alive);
+    EXPECT_EQ(s.convergenceTick, run.summary.convergenceTick);
+    EXPECT_DOUBLE_EQ(s.final.coverageRate, run.summary.final.coverageRate);
+    EXPECT_DOUBLE_EQ(s.final.entropy, run.summary.final.entropy);
+    EXPECT_DOUBLE_EQ(s.final.entropyNormalized, run.summary.final.entropyNormalized);
+    EXPECT_DOUBLE_EQ(s.totalDistance, run.summary.totalDistance);
+
+    record::RunRecord unconverged = run;
+    unconverged.summary.convergenceTick.reset();
+    const auto other = test::scratchDir("unconverged");
+    ASSERT_TRUE(record::writeRunDirectory(unconverged, other.string()));
+    const auto again = record::readRunDirectory(other.string());
+    ASSERT_TRUE(again) << again.error();
+    EXPECT_FALSE(again.value().summary.convergenceTick);
 }

@@ -57,6 +57,41 @@ core::Result<double> summaryPositive(const std::string& json, const std::string&
     return *v;
 }
 
+/// A measure under `key` of summary.json: a number, or NaN where the summary says null (not finite when
+/// written); a key that is not there is an error, not a guess.
+core::Result<double> summaryMeasure(const std::string& json, const std::string& key,
+                                    const std::string& file) {
+    const std::string needle = "\"" + key + "\": ";
+    const auto at = json.find(needle);
+    if (at == std::string::npos) {
+        return core::Error{file + ": \"" + key + "\" is missing"};
+    }
+    if (json.compare(at + needle.size(), 4, "null") == 0) {
+        return std::nan("");
+    }
+    const std::optional<double> v = summaryNumber(json, key);
+    if (!v) {
+        return core::Error{file + ": \"" + key + "\" is not a number"};
+    }
+    return *v;
+}
+
+/// The tick the run converged at (null: it did not), a whole number in 0..kMaxTicks when there is one.
+core::Result<std::optional<int>> summaryConvergence(const std::string& json, const std::string& file) {
+    const auto tick = summaryMeasure(json, "convergence_tick", file);
+    if (!tick) {
+        return core::Error{tick.error()};
+    }
+    if (std::isnan(tick.value())) {
+        return std::optional<int>{};
+    }
+    auto count = summaryCount(json, "convergence_tick", core::kMaxTicks, file);
+    if (!count) {
+        return core::Error{count.error()};
+    }
+    return std::optional<int>(count.value());
+}
+
 /// {"name": count, ...} in the map's (alphabetical) order.
 std::string countsObject(const std::map<std::string, std::uint64_t>& counts) {
     std::string out = "{";
@@ -471,6 +506,24 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     s.ticks = ticks.value();
     s.rCovCells = rCov.value();
     s.tickMs = tickMs.value();
+    const auto alive = summaryCount(*summary, "alive", core::kMaxAgents, where("summary.json"));
+    const auto convergence = summaryConvergence(*summary, where("summary.json"));
+    const auto coverage = summaryMeasure(*summary, "coverage_rate", where("summary.json"));
+    const auto entropy = summaryMeasure(*summary, "entropy", where("summary.json"));
+    const auto entropyNormalized = summaryMeasure(*summary, "entropy_normalized", where("summary.json"));
+    const auto distance = summaryMeasure(*summary, "total_distance", where("summary.json"));
+    for (const std::string& fault : {alive.error(), convergence.error(), coverage.error(), entropy.error(),
+                                     entropyNormalized.error(), distance.error()}) {
+        if (!fault.empty()) {
+            return core::Error{fault};
+        }
+    }
+    s.alive = alive.value();
+    s.convergenceTick = convergence.value();
+    s.final.coverageRate = coverage.value();
+    s.final.entropy = entropy.value();
+    s.final.entropyNormalized = entropyNormalized.value();
+    s.totalDistance = distance.value();
 
     const auto metrics = read("metrics.csv");
     if (!metrics) {

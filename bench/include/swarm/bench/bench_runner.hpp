@@ -26,7 +26,7 @@ struct Outcome {
 };
 
 /// One distributed run (`swarm run`, one process per robot) with `run`'s settings, quiet, its run directory
-/// `dir`; its figures from summary.json, or nothing when the run failed.
+/// `dir`; its figures as record::readRunDirectory reads them back, or nothing when the run failed (said why).
 std::optional<Outcome> distributedOutcome(launch::RunOptions run, const std::filesystem::path& dir);
 
 /// One run to do: `spec` with `seed`, its figures written to `out`.

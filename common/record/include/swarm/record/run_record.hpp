@@ -147,8 +147,9 @@ struct RunRecord {
 /// DIR/events.log; creates DIR. Fails with a message naming the file that could not be written.
 core::Status writeRunDirectory(const RunRecord& record, const std::string& dir);
 
-/// Reads back what replay needs: the summary's scenario, mode, agents and r_cov, metrics.csv, positions.bin
-/// and areas/. Fails with a message naming the file that is missing or malformed.
+/// Reads back a run directory: of the summary its scenario, mode, controller, agents, alive, r_cov, tick_ms,
+/// ticks, convergence tick and final coverage, entropy and distance; metrics.csv, positions.bin and areas/.
+/// Fails with a message naming the file and the key that is missing or malformed (it never guesses).
 core::Result<RunRecord> readRunDirectory(const std::string& dir);
 
 /// A run directory's file by name (`metrics.csv`, `areas/area_0.pgm`), or nullopt when it cannot be read.

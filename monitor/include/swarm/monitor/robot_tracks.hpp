@@ -1,0 +1,104 @@
+#pragma once
+/// What the monitor knows of each robot from the beacons it believed: where it is, whether it is alive,
+/// how far it went. Pure: no DDS calls, no clock (times come in); the caller turns what changed into
+/// events.
+
+#include <fastdds/rtps/common/InstanceHandle.h>
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "swarm/core/area_grid.hpp"
+#include "swarm/record/run_record.hpp"
+
+namespace swarm::monitor {
+
+struct Track {
+    core::Vec2 pos = core::Vec2::Zero();  // the newest beacon's, or the record's last frame's after a restart
+    bool converged = false;
+    bool alive = true;
+    std::uint64_t seq = 0;
+    long long stampNs = 0;  // the newest beacon's send stamp
+    long long lastHeardNs = 0;
+    double distance = 0.0;  // integrated from beacons
+    eprosima::fastrtps::rtps::InstanceHandle_t instance;
+};
+
+/// One believed beacon, as the tracks take it.
+struct HeardBeacon {
+    std::uint32_t id = 0;
+    core::Vec2 pos = core::Vec2::Zero();
+    core::Vec2 lastMove = core::Vec2::Zero();
+    bool converged = false;
+    std::uint64_t seq = 0;
+    long long stampNs = 0;
+    eprosima::fastrtps::rtps::InstanceHandle_t instance;
+};
+
+/// The alive robots' state at one sample, and the distance every robot has gone.
+struct SwarmSnapshot {
+    std::vector<core::Vec2> positions;  ///< of the alive robots
+    int converged = 0;                  ///< of the alive robots
+    double totalDistance = 0.0;
+    record::Frame frame;  ///< every robot heard, alive or not
+};
+
+class RobotTracks {
+  public:
+    enum class News {
+        Duplicate,  ///< a beacon it had, from the other cell of the robot's handover (docs/dds.md)
+        Joined,     ///< the robot's first beacon
+        Moved,      ///< a beacon of a robot it knew alive
+        Rejoined,   ///< the first beacon of a robot it had reported lost
+    };
+
+    /// A restarted monitor starts from the robots of its record's last frame, heard `nowNs` (so that one
+    /// still silent is reported lost after the usual silence). A robot's first beacon after the gap adds
+    /// the straight chord from there to its distance.
+    void resumeFrom(const record::Frame& frame, long long nowNs);
+
+    /// Takes a beacon heard at `nowNs`. The distance adds the beacon's own last move, or over a sequence
+    /// gap the straight chord from the last position heard (the best guess).
+    News hear(const HeardBeacon& beacon, long long nowNs);
+
+    /// Marks these robots lost (the scenario failed them); returns those that were alive.
+    std::vector<std::uint32_t> fail(const std::vector<std::uint32_t>& ids);
+    /// The reader missed the deadline of `instance`: robots on it silent for `silenceNs` are lost. A robot
+    /// that moved to another cell misses the deadline on its old cell's reader, so a miss counts only for
+    /// a robot silent everywhere. Returns those lost now.
+    std::vector<std::uint32_t> missedDeadline(const eprosima::fastrtps::rtps::InstanceHandle_t& instance,
+                                              long long nowNs, long long silenceNs);
+    /// Robots not heard for `silenceNs`, lost now.
+    std::vector<std::uint32_t> silent(long long nowNs, long long silenceNs);
+
+    /// How many of the other alive robots are within `rangeCells` of robot `id` (0 when unknown): the
+    /// neighbours it should hear.
+    std::uint64_t inRangeOf(std::uint32_t id, double rangeCells) const;
+
+    /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
+    SwarmSnapshot snapshot(int tick, double distanceBefore) const;
+
+    std::size_t heardCount() const { return tracks_.size(); }
+    /// Where each alive robot is, for final_positions.csv.
+    std::vector<record::RobotPosition> alivePositions() const;
+
+  private:
+    std::map<std::uint32_t, Track> tracks_;
+};
+
+/// The first tick of the stretch during which every robot has joined and every alive one says it has
+/// converged, counted only after the world's last area change (agents apply a change the tick after).
+class ConvergenceJudge {
+  public:
+    explicit ConvergenceJudge(std::optional<int> resumed = std::nullopt) : tick_(resumed) {}
+    /// Judges the sample of `tick`; true when the swarm has converged at this very tick (the event).
+    bool judge(int tick, bool allJoined, const SwarmSnapshot& swarm, long long lastChangeTick);
+    std::optional<int> tick() const { return tick_; }
+
+  private:
+    std::optional<int> tick_;
+};
+
+}  // namespace swarm::monitor

@@ -1,0 +1,33 @@
+#pragma once
+/// summary.json of a distributed run, from what the monitor recorded and took: the record's last sample,
+/// the agents' telemetry, the run control and the monitor's own figures. Pure: no DDS, no files.
+
+#include <map>
+#include <vector>
+
+#include "swarm/config/scenario.hpp"
+#include "swarm/monitor/checkpoint.hpp"
+#include "swarm/monitor/monitor_app.hpp"
+#include "swarm/record/run_record.hpp"
+#include "swarm_msgs.h"
+
+namespace swarm::monitor {
+
+struct SummaryInputs {
+    const config::ScenarioSpec& spec;
+    const msg::RunControl& control;
+    const std::vector<record::TickSample>& series;  ///< not empty
+    std::optional<int> convergenceTick;
+    const std::map<std::uint32_t, msg::Telemetry>& telemetry;  ///< each agent's last
+    const Checkpoint& figures;                                 ///< the monitor's, over every monitor of the run
+    const MonitorOptions& options;
+    const std::vector<double>& beaconAgesMs;  ///< of the beacons this monitor received
+    int ticksMissingAtEnd = 0;                ///< after the record's last sample, for a monitor started late
+};
+
+record::RunSummary summarizeRun(const SummaryInputs& in);
+
+/// The beacon loss the agents have measured so far (sequence gaps over heard + lost).
+double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry);
+
+}  // namespace swarm::monitor

@@ -1,0 +1,124 @@
+#include "swarm/monitor/robot_tracks.hpp"
+
+namespace swarm::monitor {
+
+using core::Vec2;
+
+void RobotTracks::resumeFrom(const record::Frame& frame, long long nowNs) {
+    tracks_.clear();
+    for (const record::RobotState& r : frame.robots) {
+        Track& t = tracks_[r.id];
+        t.pos = r.pos;
+        t.alive = r.alive;
+        t.converged = r.converged;
+        t.lastHeardNs = nowNs;
+    }
+}
+
+RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) {
+    auto [it, fresh] = tracks_.try_emplace(beacon.id);
+    Track& t = it->second;
+    if (!fresh && beacon.stampNs <= t.stampNs) {
+        return News::Duplicate;
+    }
+    News news = News::Joined;
+    if (!fresh) {
+        t.distance += beacon.seq == t.seq + 1 ? beacon.lastMove.norm() : (beacon.pos - t.pos).norm();
+        news = t.alive ? News::Moved : News::Rejoined;
+    }
+    t.stampNs = beacon.stampNs;
+    t.pos = beacon.pos;
+    t.converged = beacon.converged;
+    t.seq = beacon.seq;
+    t.lastHeardNs = nowNs;
+    t.alive = true;
+    t.instance = beacon.instance;
+    return news;
+}
+
+std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& ids) {
+    std::vector<std::uint32_t> lost;
+    for (const std::uint32_t id : ids) {
+        if (auto it = tracks_.find(id); it != tracks_.end() && it->second.alive) {
+            it->second.alive = false;
+            lost.push_back(id);
+        }
+    }
+    return lost;
+}
+
+std::vector<std::uint32_t> RobotTracks::missedDeadline(const eprosima::fastrtps::rtps::InstanceHandle_t& instance,
+                                                       long long nowNs, long long silenceNs) {
+    std::vector<std::uint32_t> lost;
+    for (auto& [id, t] : tracks_) {
+        if (t.alive && t.instance == instance && nowNs - t.lastHeardNs > silenceNs) {
+            t.alive = false;
+            lost.push_back(id);
+        }
+    }
+    return lost;
+}
+
+std::vector<std::uint32_t> RobotTracks::silent(long long nowNs, long long silenceNs) {
+    std::vector<std::uint32_t> lost;
+    for (auto& [id, t] : tracks_) {
+        if (t.alive && nowNs - t.lastHeardNs > silenceNs) {
+            t.alive = false;
+            lost.push_back(id);
+        }
+    }
+    return lost;
+}
+
+std::uint64_t RobotTracks::inRangeOf(std::uint32_t id, double rangeCells) const {
+    const auto self = tracks_.find(id);
+    if (self == tracks_.end()) {
+        return 0;
+    }
+    std::uint64_t expected = 0;
+    for (const auto& [other, t] : tracks_) {
+        expected += other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells;
+    }
+    return expected;
+}
+
+SwarmSnapshot RobotTracks::snapshot(int tick, double distanceBefore) const {
+    SwarmSnapshot s;
+    s.totalDistance = distanceBefore;
+    s.frame.tick = tick;
+    for (const auto& [id, t] : tracks_) {
+        s.totalDistance += t.distance;
+        if (t.alive) {
+            s.positions.push_back(t.pos);
+            s.converged += t.converged ? 1 : 0;
+        }
+        s.frame.robots.push_back({id, t.pos, t.alive, t.converged});
+    }
+    return s;
+}
+
+std::vector<record::RobotPosition> RobotTracks::alivePositions() const {
+    std::vector<record::RobotPosition> alive;
+    for (const auto& [id, t] : tracks_) {
+        if (t.alive) {
+            alive.push_back({id, t.pos});
+        }
+    }
+    return alive;
+}
+
+bool ConvergenceJudge::judge(int tick, bool allJoined, const SwarmSnapshot& swarm, long long lastChangeTick) {
+    const bool converged = allJoined && !swarm.positions.empty() &&
+                           swarm.converged == static_cast<int>(swarm.positions.size()) && tick > lastChangeTick;
+    if (!converged) {
+        tick_.reset();
+        return false;
+    }
+    if (tick_) {
+        return false;
+    }
+    tick_ = tick;
+    return true;
+}
+
+}  // namespace swarm::monitor

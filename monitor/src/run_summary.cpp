@@ -1,0 +1,98 @@
+#include "swarm/monitor/run_summary.hpp"
+
+#include <algorithm>
+
+#include "swarm/app/process.hpp"
+#include "swarm/core/controllers.hpp"
+#include "swarm/dds/link_settings.hpp"
+
+namespace swarm::monitor {
+
+namespace {
+
+double percentile(std::vector<double> values, double q) {
+    if (values.empty()) {
+        return 0.0;
+    }
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(k), values.end());
+    return values[k];
+}
+
+record::NetworkSummary networkSummary(const SummaryInputs& in) {
+    record::NetworkSummary net;
+    net.transport = dds::transportName(in.options.network.transport);
+    net.discovery = in.options.network.discoveryServer ? "server" : "simple";
+    net.ddsChosenBy = in.options.ddsChosenBy;
+    net.security = in.options.network.securityDir ? "dds-security" : "none";
+    double ageSumMs = 0.0;
+    std::uint64_t ages = 0;
+    for (const auto& [id, t] : in.telemetry) {
+        ageSumMs += t.beacon_age_sum_ms();
+        ages += t.beacon_ages();
+        net.beaconsReceivedByAgents += t.beacons_received();
+        net.beaconsLostByAgents += t.beacons_lost();
+        net.loopOverruns += t.loop_overruns();
+        for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
+            net.rejectedByAgents[dds::faultName(static_cast<dds::SampleFault>(k))] += t.samples_rejected()[k];
+        }
+    }
+    for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
+        const auto fault = static_cast<dds::SampleFault>(k);
+        net.rejectedAtMonitor[dds::faultName(fault)] = in.figures.refusedAtMonitor[k];
+        net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
+        net.rejectedAtWorld[dds::faultName(fault)] = in.control.rejected_at_world()[k];
+    }
+    const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
+    net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;
+    net.beaconsAtMonitor = in.figures.beaconsAtMonitor;
+    net.agentBeaconAgeMeanMs = ages > 0 ? ageSumMs / static_cast<double>(ages) : 0.0;
+    // Over the beacons this monitor received: a restarted one has not seen its predecessors' ages.
+    net.beaconAgeP50Ms = percentile(in.beaconAgesMs, 0.50);
+    net.beaconAgeP99Ms = percentile(in.beaconAgesMs, 0.99);
+    net.allJoinedSeconds = in.figures.allJoinedSeconds;
+    if (in.figures.inRangeExpected > 0) {
+        net.inRangeDelivery =
+            static_cast<double>(in.figures.inRangeHeard) / static_cast<double>(in.figures.inRangeExpected);
+    }
+    return net;
+}
+
+}  // namespace
+
+record::RunSummary summarizeRun(const SummaryInputs& in) {
+    record::RunSummary s;
+    const record::TickSample& last = in.series.back();
+    s.scenario = in.spec.name;
+    s.mode = "distributed";
+    s.controller = core::controllerName(in.spec.controller);
+    s.controllerParameters = in.spec.controllerParameters;
+    s.seed = in.spec.seed;
+    s.agents = in.spec.agents;
+    s.rCovCells = in.spec.rCovCells;
+    s.tickMs = app::nsToMs(in.control.tick_ns());
+    s.ticks = last.tick;
+    s.convergenceTick = in.convergenceTick;
+    s.totalDistance = last.totalDistance;
+    s.final = last.placement;
+    s.alive = last.alive;
+    s.link = dds::fromMessage(in.control.link());
+    s.kernel = in.options.kernel;
+    s.partitions = record::partitionEffects(in.series, in.spec.partitions);
+    s.network = networkSummary(in);
+    s.continuity = record::RecordContinuity{in.figures.restarts, in.figures.worldRestarts,
+                                            record::ticksMissing(in.series) + in.ticksMissingAtEnd};
+    return s;
+}
+
+double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry) {
+    std::uint64_t received = 0;
+    std::uint64_t lost = 0;
+    for (const auto& [id, t] : telemetry) {
+        received += t.beacons_received();
+        lost += t.beacons_lost();
+    }
+    return received + lost > 0 ? static_cast<double>(lost) / static_cast<double>(received + lost) : 0.0;
+}
+
+}  // namespace swarm::monitor

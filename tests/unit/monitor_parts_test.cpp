@@ -1,0 +1,168 @@
+// The monitor's parts without DDS: the robots it tracks from beacons, when the swarm has converged, and
+// the summary it writes.
+#include <gtest/gtest.h>
+
+#include "swarm/monitor/robot_tracks.hpp"
+#include "swarm/monitor/run_summary.hpp"
+
+namespace swarm::monitor {
+namespace {
+
+using core::Vec2;
+constexpr long long kSecond = 1'000'000'000;
+
+HeardBeacon beacon(std::uint32_t id, Vec2 pos, std::uint64_t seq, long long stampNs, Vec2 move = Vec2::Zero()) {
+    HeardBeacon b;
+    b.id = id;
+    b.pos = pos;
+    b.lastMove = move;
+    b.seq = seq;
+    b.stampNs = stampNs;
+    b.instance.value[0] = static_cast<std::uint8_t>(id + 1);
+    return b;
+}
+
+TEST(RobotTracks, ARobotJoinsMovesAndItsDistanceIsItsMovesOrTheChordOverAGap) {
+    RobotTracks tracks;
+    EXPECT_EQ(tracks.hear(beacon(4, {10, 10}, 1, 100), 0), RobotTracks::News::Joined);
+    EXPECT_EQ(tracks.hear(beacon(4, {10.5, 10}, 2, 200, {0.5, 0}), 0), RobotTracks::News::Moved);
+    // seq 3 was lost: the chord from (10.5, 10) to (10.5, 13), not the beacon's own last move.
+    EXPECT_EQ(tracks.hear(beacon(4, {10.5, 13}, 4, 400, {0, 0.5}), 0), RobotTracks::News::Moved);
+    EXPECT_EQ(tracks.hear(beacon(4, {10.5, 13}, 4, 400), 0), RobotTracks::News::Duplicate)
+        << "the same beacon from the robot's other cell during a handover";
+    const SwarmSnapshot s = tracks.snapshot(7, 1.0);
+    EXPECT_DOUBLE_EQ(s.totalDistance, 1.0 + 0.5 + 3.0);
+    ASSERT_EQ(s.frame.robots.size(), 1u);
+    EXPECT_EQ(s.frame.tick, 7);
+    EXPECT_EQ(s.frame.robots[0].pos, Vec2(10.5, 13));
+}
+
+TEST(RobotTracks, SilentRobotsAreLostOnceAndComeBackAsRejoined) {
+    RobotTracks tracks;
+    tracks.hear(beacon(1, {1, 1}, 1, 10), 0);
+    tracks.hear(beacon(2, {2, 2}, 1, 10), kSecond);
+    EXPECT_EQ(tracks.silent(kSecond + kSecond / 2, kSecond), std::vector<std::uint32_t>{1});
+    EXPECT_TRUE(tracks.silent(kSecond + kSecond / 2, kSecond).empty()) << "reported once";
+    EXPECT_EQ(tracks.snapshot(0, 0).positions.size(), 1u) << "a lost robot is not placed";
+    EXPECT_EQ(tracks.hear(beacon(1, {1, 1}, 2, 20), 2 * kSecond), RobotTracks::News::Rejoined);
+    EXPECT_EQ(tracks.alivePositions().size(), 2u);
+}
+
+TEST(RobotTracks, ADeadlineMissCountsOnlyForARobotSilentEverywhere) {
+    RobotTracks tracks;
+    const HeardBeacon b = beacon(3, {5, 5}, 1, 10);
+    tracks.hear(b, 0);
+    EXPECT_TRUE(tracks.missedDeadline(b.instance, kSecond / 2, kSecond).empty())
+        << "heard half a second ago elsewhere: it moved cells";
+    EXPECT_EQ(tracks.missedDeadline(b.instance, 2 * kSecond, kSecond), std::vector<std::uint32_t>{3});
+    EXPECT_TRUE(tracks.fail({3, 99}).empty()) << "already lost, or never heard";
+}
+
+TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAliveOthers) {
+    RobotTracks tracks;
+    tracks.hear(beacon(0, {0, 0}, 1, 1), 0);
+    tracks.hear(beacon(1, {3, 4}, 1, 1), 0);   // 5 cells away
+    tracks.hear(beacon(2, {0, 9}, 1, 1), 0);   // 9
+    tracks.hear(beacon(3, {0, 20}, 1, 1), 0);  // 20
+    EXPECT_EQ(tracks.inRangeOf(0, 10), 2u);
+    EXPECT_EQ(tracks.fail({2}), std::vector<std::uint32_t>{2});
+    EXPECT_EQ(tracks.inRangeOf(0, 10), 1u) << "a lost robot is not expected to be heard";
+    EXPECT_EQ(tracks.inRangeOf(42, 10), 0u);
+}
+
+TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
+    RobotTracks tracks;
+    tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, false, false}}}, 5 * kSecond);
+    EXPECT_EQ(tracks.heardCount(), 2u);
+    const SwarmSnapshot s = tracks.snapshot(50, 12.0);
+    EXPECT_EQ(s.positions.size(), 1u);
+    EXPECT_EQ(s.converged, 1);
+    EXPECT_DOUBLE_EQ(s.totalDistance, 12.0);
+    // Its first beacon after the gap adds the chord from the frame's position.
+    EXPECT_EQ(tracks.hear(beacon(0, {1, 4}, 9, 1), 5 * kSecond), RobotTracks::News::Moved);
+    EXPECT_DOUBLE_EQ(tracks.snapshot(51, 12.0).totalDistance, 15.0);
+}
+
+TEST(ConvergenceJudge, TheFirstTickOfTheLastConvergedStretchAfterTheLastChangeCounts) {
+    SwarmSnapshot all;
+    all.positions = {{0, 0}, {1, 1}};
+    all.converged = 2;
+    SwarmSnapshot one = all;
+    one.converged = 1;
+    ConvergenceJudge judge;
+    EXPECT_FALSE(judge.judge(10, true, all, 10)) << "the change of tick 10 is applied at 11";
+    EXPECT_FALSE(judge.judge(11, false, all, 10)) << "not every robot has joined";
+    EXPECT_TRUE(judge.judge(12, true, all, 10));
+    EXPECT_FALSE(judge.judge(13, true, all, 10)) << "said once";
+    EXPECT_EQ(judge.tick(), 12);
+    EXPECT_FALSE(judge.judge(14, true, one, 10));
+    EXPECT_FALSE(judge.tick()) << "a robot moving again ends the stretch";
+    EXPECT_TRUE(judge.judge(15, true, all, 10));
+    EXPECT_EQ(judge.tick(), 15);
+    EXPECT_FALSE(ConvergenceJudge().judge(1, true, SwarmSnapshot{}, -1)) << "no robot alive is not converged";
+    EXPECT_EQ(ConvergenceJudge(40).tick(), 40) << "a restarted monitor keeps its predecessor's";
+}
+
+TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
+    config::ScenarioSpec spec;
+    spec.name = "circle";
+    spec.agents = 2;
+    spec.seed = 3;
+    spec.rCovCells = 8;
+    msg::RunControl control;
+    control.tick_ns(100'000'000);
+    control.rejected_at_world()[1] = 4;
+    std::vector<record::TickSample> series(3);
+    for (int k = 0; k < 3; ++k) {
+        series[static_cast<std::size_t>(k)].tick = k == 2 ? 5 : k;  // ticks 3 and 4 missing
+        series[static_cast<std::size_t>(k)].alive = 2;
+    }
+    series.back().totalDistance = 9.5;
+    series.back().placement.coverageRate = 0.42;
+    std::map<std::uint32_t, msg::Telemetry> telemetry;
+    telemetry[0].beacons_received(90);
+    telemetry[0].beacons_lost(10);
+    telemetry[0].beacon_ages(2);
+    telemetry[0].beacon_age_sum_ms(300);
+    telemetry[1].beacons_received(100);
+    telemetry[1].samples_rejected()[0] = 7;
+    Checkpoint figures;
+    figures.restarts = 1;
+    figures.beaconsAtMonitor = 55;
+    figures.inRangeExpected = 10;
+    figures.inRangeHeard = 9;
+    figures.refusedAtMonitor[2] = 3;
+    MonitorOptions options;
+    options.network.transport = dds::Transport::Udp;
+    const std::vector<double> ages = {1, 2, 3, 4, 100};
+
+    const record::RunSummary s =
+        summarizeRun({spec, control, series, 4, telemetry, figures, options, ages, /*ticksMissingAtEnd=*/2});
+    EXPECT_EQ(s.mode, "distributed");
+    EXPECT_EQ(s.ticks, 5);
+    EXPECT_EQ(s.convergenceTick, 4);
+    EXPECT_DOUBLE_EQ(s.tickMs, 100.0);
+    EXPECT_DOUBLE_EQ(s.final.coverageRate, 0.42);
+    EXPECT_DOUBLE_EQ(s.totalDistance, 9.5);
+    ASSERT_TRUE(s.network);
+    const record::NetworkSummary& n = *s.network;
+    EXPECT_EQ(n.transport, "udp");
+    EXPECT_EQ(n.beaconsReceivedByAgents, 190u);
+    EXPECT_EQ(n.beaconsLostByAgents, 10u);
+    EXPECT_DOUBLE_EQ(n.agentLossRate, 0.05);
+    EXPECT_DOUBLE_EQ(n.agentBeaconAgeMeanMs, 150.0);
+    EXPECT_DOUBLE_EQ(n.beaconAgeP50Ms, 3.0);
+    EXPECT_DOUBLE_EQ(*n.inRangeDelivery, 0.9);
+    EXPECT_EQ(n.beaconsAtMonitor, 55u);
+    EXPECT_EQ(n.rejectedByAgents.at(dds::faultName(static_cast<dds::SampleFault>(0))), 7u);
+    EXPECT_EQ(n.rejectedAtMonitor.at(dds::faultName(static_cast<dds::SampleFault>(2))), 3u);
+    EXPECT_EQ(n.rejectedAtWorld.at(dds::faultName(static_cast<dds::SampleFault>(1))), 4u);
+    EXPECT_EQ(n.rejectedAtMonitor.size(), static_cast<std::size_t>(dds::kSampleFaultKinds)) << "every fault named";
+    ASSERT_TRUE(s.continuity);
+    EXPECT_EQ(s.continuity->monitorRestarts, 1);
+    EXPECT_EQ(s.continuity->ticksMissing, 2 + 2);
+    EXPECT_DOUBLE_EQ(measuredLoss(telemetry), 0.05);
+}
+
+}  // namespace
+}  // namespace swarm::monitor
