@@ -168,7 +168,8 @@ class Session {
         auto* control = reader(msg::RunControlPubSubType{}, dds::kRunControlTopic, dds::kStateReaderProfile);
         auto* tiles = reader(msg::AreaTilePubSubType{}, dds::kAreaTileTopic, dds::kStateReaderProfile);
         telemetryReader_ = reader(msg::TelemetryPubSubType{}, dds::kTelemetryTopic, dds::kEventReaderProfile);
-        auto* assignments = reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic, dds::kStateReaderProfile);
+        auto* assignments =
+            reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic, dds::kStateReaderProfile);
         if (!control || !tiles || !telemetryReader_ || !assignments) {
             return stopWith(app::kExitFailure, node_->lastError());
         }
@@ -222,8 +223,8 @@ class Session {
             event(std::max(0LL, sampledTick_), "world restarted");
         }
         if (control_ && control_ != controlSaved_) {
-            if (auto kept =
-                    dds::saveSamples<msg::RunControlPubSubType>({*control_}, savedControlPath(options_.outDir));
+            if (auto kept = dds::saveSamples<msg::RunControlPubSubType>({*control_},
+                                                                        savedControlPath(options_.outDir));
                 !kept) {
                 return stopWith(app::kExitFailure, kept.error());
             }
@@ -240,8 +241,9 @@ class Session {
         }
         spec_ = std::move(parsed).value();
         if (resumed_ && resumed_->runId != control_->run_id()) {
-            return stopWith(app::kExitBadInput, options_.outDir + " holds the record of run " + resumed_->runId +
-                                                    "; the world on this domain runs " + control_->run_id());
+            return stopWith(app::kExitBadInput, options_.outDir + " holds the record of run " +
+                                                    resumed_->runId + "; the world on this domain runs " +
+                                                    control_->run_id());
         }
         figures_.runId = control_->run_id();
         auto opened = options_.resume ? record::RunJournal::resume(options_.outDir, run_)
@@ -269,13 +271,14 @@ class Session {
     void noteResume(long long now) {
         const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
         const bool ticking = control_->state() == msg::RunState::RUNNING && now >= control_->start_ns();
-        event(ticking ? clock.tickAt(now) : 0, "monitor restarted restarts=" + std::to_string(figures_.restarts) +
-                                                   " record_until_tick=" + std::to_string(sampledTick_));
+        event(ticking ? clock.tickAt(now) : 0,
+              "monitor restarted restarts=" + std::to_string(figures_.restarts) +
+                  " record_until_tick=" + std::to_string(sampledTick_));
         if (runIsOver(*control_, now)) {
             const long long endTick = std::min<long long>(control_->max_ticks(), clock.tickAt(now));
             ticksMissingAtEnd_ = static_cast<int>(std::max(0LL, endTick - std::max(0LL, sampledTick_)));
-            event(sampledTick_,
-                  "run over before this monitor started ticks_missing_at_end=" + std::to_string(ticksMissingAtEnd_));
+            event(sampledTick_, "run over before this monitor started ticks_missing_at_end=" +
+                                    std::to_string(ticksMissingAtEnd_));
             ended_ = true;
         }
     }
@@ -304,9 +307,9 @@ class Session {
         const auto [maxX, maxY] = dds::beaconCell(grid.width(), grid.height(), spec_->robot.perceptionCells);
         for (int cy = -1; cy <= maxY; ++cy) {
             for (int cx = -1; cx <= maxX; ++cx) {
-                fdds::DataReader* r =
-                    node_->reader(beaconSubscriber_, node_->topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
-                                  dds::kBeaconReaderProfile, &deadlines_);
+                fdds::DataReader* r = node_->reader(
+                    beaconSubscriber_, node_->topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
+                    dds::kBeaconReaderProfile, &deadlines_);
                 if (r == nullptr) {
                     return stopWith(app::kExitFailure, node_->lastError());
                 }
@@ -321,17 +324,17 @@ class Session {
         for (fdds::DataReader* beaconReader : beaconReaders_) {
             dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
                 const dds::SenderKey sender = dds::senderOf(info);
-                if (const auto fault = beaconCheck_->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()},
-                                                           sender, roster_, runTick)) {
+                if (const auto fault = beaconCheck_->check(
+                        {b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()}, sender, roster_, runTick)) {
                     if (refusals_.count(*fault, sender)) {
-                        spdlog::warn("monitor: refused a beacon for robot {} from participant {}: {} (counted)",
-                                     b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
+                        spdlog::warn(
+                            "monitor: refused a beacon for robot {} from participant {}: {} (counted)",
+                            b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
                     }
                     return;
                 }
-                const HeardBeacon heard{b.agent_id(), {b.x(), b.y()},       {b.vx(), b.vy()},
-                                        b.converged(), b.seq(),             b.stamp_ns(),
-                                        info.instance_handle};
+                const HeardBeacon heard{b.agent_id(), {b.x(), b.y()}, {b.vx(), b.vy()},    b.converged(),
+                                        b.seq(),      b.stamp_ns(),   info.instance_handle};
                 const RobotTracks::News news = tracks_.hear(heard, now);
                 if (news == RobotTracks::News::Duplicate) {
                     return;
@@ -339,7 +342,8 @@ class Session {
                 ++figures_.beaconsAtMonitor;
                 agesMs_.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
                 if (news == RobotTracks::News::Joined) {
-                    event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""), tick > 0);
+                    event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
+                          tick > 0);
                 } else if (news == RobotTracks::News::Rejoined) {
                     event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
                 }
@@ -350,14 +354,16 @@ class Session {
     /// The agents' telemetry, checked, kept; and the delivery ground truth: whom the monitor sees within
     /// range of the agent, against how many fresh neighbours it says it heard.
     void takeTelemetry(long long now, bool running) {
-        dds::takeAll<msg::Telemetry>(telemetryReader_, [&](const msg::Telemetry& t, const fdds::SampleInfo& info) {
+        dds::takeAll<msg::Telemetry>(telemetryReader_, [&](const msg::Telemetry& t,
+                                                           const fdds::SampleInfo& info) {
             if (!spec_) {
                 return;  // whose ids are the run's is not known yet; telemetry is sent again each second
             }
             const dds::SenderKey sender = dds::senderOf(info);
-            const auto fault = std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
-                                   ? roster_.admit(t.agent_id(), sender, static_cast<std::uint32_t>(spec_->agents))
-                                   : dds::SampleFault::NotFinite;
+            const auto fault =
+                std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
+                    ? roster_.admit(t.agent_id(), sender, static_cast<std::uint32_t>(spec_->agents))
+                    : dds::SampleFault::NotFinite;
             if (fault) {
                 if (refusals_.count(*fault, sender)) {
                     spdlog::warn("monitor: refused telemetry for robot {} from participant {}: {} (counted)",
@@ -392,7 +398,8 @@ class Session {
                 event(tick, "lost agent=" + std::to_string(id) + " reason=deadline");
             }
         }
-        for (const std::uint32_t id : tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6))) {
+        for (const std::uint32_t id :
+             tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6))) {
             event(tick, "lost agent=" + std::to_string(id) + " reason=silent");
         }
         if (spec_ && !figures_.allJoinedSeconds && static_cast<int>(tracks_.heardCount()) >= spec_->agents) {
@@ -415,12 +422,13 @@ class Session {
         }
         sampledTick_ = tick;
         SwarmSnapshot swarm = tracks_.snapshot(static_cast<int>(tick), distanceBeforeRestart_);
-        const record::TickSample sample{static_cast<int>(tick),
-                                        core::measurePlacement(area_.grid(), swarm.positions, spec_->rCovCells),
-                                        swarm.totalDistance,
-                                        swarm.converged,
-                                        static_cast<int>(swarm.positions.size()),
-                                        static_cast<int>(area_.version())};
+        const record::TickSample sample{
+            static_cast<int>(tick),
+            core::measurePlacement(area_.grid(), swarm.positions, spec_->rCovCells),
+            swarm.totalDistance,
+            swarm.converged,
+            static_cast<int>(swarm.positions.size()),
+            static_cast<int>(area_.version())};
         run_.series.push_back(sample);
         if (run_.areas.empty() || run_.areas.back().version != static_cast<int>(area_.version())) {
             run_.areas.push_back({static_cast<int>(tick), static_cast<int>(area_.version()), area_.grid()});
@@ -444,8 +452,9 @@ class Session {
             return stop;
         }
         char detail[160];
-        std::snprintf(detail, sizeof detail, "tick %lld  agents %d alive / %d  converged %d  coverage %.2f %%  map v%u",
-                      tick, sample.alive, spec_->agents, sample.converged, 100.0 * sample.placement.coverageRate,
+        std::snprintf(detail, sizeof detail,
+                      "tick %lld  agents %d alive / %d  converged %d  coverage %.2f %%  map v%u", tick,
+                      sample.alive, spec_->agents, sample.converged, 100.0 * sample.placement.coverageRate,
                       area_.version());
         progress_.update(static_cast<double>(tick), spec_->maxTicks, detail);
         return std::nullopt;
@@ -467,8 +476,8 @@ class Session {
         figures_.worldRestarts = (resumed_ ? resumed_->worldRestarts : 0) + state_->worldRestarts();
         figures_.convergenceTick = judge_.tick();
         for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
-            figures_.refusedAtMonitor[k] =
-                (resumed_ ? resumed_->refusedAtMonitor[k] : 0) + refusals_.of(static_cast<dds::SampleFault>(k));
+            figures_.refusedAtMonitor[k] = (resumed_ ? resumed_->refusedAtMonitor[k] : 0) +
+                                           refusals_.of(static_cast<dds::SampleFault>(k));
         }
         if (auto kept = saveCheckpoint(figures_, checkpointPath(options_.outDir)); !kept) {
             return stopWith(app::kExitFailure, kept.error());
@@ -489,8 +498,8 @@ class Session {
             spdlog::warn("monitor: stopped before the run started; no summary written");
             return app::kExitNothingRecorded;
         }
-        run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, figures_, options_,
-                                     agesMs_, ticksMissingAtEnd_});
+        run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, figures_,
+                                     options_, agesMs_, ticksMissingAtEnd_});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
@@ -512,8 +521,8 @@ class Session {
         progress_.finish();
         if (options_.progress) {
             std::printf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
-                        s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate, s.alive,
-                        s.agents, options_.outDir.c_str());
+                        s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate,
+                        s.alive, s.agents, options_.outDir.c_str());
         }
         return app::kExitOk;
     }
@@ -523,8 +532,8 @@ class Session {
     void event(long long tick, const std::string& what, bool show = true) {
         const long long now = dds::wallClockNs();
         std::ostringstream line;
-        line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - figures_.bootNs) << " tick=" << tick << " "
-             << what;
+        line << "wall_ns=" << now << " t_s=" << app::nsToSeconds(now - figures_.bootNs) << " tick=" << tick
+             << " " << what;
         if (journal_) {
             (void)journal_->appendEvent(line.str());  // a failed write shows at the next sample's flush
         }
@@ -535,7 +544,7 @@ class Session {
 
     const MonitorOptions& options_;
     long long deadlineNs_ = 0;
-    Checkpoint figures_;               ///< the run's figures so far, as the checkpoint keeps them
+    Checkpoint figures_;                 ///< the run's figures so far, as the checkpoint keeps them
     std::optional<Checkpoint> resumed_;  ///< the dead monitor's, when this one continues its record
     // Declared before the Node: readers use it until the Node has deleted them.
     DeadlineListener deadlines_;

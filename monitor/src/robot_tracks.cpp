@@ -47,8 +47,8 @@ std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& i
     return lost;
 }
 
-std::vector<std::uint32_t> RobotTracks::missedDeadline(const eprosima::fastrtps::rtps::InstanceHandle_t& instance,
-                                                       long long nowNs, long long silenceNs) {
+std::vector<std::uint32_t> RobotTracks::missedDeadline(
+    const eprosima::fastrtps::rtps::InstanceHandle_t& instance, long long nowNs, long long silenceNs) {
     std::vector<std::uint32_t> lost;
     for (auto& [id, t] : tracks_) {
         if (t.alive && t.instance == instance && nowNs - t.lastHeardNs > silenceNs) {
@@ -109,7 +109,8 @@ std::vector<record::RobotPosition> RobotTracks::alivePositions() const {
 
 bool ConvergenceJudge::judge(int tick, bool allJoined, const SwarmSnapshot& swarm, long long lastChangeTick) {
     const bool converged = allJoined && !swarm.positions.empty() &&
-                           swarm.converged == static_cast<int>(swarm.positions.size()) && tick > lastChangeTick;
+                           swarm.converged == static_cast<int>(swarm.positions.size()) &&
+                           tick > lastChangeTick;
     if (!converged) {
         tick_.reset();
         return false;

@@ -11,7 +11,8 @@ namespace {
 using core::Vec2;
 constexpr long long kSecond = 1'000'000'000;
 
-HeardBeacon beacon(std::uint32_t id, Vec2 pos, std::uint64_t seq, long long stampNs, Vec2 move = Vec2::Zero()) {
+HeardBeacon beacon(std::uint32_t id, Vec2 pos, std::uint64_t seq, long long stampNs,
+                   Vec2 move = Vec2::Zero()) {
     HeardBeacon b;
     b.id = id;
     b.pos = pos;
@@ -114,7 +115,7 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     control.rejected_at_world()[1] = 4;
     std::vector<record::TickSample> series(3);
     for (int k = 0; k < 3; ++k) {
-        series[static_cast<std::size_t>(k)].tick = k == 2 ? 5 : k;  // ticks 3 and 4 missing
+        series[static_cast<std::size_t>(k)].tick = k == 2 ? 5 : k;  // ticks 2, 3 and 4 missing
         series[static_cast<std::size_t>(k)].alive = 2;
     }
     series.back().totalDistance = 9.5;
@@ -157,10 +158,11 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     EXPECT_EQ(n.rejectedByAgents.at(dds::faultName(static_cast<dds::SampleFault>(0))), 7u);
     EXPECT_EQ(n.rejectedAtMonitor.at(dds::faultName(static_cast<dds::SampleFault>(2))), 3u);
     EXPECT_EQ(n.rejectedAtWorld.at(dds::faultName(static_cast<dds::SampleFault>(1))), 4u);
-    EXPECT_EQ(n.rejectedAtMonitor.size(), static_cast<std::size_t>(dds::kSampleFaultKinds)) << "every fault named";
+    EXPECT_EQ(n.rejectedAtMonitor.size(), static_cast<std::size_t>(dds::kSampleFaultKinds))
+        << "every fault named";
     ASSERT_TRUE(s.continuity);
     EXPECT_EQ(s.continuity->monitorRestarts, 1);
-    EXPECT_EQ(s.continuity->ticksMissing, 2 + 2);
+    EXPECT_EQ(s.continuity->ticksMissing, 3 + 2);
     EXPECT_DOUBLE_EQ(measuredLoss(telemetry), 0.05);
 }
 

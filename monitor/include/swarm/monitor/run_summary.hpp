@@ -19,7 +19,7 @@ struct SummaryInputs {
     const std::vector<record::TickSample>& series;  ///< not empty
     std::optional<int> convergenceTick;
     const std::map<std::uint32_t, msg::Telemetry>& telemetry;  ///< each agent's last
-    const Checkpoint& figures;                                 ///< the monitor's, over every monitor of the run
+    const Checkpoint& figures;  ///< the monitor's, over every monitor of the run
     const MonitorOptions& options;
     const std::vector<double>& beaconAgesMs;  ///< of the beacons this monitor received
     int ticksMissingAtEnd = 0;                ///< after the record's last sample, for a monitor started late
