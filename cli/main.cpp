@@ -1,6 +1,6 @@
-// swarm: the swarm-dvf command line. Parses arguments and hands over to swarm::cli.
+// swarm: the swarm-dvf command line. Each subcommand's flags fill its options; main hands them to the
+// subcommand (cli/, launch/, bench/).
 #include <CLI/CLI.hpp>
-#include <iostream>
 
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/network_flags.hpp"
@@ -13,217 +13,196 @@
 #include "swarm/launch/run_swarm.hpp"
 #include "swarm/launch/security_kit.hpp"
 
+namespace {
+
+using swarm::app::addControllerFlag;
+using swarm::app::addLinkFlags;
+
+/// Robots, seed, tick limit, link model and controller: the scenario overrides `sim` and `run` share.
+void addOverrideFlags(CLI::App& command, swarm::config::Overrides& overrides, int mostAgents,
+                      const char* agentsHelp) {
+    command.add_option("--agents", overrides.agents, agentsHelp)->check(CLI::Range(1, mostAgents));
+    command.add_option("--seed", overrides.seed, "Random seed");
+    command.add_option("--max-ticks", overrides.maxTicks, "Tick limit")
+        ->check(CLI::Range(1, swarm::core::kMaxTicks));
+    addLinkFlags(command, overrides.lossProbability, overrides.latencyMs, overrides.jitterMs);
+    addControllerFlag(command, overrides.controller);
+}
+
+CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
+    CLI::App* cmd = app.add_subcommand("sim", "Run a scenario in the single-process deterministic simulator");
+    cmd->add_option("scenario", sim.scenario, "Scenario file, or a built-in name (circle, star, paper/p01...)")
+        ->required();
+    cmd->add_option("--map", sim.overrides.mapPath, "Map PGM, replacing the scenario's");
+    addOverrideFlags(*cmd, sim.overrides, swarm::core::kMaxAgents, "Number of robots");
+    cmd->add_option("--r-cov", sim.overrides.rCovCells, "Coverage radius, cells")->check(CLI::PositiveNumber);
+    cmd->add_option("--out", sim.outDir, "Write summary.json, final_positions.csv, metrics.csv here");
+    return cmd;
+}
+
+CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
+    CLI::App* cmd =
+        app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
+    cmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
+    addOverrideFlags(*cmd, run.overrides, swarm::launch::kMaxRunAgents, "Number of robot processes");
+    cmd->add_option("--domain", run.domain, "DDS domain id (default: a free one)")
+        ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
+    cmd->add_option("--out", run.outDir, "Run directory (default runs/NAME-TIME)");
+    cmd->add_option("--transport", run.transport,
+                    "Data transport: shm or udp (default: shm under " +
+                        std::to_string(swarm::launch::kDiscoveryServerFromAgents) +
+                        " agents, else udp with a discovery server; udp with --netns)")
+        ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
+    cmd->add_flag("--discovery-server", run.discoveryServer, "Start a Fast DDS Discovery Server (implies udp)");
+    cmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")->check(CLI::PositiveNumber);
+    cmd->add_option("--join-timeout", run.joinTimeoutSeconds,
+                    "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
+        ->check(CLI::Range(1.0, 3600.0));
+    cmd->add_flag("--quiet", run.quiet, "No progress lines");
+    cmd->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
+        ->check(CLI::Range(1, 65535));
+    auto* netns = cmd->add_flag(
+        "--netns", run.netns,
+        "Each process in its own network namespace on a bridge, over UDP (needs root; docs/network.md)");
+    for (CLI::Option* kernelFlag : swarm::app::addKernelImpairmentFlags(*cmd, run.kernel)) {
+        kernelFlag->needs(netns);
+    }
+    auto* secure = cmd->add_flag("--secure", run.secure,
+                                 "DDS Security: a CA for this run, a certificate per process, everything "
+                                 "encrypted, each role's writes only (docs/security.md)");
+    cmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")->needs(secure);
+    return cmd;
+}
+
+/// --reps, --threads and --results, which every bench has.
+void addBenchFlags(CLI::App& bench, int& reps, const char* repsHelp, int& threads, std::string& resultsDir) {
+    bench.add_option("--reps", reps, repsHelp)->check(CLI::Range(1, 10000));
+    bench.add_option("--threads", threads, "Worker threads (default: one per core)")->check(CLI::Range(0, 256));
+    bench.add_option("--results", resultsDir, "Where to write the tables (default: docs/results)");
+}
+
+struct BenchCommands {
+    swarm::bench::BenchPaperOptions paper;
+    swarm::bench::BenchNoiseOptions noise;
+    swarm::bench::BenchBaselinesOptions baselines;
+    swarm::bench::BenchLossOptions loss;
+    CLI::App* noiseCmd = nullptr;
+    CLI::App* baselinesCmd = nullptr;
+    CLI::App* lossCmd = nullptr;
+};
+
+CLI::App* addBench(CLI::App& app, BenchCommands& b) {
+    CLI::App* cmd = app.add_subcommand("bench", "Run benchmark suites");
+    cmd->require_subcommand(1);
+    CLI::App* paper = cmd->add_subcommand("paper", "The paper's 20 benchmark problems (Tables 2 and 3)");
+    addBenchFlags(*paper, b.paper.reps, "Repetitions per problem", b.paper.threads, b.paper.resultsDir);
+
+    b.noiseCmd = cmd->add_subcommand(
+        "noise", "Table 4's noise on problems 3, 5, 20 (the paper's Tables 5-7): simulated and distributed");
+    addBenchFlags(*b.noiseCmd, b.noise.reps, "Simulated runs per condition", b.noise.threads, b.noise.resultsDir);
+    b.noiseCmd
+        ->add_option("--distributed-reps", b.noise.distributedReps,
+                     "Distributed runs per condition, one process per robot (0: simulator only)")
+        ->check(CLI::Range(0, 1000));
+    b.noiseCmd->add_flag("--kernel", b.noise.kernel,
+                         "Distributed beacon loss by the kernel between network namespaces (needs root)");
+    b.noiseCmd->add_option("--runs", b.noise.runsDir, "Distributed run directories (default: runs/bench-noise)");
+    b.noiseCmd->add_option("--problem", b.noise.problems, "Only these of problems 3, 5, 20 (repeatable)")
+        ->check(CLI::IsMember({3, 5, 20}));
+
+    b.baselinesCmd = cmd->add_subcommand(
+        "baselines", "Table 8's problems with every controller (DVF and the paper's baselines)");
+    addBenchFlags(*b.baselinesCmd, b.baselines.reps, "Seeds per problem and controller", b.baselines.threads,
+                  b.baselines.resultsDir);
+    b.baselinesCmd
+        ->add_option("--distributed-reps", b.baselines.distributedReps,
+                     "Also run each problem and controller this many times as real processes (0: simulator only)")
+        ->check(CLI::Range(0, 1000));
+    b.baselinesCmd->add_option("--runs", b.baselines.runsDir,
+                               "Distributed run directories (default: runs/bench-baselines)");
+    b.baselinesCmd
+        ->add_option("--problem", b.baselines.problems, "Only these of problems 1, 2, 4, 5, 6, 19 (repeatable)")
+        ->check(CLI::IsMember({1, 2, 4, 5, 6, 19}));
+
+    b.lossCmd = cmd->add_subcommand("loss", "Coverage and convergence as beacon loss and latency grow");
+    b.lossCmd->add_option("scenario", b.loss.scenario, "Scenario (default paper/p03)");
+    addBenchFlags(*b.lossCmd, b.loss.reps, "Seeds per condition", b.loss.threads, b.loss.resultsDir);
+    return cmd;
+}
+
+int runBench(const BenchCommands& b) {
+    if (b.noiseCmd->parsed()) {
+        return swarm::bench::runBenchNoise(b.noise);
+    }
+    if (b.baselinesCmd->parsed()) {
+        return swarm::bench::runBenchBaselines(b.baselines);
+    }
+    if (b.lossCmd->parsed()) {
+        return swarm::bench::runBenchLoss(b.loss);
+    }
+    return swarm::bench::runBenchPaper(b.paper);
+}
+
+CLI::App* addReplay(CLI::App& app, swarm::cli::ReplayOptions& replay) {
+    CLI::App* cmd =
+        app.add_subcommand("replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
+    cmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")->required();
+    cmd->add_flag("--png", replay.png, "Write its snapshots and plots again");
+    cmd->add_option("--out", replay.outDir, "Where --png writes (default: the run directory)");
+    cmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
+        ->check(CLI::Range(1, 65535));
+    cmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")->check(CLI::PositiveNumber);
+    cmd->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
+        ->check(CLI::NonNegativeNumber);
+    return cmd;
+}
+
+CLI::App* addKeys(CLI::App& app, swarm::launch::KeysOptions& keys) {
+    CLI::App* cmd = app.add_subcommand(
+        "keys", "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
+    cmd->add_option("dir", keys.dir, "The folder to make (mode 0700)")->required();
+    cmd->add_option("--domain", keys.domain, "The run's DDS domain id (default 0)")
+        ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
+    cmd->add_option("--agents", keys.agents, "Also make agent-0 .. agent-(N-1), for agents started with --id")
+        ->check(CLI::Range(0, swarm::launch::kMaxRunAgents));
+    return cmd;
+}
+
+CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
+    CLI::App* cmd = app.add_subcommand(
+        "impair", "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
+    swarm::app::addKernelImpairmentFlags(*cmd, impair.impairment);
+    cmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")->required();
+    cmd->add_option("--seed", impair.seed, "Random seed of the delays");
+    cmd->add_option("command", impair.command, "The command to run, after --");
+    return cmd;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"swarm-dvf: Dynamic Virtual Force coverage for robot swarms"};
     app.require_subcommand(1);
-
     swarm::cli::SimOptions sim;
-    std::string mapPath;
-    int agents = 0;
-    std::uint64_t seed = 0;
-    double rCov = 0;
-    int maxTicks = 0;
-    std::string outDir;
-    CLI::App* simCmd =
-        app.add_subcommand("sim", "Run a scenario in the single-process deterministic simulator");
-    simCmd
-        ->add_option("scenario", sim.scenario,
-                     "Scenario file, or a built-in name (circle, star, paper/p01...)")
-        ->required();
-    auto* mapOpt = simCmd->add_option("--map", mapPath, "Map PGM, replacing the scenario's");
-    auto* agentsOpt = simCmd->add_option("--agents", agents, "Number of robots")
-                          ->check(CLI::Range(1, swarm::core::kMaxAgents));
-    auto* seedOpt = simCmd->add_option("--seed", seed, "Random seed");
-    auto* rCovOpt = simCmd->add_option("--r-cov", rCov, "Coverage radius, cells")->check(CLI::PositiveNumber);
-    auto* ticksOpt = simCmd->add_option("--max-ticks", maxTicks, "Tick limit")
-                         ->check(CLI::Range(1, swarm::core::kMaxTicks));
-    auto* outOpt =
-        simCmd->add_option("--out", outDir, "Write summary.json, final_positions.csv, metrics.csv here");
-    swarm::app::addLinkFlags(*simCmd, sim.overrides.lossProbability, sim.overrides.latencyMs,
-                             sim.overrides.jitterMs);
-    swarm::app::addControllerFlag(*simCmd, sim.overrides.controller);
-
     swarm::launch::RunOptions run;
     run.network.qosFile = SWARM_DEFAULT_QOS_FILE;
-    int runAgents = 0;
-    std::uint64_t runSeed = 0;
-    int runDomain = 0;
-    std::string runOut;
-    CLI::App* runCmd =
-        app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
-    runCmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
-    auto* runAgentsOpt = runCmd->add_option("--agents", runAgents, "Number of robot processes")
-                             ->check(CLI::Range(1, swarm::launch::kMaxRunAgents));
-    auto* runSeedOpt = runCmd->add_option("--seed", runSeed, "Random seed");
-    auto* runDomainOpt = runCmd->add_option("--domain", runDomain, "DDS domain id (default: a free one)")
-                             ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
-    auto* runOutOpt = runCmd->add_option("--out", runOut, "Run directory (default runs/NAME-TIME)");
-    int runMaxTicks = 0;
-    auto* runTicksOpt = runCmd->add_option("--max-ticks", runMaxTicks, "Tick limit")
-                            ->check(CLI::Range(1, swarm::core::kMaxTicks));
-    swarm::dds::Transport runTransport = swarm::dds::Transport::Shm;
-    auto* transportOpt = runCmd
-                             ->add_option("--transport", runTransport,
-                                          "Data transport: shm or udp (default: shm under " +
-                                              std::to_string(swarm::launch::kDiscoveryServerFromAgents) +
-                                              " agents, else udp with a discovery server; udp with --netns)")
-                             ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
-    swarm::app::addControllerFlag(*runCmd, run.overrides.controller);
-    runCmd->add_flag("--discovery-server", run.discoveryServer,
-                     "Start a Fast DDS Discovery Server (implies udp)");
-    runCmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
-        ->check(CLI::PositiveNumber);
-    runCmd
-        ->add_option(
-            "--join-timeout", run.joinTimeoutSeconds,
-            "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
-        ->check(CLI::Range(1.0, 3600.0));
-    runCmd->add_flag("--quiet", run.quiet, "No progress lines");
-    runCmd
-        ->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
-        ->check(CLI::Range(1, 65535));
-    swarm::app::addLinkFlags(*runCmd, run.overrides.lossProbability, run.overrides.latencyMs,
-                             run.overrides.jitterMs);
-    auto* netnsFlag = runCmd->add_flag(
-        "--netns", run.netns,
-        "Each process in its own network namespace on a bridge, over UDP (needs root; docs/network.md)");
-    for (CLI::Option* kernelFlag : swarm::app::addKernelImpairmentFlags(*runCmd, run.kernel)) {
-        kernelFlag->needs(netnsFlag);
-    }
-    auto* secureFlag = runCmd->add_flag(
-        "--secure", run.secure,
-        "DDS Security: a CA for this run, a certificate per process, everything encrypted, each role's "
-        "writes only (docs/security.md)");
-    runCmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")
-        ->needs(secureFlag);
-
-    swarm::bench::BenchPaperOptions bench;
-    CLI::App* benchCmd = app.add_subcommand("bench", "Run benchmark suites");
-    benchCmd->require_subcommand(1);
-    CLI::App* paperCmd =
-        benchCmd->add_subcommand("paper", "The paper's 20 benchmark problems (Tables 2 and 3)");
-    paperCmd->add_option("--reps", bench.reps, "Repetitions per problem")->check(CLI::Range(1, 10000));
-    paperCmd->add_option("--threads", bench.threads, "Worker threads (default: one per core)")
-        ->check(CLI::Range(0, 256));
-    paperCmd->add_option("--results", bench.resultsDir, "Where to write the tables (default: docs/results)");
-
-    swarm::bench::BenchNoiseOptions noise;
-    CLI::App* noiseCmd = benchCmd->add_subcommand(
-        "noise", "Table 4's noise on problems 3, 5, 20 (the paper's Tables 5-7): simulated and distributed");
-    noiseCmd->add_option("--reps", noise.reps, "Simulated runs per condition")->check(CLI::Range(1, 10000));
-    noiseCmd
-        ->add_option("--distributed-reps", noise.distributedReps,
-                     "Distributed runs per condition, one process per robot (0: simulator only)")
-        ->check(CLI::Range(0, 1000));
-    noiseCmd->add_flag("--kernel", noise.kernel,
-                       "Distributed beacon loss by the kernel between network namespaces (needs root)");
-    noiseCmd->add_option("--threads", noise.threads, "Simulator threads (default: one per core)")
-        ->check(CLI::Range(0, 256));
-    noiseCmd->add_option("--results", noise.resultsDir, "Where to write the tables (default: docs/results)");
-    noiseCmd->add_option("--runs", noise.runsDir, "Distributed run directories (default: runs/bench-noise)");
-    noiseCmd->add_option("--problem", noise.problems, "Only these of problems 3, 5, 20 (repeatable)")
-        ->check(CLI::IsMember({3, 5, 20}));
-
-    swarm::bench::BenchLossOptions loss;
-    swarm::bench::BenchBaselinesOptions baselines;
-    CLI::App* baselinesCmd = benchCmd->add_subcommand(
-        "baselines", "Table 8's problems with every controller (DVF and the paper's baselines)");
-    baselinesCmd->add_option("--reps", baselines.reps, "Seeds per problem and controller")
-        ->check(CLI::Range(1, 10000));
-    baselinesCmd
-        ->add_option(
-            "--distributed-reps", baselines.distributedReps,
-            "Also run each problem and controller this many times as real processes (0: simulator only)")
-        ->check(CLI::Range(0, 1000));
-    baselinesCmd->add_option("--threads", baselines.threads, "Worker threads (default: one per core)")
-        ->check(CLI::Range(0, 256));
-    baselinesCmd->add_option("--results", baselines.resultsDir,
-                             "Where to write the tables (default: docs/results)");
-    baselinesCmd->add_option("--runs", baselines.runsDir,
-                             "Distributed run directories (default: runs/bench-baselines)");
-    baselinesCmd
-        ->add_option("--problem", baselines.problems, "Only these of problems 1, 2, 4, 5, 6, 19 (repeatable)")
-        ->check(CLI::IsMember({1, 2, 4, 5, 6, 19}));
-    CLI::App* lossCmd =
-        benchCmd->add_subcommand("loss", "Coverage and convergence as beacon loss and latency grow");
-    lossCmd->add_option("scenario", loss.scenario, "Scenario (default paper/p03)");
-    lossCmd->add_option("--reps", loss.reps, "Seeds per condition")->check(CLI::Range(1, 10000));
-    lossCmd->add_option("--threads", loss.threads, "Worker threads (default: one per core)")
-        ->check(CLI::Range(0, 256));
-    lossCmd->add_option("--results", loss.resultsDir, "Where to write the tables (default: docs/results)");
-
+    BenchCommands bench;
     swarm::cli::ReplayOptions replay;
-    CLI::App* replayCmd = app.add_subcommand(
-        "replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
-    replayCmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")
-        ->required();
-    replayCmd->add_flag("--png", replay.png, "Write its snapshots and plots again");
-    replayCmd->add_option("--out", replay.outDir, "Where --png writes (default: the run directory)");
-    replayCmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
-        ->check(CLI::Range(1, 65535));
-    replayCmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")
-        ->check(CLI::PositiveNumber);
-    replayCmd
-        ->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
-        ->check(CLI::NonNegativeNumber);
-
     swarm::launch::KeysOptions keys;
-    CLI::App* keysCmd = app.add_subcommand(
-        "keys",
-        "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
-    keysCmd->add_option("dir", keys.dir, "The folder to make (mode 0700)")->required();
-    keysCmd->add_option("--domain", keys.domain, "The run's DDS domain id (default 0)")
-        ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
-    keysCmd
-        ->add_option("--agents", keys.agents,
-                     "Also make agent-0 .. agent-(N-1), for agents started with --id")
-        ->check(CLI::Range(0, swarm::launch::kMaxRunAgents));
-
     swarm::launch::ImpairOptions impair;
-    CLI::App* impairCmd = app.add_subcommand(
-        "impair",
-        "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
-    swarm::app::addKernelImpairmentFlags(*impairCmd, impair.impairment);
-    impairCmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
-        ->required();
-    impairCmd->add_option("--seed", impair.seed, "Random seed of the delays");
-    impairCmd->add_option("command", impair.command, "The command to run, after --");
-
+    CLI::App* simCmd = addSim(app, sim);
+    CLI::App* runCmd = addRun(app, run);
+    addBench(app, bench);
+    CLI::App* replayCmd = addReplay(app, replay);
+    CLI::App* keysCmd = addKeys(app, keys);
+    CLI::App* impairCmd = addImpair(app, impair);
     if (const auto end = swarm::app::parseCommandLine(app, argc, argv)) {
         return *end;
     }
     if (simCmd->parsed()) {
-        if (*mapOpt)
-            sim.overrides.mapPath = mapPath;
-        if (*agentsOpt)
-            sim.overrides.agents = agents;
-        if (*seedOpt)
-            sim.overrides.seed = seed;
-        if (*rCovOpt)
-            sim.overrides.rCovCells = rCov;
-        if (*ticksOpt)
-            sim.overrides.maxTicks = maxTicks;
-        if (*outOpt)
-            sim.outDir = outDir;
         return swarm::cli::runSim(sim);
     }
     if (runCmd->parsed()) {
-        if (*runAgentsOpt)
-            run.overrides.agents = runAgents;
-        if (*runSeedOpt)
-            run.overrides.seed = runSeed;
-        if (*runDomainOpt)
-            run.domain = runDomain;
-        if (*runOutOpt)
-            run.outDir = runOut;
-        if (*runTicksOpt)
-            run.overrides.maxTicks = runMaxTicks;
-        if (*transportOpt)
-            run.transport = runTransport;
-        if (run.netns && run.transport == swarm::dds::Transport::Shm) {
-            std::cerr << "--netns needs --transport udp: shared memory would bypass the kernel's network\n";
-            return swarm::app::kExitBadInput;
-        }
         return swarm::launch::runSwarm(run);
     }
     if (replayCmd->parsed()) {
@@ -235,14 +214,5 @@ int main(int argc, char** argv) {
     if (impairCmd->parsed()) {
         return swarm::launch::runImpair(impair);
     }
-    if (noiseCmd->parsed()) {
-        return swarm::bench::runBenchNoise(noise);
-    }
-    if (baselinesCmd->parsed()) {
-        return swarm::bench::runBenchBaselines(baselines);
-    }
-    if (lossCmd->parsed()) {
-        return swarm::bench::runBenchLoss(loss);
-    }
-    return swarm::bench::runBenchPaper(bench);
+    return runBench(bench);
 }

@@ -60,6 +60,320 @@ std::optional<BodyState> bodyToTakeBack(const std::string& path, const std::stri
     return loaded.value();
 }
 
+using app::Stop;
+using app::stopWith;
+
+/// One participant's life as one robot: join, take the robot, beacon until tick 0, then tick. Each step
+/// that can end it returns the exit code (or kNotJoined) to end with.
+class AgentRun {
+  public:
+    AgentRun(const AgentOptions& options, long long deadlineNs, int notJoined)
+        : options_(options), deadlineNs_(deadlineNs), notJoined_(notJoined) {}
+
+    int run() {
+        for (const auto step : {&AgentRun::connect, &AgentRun::join, &AgentRun::takeRobot, &AgentRun::awaitStart}) {
+            if (const Stop stop = (this->*step)()) {
+                return *stop;
+            }
+        }
+        const int status = runTicks();
+        if (status == app::kExitOk && bodyFile_) {
+            bodyFile_->remove();  // an agent that ends, rather than dies, leaves no robot to take back
+        }
+        return status;
+    }
+
+  private:
+    bool timeLeft() const { return !app::stopRequested() && dds::wallClockNs() < deadlineNs_; }
+    void pollState() { joining_->assigned(state_->take(control_, area_, roster_)); }
+
+    /// The participant, its state readers and its join and telemetry writers.
+    Stop connect() {
+        const std::string name =
+            options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
+        auto created = dds::Node::create(options_.network, name);
+        if (!created) {
+            return stopWith(app::kExitFailure, created.error());
+        }
+        node_ = std::move(created).value();
+        stateSubscriber_ = node_->subscriber();
+        eventPublisher_ = node_->publisher();
+        const auto reader = [&](auto type, const char* topic) {
+            return node_->reader(stateSubscriber_, node_->topic<decltype(type)>(topic), dds::kStateReaderProfile);
+        };
+        controlReader_ = reader(msg::RunControlPubSubType{}, dds::kRunControlTopic);
+        tileReader_ = reader(msg::AreaTilePubSubType{}, dds::kAreaTileTopic);
+        assignmentReader_ = reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic);
+        joinWriter_ = node_->writer(eventPublisher_, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
+                                    dds::kStateWriterProfile);
+        telemetryWriter_ = node_->writer(
+            eventPublisher_, node_->topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic), dds::kEventWriterProfile);
+        if (!controlReader_ || !tileReader_ || !assignmentReader_ || !joinWriter_ || !telemetryWriter_) {
+            return stopWith(app::kExitFailure, node_->lastError());
+        }
+        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), refusals_, "agent");
+        stateArrives_.emplace(std::vector<fdds::DataReader*>{controlReader_, tileReader_, assignmentReader_});
+        return std::nullopt;
+    }
+
+    /// Announces itself (asking for an id when it has none) and waits for the world's answer, the run
+    /// control and the whole map.
+    Stop join() {
+        const long long giveUpNs = options_.rejoinAfterSeconds
+                                       ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
+                                       : deadlineNs_;
+        joining_.emplace(processToken(), options_.id, giveUpNs);
+        msg::JoinRequest request = joining_->request();
+        joinWriter_->write(&request);
+        for (;;) {
+            pollState();
+            const JoinStep::State joined = joining_->state(control_, area_.complete(), dds::wallClockNs());
+            if (joined == JoinStep::State::Ready) {
+                return std::nullopt;
+            }
+            if (joined == JoinStep::State::RunOver || !timeLeft()) {
+                return app::kExitOk;
+            }
+            if (joined == JoinStep::State::GiveUp) {
+                return notJoined_;
+            }
+            stateArrives_->waitFor(kStateWaitNs);
+        }
+    }
+
+    /// The run's scenario and this robot: where its last process left it (its body file) or its start,
+    /// its controller, its beacon links and, for BAPS, the shared field.
+    Stop takeRobot() {
+        auto parsed = app::scenarioOfRun(*control_);
+        if (!parsed) {
+            return stopWith(app::kExitFailure, parsed.error());
+        }
+        spec_ = std::move(parsed).value();
+        spec_.map = area_.grid();
+        self_ = *joining_->id();
+        spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self_, control_->run_id(), spec_.agents,
+                     app::nsToMs(control_->tick_ns()));
+        const std::optional<BodyState> body =
+            options_.bodyPath.empty() ? std::nullopt : bodyToTakeBack(options_.bodyPath, control_->run_id(), self_);
+        if (!options_.bodyPath.empty()) {
+            auto opened = BodyFile::open(options_.bodyPath);
+            if (!opened) {
+                return stopWith(app::kExitFailure, opened.error());
+            }
+            bodyFile_.emplace(std::move(opened).value());
+        }
+        boundary_.emplace(spec_.map);
+        robot_.emplace(self_, body ? Vec2(body->x, body->y) : startPosition(spec_, self_), spec_.robot,
+                       core::makeController(spec_.controller, spec_.robot), spec_.noise.actuatorDelayTicks,
+                       body ? Vec2(body->vx, body->vy) : Vec2::Zero());
+        distanceBefore_ = body ? body->distance : 0.0;  // moved by this robot's earlier process
+        seq_ = body ? body->seq : 0;
+        rng_.emplace(spec_.seed, self_);
+        area_.takeChanges();
+        beacons_.emplace(*node_, spec_.robot.perceptionCells);
+        if (!beacons_->moveTo(robot_->position(), dds::wallClockNs())) {
+            return stopWith(app::kExitFailure, node_->lastError());
+        }
+        if (core::sharedPheromone(spec_.controller)) {
+            pheromone_.emplace(*node_, stateSubscriber_, eventPublisher_, spec_.map);
+            if (!pheromone_->ready()) {
+                return stopWith(app::kExitFailure, node_->lastError());
+            }
+        }
+        return std::nullopt;
+    }
+
+    void publishBeacon(long long tick) {
+        msg::Beacon beacon = beaconOf(self_, *robot_, tick, ++seq_, dds::wallClockNs());
+        beacons_->write(beacon, beacon.stamp_ns());
+    }
+
+    /// Until tick 0 begins, beacons where it stands, twice a second: neighbours and the monitor discover
+    /// and match it while the swarm is still assembling (not during the first ticks), and nobody takes it
+    /// for dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone saturated two
+    /// cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
+    Stop awaitStart() {
+        const auto beforeStart = [&] {
+            return control_->state() == msg::RunState::WAITING ||
+                   (control_->state() == msg::RunState::RUNNING && dds::wallClockNs() < control_->start_ns());
+        };
+        while (timeLeft() && beforeStart()) {
+            publishBeacon(0);
+            const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
+            app::sleepUntil(control_->state() == msg::RunState::RUNNING ? std::min<long long>(next, control_->start_ns())
+                                                                        : next);
+            pollState();
+        }
+        if (!timeLeft() || control_->state() == msg::RunState::STOPPED) {
+            return app::kExitOk;
+        }
+        return std::nullopt;
+    }
+
+    /// Tick after tick on the run's clock until the run stops, the scenario fails this robot or time is up.
+    int runTicks() {
+        const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
+        core::Perception perception(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions, spec_.tickMs);
+        BeaconIntake intake(self_,
+                            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(),
+                                                     spec_.robot.speedCellsPerTick,
+                                                     static_cast<std::uint32_t>(spec_.agents)),
+                            perception, roster_, refusals_, counters_);
+        long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
+        const long long rejoinTicks =
+            static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control_->tick_ns();
+        lastTelemetryTick_ = 0;
+        giveUpTick_ = tick + rejoinTicks;
+        while (timeLeft()) {
+            app::sleepUntil(clock.tickStartNs(tick));
+            if (!timeLeft()) {
+                break;
+            }
+            pollState();
+            if (control_->state() == msg::RunState::STOPPED) {
+                break;
+            }
+            if (failedByScenario(tick)) {
+                waitForTheEnd();
+                break;
+            }
+            if (const Stop stop = step(tick, perception, intake)) {
+                return *stop;
+            }
+            const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs()));
+            counters_.overruns += next.skipped;
+            tick = next.tick;
+        }
+        return app::kExitOk;
+    }
+
+    bool failedByScenario(long long tick) const {
+        const auto& failed = control_->failed_agents();
+        if (std::find(failed.begin(), failed.end(), self_) == failed.end()) {
+            return false;
+        }
+        spdlog::info("agent {}: failed by the scenario at tick {}; silent until the run ends", self_, tick);
+        return true;
+    }
+
+    /// Silent, but the participant stays: when a participant left in the middle of a run, Fast DDS 2.9.1
+    /// once aborted a surviving agent (assertion in PDP::check_remote_participant_liveliness).
+    void waitForTheEnd() {
+        while (timeLeft() && control_->state() != msg::RunState::STOPPED) {
+            stateArrives_->waitFor(kStateWaitNs);
+            pollState();
+        }
+    }
+
+    /// One tick: the map's changes, hear, decide and move, then beacon, body, telemetry.
+    Stop step(long long tick, core::Perception& perception, BeaconIntake& intake) {
+        // Any map change updates our copy; only one within d_max releases a converged robot.
+        const auto changes = area_.takeChanges();
+        const bool areaChangedNearby = std::any_of(changes.begin(), changes.end(), [&](const auto& rect) {
+            return dds::distanceToRect(robot_->position(), rect) <= spec_.robot.perceptionCells;
+        });
+        if (!changes.empty()) {
+            spec_.map = area_.grid();
+            boundary_.emplace(spec_.map);
+        }
+        // Hear: every beacon taken goes to the perception, which applies the partition and the scenario's
+        // link model (drawn from our own stream, as in swarm sim) and holds it for its latency.
+        const long long nowNs = dds::wallClockNs();
+        beacons_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            intake.take(b, dds::senderOf(info), tick, robot_->position(), *rng_);
+        });
+        perception.perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
+        for (const core::Beacon& b : delivered_) {
+            counters_.delivered(b, tick, nowNs);
+        }
+        // Decide and move, through the actuator's delay; a BAPS robot reads the field as the world last
+        // stepped it (through the tick before, when the world keeps time) and lays its deposit where it
+        // moved.
+        if (pheromone_) {
+            pheromone_->take(*state_);
+        }
+        robot_->move(robot_->decide(perceived_, spec_.map, *boundary_,
+                                    areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
+                                    *rng_, pheromone_ ? &pheromone_->field() : nullptr));
+        if (pheromone_) {
+            pheromone_->deposit(self_, tick, robot_->position());
+        }
+        publishBeacon(tick);
+        return report(tick, perception);
+    }
+
+    /// The body file, the beacon links for the new position, telemetry every kTelemetryEveryTicks, and
+    /// whether the monitor ever heard it.
+    Stop report(long long tick, const core::Perception& perception) {
+        const double distance = distanceBefore_ + robot_->distanceMoved();
+        if (bodyFile_) {
+            const BodyState now{control_->run_id(),       tick,  robot_->position().x(), robot_->position().y(),
+                                robot_->lastMove().x(),   robot_->lastMove().y(), seq_, distance,
+                                options_.network.participantId.value_or(-1)};
+            if (auto kept = bodyFile_->write(now); !kept) {
+                return stopWith(app::kExitFailure, kept.error());
+            }
+        }
+        if (!beacons_->moveTo(robot_->position(), dds::wallClockNs())) {
+            return stopWith(app::kExitFailure, node_->lastError());
+        }
+        if (tick - lastTelemetryTick_ >= kTelemetryEveryTicks) {
+            lastTelemetryTick_ = tick;
+            msg::Telemetry t = telemetryOf({self_, tick, distance, perception.heldCount(),
+                                            perception.freshInRange(robot_->position(), static_cast<int>(tick))},
+                                           counters_, refusals_);
+            telemetryWriter_->write(&t);
+        }
+        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
+        // all.
+        if (options_.rejoinAfterSeconds && !monitorHeard_) {
+            monitorHeard_ = dds::matchedReaders(telemetryWriter_) > 0;
+            if (!monitorHeard_ && tick >= giveUpTick_) {
+                return notJoined_;
+            }
+        }
+        return std::nullopt;
+    }
+
+    const AgentOptions& options_;
+    long long deadlineNs_;
+    int notJoined_;
+    std::unique_ptr<dds::Node> node_;
+    fdds::Subscriber* stateSubscriber_ = nullptr;
+    fdds::Publisher* eventPublisher_ = nullptr;
+    fdds::DataReader* controlReader_ = nullptr;
+    fdds::DataReader* tileReader_ = nullptr;
+    fdds::DataReader* assignmentReader_ = nullptr;
+    fdds::DataWriter* joinWriter_ = nullptr;
+    fdds::DataWriter* telemetryWriter_ = nullptr;
+    std::optional<dds::DataWait> stateArrives_;
+
+    std::optional<JoinStep> joining_;
+    std::optional<msg::RunControl> control_;
+    dds::Roster roster_;  ///< who the world let in, and as which robot
+    dds::AreaAssembler area_;
+    dds::Refusals refusals_;  ///< every sample refused, reported in telemetry
+    std::optional<dds::StateIntake> state_;
+
+    config::ScenarioSpec spec_;
+    std::uint32_t self_ = 0;
+    std::optional<BodyFile> bodyFile_;
+    std::optional<core::BoundaryField> boundary_;
+    std::optional<core::Robot> robot_;
+    double distanceBefore_ = 0.0;
+    std::uint64_t seq_ = 0;
+    std::optional<core::Rng> rng_;
+    std::optional<BeaconLinks> beacons_;
+    std::optional<PheromoneLink> pheromone_;
+
+    BeaconCounters counters_;
+    std::vector<core::Perceived> perceived_;
+    std::vector<core::Beacon> delivered_;
+    long long lastTelemetryTick_ = 0;
+    long long giveUpTick_ = 0;  ///< the tick by which the monitor must have matched our telemetry
+    bool monitorHeard_ = false;  ///< the monitor has matched our telemetry once (it may leave at the end)
+};
+
 }  // namespace
 
 int AgentApp::run() {
@@ -89,254 +403,7 @@ int AgentApp::run() {
 }
 
 int AgentApp::runOnce(long long deadlineNs) {
-    const auto timeLeft = [&] { return !app::stopRequested() && dds::wallClockNs() < deadlineNs; };
-    const long long giveUpNs =
-        options_.rejoinAfterSeconds
-            ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
-            : deadlineNs;
-
-    const std::string name =
-        options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
-    auto created = dds::Node::create(options_.network, name);
-    if (!created) {
-        spdlog::error("{}", created.error());
-        return app::kExitFailure;
-    }
-    dds::Node& node = *created.value();
-    auto* tileTopic = node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic);
-    auto* controlTopic = node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic);
-    auto* telemetryTopic = node.topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic);
-    auto* joinTopic = node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic);
-    auto* assignmentTopic = node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic);
-    auto* stateSubscriber = node.subscriber();
-    auto* eventPublisher = node.publisher();
-    fdds::DataReader* controlReader = node.reader(stateSubscriber, controlTopic, dds::kStateReaderProfile);
-    fdds::DataReader* tileReader = node.reader(stateSubscriber, tileTopic, dds::kStateReaderProfile);
-    fdds::DataReader* assignmentReader =
-        node.reader(stateSubscriber, assignmentTopic, dds::kStateReaderProfile);
-    fdds::DataWriter* joinWriter = node.writer(eventPublisher, joinTopic, dds::kStateWriterProfile);
-    fdds::DataWriter* telemetryWriter = node.writer(eventPublisher, telemetryTopic, dds::kEventWriterProfile);
-    if (!controlReader || !tileReader || !assignmentReader || !joinWriter || !telemetryWriter) {
-        spdlog::error("{}", node.lastError());
-        return app::kExitFailure;
-    }
-
-    // Announce ourselves (and ask for an id when we have none); the world answers with an assignment.
-    JoinStep joining(processToken(), options_.id, giveUpNs);
-    msg::JoinRequest join = joining.request();
-    joinWriter->write(&join);
-
-    std::optional<msg::RunControl> control;
-    dds::Roster roster;  // who the world let in, and as which robot
-    dds::AreaAssembler area;
-    dds::Refusals refusals;  // every sample refused, reported in telemetry
-    dds::StateIntake state(controlReader, tileReader, assignmentReader, node.presence(), refusals, "agent");
-    const auto pollState = [&] { joining.assigned(state.take(control, area, roster)); };
-    dds::DataWait stateArrives({controlReader, tileReader, assignmentReader});
-    for (;;) {
-        pollState();
-        const JoinStep::State joined = joining.state(control, area.complete(), dds::wallClockNs());
-        if (joined == JoinStep::State::Ready) {
-            break;
-        }
-        if (joined == JoinStep::State::RunOver || !timeLeft()) {
-            return app::kExitOk;
-        }
-        if (joined == JoinStep::State::GiveUp) {
-            return kNotJoined;
-        }
-        stateArrives.waitFor(kStateWaitNs);
-    }
-
-    auto parsed = app::scenarioOfRun(*control);
-    if (!parsed) {
-        spdlog::error("{}", parsed.error());
-        return app::kExitFailure;
-    }
-    config::ScenarioSpec spec = std::move(parsed).value();
-    spec.map = area.grid();
-    const std::uint32_t self = *joining.id();
-    spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self, control->run_id(), spec.agents,
-                 app::nsToMs(control->tick_ns()));
-
-    // A robot of this run whose process died is taken back where its last beacon put it.
-    const std::optional<BodyState> body =
-        options_.bodyPath.empty() ? std::nullopt : bodyToTakeBack(options_.bodyPath, control->run_id(), self);
-    std::optional<BodyFile> bodyFile;
-    if (!options_.bodyPath.empty()) {
-        auto opened = BodyFile::open(options_.bodyPath);
-        if (!opened) {
-            spdlog::error("{}", opened.error());
-            return app::kExitFailure;
-        }
-        bodyFile.emplace(std::move(opened).value());
-    }
-
-    core::BoundaryField boundary(spec.map);
-    core::Robot robot(self, body ? Vec2(body->x, body->y) : startPosition(spec, self), spec.robot,
-                      core::makeController(spec.controller, spec.robot), spec.noise.actuatorDelayTicks,
-                      body ? Vec2(body->vx, body->vy) : Vec2::Zero());
-    const double distanceBefore = body ? body->distance : 0.0;  // moved by this robot's earlier process
-    core::Rng rng(spec.seed, self);
-    area.takeChanges();
-
-    BeaconLinks beacons(node, spec.robot.perceptionCells);
-    if (!beacons.moveTo(robot.position(), dds::wallClockNs())) {
-        spdlog::error("{}", node.lastError());
-        return app::kExitFailure;
-    }
-
-    std::optional<PheromoneLink> pheromone;
-    if (core::sharedPheromone(spec.controller)) {
-        pheromone.emplace(node, stateSubscriber, eventPublisher, spec.map);
-        if (!pheromone->ready()) {
-            spdlog::error("{}", node.lastError());
-            return app::kExitFailure;
-        }
-    }
-
-    std::uint64_t seq = body ? body->seq : 0;
-    const auto publishBeacon = [&](long long tick) {
-        msg::Beacon beacon = beaconOf(self, robot, tick, ++seq, dds::wallClockNs());
-        beacons.write(beacon, beacon.stamp_ns());
-    };
-    // Until tick 0 begins, beacon where we stand, twice a second: neighbours and the monitor discover and
-    // match us while the swarm is still assembling (not during the first ticks), and nobody takes us for
-    // dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone saturated two
-    // cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
-    const auto beforeStart = [&] {
-        return control->state() == msg::RunState::WAITING ||
-               (control->state() == msg::RunState::RUNNING && dds::wallClockNs() < control->start_ns());
-    };
-    while (timeLeft() && beforeStart()) {
-        publishBeacon(0);
-        const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
-        app::sleepUntil(control->state() == msg::RunState::RUNNING
-                            ? std::min<long long>(next, control->start_ns())
-                            : next);
-        pollState();
-    }
-    if (!timeLeft() || control->state() == msg::RunState::STOPPED) {
-        return app::kExitOk;
-    }
-
-    const app::RunClock clock{control->start_ns(), control->tick_ns()};
-    core::Perception perception(self, spec.robot, spec.noise, spec.link, spec.partitions, spec.tickMs);
-    std::vector<core::Beacon> delivered;
-    BeaconCounters counters;
-    BeaconIntake intake(
-        self,
-        dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.robot.speedCellsPerTick,
-                                 static_cast<std::uint32_t>(spec.agents)),
-        perception, roster, refusals, counters);
-    std::vector<core::Perceived> perceived;
-    long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
-    long long lastTelemetryTick = 0;
-    const long long startTick = tick;
-    bool monitorHeard = false;  // the monitor has matched our telemetry once (it may leave at the end)
-    const long long rejoinTicks =
-        static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control->tick_ns();
-
-    while (timeLeft()) {
-        app::sleepUntil(clock.tickStartNs(tick));
-        if (!timeLeft()) {
-            break;
-        }
-        pollState();
-        if (control->state() == msg::RunState::STOPPED) {
-            break;
-        }
-        const auto& failed = control->failed_agents();
-        if (std::find(failed.begin(), failed.end(), self) != failed.end()) {
-            spdlog::info("agent {}: failed by the scenario at tick {}; silent until the run ends", self,
-                         tick);
-            // Silent, but the participant stays: when a participant left in the middle of a run, Fast DDS
-            // 2.9.1 once aborted a surviving agent (assertion in PDP::check_remote_participant_liveliness).
-            while (timeLeft() && control->state() != msg::RunState::STOPPED) {
-                stateArrives.waitFor(kStateWaitNs);
-                pollState();
-            }
-            break;
-        }
-        // Any map change updates our copy; only one within d_max releases a converged robot.
-        const auto changes = area.takeChanges();
-        const bool areaChangedNearby = std::any_of(changes.begin(), changes.end(), [&](const auto& rect) {
-            return dds::distanceToRect(robot.position(), rect) <= spec.robot.perceptionCells;
-        });
-        if (!changes.empty()) {
-            spec.map = area.grid();
-            boundary = core::BoundaryField(spec.map);
-        }
-
-        // Hear: every beacon taken goes to the perception, which applies the partition and the scenario's
-        // link model (drawn from our own stream, as in swarm sim) and holds it for its latency.
-        const long long nowNs = dds::wallClockNs();
-        beacons.takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-            intake.take(b, dds::senderOf(info), tick, robot.position(), rng);
-        });
-        perception.perceive(robot.position(), static_cast<int>(tick), rng, perceived, &delivered);
-        for (const core::Beacon& b : delivered) {
-            counters.delivered(b, tick, nowNs);
-        }
-
-        // Decide and move, through the actuator's delay; a BAPS robot reads the field as the world last
-        // stepped it (through the tick before, when the world keeps time) and lays its deposit where it
-        // moved.
-        if (pheromone) {
-            pheromone->take(state);
-        }
-        robot.move(robot.decide(perceived, spec.map, boundary,
-                                areaChangedNearby || core::anyHeals(spec.partitions, static_cast<int>(tick)),
-                                rng, pheromone ? &pheromone->field() : nullptr));
-        if (pheromone) {
-            pheromone->deposit(self, tick, robot.position());
-        }
-
-        publishBeacon(tick);
-        if (bodyFile) {
-            const BodyState now{control->run_id(),
-                                tick,
-                                robot.position().x(),
-                                robot.position().y(),
-                                robot.lastMove().x(),
-                                robot.lastMove().y(),
-                                seq,
-                                distanceBefore + robot.distanceMoved(),
-                                options_.network.participantId.value_or(-1)};
-            if (auto kept = bodyFile->write(now); !kept) {
-                spdlog::error("{}", kept.error());
-                return app::kExitFailure;
-            }
-        }
-
-        if (!beacons.moveTo(robot.position(), dds::wallClockNs())) {
-            spdlog::error("{}", node.lastError());
-            return app::kExitFailure;
-        }
-        if (tick - lastTelemetryTick >= kTelemetryEveryTicks) {
-            lastTelemetryTick = tick;
-            msg::Telemetry t =
-                telemetryOf({self, tick, distanceBefore + robot.distanceMoved(), perception.heldCount(),
-                             perception.freshInRange(robot.position(), static_cast<int>(tick))},
-                            counters, refusals);
-            telemetryWriter->write(&t);
-        }
-        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
-        // all.
-        if (options_.rejoinAfterSeconds && !monitorHeard) {
-            monitorHeard = dds::matchedReaders(telemetryWriter) > 0;
-            if (!monitorHeard && tick >= startTick + rejoinTicks) {
-                return kNotJoined;
-            }
-        }
-        const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs()));
-        counters.overruns += next.skipped;
-        tick = next.tick;
-    }
-    if (bodyFile) {
-        bodyFile->remove();  // an agent that ends, rather than dies, leaves no robot to take back
-    }
-    return app::kExitOk;
+    return AgentRun(options_, deadlineNs, kNotJoined).run();
 }
 
 }  // namespace swarm::agent

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/bench/bench_runner.hpp"
@@ -55,111 +56,95 @@ std::optional<Outcome> runDistributedOnce(const std::string& scenarioText, std::
     return distributedOutcome(run, dir);
 }
 
-}  // namespace
-
-int runBenchNoise(const BenchNoiseOptions& options) {
-    if (options.kernel && options.distributedReps > 0) {
-        if (const std::string why = netlab::NetnsLab::unavailableReason(); !why.empty()) {
-            std::cerr << "swarm bench noise --kernel " << why << "\n";
-            return app::kExitBadInput;
-        }
-    }
-    const auto started = std::chrono::steady_clock::now();
-    const std::size_t conditions = kNoiseConditions.size();
-    // One scenario text per (problem, condition): the simulator and the distributed runs use the same.
-    std::vector<std::string> texts;
+/// One scenario text per (problem, condition) of the problems asked for: the simulator and the distributed
+/// runs use the same.
+struct NoiseGrid {
+    std::vector<std::size_t> tables;  ///< the tables asked for, as indices into kNoiseProblems
+    std::vector<std::string> texts;   ///< table-major, then condition
     std::vector<config::ScenarioSpec> specs;
-    // The tables asked for, as indices into kNoiseProblems (and the paper's tables).
-    std::vector<std::size_t> tables;
+};
+
+core::Result<NoiseGrid> noiseGrid(const BenchNoiseOptions& options) {
+    NoiseGrid grid;
     for (std::size_t t = 0; t < kNoiseProblems.size(); ++t) {
         if (std::find(options.problems.begin(), options.problems.end(), kNoiseProblems[t]) !=
             options.problems.end()) {
-            tables.push_back(t);
+            grid.tables.push_back(t);
         }
     }
-    for (const std::size_t t : tables) {
-        const int problem = kNoiseProblems[t];
+    for (const std::size_t t : grid.tables) {
+        const std::string path = paperProblemPath(kNoiseProblems[t]);
         for (const NoiseCondition& condition : kNoiseConditions) {
-            const std::string path = paperProblemPath(problem);
             auto text = config::scenarioTextWithNoise(path, editFor(condition, false));
             if (!text) {
-                std::cerr << text.error() << "\n";
-                return app::kExitBadInput;
+                return core::Error{text.error()};
             }
             auto spec = config::parseScenario(text.value(), path);
             if (!spec) {
-                std::cerr << spec.error() << "\n";
-                return app::kExitBadInput;
+                return core::Error{spec.error()};
             }
-            texts.push_back(std::move(text).value());
-            specs.push_back(std::move(spec).value());
+            grid.texts.push_back(std::move(text).value());
+            grid.specs.push_back(std::move(spec).value());
         }
     }
+    return grid;
+}
 
-    std::vector<std::vector<Outcome>> simulated;
-    std::vector<Job> jobs = jobsFor(specs, options.reps, simulated);
-    const int threads = workerCount(options.threads);
-    std::printf("swarm bench noise: %zu simulated runs (%zu conditions x %d seeds) on %d threads\n",
-                jobs.size(), specs.size(), options.reps, threads);
-    std::fflush(stdout);
-    app::ProgressLine progress("swarm bench noise");
-    runJobs(jobs, threads, &progress);
-
-    // Distributed: one run at a time (each is one process per robot), seeds 1..distributedReps.
-    std::vector<std::vector<Outcome>> distributed(specs.size());
-    int failedRuns = 0;
-    if (options.distributedReps > 0) {
-        const fs::path root = fs::absolute(options.runsDir.empty() ? fs::path("runs") / "bench-noise"
-                                                                   : fs::path(options.runsDir));
-        const std::size_t total = specs.size() * static_cast<std::size_t>(options.distributedReps);
-        std::printf("swarm bench noise: %zu distributed runs (%s), one at a time, run directories under %s\n",
-                    total,
-                    options.kernel ? "loss by the kernel between network namespaces"
-                                   : "loss at each agent's DDS receive path",
-                    root.string().c_str());
-        std::size_t done = 0;
-        for (std::size_t k = 0; k < specs.size(); ++k) {
-            const NoiseCondition& condition = kNoiseConditions[k % conditions];
-            const int problem = kNoiseProblems[tables[k / conditions]];
-            // With --kernel the loss moves from the link model into the kernel.
-            const std::string text = options.kernel ? config::scenarioTextWithNoise(paperProblemPath(problem),
-                                                                                    editFor(condition, true))
-                                                          .value()
-                                                    : texts[k];
-            for (int r = 1; r <= options.distributedReps; ++r) {
-                char name[64];
-                std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem, k % conditions, r);
-                progress.finish();  // swarm run prints its own lines
-                const auto outcome =
-                    runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
-                                       options.kernel, root / name);
-                ++done;
-                const double elapsed =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-                char line[256];
-                std::snprintf(line, sizeof line, "  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)",
-                              done, total, problem, std::string(condition.label).c_str(), r,
-                              outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
-                              elapsed);
-                progress.print(line);
-                progress.update(static_cast<double>(done), static_cast<double>(total), "distributed runs");
-                if (outcome) {
-                    distributed[k].push_back(*outcome);
-                } else {
-                    ++failedRuns;
-                }
+/// One run at a time (each is one process per robot), seeds 1..distributedReps, per condition; counts the
+/// runs that failed.
+std::vector<std::vector<Outcome>> runDistributedGrid(const BenchNoiseOptions& options, const NoiseGrid& grid,
+                                                     app::ProgressLine& progress, int& failedRuns) {
+    const auto started = std::chrono::steady_clock::now();
+    const std::size_t conditions = kNoiseConditions.size();
+    std::vector<std::vector<Outcome>> distributed(grid.specs.size());
+    const fs::path root =
+        fs::absolute(options.runsDir.empty() ? fs::path("runs") / "bench-noise" : fs::path(options.runsDir));
+    const std::size_t total = grid.specs.size() * static_cast<std::size_t>(options.distributedReps);
+    app::tell("swarm bench noise: " + std::to_string(total) + " distributed runs (" +
+              (options.kernel ? "loss by the kernel between network namespaces"
+                              : "loss at each agent's DDS receive path") +
+              "), one at a time, run directories under " + root.string());
+    std::size_t done = 0;
+    for (std::size_t k = 0; k < grid.specs.size(); ++k) {
+        const NoiseCondition& condition = kNoiseConditions[k % conditions];
+        const int problem = kNoiseProblems[grid.tables[k / conditions]];
+        // With --kernel the loss moves from the link model into the kernel.
+        const std::string text =
+            options.kernel ? config::scenarioTextWithNoise(paperProblemPath(problem), editFor(condition, true)).value()
+                           : grid.texts[k];
+        for (int r = 1; r <= options.distributedReps; ++r) {
+            char name[64];
+            std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem, k % conditions, r);
+            progress.finish();  // swarm run prints its own lines
+            const auto outcome = runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
+                                                    options.kernel, root / name);
+            ++done;
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            char line[256];
+            std::snprintf(line, sizeof line, "  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)", done, total,
+                          problem, std::string(condition.label).c_str(), r,
+                          outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED", elapsed);
+            progress.print(line);
+            progress.update(static_cast<double>(done), static_cast<double>(total), "distributed runs");
+            if (outcome) {
+                distributed[k].push_back(*outcome);
+            } else {
+                ++failedRuns;
             }
         }
     }
-    progress.finish();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return distributed;
+}
 
-    const auto results = resultsDirectory(options.resultsDir);
-    if (!results) {
-        return app::kExitFailure;
-    }
+/// noise.md and noise.csv: per problem and condition, simulated and distributed beside the paper.
+void writeNoiseTables(const BenchNoiseOptions& options, const NoiseGrid& grid,
+                      const std::vector<std::vector<Outcome>>& simulated,
+                      const std::vector<std::vector<Outcome>>& distributed, std::ostringstream& md,
+                      std::ostringstream& csv) {
+    const std::size_t conditions = kNoiseConditions.size();
+    const std::vector<std::size_t>& tables = grid.tables;
+    const std::vector<config::ScenarioSpec>& specs = grid.specs;
     const config::ScenarioSpec& first = specs.front();
-    std::ostringstream md, csv;
     md << "# Tables 5-7 analog: DVF under the paper's Table 4 noise\n\n"
        << "Generated by `" << commandLine(options) << "`: " << options.reps
        << " simulated runs per condition (seeds 1.." << options.reps << ")";
@@ -216,10 +201,14 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         }
         md << "\n";
     }
-    if (!writeFile(*results / "noise.md", md.str()) || !writeFile(*results / "noise.csv", csv.str())) {
-        return app::kExitFailure;
-    }
-    // One plot per problem: coverage per condition, simulated (with CI), distributed, and the paper's.
+}
+
+/// One plot per problem: coverage per condition, simulated (with CI), distributed, and the paper's.
+bool writeNoisePlots(const BenchNoiseOptions& options, const NoiseGrid& grid,
+                     const std::vector<std::vector<Outcome>>& simulated,
+                     const std::vector<std::vector<Outcome>>& distributed, const fs::path& results) {
+    const std::size_t conditions = kNoiseConditions.size();
+    const std::vector<std::size_t>& tables = grid.tables;
     for (std::size_t row = 0; row < tables.size(); ++row) {
         const std::size_t t = tables[row];
         std::vector<double> x;
@@ -253,9 +242,52 @@ int runBenchNoise(const BenchNoiseOptions& options) {
                                 std::nullopt,
                                 100.0,
                                 labels};
-        if (!writePlot(plot, *results / ("noise_p" + std::to_string(kNoiseProblems[t]) + ".png"))) {
-            return app::kExitFailure;
+        if (!writePlot(plot, results / ("noise_p" + std::to_string(kNoiseProblems[t]) + ".png"))) {
+            return false;
         }
+    }
+    return true;
+}
+
+}  // namespace
+
+int runBenchNoise(const BenchNoiseOptions& options) {
+    if (options.kernel && options.distributedReps > 0) {
+        if (const std::string why = netlab::NetnsLab::unavailableReason(); !why.empty()) {
+            app::complain("swarm bench noise --kernel " + why);
+            return app::kExitBadInput;
+        }
+    }
+    const auto started = std::chrono::steady_clock::now();
+    const auto grid = noiseGrid(options);
+    if (!grid) {
+        app::complain(grid.error());
+        return app::kExitBadInput;
+    }
+    const std::vector<config::ScenarioSpec>& specs = grid.value().specs;
+    std::vector<std::vector<Outcome>> simulated;
+    std::vector<Job> jobs = jobsFor(specs, options.reps, simulated);
+    const int threads = workerCount(options.threads);
+    app::tell("swarm bench noise: " + std::to_string(jobs.size()) + " simulated runs (" + std::to_string(specs.size()) +
+              " conditions x " + std::to_string(options.reps) + " seeds) on " + std::to_string(threads) + " threads");
+    app::ProgressLine progress("swarm bench noise");
+    runJobs(jobs, threads, &progress);
+    int failedRuns = 0;
+    const std::vector<std::vector<Outcome>> distributed =
+        options.distributedReps > 0 ? runDistributedGrid(options, grid.value(), progress, failedRuns)
+                                    : std::vector<std::vector<Outcome>>(specs.size());
+    progress.finish();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+    const auto results = resultsDirectory(options.resultsDir);
+    if (!results) {
+        return app::kExitFailure;
+    }
+    std::ostringstream md, csv;
+    writeNoiseTables(options, grid.value(), simulated, distributed, md, csv);
+    if (!writeFile(*results / "noise.md", md.str()) || !writeFile(*results / "noise.csv", csv.str()) ||
+        !writeNoisePlots(options, grid.value(), simulated, distributed, *results)) {
+        return app::kExitFailure;
     }
     std::cout << md.str();
     std::printf("wall time %.1f s (%zu simulated, %d distributed runs, %d failed); wrote %s\n", seconds,

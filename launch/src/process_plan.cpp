@@ -20,6 +20,9 @@ core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::Sc
             "simulates up to " +
             std::to_string(core::kMaxAgents) + " robots)"};
     }
+    if (options.netns && options.transport == dds::Transport::Shm) {
+        return core::Error{"--netns needs --transport udp: shared memory would bypass the kernel's network"};
+    }
     if (options.netns && options.discoveryServer) {
         // Tried: with the server in the world's namespace no client ever matched (0 of 31 joined in
         // 60 s); simple discovery over the bridge's multicast works (docs/network.md).

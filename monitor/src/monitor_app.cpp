@@ -103,12 +103,8 @@ core::Status saveTelemetry(const std::map<std::uint32_t, msg::Telemetry>& teleme
     return dds::saveSamples<msg::TelemetryPubSubType>(all, savedTelemetryPath(dir));
 }
 
-/// The end of the run with this exit code, said in the log.
-using Stop = std::optional<int>;
-Stop stopWith(int exitCode, const std::string& why) {
-    spdlog::error("{}", why);
-    return exitCode;
-}
+using app::Stop;
+using app::stopWith;
 
 /// One monitor's life: the parts (RobotTracks, ConvergenceJudge, summarizeRun, the journal) wired to the
 /// DDS readers. Each step that can end the run returns the exit code to end it with.

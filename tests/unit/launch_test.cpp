@@ -198,6 +198,10 @@ TEST(CheckRun, FlagsThatDoNotGoTogetherAreRefusedWithTheReason) {
     labWeb.netns = true;
     labWeb.webPort = 8080;
     EXPECT_FALSE(checkRun(labWeb, spec));
+    RunOptions labShm;
+    labShm.netns = true;
+    labShm.transport = dds::Transport::Shm;
+    EXPECT_NE(checkRun(labShm, spec).error().find("would bypass the kernel"), std::string::npos);
     RunOptions serverShm;
     serverShm.discoveryServer = true;
     serverShm.transport = dds::Transport::Shm;

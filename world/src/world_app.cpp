@@ -18,6 +18,7 @@
 #include "swarm/schedule/schedule.hpp"
 #include "swarm/world/join_book.hpp"
 #include "swarm/world/pheromone_keeper.hpp"
+#include "swarm/world/world_parts.hpp"
 #include "swarm/world/world_state.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
@@ -31,17 +32,6 @@ constexpr long long kLingerNs = 1'000'000'000;  // time for reliable samples to 
 // A resumed world speaks only once every process has dropped the world before it (its lease, and a
 // second of slack): until then they take it for a stranger and refuse what it says (WorldSource).
 constexpr long long kPredecessorGoneNs = (dds::kLeaseSeconds + 1) * 1'000'000'000LL;
-
-/// Robots the scenario has failed so far, in id order.
-std::vector<std::uint32_t> failedIds(const std::vector<bool>& alive) {
-    std::vector<std::uint32_t> failed;
-    for (std::uint32_t i = 0; i < alive.size(); ++i) {
-        if (!alive[i]) {
-            failed.push_back(i);
-        }
-    }
-    return failed;
-}
 
 /// Answers the join requests that came since the last call, and the waiting ones whose id has been freed
 /// since: an assignment for each join granted; a refusal counted (and logged once per sender) for a join
@@ -157,264 +147,317 @@ core::Result<std::optional<WorldState>> stateToResume(const std::string& path, s
     }
     return loaded;
 }
-}  // namespace
 
-int WorldApp::run() {
-    auto loaded = config::loadScenario(options_.scenarioPath, options_.overrides);
-    if (!loaded) {
-        spdlog::error("{}", loaded.error());
-        return app::kExitBadInput;
-    }
-    const auto scenarioText = core::readInputFile(options_.scenarioPath, "the scenario file");
-    if (!scenarioText) {
-        spdlog::error("{}", scenarioText.error());
-        return app::kExitBadInput;
-    }
-    const long long bootNs = dds::wallClockNs();
-    const long long deadlineNs = bootNs + static_cast<long long>(options_.maxSeconds * 1e9);
-    const bool settles = options_.joinSettleSeconds.has_value();
-    const double joinTimeoutSeconds =
-        options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(loaded.value().agents));
-    const std::uint64_t digest = digestOf(scenarioText.value());
-    const auto resumable =
-        stateToResume(options_.statePath, digest, loaded.value(), settles, joinTimeoutSeconds);
-    if (!resumable) {
-        // The world's own file, not the user's: one it cannot read is replaced by the new run's.
-        spdlog::warn("world: {}; a new run starts", resumable.error());
-    }
-    const std::optional<WorldState> resumed = resumable ? resumable.value() : std::nullopt;
+using app::Stop;
+using app::stopWith;
 
-    auto created = dds::Node::create(options_.network, "world");
-    if (!created) {
-        spdlog::error("{}", created.error());
-        return app::kExitFailure;
-    }
-    dds::Node& node = *created.value();
-    auto* statePublisher = node.publisher();
-    auto* eventSubscriber = node.subscriber();
-    fdds::DataWriter* controlWriter =
-        node.writer(statePublisher, node.topic<msg::RunControlPubSubType>(dds::kRunControlTopic),
-                    dds::kStateWriterProfile);
-    fdds::DataWriter* tileWriter = node.writer(
-        statePublisher, node.topic<msg::AreaTilePubSubType>(dds::kAreaTileTopic), dds::kStateWriterProfile);
-    fdds::DataWriter* assignmentWriter =
-        node.writer(statePublisher, node.topic<msg::AssignmentPubSubType>(dds::kAssignmentTopic),
-                    dds::kStateWriterProfile);
-    fdds::DataReader* joinReader =
-        node.reader(eventSubscriber, node.topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
-                    dds::kStateReaderProfile);
-    if (!controlWriter || !tileWriter || !assignmentWriter || !joinReader) {
-        spdlog::error("{}", node.lastError());
-        return app::kExitFailure;
-    }
+/// One world's life: the scenario, the run control, the joins and the timeline, wired to the topics.
+/// Each step that can end the process returns the exit code to end it with.
+class Session {
+  public:
+    explicit Session(const WorldOptions& options) : options_(options) {}
 
-    // The world's random stream advances exactly as in the simulator: placement first, then each
-    // scheduled change in tick order, so the area evolves identically in both.
-    config::ScenarioSpec spec = std::move(loaded).value();
-    core::AreaGrid area = spec.map;
-    core::Rng worldRng(spec.seed, schedule::kWorldStream);
-    std::uint32_t mapVersion = 0;
-
-    msg::RunControl control;
-    control.run_key(0);
-    if (resumed) {
-        control.run_id(resumed->runId);
-    } else {
-        control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
-                                                    std::to_string(bootNs / 1'000'000)
-                                              : options_.runId);
-    }
-    control.scenario_text(scenarioText.value());
-    control.agents(static_cast<std::uint32_t>(spec.agents));
-    control.seed(spec.seed);
-    control.tick_ns(static_cast<long long>(spec.tickMs * 1e6));
-    control.max_ticks(static_cast<std::uint32_t>(spec.maxTicks));
-    control.r_cov(spec.rCovCells);
-    control.link(dds::toMessage(spec.link));
-    control.controller(core::controllerName(spec.controller));
-    control.last_change_tick(spec.lastScheduledChangeTick());
-    control.state(msg::RunState::WAITING);
-
-    std::optional<PheromoneService> pheromone;
-    if (const auto params = core::sharedPheromone(spec.controller)) {
-        pheromone.emplace(node, statePublisher, eventSubscriber, area, *params);
-        if (!pheromone->ready()) {
-            spdlog::error("{}", node.lastError());
-            return app::kExitFailure;
+    int run() {
+        if (const Stop stop = load()) {
+            return *stop;
         }
+        if (const Stop stop = connect()) {
+            return *stop;
+        }
+        announce();
+        const int status = serve();
+        stop();
+        return status;
     }
 
-    JoinBook joins = resumed ? JoinBook(resumed->joins) : JoinBook();
-    std::vector<bool> alive;  // the scenario's failures, once the run has started
-    long long appliedTick = 0;
-    if (resumed) {
+  private:
+    /// The scenario, and the state of the run to resume, if any.
+    Stop load() {
+        auto loaded = config::loadScenario(options_.scenarioPath, options_.overrides);
+        if (!loaded) {
+            return stopWith(app::kExitBadInput, loaded.error());
+        }
+        auto text = core::readInputFile(options_.scenarioPath, "the scenario file");
+        if (!text) {
+            return stopWith(app::kExitBadInput, text.error());
+        }
+        spec_ = std::move(loaded).value();
+        scenarioText_ = std::move(text).value();
+        bootNs_ = dds::wallClockNs();
+        assembly_.expected = spec_.agents;
+        assembly_.settleSeconds = options_.joinSettleSeconds;
+        assembly_.joinTimeoutSeconds =
+            options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec_.agents));
+        digest_ = digestOf(scenarioText_);
+        const auto resumable =
+            stateToResume(options_.statePath, digest_, spec_, settles(), assembly_.joinTimeoutSeconds);
+        if (!resumable) {
+            // The world's own file, not the user's: one it cannot read is replaced by the new run's.
+            spdlog::warn("world: {}; a new run starts", resumable.error());
+        }
+        resumed_ = resumable ? resumable.value() : std::nullopt;
+        joins_ = resumed_ ? JoinBook(resumed_->joins) : JoinBook();
+        timeline_.emplace(spec_);
+        control_ = initialControl();
+        return std::nullopt;
+    }
+
+    bool settles() const { return assembly_.settleSeconds.has_value(); }
+
+    msg::RunControl initialControl() const {
+        msg::RunControl control;
+        control.run_key(0);
+        if (resumed_) {
+            control.run_id(resumed_->runId);
+        } else {
+            control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
+                                                        std::to_string(bootNs_ / 1'000'000)
+                                                  : options_.runId);
+        }
+        control.scenario_text(scenarioText_);
+        control.agents(static_cast<std::uint32_t>(spec_.agents));
+        control.seed(spec_.seed);
+        control.tick_ns(static_cast<long long>(spec_.tickMs * 1e6));
+        control.max_ticks(static_cast<std::uint32_t>(spec_.maxTicks));
+        control.r_cov(spec_.rCovCells);
+        control.link(dds::toMessage(spec_.link));
+        control.controller(core::controllerName(spec_.controller));
+        control.last_change_tick(spec_.lastScheduledChangeTick());
+        control.state(msg::RunState::WAITING);
+        return control;
+    }
+
+    /// The participant, its writers and readers, and the pheromone field of a BAPS run.
+    Stop connect() {
+        auto created = dds::Node::create(options_.network, "world");
+        if (!created) {
+            return stopWith(app::kExitFailure, created.error());
+        }
+        node_ = std::move(created).value();
+        auto* publisher = node_->publisher();
+        auto* subscriber = node_->subscriber();
+        const auto writer = [&](auto type, const char* topic) {
+            return node_->writer(publisher, node_->topic<decltype(type)>(topic), dds::kStateWriterProfile);
+        };
+        controlWriter_ = writer(msg::RunControlPubSubType{}, dds::kRunControlTopic);
+        tileWriter_ = writer(msg::AreaTilePubSubType{}, dds::kAreaTileTopic);
+        assignmentWriter_ = writer(msg::AssignmentPubSubType{}, dds::kAssignmentTopic);
+        joinReader_ =
+            node_->reader(subscriber, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
+                          dds::kStateReaderProfile);
+        if (!controlWriter_ || !tileWriter_ || !assignmentWriter_ || !joinReader_) {
+            return stopWith(app::kExitFailure, node_->lastError());
+        }
+        if (const auto params = core::sharedPheromone(spec_.controller)) {
+            pheromone_.emplace(*node_, publisher, subscriber, timeline_->area(), *params);
+            if (!pheromone_->ready()) {
+                return stopWith(app::kExitFailure, node_->lastError());
+            }
+        }
+        return std::nullopt;
+    }
+
+    /// A resumed world waits until every process has dropped the world before it, then replays the area,
+    /// the failures and the random stream to the running tick, as they happened.
+    void resume() {
         spdlog::info(
             "world: resuming run {} ({} joined{}); speaking in {} s, once every process has dropped "
             "the world before",
-            resumed->runId, joins.joinedCount(), resumed->startNs > 0 ? ", running" : "",
+            resumed_->runId, joins_.joinedCount(), resumed_->startNs > 0 ? ", running" : "",
             kPredecessorGoneNs / 1'000'000'000);
         const long long speakAt = dds::wallClockNs() + kPredecessorGoneNs;
         while (!app::stopRequested() && dds::wallClockNs() < speakAt) {
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
-        if (resumed->startNs > 0) {
-            // The area, the failures and the random stream at this tick, replayed as they happened.
-            spec.agents = resumed->agents;
-            control.agents(static_cast<std::uint32_t>(spec.agents));
-            control.start_ns(resumed->startNs);
-            control.state(msg::RunState::RUNNING);
-            schedule::initialPositions(spec, worldRng);
-            alive.assign(static_cast<std::size_t>(spec.agents), true);
-            const long long tick =
-                app::RunClock{control.start_ns(), control.tick_ns()}.tickAt(dds::wallClockNs());
-            for (long long t = 1; t <= tick; ++t) {
-                mapVersion +=
-                    schedule::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng)
-                            .changedCells.empty()
-                        ? 0
-                        : 1;
-            }
-            appliedTick = std::max(0LL, tick);
-            control.failed_agents(failedIds(alive));
-            spdlog::info("world: run {} resumed at tick {}: area version {}, {} robots failed so far",
-                         control.run_id(), appliedTick, mapVersion, control.failed_agents().size());
+        if (resumed_->startNs <= 0) {
+            return;  // it had not started: the joins are what there is to resume
+        }
+        spec_.agents = resumed_->agents;
+        control_.agents(static_cast<std::uint32_t>(spec_.agents));
+        control_.start_ns(resumed_->startNs);
+        control_.state(msg::RunState::RUNNING);
+        timeline_->start();
+        timeline_->advanceTo(
+            app::RunClock{control_.start_ns(), control_.tick_ns()}.tickAt(dds::wallClockNs()));
+        control_.failed_agents(timeline_->failedIds());
+        spdlog::info("world: run {} resumed at tick {}: area version {}, {} robots failed so far",
+                     control_.run_id(), timeline_->appliedTick(), timeline_->mapVersion(),
+                     control_.failed_agents().size());
+    }
+
+    /// The area as tiles and, unless the run's size is yet to settle, the run control: both stay for late
+    /// joiners (transient local).
+    void announce() {
+        if (resumed_) {
+            resume();
+        }
+        for (auto& tile : dds::cutTiles(timeline_->area(), timeline_->mapVersion())) {
+            tileWriter_->write(&tile);
+        }
+        keepState();
+        if (settles() && control_.state() == msg::RunState::WAITING) {
+            spdlog::info(
+                "world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
+                "join), {} area cells",
+                control_.run_id(), options_.network.domain, *assembly_.settleSeconds,
+                timeline_->area().insideCount());
+        } else {
+            controlWriter_->write(&control_);
+            spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control_.run_id(),
+                         options_.network.domain, spec_.agents, timeline_->area().insideCount());
         }
     }
-    for (auto& tile : dds::cutTiles(area, mapVersion)) {
-        tileWriter->write(&tile);
-    }
-    WorldState durable{control.run_id(),  digest,        spec.seed,      spec.agents, control.start_ns(), 0,
-                       control.tick_ns(), spec.maxTicks, joins.granted()};
-    const auto keepState = [&] {
+
+    /// What a restarted world needs to resume this run (world_state.hpp), written again as it changes.
+    void keepState() {
         if (options_.statePath.empty()) {
             return;
         }
-        durable.agents = spec.agents;
-        durable.startNs = control.start_ns();
-        durable.savedNs = dds::wallClockNs();
-        durable.joins = joins.granted();
+        const WorldState durable{control_.run_id(),   digest_,
+                                 spec_.seed,          spec_.agents,
+                                 control_.start_ns(), dds::wallClockNs(),
+                                 control_.tick_ns(),  spec_.maxTicks,
+                                 joins_.granted()};
         if (auto saved = saveWorldState(durable, options_.statePath); !saved) {
             spdlog::warn("world: {} (a restarted world could not resume this run)", saved.error());
         }
-    };
-    keepState();
-    if (settles && control.state() == msg::RunState::WAITING) {
-        spdlog::info(
-            "world: run {} on domain {}: as many agents as join (start {:.1f} s after the last "
-            "join), {} area cells",
-            control.run_id(), options_.network.domain, *options_.joinSettleSeconds, area.insideCount());
-    } else {
-        controlWriter->write(&control);
-        spdlog::info("world: run {} on domain {}: {} agents expected, {} area cells", control.run_id(),
-                     options_.network.domain, spec.agents, area.insideCount());
     }
 
-    dds::Refusals refusals;  // join requests for ids the run does not have, or held by another participant
-    std::array<std::uint64_t, dds::kSampleFaultKinds> refusalsPublished{};
-    long long refusalsPublishedNs = 0;
-    // The world's refusals reach the record through the run control: at most once a second, when they
-    // changed (a flood of joins must not become a flood of run controls), and with the last one.
-    const auto publishRefusals = [&] {
-        const long long now = dds::wallClockNs();
-        if (refusals.byFault() == refusalsPublished || now - refusalsPublishedNs < 1'000'000'000LL) {
-            return;
-        }
-        refusalsPublished = refusals.byFault();
-        refusalsPublishedNs = now;
-        control.rejected_at_world(refusalsPublished);
-        controlWriter->write(&control);
-    };
-    long long lastJoinNs = 0;
-    int status = app::kExitOk;
-    while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
-        if (answerJoins(joinReader, assignmentWriter, node.presence(),
-                        settles ? std::nullopt : std::optional<int>(spec.agents), joins, refusals)) {
-            lastJoinNs = dds::wallClockNs();
-            keepState();
-        }
-        publishRefusals();
-        const long long now = dds::wallClockNs();
-        if (control.state() == msg::RunState::WAITING && !settles &&
-            static_cast<int>(joins.joinedCount()) < spec.agents &&
-            now - bootNs > static_cast<long long>(joinTimeoutSeconds * 1e9)) {
-            // A run with fewer robots than asked for is not the run that was asked for: give up at once.
-            const auto missing = joins.missing(spec.agents);
-            spdlog::error(
-                "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: {}",
-                joins.joinedCount(), spec.agents, joinTimeoutSeconds, listIds(missing));
-            status = app::kExitFailure;
-            break;
-        }
-        const bool assembled =
-            settles ? joins.joinedCount() > 0 &&
-                          now - lastJoinNs > static_cast<long long>(*options_.joinSettleSeconds * 1e9)
-                    : static_cast<int>(joins.joinedCount()) >= spec.agents;
-        if (control.state() == msg::RunState::WAITING && assembled) {
-            if (settles) {
-                spec.agents = static_cast<int>(joins.joinedCount());
-                control.agents(static_cast<std::uint32_t>(spec.agents));
+    /// The loop: joins answered, refusals published, the run started when it has assembled, and the
+    /// schedule run on its clock until tick max_ticks has run. Returns the exit code.
+    int serve() {
+        const long long deadlineNs = bootNs_ + static_cast<long long>(options_.maxSeconds * 1e9);
+        while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
+            if (answerJoins(joinReader_, assignmentWriter_, node_->presence(),
+                            settles() ? std::nullopt : std::optional<int>(spec_.agents), joins_, refusals_)) {
+                lastJoinNs_ = dds::wallClockNs();
+                keepState();
             }
-            // As in the simulator: placement draws from the world's stream before any scheduled change.
-            schedule::initialPositions(spec, worldRng);
-            alive.assign(static_cast<std::size_t>(spec.agents), true);
-            const double startDelaySeconds = options_.startDelaySeconds.value_or(1.0 + 0.05 * spec.agents);
-            control.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
-            control.state(msg::RunState::RUNNING);
-            controlWriter->write(&control);
-            keepState();
-            spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joins.joinedCount(),
-                         spec.agents, startDelaySeconds);
-        }
-        if (control.state() == msg::RunState::RUNNING) {
-            const app::RunClock clock{control.start_ns(), control.tick_ns()};
-            const long long tick = clock.tickAt(now);
-            if (tick > static_cast<long long>(spec.maxTicks)) {
-                break;  // tick max_ticks has run, as the simulator runs it: the run is over
+            const long long now = dds::wallClockNs();
+            if (refusalPublisher_.due(refusals_.byFault(), now)) {
+                control_.rejected_at_world(refusals_.byFault());
+                controlWriter_->write(&control_);
             }
-            bool controlChanged = false;
-            for (long long t = appliedTick + 1; t <= tick; ++t) {
-                appliedTick = t;
-                const schedule::ScheduledChanges changes =
-                    schedule::applyScheduledChanges(spec, static_cast<int>(t), area, alive, worldRng);
-                if (!changes.changedCells.empty()) {
-                    ++mapVersion;
-                    for (auto& tile : dds::cutTiles(area, mapVersion, &changes.changedCells)) {
-                        tileWriter->write(&tile);
-                    }
-                    spdlog::info("world: tick {}: area version {}, {} cells changed, {} area cells", t,
-                                 mapVersion, changes.changedCells.size(), area.insideCount());
+            if (control_.state() == msg::RunState::WAITING) {
+                const Assembly next =
+                    assembly_.decide(static_cast<int>(joins_.joinedCount()), now, bootNs_, lastJoinNs_);
+                if (next == Assembly::GiveUp) {
+                    spdlog::error(
+                        "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: "
+                        "{}",
+                        joins_.joinedCount(), spec_.agents, assembly_.joinTimeoutSeconds,
+                        listIds(joins_.missing(spec_.agents)));
+                    return app::kExitFailure;
                 }
-                controlChanged = controlChanged || changes.failuresApplied;
+                if (next == Assembly::Start) {
+                    startRun(now);
+                }
             }
-            if (controlChanged) {
-                control.failed_agents(failedIds(alive));
-                controlWriter->write(&control);
-                spdlog::info("world: tick {}: {} robots failed so far", tick, control.failed_agents().size());
+            if (control_.state() == msg::RunState::RUNNING && !runTick(now)) {
+                return app::kExitOk;  // tick max_ticks has run, as the simulator runs it: the run is over
             }
-            if (pheromone) {
-                pheromone->serve(clock, now, area, joins, refusals);
-            }
+            app::sleepUntil(now + kPollNs);
         }
-        app::sleepUntil(now + kPollNs);
+        return app::kExitOk;
     }
-    control.state(msg::RunState::STOPPED);
-    control.rejected_at_world(refusals.byFault());
-    controlWriter->write(&control);
-    if (!options_.statePath.empty()) {
-        std::error_code ec;
-        std::filesystem::remove(options_.statePath, ec);  // the run is over: nothing to resume
+
+    /// Tick 0 a start delay from now (agents beacon meanwhile; discovery settles slower the more
+    /// participants there are). A settled run has as many robots as joined.
+    void startRun(long long now) {
+        if (settles()) {
+            spec_.agents = static_cast<int>(joins_.joinedCount());
+            control_.agents(static_cast<std::uint32_t>(spec_.agents));
+        }
+        timeline_->start();
+        const double startDelaySeconds = options_.startDelaySeconds.value_or(1.0 + 0.05 * spec_.agents);
+        control_.start_ns(now + static_cast<long long>(startDelaySeconds * 1e9));
+        control_.state(msg::RunState::RUNNING);
+        controlWriter_->write(&control_);
+        keepState();
+        spdlog::info("world: {} of {} agents joined; tick 0 in {:.1f} s", joins_.joinedCount(), spec_.agents,
+                     startDelaySeconds);
     }
-    const long long lingerUntil = dds::wallClockNs() + kLingerNs;
-    while (dds::wallClockNs() < lingerUntil) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+
+    /// The schedule through the running tick: changed tiles out, failures in the run control, the
+    /// pheromone field served. False once the run is over.
+    bool runTick(long long now) {
+        const app::RunClock clock{control_.start_ns(), control_.tick_ns()};
+        const long long tick = clock.tickAt(now);
+        if (tick > static_cast<long long>(spec_.maxTicks)) {
+            return false;
+        }
+        bool failuresChanged = false;
+        for (const WorldTimeline::Step& step : timeline_->advanceTo(tick)) {
+            if (!step.changedCells.empty()) {
+                for (auto& tile :
+                     dds::cutTiles(timeline_->area(), timeline_->mapVersion(), &step.changedCells)) {
+                    tileWriter_->write(&tile);
+                }
+                spdlog::info("world: tick {}: area version {}, {} cells changed, {} area cells", step.tick,
+                             timeline_->mapVersion(), step.changedCells.size(),
+                             timeline_->area().insideCount());
+            }
+            failuresChanged = failuresChanged || step.failuresApplied;
+        }
+        if (failuresChanged) {
+            control_.failed_agents(timeline_->failedIds());
+            controlWriter_->write(&control_);
+            spdlog::info("world: tick {}: {} robots failed so far", tick, control_.failed_agents().size());
+        }
+        if (pheromone_) {
+            pheromone_->serve(clock, now, timeline_->area(), joins_, refusals_);
+        }
+        return true;
     }
-    if (pheromone && pheromone->lateDeposits() > 0) {
-        spdlog::info(
-            "world: {} pheromone deposits came after the world had stepped their tick (laid a step late)",
-            pheromone->lateDeposits());
+
+    /// STOPPED, with the last refusals, to everyone; nothing left to resume; a second for reliable samples
+    /// to reach everyone before the participant goes.
+    void stop() {
+        control_.state(msg::RunState::STOPPED);
+        control_.rejected_at_world(refusals_.byFault());
+        controlWriter_->write(&control_);
+        if (!options_.statePath.empty()) {
+            std::error_code ec;
+            std::filesystem::remove(options_.statePath, ec);
+        }
+        const long long lingerUntil = dds::wallClockNs() + kLingerNs;
+        while (dds::wallClockNs() < lingerUntil) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        if (pheromone_ && pheromone_->lateDeposits() > 0) {
+            spdlog::info(
+                "world: {} pheromone deposits came after the world had stepped their tick (laid a step late)",
+                pheromone_->lateDeposits());
+        }
+        spdlog::info("world: run {} stopped", control_.run_id());
     }
-    spdlog::info("world: run {} stopped", control.run_id());
-    return status;
+
+    const WorldOptions& options_;
+    config::ScenarioSpec spec_;
+    std::string scenarioText_;
+    std::uint64_t digest_ = 0;
+    long long bootNs_ = 0;
+    AssemblyRule assembly_;
+    std::optional<WorldState> resumed_;
+    JoinBook joins_;
+    std::optional<WorldTimeline> timeline_;  ///< over spec_, once loaded
+    msg::RunControl control_;
+    long long lastJoinNs_ = 0;
+    dds::Refusals refusals_;  ///< join requests for ids the run does not have, or held by another participant
+    RefusalPublisher refusalPublisher_;
+
+    std::unique_ptr<dds::Node> node_;
+    fdds::DataWriter* controlWriter_ = nullptr;
+    fdds::DataWriter* tileWriter_ = nullptr;
+    fdds::DataWriter* assignmentWriter_ = nullptr;
+    fdds::DataReader* joinReader_ = nullptr;
+    std::optional<PheromoneService> pheromone_;
+};
+
+}  // namespace
+
+int WorldApp::run() {
+    return Session(options_).run();
 }
 
 }  // namespace swarm::world

@@ -1,6 +1,9 @@
 #pragma once
 /// The exit status of every swarm-dvf program, `swarm` and the daemons alike (README, "Exit status").
 
+#include <optional>
+#include <string>
+
 namespace swarm::app {
 
 enum ExitCode : int {
@@ -11,5 +14,10 @@ enum ExitCode : int {
     /// no record and no summary to write.
     kExitNothingRecorded = 3,
 };
+
+/// A daemon's step that may end it: nothing (go on), or the exit code to end the process with.
+using Stop = std::optional<int>;
+/// Logs `why` as an error (spdlog) and says to end with `exitCode`.
+Stop stopWith(int exitCode, const std::string& why);
 
 }  // namespace swarm::app
