@@ -71,7 +71,8 @@ class AgentRun {
         : options_(options), deadlineNs_(deadlineNs), notJoined_(notJoined) {}
 
     int run() {
-        for (const auto step : {&AgentRun::connect, &AgentRun::join, &AgentRun::takeRobot, &AgentRun::awaitStart}) {
+        for (const auto step :
+             {&AgentRun::connect, &AgentRun::join, &AgentRun::takeRobot, &AgentRun::awaitStart}) {
             if (const Stop stop = (this->*step)()) {
                 return *stop;
             }
@@ -99,15 +100,18 @@ class AgentRun {
         stateSubscriber_ = node_->subscriber();
         eventPublisher_ = node_->publisher();
         const auto reader = [&](auto type, const char* topic) {
-            return node_->reader(stateSubscriber_, node_->topic<decltype(type)>(topic), dds::kStateReaderProfile);
+            return node_->reader(stateSubscriber_, node_->topic<decltype(type)>(topic),
+                                 dds::kStateReaderProfile);
         };
         controlReader_ = reader(msg::RunControlPubSubType{}, dds::kRunControlTopic);
         tileReader_ = reader(msg::AreaTilePubSubType{}, dds::kAreaTileTopic);
         assignmentReader_ = reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic);
-        joinWriter_ = node_->writer(eventPublisher_, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
-                                    dds::kStateWriterProfile);
-        telemetryWriter_ = node_->writer(
-            eventPublisher_, node_->topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic), dds::kEventWriterProfile);
+        joinWriter_ =
+            node_->writer(eventPublisher_, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
+                          dds::kStateWriterProfile);
+        telemetryWriter_ =
+            node_->writer(eventPublisher_, node_->topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic),
+                          dds::kEventWriterProfile);
         if (!controlReader_ || !tileReader_ || !assignmentReader_ || !joinWriter_ || !telemetryWriter_) {
             return stopWith(app::kExitFailure, node_->lastError());
         }
@@ -119,9 +123,10 @@ class AgentRun {
     /// Announces itself (asking for an id when it has none) and waits for the world's answer, the run
     /// control and the whole map.
     Stop join() {
-        const long long giveUpNs = options_.rejoinAfterSeconds
-                                       ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
-                                       : deadlineNs_;
+        const long long giveUpNs =
+            options_.rejoinAfterSeconds
+                ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
+                : deadlineNs_;
         joining_.emplace(processToken(), options_.id, giveUpNs);
         msg::JoinRequest request = joining_->request();
         joinWriter_->write(&request);
@@ -151,10 +156,11 @@ class AgentRun {
         spec_ = std::move(parsed).value();
         spec_.map = area_.grid();
         self_ = *joining_->id();
-        spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self_, control_->run_id(), spec_.agents,
-                     app::nsToMs(control_->tick_ns()));
+        spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self_, control_->run_id(),
+                     spec_.agents, app::nsToMs(control_->tick_ns()));
         const std::optional<BodyState> body =
-            options_.bodyPath.empty() ? std::nullopt : bodyToTakeBack(options_.bodyPath, control_->run_id(), self_);
+            options_.bodyPath.empty() ? std::nullopt
+                                      : bodyToTakeBack(options_.bodyPath, control_->run_id(), self_);
         if (!options_.bodyPath.empty()) {
             auto opened = BodyFile::open(options_.bodyPath);
             if (!opened) {
@@ -200,8 +206,9 @@ class AgentRun {
         while (timeLeft() && beforeStart()) {
             publishBeacon(0);
             const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
-            app::sleepUntil(control_->state() == msg::RunState::RUNNING ? std::min<long long>(next, control_->start_ns())
-                                                                        : next);
+            app::sleepUntil(control_->state() == msg::RunState::RUNNING
+                                ? std::min<long long>(next, control_->start_ns())
+                                : next);
             pollState();
         }
         if (!timeLeft() || control_->state() == msg::RunState::STOPPED) {
@@ -213,12 +220,13 @@ class AgentRun {
     /// Tick after tick on the run's clock until the run stops, the scenario fails this robot or time is up.
     int runTicks() {
         const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
-        core::Perception perception(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions, spec_.tickMs);
-        BeaconIntake intake(self_,
-                            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(),
-                                                     spec_.robot.speedCellsPerTick,
-                                                     static_cast<std::uint32_t>(spec_.agents)),
-                            perception, roster_, refusals_, counters_);
+        core::Perception perception(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions,
+                                    spec_.tickMs);
+        BeaconIntake intake(
+            self_,
+            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(), spec_.robot.speedCellsPerTick,
+                                     static_cast<std::uint32_t>(spec_.agents)),
+            perception, roster_, refusals_, counters_);
         long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
         const long long rejoinTicks =
             static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control_->tick_ns();
@@ -292,9 +300,10 @@ class AgentRun {
         if (pheromone_) {
             pheromone_->take(*state_);
         }
-        robot_->move(robot_->decide(perceived_, spec_.map, *boundary_,
-                                    areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
-                                    *rng_, pheromone_ ? &pheromone_->field() : nullptr));
+        robot_->move(
+            robot_->decide(perceived_, spec_.map, *boundary_,
+                           areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
+                           *rng_, pheromone_ ? &pheromone_->field() : nullptr));
         if (pheromone_) {
             pheromone_->deposit(self_, tick, robot_->position());
         }
@@ -307,8 +316,14 @@ class AgentRun {
     Stop report(long long tick, const core::Perception& perception) {
         const double distance = distanceBefore_ + robot_->distanceMoved();
         if (bodyFile_) {
-            const BodyState now{control_->run_id(),       tick,  robot_->position().x(), robot_->position().y(),
-                                robot_->lastMove().x(),   robot_->lastMove().y(), seq_, distance,
+            const BodyState now{control_->run_id(),
+                                tick,
+                                robot_->position().x(),
+                                robot_->position().y(),
+                                robot_->lastMove().x(),
+                                robot_->lastMove().y(),
+                                seq_,
+                                distance,
                                 options_.network.participantId.value_or(-1)};
             if (auto kept = bodyFile_->write(now); !kept) {
                 return stopWith(app::kExitFailure, kept.error());
@@ -319,9 +334,10 @@ class AgentRun {
         }
         if (tick - lastTelemetryTick_ >= kTelemetryEveryTicks) {
             lastTelemetryTick_ = tick;
-            msg::Telemetry t = telemetryOf({self_, tick, distance, perception.heldCount(),
-                                            perception.freshInRange(robot_->position(), static_cast<int>(tick))},
-                                           counters_, refusals_);
+            msg::Telemetry t =
+                telemetryOf({self_, tick, distance, perception.heldCount(),
+                             perception.freshInRange(robot_->position(), static_cast<int>(tick))},
+                            counters_, refusals_);
             telemetryWriter_->write(&t);
         }
         // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
@@ -370,7 +386,7 @@ class AgentRun {
     std::vector<core::Perceived> perceived_;
     std::vector<core::Beacon> delivered_;
     long long lastTelemetryTick_ = 0;
-    long long giveUpTick_ = 0;  ///< the tick by which the monitor must have matched our telemetry
+    long long giveUpTick_ = 0;   ///< the tick by which the monitor must have matched our telemetry
     bool monitorHeard_ = false;  ///< the monitor has matched our telemetry once (it may leave at the end)
 };
 
