@@ -31,7 +31,8 @@ void addOverrideFlags(CLI::App& command, swarm::config::Overrides& overrides, in
 
 CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
     CLI::App* cmd = app.add_subcommand("sim", "Run a scenario in the single-process deterministic simulator");
-    cmd->add_option("scenario", sim.scenario, "Scenario file, or a built-in name (circle, star, paper/p01...)")
+    cmd->add_option("scenario", sim.scenario,
+                    "Scenario file, or a built-in name (circle, star, paper/p01...)")
         ->required();
     cmd->add_option("--map", sim.overrides.mapPath, "Map PGM, replacing the scenario's");
     addOverrideFlags(*cmd, sim.overrides, swarm::core::kMaxAgents, "Number of robots");
@@ -53,10 +54,12 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
                         std::to_string(swarm::launch::kDiscoveryServerFromAgents) +
                         " agents, else udp with a discovery server; udp with --netns)")
         ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
-    cmd->add_flag("--discovery-server", run.discoveryServer, "Start a Fast DDS Discovery Server (implies udp)");
+    cmd->add_flag("--discovery-server", run.discoveryServer,
+                  "Start a Fast DDS Discovery Server (implies udp)");
     cmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")->check(CLI::PositiveNumber);
-    cmd->add_option("--join-timeout", run.joinTimeoutSeconds,
-                    "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
+    cmd->add_option(
+           "--join-timeout", run.joinTimeoutSeconds,
+           "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
         ->check(CLI::Range(1.0, 3600.0));
     cmd->add_flag("--quiet", run.quiet, "No progress lines");
     cmd->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
@@ -70,14 +73,16 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
     auto* secure = cmd->add_flag("--secure", run.secure,
                                  "DDS Security: a CA for this run, a certificate per process, everything "
                                  "encrypted, each role's writes only (docs/security.md)");
-    cmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")->needs(secure);
+    cmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")
+        ->needs(secure);
     return cmd;
 }
 
 /// --reps, --threads and --results, which every bench has.
 void addBenchFlags(CLI::App& bench, int& reps, const char* repsHelp, int& threads, std::string& resultsDir) {
     bench.add_option("--reps", reps, repsHelp)->check(CLI::Range(1, 10000));
-    bench.add_option("--threads", threads, "Worker threads (default: one per core)")->check(CLI::Range(0, 256));
+    bench.add_option("--threads", threads, "Worker threads (default: one per core)")
+        ->check(CLI::Range(0, 256));
     bench.add_option("--results", resultsDir, "Where to write the tables (default: docs/results)");
 }
 
@@ -99,14 +104,16 @@ CLI::App* addBench(CLI::App& app, BenchCommands& b) {
 
     b.noiseCmd = cmd->add_subcommand(
         "noise", "Table 4's noise on problems 3, 5, 20 (the paper's Tables 5-7): simulated and distributed");
-    addBenchFlags(*b.noiseCmd, b.noise.reps, "Simulated runs per condition", b.noise.threads, b.noise.resultsDir);
+    addBenchFlags(*b.noiseCmd, b.noise.reps, "Simulated runs per condition", b.noise.threads,
+                  b.noise.resultsDir);
     b.noiseCmd
         ->add_option("--distributed-reps", b.noise.distributedReps,
                      "Distributed runs per condition, one process per robot (0: simulator only)")
         ->check(CLI::Range(0, 1000));
     b.noiseCmd->add_flag("--kernel", b.noise.kernel,
                          "Distributed beacon loss by the kernel between network namespaces (needs root)");
-    b.noiseCmd->add_option("--runs", b.noise.runsDir, "Distributed run directories (default: runs/bench-noise)");
+    b.noiseCmd->add_option("--runs", b.noise.runsDir,
+                           "Distributed run directories (default: runs/bench-noise)");
     b.noiseCmd->add_option("--problem", b.noise.problems, "Only these of problems 3, 5, 20 (repeatable)")
         ->check(CLI::IsMember({3, 5, 20}));
 
@@ -115,13 +122,15 @@ CLI::App* addBench(CLI::App& app, BenchCommands& b) {
     addBenchFlags(*b.baselinesCmd, b.baselines.reps, "Seeds per problem and controller", b.baselines.threads,
                   b.baselines.resultsDir);
     b.baselinesCmd
-        ->add_option("--distributed-reps", b.baselines.distributedReps,
-                     "Also run each problem and controller this many times as real processes (0: simulator only)")
+        ->add_option(
+            "--distributed-reps", b.baselines.distributedReps,
+            "Also run each problem and controller this many times as real processes (0: simulator only)")
         ->check(CLI::Range(0, 1000));
     b.baselinesCmd->add_option("--runs", b.baselines.runsDir,
                                "Distributed run directories (default: runs/bench-baselines)");
     b.baselinesCmd
-        ->add_option("--problem", b.baselines.problems, "Only these of problems 1, 2, 4, 5, 6, 19 (repeatable)")
+        ->add_option("--problem", b.baselines.problems,
+                     "Only these of problems 1, 2, 4, 5, 6, 19 (repeatable)")
         ->check(CLI::IsMember({1, 2, 4, 5, 6, 19}));
 
     b.lossCmd = cmd->add_subcommand("loss", "Coverage and convergence as beacon loss and latency grow");
@@ -144,14 +153,15 @@ int runBench(const BenchCommands& b) {
 }
 
 CLI::App* addReplay(CLI::App& app, swarm::cli::ReplayOptions& replay) {
-    CLI::App* cmd =
-        app.add_subcommand("replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
+    CLI::App* cmd = app.add_subcommand(
+        "replay", "Draw a recorded run again (--png) or play it on the dashboard (--web PORT)");
     cmd->add_option("run_dir", replay.runDir, "A run directory (swarm sim --out, swarm run)")->required();
     cmd->add_flag("--png", replay.png, "Write its snapshots and plots again");
     cmd->add_option("--out", replay.outDir, "Where --png writes (default: the run directory)");
     cmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
         ->check(CLI::Range(1, 65535));
-    cmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")->check(CLI::PositiveNumber);
+    cmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
         ->check(CLI::NonNegativeNumber);
     return cmd;
@@ -159,7 +169,8 @@ CLI::App* addReplay(CLI::App& app, swarm::cli::ReplayOptions& replay) {
 
 CLI::App* addKeys(CLI::App& app, swarm::launch::KeysOptions& keys) {
     CLI::App* cmd = app.add_subcommand(
-        "keys", "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
+        "keys",
+        "Make DDS Security keys for a run whose processes swarm run does not start (docker/compose.yml)");
     cmd->add_option("dir", keys.dir, "The folder to make (mode 0700)")->required();
     cmd->add_option("--domain", keys.domain, "The run's DDS domain id (default 0)")
         ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
@@ -170,9 +181,11 @@ CLI::App* addKeys(CLI::App& app, swarm::launch::KeysOptions& keys) {
 
 CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
     CLI::App* cmd = app.add_subcommand(
-        "impair", "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
+        "impair",
+        "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
     swarm::app::addKernelImpairmentFlags(*cmd, impair.impairment);
-    cmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")->required();
+    cmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
+        ->required();
     cmd->add_option("--seed", impair.seed, "Random seed of the delays");
     cmd->add_option("command", impair.command, "The command to run, after --");
     return cmd;
