@@ -110,20 +110,23 @@ std::vector<std::vector<Outcome>> runDistributedGrid(const BenchNoiseOptions& op
         const int problem = kNoiseProblems[grid.tables[k / conditions]];
         // With --kernel the loss moves from the link model into the kernel.
         const std::string text =
-            options.kernel ? config::scenarioTextWithNoise(paperProblemPath(problem), editFor(condition, true)).value()
-                           : grid.texts[k];
+            options.kernel
+                ? config::scenarioTextWithNoise(paperProblemPath(problem), editFor(condition, true)).value()
+                : grid.texts[k];
         for (int r = 1; r <= options.distributedReps; ++r) {
             char name[64];
             std::snprintf(name, sizeof name, "p%02d-c%02zu-seed%d", problem, k % conditions, r);
             progress.finish();  // swarm run prints its own lines
-            const auto outcome = runDistributedOnce(text, static_cast<std::uint64_t>(r), condition.dropProbability,
-                                                    options.kernel, root / name);
+            const auto outcome = runDistributedOnce(text, static_cast<std::uint64_t>(r),
+                                                    condition.dropProbability, options.kernel, root / name);
             ++done;
-            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
             char line[256];
-            std::snprintf(line, sizeof line, "  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)", done, total,
-                          problem, std::string(condition.label).c_str(), r,
-                          outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED", elapsed);
+            std::snprintf(line, sizeof line, "  [%zu/%zu] No. %d, %s, seed %d: %s  (%.0f s elapsed)", done,
+                          total, problem, std::string(condition.label).c_str(), r,
+                          outcome ? fmt("coverage %.2f %%", 100.0 * outcome->coverage).c_str() : "FAILED",
+                          elapsed);
             progress.print(line);
             progress.update(static_cast<double>(done), static_cast<double>(total), "distributed runs");
             if (outcome) {
@@ -268,8 +271,9 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     std::vector<std::vector<Outcome>> simulated;
     std::vector<Job> jobs = jobsFor(specs, options.reps, simulated);
     const int threads = workerCount(options.threads);
-    app::tell("swarm bench noise: " + std::to_string(jobs.size()) + " simulated runs (" + std::to_string(specs.size()) +
-              " conditions x " + std::to_string(options.reps) + " seeds) on " + std::to_string(threads) + " threads");
+    app::tell("swarm bench noise: " + std::to_string(jobs.size()) + " simulated runs (" +
+              std::to_string(specs.size()) + " conditions x " + std::to_string(options.reps) + " seeds) on " +
+              std::to_string(threads) + " threads");
     app::ProgressLine progress("swarm bench noise");
     runJobs(jobs, threads, &progress);
     int failedRuns = 0;
