@@ -87,6 +87,40 @@ bool openQueue(const std::string& netnsPath, int number, Context* context, Queue
     return ok;
 }
 
+/// Takes the queued packets into the delay line and accepts each when it is due, until a stop request or
+/// `endNs`; then accepts what is left. Returns the queue overflows (packets the kernel or our socket lost).
+std::uint64_t serveQueues(swarm::netlab::DelayLine& line, std::vector<Queue>& queues,
+                          std::vector<pollfd>& polls, long long endNs) {
+    const auto accept = [&](const swarm::netlab::DelayLine::Packet& p) {
+        nfq_set_verdict(queues[static_cast<std::size_t>(p.queue)].queue, p.id, NF_ACCEPT, 0, nullptr);
+    };
+    std::uint64_t overflows = 0;  // the kernel's queue or our socket buffer was full: packets lost
+    char buffer[65536];
+    while (!swarm::app::stopRequested() && monotonicNs() < endNs) {
+        const auto due = line.nextDueNs();
+        const long long waitNs = due ? std::max(0LL, *due - monotonicNs()) : 100'000'000LL;
+        const timespec timeout{static_cast<time_t>(waitNs / 1'000'000'000),
+                               static_cast<long>(waitNs % 1'000'000'000)};
+        if (ppoll(polls.data(), polls.size(), &timeout, nullptr) > 0) {
+            for (std::size_t i = 0; i < polls.size(); ++i) {
+                if ((polls[i].revents & POLLIN) == 0) {
+                    continue;
+                }
+                ssize_t n = 0;
+                while ((n = recv(queues[i].fd, buffer, sizeof buffer, MSG_DONTWAIT)) > 0) {
+                    nfq_handle_packet(queues[i].handle, buffer, static_cast<int>(n));
+                }
+                if (n < 0 && errno == ENOBUFS) {
+                    ++overflows;
+                }
+            }
+        }
+        line.releaseDue(monotonicNs(), accept);
+    }
+    line.releaseAll(accept);
+    return overflows;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,34 +166,8 @@ int main(int argc, char** argv) {
                 namespaces.size(), queueNumber, delayMs, jitterMs);
     std::fflush(stdout);
 
-    const auto accept = [&](const swarm::netlab::DelayLine::Packet& p) {
-        nfq_set_verdict(queues[static_cast<std::size_t>(p.queue)].queue, p.id, NF_ACCEPT, 0, nullptr);
-    };
-    std::uint64_t overflows = 0;  // the kernel's queue or our socket buffer was full: packets lost
-    const long long endNs = monotonicNs() + static_cast<long long>(maxSeconds * 1e9);
-    char buffer[65536];
-    while (!swarm::app::stopRequested() && monotonicNs() < endNs) {
-        const auto due = line.nextDueNs();
-        const long long waitNs = due ? std::max(0LL, *due - monotonicNs()) : 100'000'000LL;
-        const timespec timeout{static_cast<time_t>(waitNs / 1'000'000'000),
-                               static_cast<long>(waitNs % 1'000'000'000)};
-        if (ppoll(polls.data(), polls.size(), &timeout, nullptr) > 0) {
-            for (std::size_t i = 0; i < polls.size(); ++i) {
-                if ((polls[i].revents & POLLIN) == 0) {
-                    continue;
-                }
-                ssize_t n = 0;
-                while ((n = recv(queues[i].fd, buffer, sizeof buffer, MSG_DONTWAIT)) > 0) {
-                    nfq_handle_packet(queues[i].handle, buffer, static_cast<int>(n));
-                }
-                if (n < 0 && errno == ENOBUFS) {
-                    ++overflows;
-                }
-            }
-        }
-        line.releaseDue(monotonicNs(), accept);
-    }
-    line.releaseAll(accept);
+    const std::uint64_t overflows =
+        serveQueues(line, queues, polls, monotonicNs() + static_cast<long long>(maxSeconds * 1e9));
     std::printf("swarm-netdelay: delayed %llu packets, mean %.1f ms, %llu queue overflows\n",
                 static_cast<unsigned long long>(line.packets()),
                 line.packets() > 0 ? line.delaySumMs() / static_cast<double>(line.packets()) : 0.0,

@@ -293,10 +293,10 @@ int runBenchNoise(const BenchNoiseOptions& options) {
         !writeNoisePlots(options, grid.value(), simulated, distributed, *results)) {
         return app::kExitFailure;
     }
-    std::cout << md.str();
-    std::printf("wall time %.1f s (%zu simulated, %d distributed runs, %d failed); wrote %s\n", seconds,
-                jobs.size(), options.distributedReps * static_cast<int>(specs.size()), failedRuns,
-                results->string().c_str());
+    app::tellf("%s", md.str().c_str());
+    app::tellf("wall time %.1f s (%zu simulated, %d distributed runs, %d failed); wrote %s\n", seconds,
+               jobs.size(), options.distributedReps * static_cast<int>(specs.size()), failedRuns,
+               results->string().c_str());
     return failedRuns == 0 ? app::kExitOk : app::kExitFailure;
 }
 

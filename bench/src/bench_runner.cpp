@@ -122,7 +122,7 @@ render::Series coverageSeries(const std::string& name, const std::vector<double>
 
 bool writePlot(const render::Plot& plot, const std::filesystem::path& path) {
     if (auto drawn = render::writePlotPng(plot, path.string()); !drawn) {
-        std::cerr << drawn.error() << "\n";
+        app::complain(drawn.error());
         return false;
     }
     return true;
@@ -132,7 +132,7 @@ bool writeFile(const std::filesystem::path& path, const std::string& text) {
     std::ofstream out(path);
     out << text;
     if (!out) {
-        std::cerr << path.string() << ": write failed\n";
+        app::complain(path.string() + ": write failed");
         return false;
     }
     return true;
@@ -145,7 +145,7 @@ std::optional<std::filesystem::path> resultsDirectory(const std::string& request
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) {
-        std::cerr << dir.string() << ": cannot create the results directory: " << ec.message() << "\n";
+        app::complain(dir.string() + ": cannot create the results directory: " + ec.message());
         return std::nullopt;
     }
     return dir;

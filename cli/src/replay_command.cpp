@@ -6,6 +6,7 @@
 #include <iostream>
 #include <thread>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
@@ -50,16 +51,16 @@ void play(const record::RunRecord& run, web::DashboardState& state, double speed
 int runReplay(const ReplayOptions& options) {
     auto loaded = record::readRunDirectory(options.runDir);
     if (!loaded) {
-        std::cerr << loaded.error() << "\n";
+        app::complain(loaded.error());
         return app::kExitBadInput;
     }
     const record::RunRecord& run = loaded.value();
-    std::printf("swarm replay: %s (%s), %zu ticks recorded (%d..%d), %zu robots, %zu area versions\n",
-                run.summary.scenario.c_str(), run.summary.mode.c_str(), run.frames.size(),
-                run.frames.front().tick, run.frames.back().tick, run.frames.back().robots.size(),
-                run.areas.size());
+    app::tellf("swarm replay: %s (%s), %zu ticks recorded (%d..%d), %zu robots, %zu area versions\n",
+               run.summary.scenario.c_str(), run.summary.mode.c_str(), run.frames.size(),
+               run.frames.front().tick, run.frames.back().tick, run.frames.back().robots.size(),
+               run.areas.size());
     if (!options.png && !options.webPort) {
-        std::printf("  give --png to draw its pictures again, or --web PORT to play it on the dashboard\n");
+        app::tellf("  give --png to draw its pictures again, or --web PORT to play it on the dashboard\n");
         return app::kExitOk;
     }
     if (options.png) {
@@ -67,30 +68,29 @@ int runReplay(const ReplayOptions& options) {
         std::error_code ec;
         std::filesystem::create_directories(out, ec);
         if (auto drawn = render::writeRunPictures(run, out); !drawn) {
-            std::cerr << drawn.error() << "\n";
+            app::complain(drawn.error());
             return app::kExitFailure;
         }
-        std::printf("  wrote %s/{snapshot_start,snapshot_middle,snapshot_end,coverage,distance}.png\n",
-                    out.c_str());
+        app::tellf("  wrote %s/{snapshot_start,snapshot_middle,snapshot_end,coverage,distance}.png\n",
+                   out.c_str());
     }
     if (options.webPort) {
         web::DashboardState state(run.summary.scenario + " (replay)", run.summary.rCovCells);
         auto server =
             web::DashboardServer::start(state, options.webAddress, *options.webPort, web::defaultWebDir());
         if (!server) {
-            std::cerr << server.error() << "\n";
+            app::complain(server.error());
             return app::kExitFailure;
         }
-        std::printf("  dashboard at %s (Ctrl-C to stop)\n", server.value()->url().c_str());
-        std::fflush(stdout);
+        app::tellf("  dashboard at %s (Ctrl-C to stop)\n", server.value()->url().c_str());
         app::installStopHandlers();
         const auto started = std::chrono::steady_clock::now();
         play(run, state, options.speed, options.holdSeconds);
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        std::printf("  dashboard: %llu updates served in %.1f s (%.1f per second)\n",
-                    static_cast<unsigned long long>(server.value()->stateRequests()), seconds,
-                    static_cast<double>(server.value()->stateRequests()) / seconds);
+        app::tellf("  dashboard: %llu updates served in %.1f s (%.1f per second)\n",
+                   static_cast<unsigned long long>(server.value()->stateRequests()), seconds,
+                   static_cast<double>(server.value()->stateRequests()) / seconds);
     }
     return app::kExitOk;
 }

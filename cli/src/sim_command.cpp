@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/progress.hpp"
 #include "swarm/cli/commands.hpp"
@@ -15,13 +16,13 @@ int runSim(const SimOptions& options) {
     const std::string path = config::resolveScenarioPath(options.scenario);
     core::Result<config::ScenarioSpec> spec = config::loadScenario(path, options.overrides);
     if (!spec) {
-        std::cerr << spec.error() << "\n";
+        app::complain(spec.error());
         return app::kExitBadInput;
     }
     const config::ScenarioSpec& s = spec.value();
-    std::printf("swarm sim: %s: %d robots (%s) on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
-                s.agents, core::controllerName(s.controller).c_str(), s.mapPath.c_str(), s.map.width(),
-                s.map.height(), s.map.insideCount(), static_cast<unsigned long long>(s.seed));
+    app::tellf("swarm sim: %s: %d robots (%s) on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
+               s.agents, core::controllerName(s.controller).c_str(), s.mapPath.c_str(), s.map.width(),
+               s.map.height(), s.map.insideCount(), static_cast<unsigned long long>(s.seed));
     app::ProgressLine progress("swarm sim " + s.name);
     const record::RunRecord run =
         sim::runScenario(s, options.outDir.has_value(), [&](const sim::Simulation& sim) {
@@ -35,26 +36,26 @@ int runSim(const SimOptions& options) {
     progress.finish();
     const record::RunSummary& r = run.summary;
     if (r.convergenceTick) {
-        std::printf("  converged at tick %d (%.1f s at %.0f ms per tick)\n", *r.convergenceTick,
-                    *r.convergenceTick * r.tickMs / 1000.0, r.tickMs);
+        app::tellf("  converged at tick %d (%.1f s at %.0f ms per tick)\n", *r.convergenceTick,
+                   *r.convergenceTick * r.tickMs / 1000.0, r.tickMs);
     } else {
-        std::printf("  not converged after %d ticks (the tick limit)\n", r.ticks);
+        app::tellf("  not converged after %d ticks (the tick limit)\n", r.ticks);
     }
-    std::printf(
+    app::tellf(
         "  coverage %.2f %% (r_cov %.3g cells)  entropy %.3f (%.3f of ln n)  "
         "nearest-neighbour %.2f cells (cv %.2f)  distance %.1f cells\n",
         100.0 * r.final.coverageRate, r.rCovCells, r.final.entropy, r.final.entropyNormalized,
         r.final.nearestNeighbourMean, r.final.nearestNeighbourCv, r.totalDistance);
     if (options.outDir) {
         if (auto written = record::writeRunDirectory(run, *options.outDir); !written) {
-            std::cerr << written.error() << "\n";
+            app::complain(written.error());
             return app::kExitFailure;
         }
         if (auto drawn = render::writeRunPictures(run, *options.outDir); !drawn) {
-            std::cerr << drawn.error() << "\n";
+            app::complain(drawn.error());
             return app::kExitFailure;
         }
-        std::printf(
+        app::tellf(
             "  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
             "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
             options.outDir->c_str());

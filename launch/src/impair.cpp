@@ -9,6 +9,7 @@
 #include <regex>
 #include <thread>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/app/tool.hpp"
@@ -26,40 +27,39 @@ constexpr int kStopGraceMs = 3000;
 
 int runImpair(const ImpairOptions& options) {
     if (options.command.empty()) {
-        std::fprintf(stderr, "swarm impair: give the command to run after `--`\n");
+        app::complainf("swarm impair: give the command to run after `--`\n");
         return app::kExitBadInput;
     }
     static const std::regex cidr(R"(([0-9]{1,3}\.){3}[0-9]{1,3}/[0-9]{1,2})");
     if (!std::regex_match(options.agentSubnet, cidr)) {
-        std::fprintf(stderr, "swarm impair: --from '%s' is not an IPv4 subnet such as 172.28.128.0/17\n",
-                     options.agentSubnet.c_str());
+        app::complainf("swarm impair: --from '%s' is not an IPv4 subnet such as 172.28.128.0/17\n",
+                       options.agentSubnet.c_str());
         return app::kExitBadInput;
     }
     std::vector<std::string> command = options.command;
     command[0] = app::findProgram(command[0]);
     if (command[0].empty()) {
-        std::fprintf(stderr, "swarm impair: %s: no such program on PATH\n", options.command[0].c_str());
+        app::complainf("swarm impair: %s: no such program on PATH\n", options.command[0].c_str());
         return app::kExitBadInput;
     }
     const record::KernelImpairment& impairment = options.impairment;
     const std::vector<std::string> delayer = netlab::delayerCommand(
         fs::read_symlink("/proc/self/exe").parent_path().string(), options.impairment, options.seed);
     if (options.impairment.delays() && access(delayer[0].c_str(), X_OK) != 0) {
-        std::fprintf(stderr, "swarm impair: %s is missing: build all targets\n", delayer[0].c_str());
+        app::complainf("swarm impair: %s is missing: build all targets\n", delayer[0].c_str());
         return app::kExitFailure;
     }
     const bool impairs = impairment.lossProbability > 0 || impairment.delays();
     if (impairs) {
         if (auto installed = netlab::installImpairment(impairment, options.agentSubnet); !installed) {
-            std::fprintf(stderr, "swarm impair: %s", installed.error().c_str());
+            app::complainf("swarm impair: %s", installed.error().c_str());
             return app::kExitFailure;
         }
-        std::printf(
+        app::tellf(
             "swarm impair: UDP from %s: the kernel drops %.1f %% (iptables) and delays %.1f ms ± %.1f ms "
             "(%s)\n",
             options.agentSubnet.c_str(), 100.0 * impairment.lossProbability, impairment.delayMs,
             impairment.jitterMs, impairment.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer");
-        std::fflush(stdout);
     }
 
     app::installStopHandlers();
@@ -69,7 +69,7 @@ int runImpair(const ImpairOptions& options) {
         delayerIndex = supervisor.start("netdelay", delayer, "");
     }
     if (impairment.delays() && delayerIndex < 0) {
-        std::fprintf(stderr, "swarm impair: cannot start %s\n", delayer[0].c_str());
+        app::complainf("swarm impair: cannot start %s\n", delayer[0].c_str());
         netlab::removeImpairment();
         return app::kExitFailure;
     }
@@ -84,9 +84,9 @@ int runImpair(const ImpairOptions& options) {
                 exitCode = child.status;
                 done = true;
             } else if (index == delayerIndex) {
-                std::fprintf(stderr, "swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
-                             child.status,
-                             supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
+                app::complainf("swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
+                               child.status,
+                               supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
                 delayerDied = true;
             }
         }

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/tool.hpp"
 #include "swarm/dds/security.hpp"
@@ -150,8 +151,8 @@ int runKeys(const KeysOptions& options) {
     const fs::path dir(options.dir);
     const std::string kit = (dir / "ca").string();
     if (fs::exists(dir / "ca")) {
-        std::cerr << "swarm keys: " << options.dir
-                  << " holds keys already; a run's CA is made once (remove the folder for new keys)\n";
+        app::complain("swarm keys: " + options.dir +
+                      " holds keys already; a run's CA is made once (remove the folder for new keys)");
         return app::kExitBadInput;
     }
     std::vector<std::string> agents = {"agent"};
@@ -171,13 +172,13 @@ int runKeys(const KeysOptions& options) {
         }
     }
     if (!made) {
-        std::cerr << "swarm keys: " << made.error() << "\n";
+        app::complain("swarm keys: " + made.error());
         return app::kExitFailure;
     }
     const std::string where = fs::absolute(dir).string();
     const std::string agentIdentities =
         options.agents > 0 ? "agent and agent-0 .. agent-" + std::to_string(options.agents - 1) : "agent";
-    std::printf(
+    app::tellf(
         "swarm keys: for DDS domain %d in %s: a CA (ca/, with its private key: keep it to yourself) and one\n"
         "  folder per kind of process with only its own keys: world/, monitor/, agent/ (%s)\n"
         "  container swarm: SWARM_KEYS=%s SWARM_DOMAIN=%d docker-compose -f docker/compose.yml up ...\n"

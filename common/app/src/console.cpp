@@ -1,5 +1,6 @@
 #include "swarm/app/console.hpp"
 
+#include <cstdarg>
 #include <cstdio>
 
 namespace swarm::app {
@@ -11,6 +12,22 @@ void tell(const std::string& line) {
 
 void complain(const std::string& line) {
     std::fputs((line + "\n").c_str(), stderr);
+    std::fflush(stderr);
+}
+
+void tellf(const char* format, ...) {
+    va_list args;
+    va_start(args, format);
+    std::vfprintf(stdout, format, args);
+    va_end(args);
+    std::fflush(stdout);
+}
+
+void complainf(const char* format, ...) {
+    va_list args;
+    va_start(args, format);
+    std::vfprintf(stderr, format, args);
+    va_end(args);
     std::fflush(stderr);
 }
 

@@ -11,5 +11,9 @@ namespace swarm::app {
 void tell(const std::string& line);
 /// A line on standard error.
 void complain(const std::string& line);
+/// printf-style text on standard output, as given (newlines included).
+void tellf(const char* format, ...) __attribute__((format(printf, 1, 2)));
+/// printf-style text on standard error, as given.
+void complainf(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
 }  // namespace swarm::app
