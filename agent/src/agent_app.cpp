@@ -99,19 +99,16 @@ class AgentRun {
         node_ = std::move(created).value();
         stateSubscriber_ = node_->subscriber();
         eventPublisher_ = node_->publisher();
-        const auto reader = [&](auto type, const char* topic) {
-            return node_->reader(stateSubscriber_, node_->topic<decltype(type)>(topic),
-                                 dds::kStateReaderProfile);
-        };
-        controlReader_ = reader(msg::RunControlPubSubType{}, dds::kRunControlTopic);
-        tileReader_ = reader(msg::AreaTilePubSubType{}, dds::kAreaTileTopic);
-        assignmentReader_ = reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic);
-        joinWriter_ =
-            node_->writer(eventPublisher_, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
-                          dds::kStateWriterProfile);
-        telemetryWriter_ =
-            node_->writer(eventPublisher_, node_->topic<msg::TelemetryPubSubType>(dds::kTelemetryTopic),
-                          dds::kEventWriterProfile);
+        controlReader_ = node_->readerOn<msg::RunControlPubSubType>(stateSubscriber_, dds::kRunControlTopic,
+                                                                    dds::kStateReaderProfile);
+        tileReader_ = node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
+                                                               dds::kStateReaderProfile);
+        assignmentReader_ = node_->readerOn<msg::AssignmentPubSubType>(
+            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile);
+        joinWriter_ = node_->writerOn<msg::JoinRequestPubSubType>(eventPublisher_, dds::kJoinRequestTopic,
+                                                                  dds::kStateWriterProfile);
+        telemetryWriter_ = node_->writerOn<msg::TelemetryPubSubType>(eventPublisher_, dds::kTelemetryTopic,
+                                                                     dds::kEventWriterProfile);
         if (!controlReader_ || !tileReader_ || !assignmentReader_ || !joinWriter_ || !telemetryWriter_) {
             return stopWith(app::kExitFailure, node_->lastError());
         }

@@ -158,14 +158,14 @@ class Session {
         node_ = std::move(created).value();
         stateSubscriber_ = node_->subscriber();
         beaconSubscriber_ = node_->subscriber();
-        const auto reader = [&](auto type, const char* topic, const char* profile) {
-            return node_->reader(stateSubscriber_, node_->topic<decltype(type)>(topic), profile);
-        };
-        auto* control = reader(msg::RunControlPubSubType{}, dds::kRunControlTopic, dds::kStateReaderProfile);
-        auto* tiles = reader(msg::AreaTilePubSubType{}, dds::kAreaTileTopic, dds::kStateReaderProfile);
-        telemetryReader_ = reader(msg::TelemetryPubSubType{}, dds::kTelemetryTopic, dds::kEventReaderProfile);
-        auto* assignments =
-            reader(msg::AssignmentPubSubType{}, dds::kAssignmentTopic, dds::kStateReaderProfile);
+        auto* control = node_->readerOn<msg::RunControlPubSubType>(stateSubscriber_, dds::kRunControlTopic,
+                                                                   dds::kStateReaderProfile);
+        auto* tiles = node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
+                                                               dds::kStateReaderProfile);
+        telemetryReader_ = node_->readerOn<msg::TelemetryPubSubType>(stateSubscriber_, dds::kTelemetryTopic,
+                                                                     dds::kEventReaderProfile);
+        auto* assignments = node_->readerOn<msg::AssignmentPubSubType>(
+            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile);
         if (!control || !tiles || !telemetryReader_ || !assignments) {
             return stopWith(app::kExitFailure, node_->lastError());
         }
@@ -303,9 +303,8 @@ class Session {
         const auto [maxX, maxY] = dds::beaconCell(grid.width(), grid.height(), spec_->robot.perceptionCells);
         for (int cy = -1; cy <= maxY; ++cy) {
             for (int cx = -1; cx <= maxX; ++cx) {
-                fdds::DataReader* r = node_->reader(
-                    beaconSubscriber_, node_->topic<msg::BeaconPubSubType>(dds::beaconTopic(cx, cy)),
-                    dds::kBeaconReaderProfile, &deadlines_);
+                fdds::DataReader* r = node_->readerOn<msg::BeaconPubSubType>(
+                    beaconSubscriber_, dds::beaconTopic(cx, cy), dds::kBeaconReaderProfile, &deadlines_);
                 if (r == nullptr) {
                     return stopWith(app::kExitFailure, node_->lastError());
                 }

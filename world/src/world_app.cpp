@@ -236,15 +236,14 @@ class Session {
         node_ = std::move(created).value();
         auto* publisher = node_->publisher();
         auto* subscriber = node_->subscriber();
-        const auto writer = [&](auto type, const char* topic) {
-            return node_->writer(publisher, node_->topic<decltype(type)>(topic), dds::kStateWriterProfile);
-        };
-        controlWriter_ = writer(msg::RunControlPubSubType{}, dds::kRunControlTopic);
-        tileWriter_ = writer(msg::AreaTilePubSubType{}, dds::kAreaTileTopic);
-        assignmentWriter_ = writer(msg::AssignmentPubSubType{}, dds::kAssignmentTopic);
-        joinReader_ =
-            node_->reader(subscriber, node_->topic<msg::JoinRequestPubSubType>(dds::kJoinRequestTopic),
-                          dds::kStateReaderProfile);
+        controlWriter_ = node_->writerOn<msg::RunControlPubSubType>(publisher, dds::kRunControlTopic,
+                                                                    dds::kStateWriterProfile);
+        tileWriter_ = node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic,
+                                                               dds::kStateWriterProfile);
+        assignmentWriter_ = node_->writerOn<msg::AssignmentPubSubType>(publisher, dds::kAssignmentTopic,
+                                                                       dds::kStateWriterProfile);
+        joinReader_ = node_->readerOn<msg::JoinRequestPubSubType>(subscriber, dds::kJoinRequestTopic,
+                                                                  dds::kStateReaderProfile);
         if (!controlWriter_ || !tileWriter_ || !assignmentWriter_ || !joinReader_) {
             return stopWith(app::kExitFailure, node_->lastError());
         }

@@ -5,30 +5,35 @@
 
 namespace swarm::app {
 
+namespace {
+
+void write(std::FILE* to, const char* format, va_list args) {
+    std::vfprintf(to, format, args);
+    std::fflush(to);
+}
+
+}  // namespace
+
 void tell(const std::string& line) {
-    std::fputs((line + "\n").c_str(), stdout);
-    std::fflush(stdout);
+    tellf("%s\n", line.c_str());
 }
 
 void complain(const std::string& line) {
-    std::fputs((line + "\n").c_str(), stderr);
-    std::fflush(stderr);
+    complainf("%s\n", line.c_str());
 }
 
 void tellf(const char* format, ...) {
     va_list args;
     va_start(args, format);
-    std::vfprintf(stdout, format, args);
+    write(stdout, format, args);
     va_end(args);
-    std::fflush(stdout);
 }
 
 void complainf(const char* format, ...) {
     va_list args;
     va_start(args, format);
-    std::vfprintf(stderr, format, args);
+    write(stderr, format, args);
     va_end(args);
-    std::fflush(stderr);
 }
 
 }  // namespace swarm::app

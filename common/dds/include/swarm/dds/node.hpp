@@ -105,6 +105,19 @@ class Node {
         eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::Topic* topic,
         const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
 
+    /// The same on the topic `topicName` of type PubSubType (topic<PubSubType>).
+    template <typename PubSubType>
+    eprosima::fastdds::dds::DataWriter* writerOn(eprosima::fastdds::dds::Publisher* publisher,
+                                                 const std::string& topicName, const std::string& profile) {
+        return writer(publisher, topic<PubSubType>(topicName), profile);
+    }
+    template <typename PubSubType>
+    eprosima::fastdds::dds::DataReader* readerOn(
+        eprosima::fastdds::dds::Subscriber* subscriber, const std::string& topicName,
+        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr) {
+        return reader(subscriber, topic<PubSubType>(topicName), profile, listener);
+    }
+
     /// Deletes a writer or reader made by writer()/reader() before the Node ends (the Node deletes the rest).
     void remove(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer);
     void remove(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader);
