@@ -11,6 +11,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/app/progress.hpp"
@@ -290,8 +291,7 @@ class Session {
             return stopWith(app::kExitFailure, server.error());
         }
         dashboard_ = std::move(server).value();
-        std::printf("monitor: dashboard at %s\n", dashboard_->url().c_str());
-        std::fflush(stdout);
+        app::tellf("monitor: dashboard at %s\n", dashboard_->url().c_str());
         return std::nullopt;
     }
 
@@ -515,9 +515,9 @@ class Session {
         }
         progress_.finish();
         if (options_.progress) {
-            std::printf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
-                        s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate,
-                        s.alive, s.agents, options_.outDir.c_str());
+            app::tellf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
+                       s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate,
+                       s.alive, s.agents, options_.outDir.c_str());
         }
         return app::kExitOk;
     }

@@ -1,7 +1,8 @@
 #pragma once
 /// What the `swarm` commands tell the user, one line at a time and flushed at once (the children of a run
 /// write to the same terminal): what is happening on standard output, refusals and failures on standard
-/// error. The daemons log through spdlog instead.
+/// error. The daemons log through spdlog; their few lines for the user (the monitor's end of run, the
+/// dashboard's address) come this way too.
 
 #include <string>
 
