@@ -180,6 +180,7 @@ int start(Supervisor& supervisor, const ProcessSpec& process) {
 
 /// The run's processes as the supervisor knows them.
 struct Children {
+    int server = -1;  ///< the discovery server, when the run has one
     int world = -1;
     int monitor = -1;
     int delayer = -1;
@@ -187,14 +188,15 @@ struct Children {
         return index == world     ? Role::World
                : index == monitor ? Role::Monitor
                : index == delayer ? Role::Delayer
+               : index == server  ? Role::DiscoveryServer
                                   : Role::Agent;
     }
 };
 
-/// World, monitor, agents (a stop request while hundreds start does not wait for the last), delayer.
-Children startAll(Supervisor& supervisor, const ProcessPlan& plan, const RunOptions& options,
-                  const netlab::NetnsLab& lab) {
-    Children children;
+/// World, monitor, agents (a stop request while hundreds start does not wait for the last), delayer;
+/// `children` holds the discovery server already, when there is one.
+void startAll(Supervisor& supervisor, const ProcessPlan& plan, const RunOptions& options,
+              const netlab::NetnsLab& lab, Children& children) {
     children.world = start(supervisor, plan.world());
     children.monitor = start(supervisor, plan.monitor());
     for (int i = 0; i < plan.ids().agents && !app::stopRequested(); ++i) {
@@ -206,7 +208,6 @@ Children startAll(Supervisor& supervisor, const ProcessPlan& plan, const RunOpti
     if (const auto delayer = plan.delayer(lab.agentPaths())) {
         children.delayer = start(supervisor, *delayer);
     }
-    return children;
 }
 
 /// SIGTERM to the monitor, which writes what it has, and a short wait for it.
@@ -356,14 +357,17 @@ int runSwarm(const RunOptions& options) {
         at.discoveryServer = at.worldHost.address + ":" + std::to_string(serverPort);
     }
     const ProcessPlan plan(options, spec, at);
-    // On the world's host: it is there from the start to the end of the run.
-    if (at.choice.discoveryServer &&
-        (serverPort < 0 || start(supervisor, plan.discoveryServer(serverPort)) < 0)) {
-        app::complain(std::string("cannot start ") + kDiscoveryServerBinary);
-        return app::kExitFailure;
+    Children children;
+    if (at.choice.discoveryServer) {
+        // On the world's host: it is there from the start to the end of the run.
+        children.server = serverPort < 0 ? -1 : start(supervisor, plan.discoveryServer(serverPort));
+        if (children.server < 0) {
+            app::complain(std::string("cannot start ") + kDiscoveryServerBinary);
+            return app::kExitFailure;
+        }
     }
     announce(spec, options, at);
-    Children children = startAll(supervisor, plan, options, lab);
+    startAll(supervisor, plan, options, lab, children);
     const int exitCode = watch(supervisor, plan, children, options.maxSeconds);
     return finish(supervisor, plan, children, options, lab, exitCode);
 }
