@@ -43,8 +43,7 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
         net.rejectedByAgents.try_emplace(dds::faultName(fault), 0);
         net.rejectedAtWorld[dds::faultName(fault)] = in.control.rejected_at_world()[k];
     }
-    const double heardOrLost = static_cast<double>(net.beaconsReceivedByAgents + net.beaconsLostByAgents);
-    net.agentLossRate = heardOrLost > 0 ? static_cast<double>(net.beaconsLostByAgents) / heardOrLost : 0.0;
+    net.agentLossRate = measuredLoss(in.telemetry);
     net.beaconsAtMonitor = in.figures.beaconsAtMonitor;
     net.agentBeaconAgeMeanMs = ages > 0 ? ageSumMs / static_cast<double>(ages) : 0.0;
     // Over the beacons this monitor received: a restarted one has not seen its predecessors' ages.
