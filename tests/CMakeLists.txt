@@ -52,7 +52,8 @@ set_tests_properties(cli.distributed_run_clean PROPERTIES LABELS cli RUN_SERIAL 
 
 # Real processes over real Fast DDS. One at a time: they check the whole host for leftovers.
 add_executable(swarm_integration_tests integration/swarm_run_test.cpp integration/bad_samples_test.cpp
-                                       integration/restart_test.cpp integration/security_test.cpp)
+                                       integration/restart_test.cpp integration/security_test.cpp
+                                       integration/node_test.cpp)
 target_compile_definitions(swarm_integration_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                            SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(swarm_integration_tests PRIVATE swarm::commands swarm::launch swarm::netlab swarm::sim swarm::config swarm::warnings GTest::gtest_main)

@@ -99,18 +99,19 @@ class AgentRun {
         node_ = std::move(created).value();
         stateSubscriber_ = node_->subscriber();
         eventPublisher_ = node_->publisher();
-        controlReader_ = node_->readerOn<msg::RunControlPubSubType>(stateSubscriber_, dds::kRunControlTopic,
-                                                                    dds::kStateReaderProfile);
-        tileReader_ = node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
-                                                               dds::kStateReaderProfile);
-        assignmentReader_ = node_->readerOn<msg::AssignmentPubSubType>(
-            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile);
-        joinWriter_ = node_->writerOn<msg::JoinRequestPubSubType>(eventPublisher_, dds::kJoinRequestTopic,
-                                                                  dds::kStateWriterProfile);
-        telemetryWriter_ = node_->writerOn<msg::TelemetryPubSubType>(eventPublisher_, dds::kTelemetryTopic,
-                                                                     dds::kEventWriterProfile);
-        if (!controlReader_ || !tileReader_ || !assignmentReader_ || !joinWriter_ || !telemetryWriter_) {
-            return stopWith(app::kExitFailure, node_->lastError());
+        dds::EndpointBatch made;
+        controlReader_ = made(node_->readerOn<msg::RunControlPubSubType>(
+            stateSubscriber_, dds::kRunControlTopic, dds::kStateReaderProfile));
+        tileReader_ = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
+                                                                    dds::kStateReaderProfile));
+        assignmentReader_ = made(node_->readerOn<msg::AssignmentPubSubType>(
+            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile));
+        joinWriter_ = made(node_->writerOn<msg::JoinRequestPubSubType>(
+            eventPublisher_, dds::kJoinRequestTopic, dds::kStateWriterProfile));
+        telemetryWriter_ = made(node_->writerOn<msg::TelemetryPubSubType>(
+            eventPublisher_, dds::kTelemetryTopic, dds::kEventWriterProfile));
+        if (!made.status()) {
+            return stopWith(app::kExitFailure, made.status().error());
         }
         state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), refusals_, "agent");
         stateArrives_.emplace(std::vector<fdds::DataReader*>{controlReader_, tileReader_, assignmentReader_});
@@ -174,14 +175,15 @@ class AgentRun {
         rng_.emplace(spec_.seed, self_);
         area_.takeChanges();
         beacons_.emplace(*node_, spec_.robot.perceptionCells);
-        if (!beacons_->moveTo(robot_->position(), dds::wallClockNs())) {
-            return stopWith(app::kExitFailure, node_->lastError());
+        if (auto followed = beacons_->moveTo(robot_->position(), dds::wallClockNs()); !followed) {
+            return stopWith(app::kExitFailure, followed.error());
         }
         if (core::sharedPheromone(spec_.controller)) {
-            pheromone_.emplace(*node_, stateSubscriber_, eventPublisher_, spec_.map);
-            if (!pheromone_->ready()) {
-                return stopWith(app::kExitFailure, node_->lastError());
+            auto opened = PheromoneLink::open(*node_, stateSubscriber_, eventPublisher_, spec_.map);
+            if (!opened) {
+                return stopWith(app::kExitFailure, opened.error());
             }
+            pheromone_.emplace(std::move(opened).value());
         }
         return std::nullopt;
     }
@@ -326,8 +328,8 @@ class AgentRun {
                 return stopWith(app::kExitFailure, kept.error());
             }
         }
-        if (!beacons_->moveTo(robot_->position(), dds::wallClockNs())) {
-            return stopWith(app::kExitFailure, node_->lastError());
+        if (auto followed = beacons_->moveTo(robot_->position(), dds::wallClockNs()); !followed) {
+            return stopWith(app::kExitFailure, followed.error());
         }
         if (tick - lastTelemetryTick_ >= kTelemetryEveryTicks) {
             lastTelemetryTick_ = tick;

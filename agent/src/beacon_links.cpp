@@ -12,24 +12,28 @@ namespace {
 constexpr long long kHandoverNs = 1'000'000'000;
 }  // namespace
 
-bool BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
+core::Status BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
     const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
     if (writer_ != nullptr && cell == cell_) {
-        return true;
+        return {};
     }
     if (leaving_ != nullptr && cell == leavingCell_) {
         // Back into the cell just left (a robot on a cell border): its writer is matched already.
         std::swap(writer_, leaving_);
         std::swap(cell_, leavingCell_);
     } else {
+        auto made = node_.writerOn<msg::BeaconPubSubType>(
+            publisher_, dds::beaconTopic(cell.first, cell.second), dds::kBeaconWriterProfile);
+        if (!made) {
+            return core::Error{made.error()};
+        }
         if (leaving_ != nullptr) {
             node_.remove(publisher_, leaving_);
         }
         leaving_ = writer_;
         leavingCell_ = cell_;
         cell_ = cell;
-        writer_ = node_.writer(publisher_, topic(dds::beaconTopic(cell.first, cell.second)),
-                               dds::kBeaconWriterProfile);
+        writer_ = made.value();
     }
     leftAtNs_ = nowNs;
     const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell_.first, cell_.second);
@@ -43,15 +47,15 @@ bool BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
     }
     for (const std::string& name : wanted) {
         if (readers_.count(name) == 0) {
-            eprosima::fastdds::dds::DataReader* reader =
-                node_.reader(subscriber_, topic(name), dds::kNeighbourBeaconReaderProfile);
-            if (reader == nullptr) {
-                return false;
+            auto made =
+                node_.readerOn<msg::BeaconPubSubType>(subscriber_, name, dds::kNeighbourBeaconReaderProfile);
+            if (!made) {
+                return core::Error{made.error()};
             }
-            readers_[name] = reader;
+            readers_[name] = made.value();
         }
     }
-    return writer_ != nullptr;
+    return {};
 }
 
 void BeaconLinks::write(msg::Beacon& beacon, long long nowNs) {
@@ -64,10 +68,6 @@ void BeaconLinks::write(msg::Beacon& beacon, long long nowNs) {
         node_.remove(publisher_, leaving_);
         leaving_ = nullptr;
     }
-}
-
-eprosima::fastdds::dds::Topic* BeaconLinks::topic(const std::string& name) {
-    return node_.topic<msg::BeaconPubSubType>(name);
 }
 
 }  // namespace swarm::agent

@@ -23,6 +23,50 @@ namespace fs = std::filesystem;
 
 constexpr int kStopGraceMs = 3000;
 
+/// Runs `command`, after `delayer` when there is one, until the command ends, a stop is requested or the
+/// delayer dies (then the command is stopped); returns the command's exit status, or failure.
+int superviseCommand(Supervisor& supervisor, const std::vector<std::string>* delayer,
+                     const std::vector<std::string>& command) {
+    int delayerIndex = -1;
+    if (delayer != nullptr) {
+        auto started = supervisor.start("netdelay", *delayer, "");
+        if (!started) {
+            app::complainf("swarm impair: %s\n", started.error().c_str());
+            return app::kExitFailure;
+        }
+        delayerIndex = started.value();
+    }
+    auto started = supervisor.start(fs::path(command[0]).filename().string(), command, "");
+    if (!started) {
+        app::complainf("swarm impair: %s\n", started.error().c_str());
+        return app::kExitFailure;
+    }
+    const int commandIndex = started.value();
+    int exitCode = app::kExitFailure;
+    bool delayerDied = false;
+    bool stopping = false;
+    for (bool done = false; !done;) {
+        for (const int index : supervisor.reap()) {
+            const Supervisor::Child& child = supervisor.children()[static_cast<std::size_t>(index)];
+            if (index == commandIndex) {
+                exitCode = child.status;
+                done = true;
+            } else if (index == delayerIndex) {
+                app::complainf("swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
+                               child.status,
+                               supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
+                delayerDied = true;
+            }
+        }
+        if ((app::stopRequested() || delayerDied) && !stopping) {
+            supervisor.signal(commandIndex, SIGTERM);
+            stopping = true;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return delayerDied ? app::kExitFailure : exitCode;
+}
+
 }  // namespace
 
 int runImpair(const ImpairOptions& options) {
@@ -64,43 +108,12 @@ int runImpair(const ImpairOptions& options) {
 
     app::installStopHandlers();
     Supervisor supervisor(fs::current_path().string());
-    int delayerIndex = -1;
-    if (impairment.delays()) {
-        delayerIndex = supervisor.start("netdelay", delayer, "");
-    }
-    if (impairment.delays() && delayerIndex < 0) {
-        app::complainf("swarm impair: cannot start %s\n", delayer[0].c_str());
-        netlab::removeImpairment();
-        return app::kExitFailure;
-    }
-    const int commandIndex = supervisor.start(fs::path(command[0]).filename().string(), command, "");
-    int exitCode = app::kExitFailure;
-    bool delayerDied = false;
-    bool stopping = false;
-    for (bool done = commandIndex < 0; !done;) {
-        for (const int index : supervisor.reap()) {
-            const Supervisor::Child& child = supervisor.children()[static_cast<std::size_t>(index)];
-            if (index == commandIndex) {
-                exitCode = child.status;
-                done = true;
-            } else if (index == delayerIndex) {
-                app::complainf("swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
-                               child.status,
-                               supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
-                delayerDied = true;
-            }
-        }
-        if ((app::stopRequested() || delayerDied) && !stopping) {
-            supervisor.signal(commandIndex, SIGTERM);
-            stopping = true;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    const int exitCode = superviseCommand(supervisor, impairment.delays() ? &delayer : nullptr, command);
     supervisor.stopAll(kStopGraceMs);
     if (impairs) {
         netlab::removeImpairment();
     }
-    return delayerDied ? app::kExitFailure : exitCode;
+    return exitCode;
 }
 
 }  // namespace swarm::launch

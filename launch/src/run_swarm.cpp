@@ -8,9 +8,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -58,22 +60,24 @@ std::string lastErrorLine(const fs::path& log) {
     return last;
 }
 
-int freeUdpPort() {
+core::Result<int> freeUdpPort() {
     const int s = socket(AF_INET, SOCK_DGRAM, 0);
+    if (s < 0) {
+        return core::Error{std::string("no UDP socket: ") + std::strerror(errno)};
+    }
     sockaddr_in address{};
     address.sin_family = AF_INET;
     address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     address.sin_port = 0;
     socklen_t length = sizeof address;
-    int port = -1;
-    if (s >= 0 && bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
-        getsockname(s, reinterpret_cast<sockaddr*>(&address), &length) == 0) {
-        port = ntohs(address.sin_port);
+    const bool bound = bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address) == 0 &&
+                       getsockname(s, reinterpret_cast<sockaddr*>(&address), &length) == 0;
+    const int error = errno;
+    close(s);
+    if (!bound) {
+        return core::Error{std::string("no free UDP port on the loopback: ") + std::strerror(error)};
     }
-    if (s >= 0) {
-        close(s);
-    }
-    return port;
+    return static_cast<int>(ntohs(address.sin_port));
 }
 
 std::string defaultRunDir(const std::string& name) {
@@ -174,7 +178,7 @@ void announce(const config::ScenarioSpec& spec, const RunOptions& options, const
     }
 }
 
-int start(Supervisor& supervisor, const ProcessSpec& process) {
+core::Result<int> start(Supervisor& supervisor, const ProcessSpec& process) {
     return supervisor.start(process.name, process.argv, process.logFile, process.netnsPath, process.niceness);
 }
 
@@ -193,21 +197,45 @@ struct Children {
     }
 };
 
-/// World, monitor, agents (a stop request while hundreds start does not wait for the last), delayer;
-/// `children` holds the discovery server already, when there is one.
-void startAll(Supervisor& supervisor, const ProcessPlan& plan, const RunOptions& options,
-              const netlab::NetnsLab& lab, Children& children) {
-    children.world = start(supervisor, plan.world());
-    children.monitor = start(supervisor, plan.monitor());
+/// The discovery server on `serverPort` when there is one (on the world's host: it is there from the start
+/// to the end of the run), world, monitor, agents (a stop request while hundreds start does not wait for the
+/// last), delayer. Fails at the first process that could not be started (those before it run on, for
+/// finish() to stop).
+core::Status startAll(Supervisor& supervisor, const ProcessPlan& plan, const RunOptions& options,
+                      const netlab::NetnsLab& lab, std::optional<int> serverPort, Children& children) {
+    if (serverPort) {
+        auto server = start(supervisor, plan.discoveryServer(*serverPort));
+        if (!server) {
+            return core::Error{server.error()};
+        }
+        children.server = server.value();
+    }
+    auto world = start(supervisor, plan.world());
+    if (!world) {
+        return core::Error{world.error()};
+    }
+    children.world = world.value();
+    auto monitor = start(supervisor, plan.monitor());
+    if (!monitor) {
+        return core::Error{monitor.error()};
+    }
+    children.monitor = monitor.value();
     for (int i = 0; i < plan.ids().agents && !app::stopRequested(); ++i) {
-        start(supervisor, plan.agent(i));
+        if (auto agent = start(supervisor, plan.agent(i)); !agent) {
+            return core::Error{agent.error()};
+        }
         if (options.secure) {
             std::this_thread::sleep_for(std::chrono::milliseconds(kSecureAgentStaggerMs));
         }
     }
     if (const auto delayer = plan.delayer(lab.agentPaths())) {
-        children.delayer = start(supervisor, *delayer);
+        auto started = start(supervisor, *delayer);
+        if (!started) {
+            return core::Error{started.error()};
+        }
+        children.delayer = started.value();
     }
+    return {};
 }
 
 /// SIGTERM to the monitor, which writes what it has, and a short wait for it.
@@ -220,6 +248,17 @@ void stopMonitor(Supervisor& supervisor, int monitor) {
         supervisor.reap();
         std::this_thread::sleep_for(kPoll);
     }
+}
+
+/// Starts `process` again in place of the one at `index`; false (said) when it could not be started.
+bool restart(Supervisor& supervisor, const ProcessSpec& process, int& index) {
+    auto started = start(supervisor, process);
+    if (!started) {
+        app::complain("swarm run: " + started.error());
+        return false;
+    }
+    index = started.value();
+    return true;
 }
 
 /// Watches until the run ends (the monitor wrote the record, a stop request, a process the run cannot
@@ -235,11 +274,15 @@ int watch(Supervisor& supervisor, const ProcessPlan& plan, Children& children, d
             if (step == Step::RestartMonitor) {
                 app::tell("swarm run: the monitor died (status " + std::to_string(child.status) +
                           "); restarting it, it continues the record");
-                children.monitor = start(supervisor, plan.monitor(run.monitorRestarts()));
+                if (!restart(supervisor, plan.monitor(run.monitorRestarts()), children.monitor)) {
+                    return app::kExitFailure;
+                }
             } else if (step == Step::RestartWorld) {
                 app::tell("swarm run: the world died (status " + std::to_string(child.status) +
                           "); restarting it, it resumes the run");
-                children.world = start(supervisor, plan.world(run.worldRestarts()));
+                if (!restart(supervisor, plan.world(run.worldRestarts()), children.world)) {
+                    return app::kExitFailure;
+                }
             } else if (step == Step::End) {
                 break;
             }
@@ -268,10 +311,14 @@ int watch(Supervisor& supervisor, const ProcessPlan& plan, Children& children, d
 int finish(Supervisor& supervisor, const ProcessPlan& plan, const Children& children,
            const RunOptions& options, netlab::NetnsLab& lab, int exitCode) {
     const RunPlacement& at = plan.placement();
-    supervisor.signal(children.world, SIGTERM);
+    if (children.world >= 0) {
+        supervisor.signal(children.world, SIGTERM);
+    }
     supervisor.stopAll(kStopGraceMs);
-    if (const Supervisor::Child& w = supervisor.children()[static_cast<std::size_t>(children.world)];
-        w.status != 0) {
+    if (children.world < 0) {
+        exitCode = app::kExitFailure;
+    } else if (const Supervisor::Child& w = supervisor.children()[static_cast<std::size_t>(children.world)];
+               w.status != 0) {
         const std::string why = lastErrorLine(plan.logPath("world"));
         app::complain("swarm run: the world ended with status " + std::to_string(w.status) + ": " +
                       (why.empty() ? "see " + plan.logPath("world") : why));
@@ -292,6 +339,39 @@ int finish(Supervisor& supervisor, const ProcessPlan& plan, const Children& chil
     app::tell(std::string("swarm run: ") + (exitCode == app::kExitOk ? "done" : "stopped") +
               "; run directory " + at.runDir);
     return exitCode;
+}
+
+/// Starts the run's processes (the discovery server first, when there is one), watches them to the end and
+/// cleans up. Returns the exit code.
+int superviseRun(const RunOptions& options, const config::ScenarioSpec& spec, RunPlacement& at,
+                 netlab::NetnsLab& lab) {
+    app::installStopHandlers();
+    // A closed output pipe (`swarm run ... | head`) must not kill us before we clean up; the children
+    // inherit the setting, so the monitor's progress lines cannot kill it either.
+    std::signal(SIGPIPE, SIG_IGN);
+    Supervisor supervisor((fs::path(at.runDir) / "logs").string());
+    std::optional<int> serverPort;
+    core::Status placed;
+    if (at.choice.discoveryServer) {
+        if (auto port = freeUdpPort(); port) {
+            serverPort = port.value();
+            at.discoveryServer = at.worldHost.address + ":" + std::to_string(*serverPort);
+        } else {
+            placed = core::Error{std::string("cannot place ") + kDiscoveryServerBinary + ": " + port.error()};
+        }
+    }
+    const ProcessPlan plan(options, spec, at);
+    Children children;
+    announce(spec, options, at);
+    int exitCode = app::kExitFailure;
+    if (!placed) {
+        app::complain("swarm run: " + placed.error());
+    } else if (auto started = startAll(supervisor, plan, options, lab, serverPort, children); !started) {
+        app::complain("swarm run: " + started.error());
+    } else {
+        exitCode = watch(supervisor, plan, children, options.maxSeconds);
+    }
+    return finish(supervisor, plan, children, options, lab, exitCode);
 }
 
 }  // namespace
@@ -347,29 +427,7 @@ int runSwarm(const RunOptions& options) {
         }
     }
 
-    app::installStopHandlers();
-    // A closed output pipe (`swarm run ... | head`) must not kill us before we clean up; the children
-    // inherit the setting, so the monitor's progress lines cannot kill it either.
-    std::signal(SIGPIPE, SIG_IGN);
-    Supervisor supervisor((fs::path(at.runDir) / "logs").string());
-    const int serverPort = at.choice.discoveryServer ? freeUdpPort() : -1;
-    if (at.choice.discoveryServer) {
-        at.discoveryServer = at.worldHost.address + ":" + std::to_string(serverPort);
-    }
-    const ProcessPlan plan(options, spec, at);
-    Children children;
-    if (at.choice.discoveryServer) {
-        // On the world's host: it is there from the start to the end of the run.
-        children.server = serverPort < 0 ? -1 : start(supervisor, plan.discoveryServer(serverPort));
-        if (children.server < 0) {
-            app::complain(std::string("cannot start ") + kDiscoveryServerBinary);
-            return app::kExitFailure;
-        }
-    }
-    announce(spec, options, at);
-    startAll(supervisor, plan, options, lab, children);
-    const int exitCode = watch(supervisor, plan, children, options.maxSeconds);
-    return finish(supervisor, plan, children, options, lab, exitCode);
+    return superviseRun(options, spec, at, lab);
 }
 
 }  // namespace swarm::launch

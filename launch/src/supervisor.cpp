@@ -22,8 +22,8 @@ Supervisor::~Supervisor() {
     stopAll(2000);
 }
 
-int Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
-                      const std::string& logFile, const std::string& netnsPath, int niceness) {
+core::Result<int> Supervisor::start(const std::string& name, const std::vector<std::string>& argv,
+                                    const std::string& logFile, const std::string& netnsPath, int niceness) {
     std::vector<char*> args;
     for (const std::string& a : argv) {
         args.push_back(const_cast<char*>(a.c_str()));
@@ -36,7 +36,7 @@ int Supervisor::start(const std::string& name, const std::vector<std::string>& a
     const pid_t parent = getpid();
     const pid_t pid = fork();
     if (pid < 0) {
-        return -1;
+        return core::Error{"cannot start " + name + ": fork: " + std::strerror(errno)};
     }
     if (pid == 0) {
         // In the child: die with the supervisor, leave the terminal's process group (Ctrl-C reaches

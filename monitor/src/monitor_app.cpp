@@ -159,16 +159,17 @@ class Session {
         node_ = std::move(created).value();
         stateSubscriber_ = node_->subscriber();
         beaconSubscriber_ = node_->subscriber();
-        auto* control = node_->readerOn<msg::RunControlPubSubType>(stateSubscriber_, dds::kRunControlTopic,
-                                                                   dds::kStateReaderProfile);
-        auto* tiles = node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
-                                                               dds::kStateReaderProfile);
-        telemetryReader_ = node_->readerOn<msg::TelemetryPubSubType>(stateSubscriber_, dds::kTelemetryTopic,
-                                                                     dds::kEventReaderProfile);
-        auto* assignments = node_->readerOn<msg::AssignmentPubSubType>(
-            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile);
-        if (!control || !tiles || !telemetryReader_ || !assignments) {
-            return stopWith(app::kExitFailure, node_->lastError());
+        dds::EndpointBatch made;
+        auto* control = made(node_->readerOn<msg::RunControlPubSubType>(
+            stateSubscriber_, dds::kRunControlTopic, dds::kStateReaderProfile));
+        auto* tiles = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
+                                                                    dds::kStateReaderProfile));
+        telemetryReader_ = made(node_->readerOn<msg::TelemetryPubSubType>(
+            stateSubscriber_, dds::kTelemetryTopic, dds::kEventReaderProfile));
+        auto* assignments = made(node_->readerOn<msg::AssignmentPubSubType>(
+            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile));
+        if (!made.status()) {
+            return stopWith(app::kExitFailure, made.status().error());
         }
         state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor");
         return std::nullopt;
@@ -303,12 +304,12 @@ class Session {
         const auto [maxX, maxY] = dds::beaconCell(grid.width(), grid.height(), spec_->robot.perceptionCells);
         for (int cy = -1; cy <= maxY; ++cy) {
             for (int cx = -1; cx <= maxX; ++cx) {
-                fdds::DataReader* r = node_->readerOn<msg::BeaconPubSubType>(
+                auto made = node_->readerOn<msg::BeaconPubSubType>(
                     beaconSubscriber_, dds::beaconTopic(cx, cy), dds::kBeaconReaderProfile, &deadlines_);
-                if (r == nullptr) {
-                    return stopWith(app::kExitFailure, node_->lastError());
+                if (!made) {
+                    return stopWith(app::kExitFailure, made.error());
                 }
-                beaconReaders_.push_back(r);
+                beaconReaders_.push_back(made.value());
             }
         }
         return std::nullopt;

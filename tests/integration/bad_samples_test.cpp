@@ -42,29 +42,25 @@ class Intruder {
         EXPECT_TRUE(created) << created.error();
         node_ = std::move(created).value();
         auto* publisher = node_->publisher();
+        swarm::dds::EndpointBatch made;
         // The circle map is 100 x 100 cells, cut into cells of d_max = 20, with a ring around it.
         for (int cy = -1; cy <= 5; ++cy) {
             for (int cx = -1; cx <= 5; ++cx) {
-                writers_.push_back(node_->writer(
-                    publisher, node_->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(cx, cy)),
-                    swarm::dds::kBeaconWriterProfile));
+                writers_.push_back(made(node_->writerOn<msg::BeaconPubSubType>(
+                    publisher, swarm::dds::beaconTopic(cx, cy), swarm::dds::kBeaconWriterProfile)));
             }
         }
-        controlWriter_ =
-            node_->writer(publisher, node_->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
-                          swarm::dds::kStateWriterProfile);
-        tileWriter_ =
-            node_->writer(publisher, node_->topic<msg::AreaTilePubSubType>(swarm::dds::kAreaTileTopic),
-                          swarm::dds::kStateWriterProfile);
-        assignmentWriter_ =
-            node_->writer(publisher, node_->topic<msg::AssignmentPubSubType>(swarm::dds::kAssignmentTopic),
-                          swarm::dds::kStateWriterProfile);
-        joinWriter_ =
-            node_->writer(publisher, node_->topic<msg::JoinRequestPubSubType>(swarm::dds::kJoinRequestTopic),
-                          swarm::dds::kStateWriterProfile);
-        telemetryWriter_ =
-            node_->writer(publisher, node_->topic<msg::TelemetryPubSubType>(swarm::dds::kTelemetryTopic),
-                          swarm::dds::kEventWriterProfile);
+        controlWriter_ = made(node_->writerOn<msg::RunControlPubSubType>(
+            publisher, swarm::dds::kRunControlTopic, swarm::dds::kStateWriterProfile));
+        tileWriter_ = made(node_->writerOn<msg::AreaTilePubSubType>(publisher, swarm::dds::kAreaTileTopic,
+                                                                    swarm::dds::kStateWriterProfile));
+        assignmentWriter_ = made(node_->writerOn<msg::AssignmentPubSubType>(
+            publisher, swarm::dds::kAssignmentTopic, swarm::dds::kStateWriterProfile));
+        joinWriter_ = made(node_->writerOn<msg::JoinRequestPubSubType>(
+            publisher, swarm::dds::kJoinRequestTopic, swarm::dds::kStateWriterProfile));
+        telemetryWriter_ = made(node_->writerOn<msg::TelemetryPubSubType>(
+            publisher, swarm::dds::kTelemetryTopic, swarm::dds::kEventWriterProfile));
+        EXPECT_TRUE(made.status()) << made.status().error();
     }
 
     /// What took the run over before samples were checked (issue 12): a STOPPED run control, every area

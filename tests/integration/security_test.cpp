@@ -48,19 +48,18 @@ class Outsider {
         }
         node_ = std::move(created).value();
         auto* subscriber = node_->subscriber();
-        telemetry_ =
-            node_->reader(subscriber, node_->topic<msg::TelemetryPubSubType>(swarm::dds::kTelemetryTopic),
-                          swarm::dds::kEventReaderProfile);
+        // What its permissions refuse stays nullptr.
+        swarm::dds::EndpointBatch made;
+        telemetry_ = made(node_->readerOn<msg::TelemetryPubSubType>(subscriber, swarm::dds::kTelemetryTopic,
+                                                                    swarm::dds::kEventReaderProfile));
         for (int cy = -1; cy <= 5; ++cy) {
             for (int cx = -1; cx <= 5; ++cx) {
-                beacons_.push_back(node_->reader(
-                    subscriber, node_->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(cx, cy)),
-                    swarm::dds::kBeaconReaderProfile));
+                beacons_.push_back(made(node_->readerOn<msg::BeaconPubSubType>(
+                    subscriber, swarm::dds::beaconTopic(cx, cy), swarm::dds::kBeaconReaderProfile)));
             }
         }
-        control_ = node_->writer(node_->publisher(),
-                                 node_->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
-                                 swarm::dds::kStateWriterProfile);
+        control_ = made(node_->writerOn<msg::RunControlPubSubType>(
+            node_->publisher(), swarm::dds::kRunControlTopic, swarm::dds::kStateWriterProfile));
     }
     /// Whether it has the readers (listens) and the writer (stops) its permissions, if any, allow.
     bool listens() const { return node_ && telemetry_ && !beacons_.empty() && beacons_.front(); }
@@ -144,15 +143,14 @@ TEST(Security, OutsidersHearNothingAndStopNothingAndAnAgentCertificateCannotWrit
         auto agent = swarm::dds::Node::create(network, "agent-3");
         ASSERT_TRUE(agent) << agent.error();
         auto* publisher = agent.value()->publisher();
-        EXPECT_NE(agent.value()->writer(
-                      publisher, agent.value()->topic<msg::BeaconPubSubType>(swarm::dds::beaconTopic(0, 0)),
-                      swarm::dds::kBeaconWriterProfile),
-                  nullptr);
-        EXPECT_EQ(
-            agent.value()->writer(
-                publisher, agent.value()->topic<msg::RunControlPubSubType>(swarm::dds::kRunControlTopic),
-                swarm::dds::kStateWriterProfile),
-            nullptr);
+        EXPECT_TRUE(agent.value()
+                        ->writerOn<msg::BeaconPubSubType>(publisher, swarm::dds::beaconTopic(0, 0),
+                                                          swarm::dds::kBeaconWriterProfile)
+                        .ok());
+        EXPECT_FALSE(agent.value()
+                         ->writerOn<msg::RunControlPubSubType>(publisher, swarm::dds::kRunControlTopic,
+                                                               swarm::dds::kStateWriterProfile)
+                         .ok());
     }
     // No certificate at all; and certificates of a CA of its own as the world (to stop the run) and as the
     // monitor (to listen), each with the permissions that CA signed for the role.

@@ -45,15 +45,15 @@ class HandStartedRun {
     void startWorld(int agents) { startWorldWith({"--agents", std::to_string(agents)}); }
     /// The world with `sizing`: --agents N, or --join-settle S (as many agents as join).
     void startWorldWith(const std::vector<std::string>& sizing) {
-        processes_.start("world",
-                         join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing),
-                              netArgs(domain_)),
-                         (dir_ / "world.log").string());
+        start("world",
+              join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing),
+                   netArgs(domain_)),
+              (dir_ / "world.log").string());
     }
     void startMonitor() {
-        monitor_ = processes_.start(
-            "monitor", join({kBin + "/swarm-monitor", "--out", (dir_ / "run").string()}, netArgs(domain_)),
-            (dir_ / "monitor.log").string());
+        monitor_ = start("monitor",
+                         join({kBin + "/swarm-monitor", "--out", (dir_ / "run").string()}, netArgs(domain_)),
+                         (dir_ / "monitor.log").string());
     }
     /// Agent number k; with `withId` it is started with --id k, else it asks the world for an id.
     int startAgent(int k, bool withId = true) {
@@ -61,8 +61,8 @@ class HandStartedRun {
         if (withId) {
             argv.insert(argv.end(), {"--id", std::to_string(k)});
         }
-        return processes_.start("agent", join(argv, netArgs(domain_)),
-                                (dir_ / ("agent" + std::to_string(k) + ".log")).string());
+        return start("agent", join(argv, netArgs(domain_)),
+                     (dir_ / ("agent" + std::to_string(k) + ".log")).string());
     }
     /// Waits for the monitor to end the run; true if it did within `limit`.
     bool waitForMonitor(std::chrono::seconds limit) {
@@ -78,6 +78,11 @@ class HandStartedRun {
     swarm::launch::Supervisor& processes() { return processes_; }
 
   private:
+    /// A fork that failed ends the test binary, saying so (Result::value of a failure).
+    int start(const std::string& name, const std::vector<std::string>& argv, const std::string& log) {
+        return processes_.start(name, argv, log).value();
+    }
+
     bool monitorRunning() const { return processes_.children()[monitor_].running; }
 
     fs::path dir_;

@@ -79,16 +79,21 @@ bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, cons
 /// as them, and the field's tiles out, each time the PheromoneKeeper has stepped it.
 class PheromoneService {
   public:
-    PheromoneService(dds::Node& node, fdds::Publisher* publisher, fdds::Subscriber* subscriber,
-                     const core::AreaGrid& area, const core::PheromoneParams& params)
-        : keeper_(area, params),
-          deposits_(node.reader(subscriber,
-                                node.topic<msg::PheromoneDepositPubSubType>(dds::kPheromoneDepositTopic),
-                                dds::kEventReaderProfile)),
-          tiles_(node.writer(publisher, node.topic<msg::PheromoneTilePubSubType>(dds::kPheromoneTileTopic),
-                             dds::kStateWriterProfile)) {}
-
-    bool ready() const { return deposits_ != nullptr && tiles_ != nullptr; }
+    /// Reads the deposits and writes the tiles; fails with the message of the endpoint that could not be
+    /// made.
+    static core::Result<PheromoneService> open(dds::Node& node, fdds::Publisher* publisher,
+                                               fdds::Subscriber* subscriber, const core::AreaGrid& area,
+                                               const core::PheromoneParams& params) {
+        dds::EndpointBatch made;
+        auto* deposits = made(node.readerOn<msg::PheromoneDepositPubSubType>(
+            subscriber, dds::kPheromoneDepositTopic, dds::kEventReaderProfile));
+        auto* tiles = made(node.writerOn<msg::PheromoneTilePubSubType>(publisher, dds::kPheromoneTileTopic,
+                                                                       dds::kStateWriterProfile));
+        if (!made.status()) {
+            return core::Error{made.status().error()};
+        }
+        return PheromoneService(PheromoneKeeper(area, params), deposits, tiles);
+    }
 
     /// Takes the deposits that came, refusing (and counting) those of a participant that is not the
     /// robot's or that the keeper refuses; steps the field through every tick that is half over by `nowNs`
@@ -121,6 +126,9 @@ class PheromoneService {
     std::uint64_t lateDeposits() const { return keeper_.lateDeposits(); }
 
   private:
+    PheromoneService(PheromoneKeeper keeper, fdds::DataReader* deposits, fdds::DataWriter* tiles)
+        : keeper_(std::move(keeper)), deposits_(deposits), tiles_(tiles) {}
+
     PheromoneKeeper keeper_;
     fdds::DataReader* deposits_;
     fdds::DataWriter* tiles_;
@@ -236,22 +244,24 @@ class Session {
         node_ = std::move(created).value();
         auto* publisher = node_->publisher();
         auto* subscriber = node_->subscriber();
-        controlWriter_ = node_->writerOn<msg::RunControlPubSubType>(publisher, dds::kRunControlTopic,
-                                                                    dds::kStateWriterProfile);
-        tileWriter_ = node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic,
-                                                               dds::kStateWriterProfile);
-        assignmentWriter_ = node_->writerOn<msg::AssignmentPubSubType>(publisher, dds::kAssignmentTopic,
-                                                                       dds::kStateWriterProfile);
-        joinReader_ = node_->readerOn<msg::JoinRequestPubSubType>(subscriber, dds::kJoinRequestTopic,
-                                                                  dds::kStateReaderProfile);
-        if (!controlWriter_ || !tileWriter_ || !assignmentWriter_ || !joinReader_) {
-            return stopWith(app::kExitFailure, node_->lastError());
+        dds::EndpointBatch made;
+        controlWriter_ = made(node_->writerOn<msg::RunControlPubSubType>(publisher, dds::kRunControlTopic,
+                                                                         dds::kStateWriterProfile));
+        tileWriter_ = made(node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic,
+                                                                    dds::kStateWriterProfile));
+        assignmentWriter_ = made(node_->writerOn<msg::AssignmentPubSubType>(publisher, dds::kAssignmentTopic,
+                                                                            dds::kStateWriterProfile));
+        joinReader_ = made(node_->readerOn<msg::JoinRequestPubSubType>(subscriber, dds::kJoinRequestTopic,
+                                                                       dds::kStateReaderProfile));
+        if (!made.status()) {
+            return stopWith(app::kExitFailure, made.status().error());
         }
         if (const auto params = core::sharedPheromone(spec_.controller)) {
-            pheromone_.emplace(*node_, publisher, subscriber, timeline_->area(), *params);
-            if (!pheromone_->ready()) {
-                return stopWith(app::kExitFailure, node_->lastError());
+            auto opened = PheromoneService::open(*node_, publisher, subscriber, timeline_->area(), *params);
+            if (!opened) {
+                return stopWith(app::kExitFailure, opened.error());
             }
+            pheromone_.emplace(std::move(opened).value());
         }
         return std::nullopt;
     }

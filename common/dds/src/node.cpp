@@ -190,22 +190,19 @@ Node::~Node() {
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-fdds::Topic* Node::topic(const std::string& name, fdds::TypeSupport type) {
+core::Result<fdds::Topic*> Node::topic(const std::string& name, fdds::TypeSupport type) {
     if (const auto it = topics_.find(name); it != topics_.end()) {
         return it->second;
     }
     if (!isPortableTopicName(name)) {
-        lastError_ = "topic name \"" + name + "\" is not one other DDS implementations accept";
-        return nullptr;
+        return core::Error{"topic name \"" + name + "\" is not one other DDS implementations accept"};
     }
     if (participant_->register_type(type) != ReturnCode_t::RETCODE_OK) {
-        lastError_ = "cannot register type " + type.get_type_name();
-        return nullptr;
+        return core::Error{"cannot register type " + type.get_type_name()};
     }
     fdds::Topic* created = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     if (created == nullptr) {
-        lastError_ = "cannot create topic " + name;
-        return nullptr;
+        return core::Error{"cannot create topic " + name};
     }
     topics_[name] = created;
     return created;
@@ -219,21 +216,22 @@ fdds::Subscriber* Node::subscriber() {
     return participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
 }
 
-fdds::DataWriter* Node::writer(fdds::Publisher* publisher, fdds::Topic* topic, const std::string& profile) {
-    fdds::DataWriter* w = publisher->create_datawriter_with_profile(topic, profile);
-    if (w == nullptr) {
-        lastError_ = "cannot create a writer on " + topic->get_name() + " with profile " + profile;
+core::Result<fdds::DataWriter*> Node::writer(fdds::Publisher* publisher, fdds::Topic* topic,
+                                             const std::string& profile) {
+    fdds::DataWriter* made = publisher->create_datawriter_with_profile(topic, profile);
+    if (made == nullptr) {
+        return core::Error{"cannot create a writer on " + topic->get_name() + " with profile " + profile};
     }
-    return w;
+    return made;
 }
 
-fdds::DataReader* Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic, const std::string& profile,
-                               fdds::DataReaderListener* listener) {
-    fdds::DataReader* r = subscriber->create_datareader_with_profile(topic, profile, listener);
-    if (r == nullptr) {
-        lastError_ = "cannot create a reader on " + topic->get_name() + " with profile " + profile;
+core::Result<fdds::DataReader*> Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic,
+                                             const std::string& profile, fdds::DataReaderListener* listener) {
+    fdds::DataReader* made = subscriber->create_datareader_with_profile(topic, profile, listener);
+    if (made == nullptr) {
+        return core::Error{"cannot create a reader on " + topic->get_name() + " with profile " + profile};
     }
-    return r;
+    return made;
 }
 
 void Node::remove(fdds::Publisher* publisher, fdds::DataWriter* writer) {

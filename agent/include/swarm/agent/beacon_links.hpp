@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "swarm/core/area_grid.hpp"
+#include "swarm/core/result.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm_msgs.h"
 
@@ -23,8 +24,8 @@ class BeaconLinks {
     BeaconLinks(dds::Node& node, double cellSize)
         : node_(node), cellSize_(cellSize), publisher_(node.publisher()), subscriber_(node.subscriber()) {}
 
-    /// Follows the robot to `pos`; false (node.lastError() says why) if an endpoint could not be made.
-    bool moveTo(const core::Vec2& pos, long long nowNs);
+    /// Follows the robot to `pos`; fails with the message of an endpoint that could not be made.
+    core::Status moveTo(const core::Vec2& pos, long long nowNs);
     /// Writes `beacon` on the current cell's topic, and on the cell's just left until the handover is done.
     void write(msg::Beacon& beacon, long long nowNs);
 
@@ -36,8 +37,6 @@ class BeaconLinks {
     }
 
   private:
-    eprosima::fastdds::dds::Topic* topic(const std::string& name);
-
     /// Our own reader of our own cell always matches our writer; anything more is someone else.
     static bool matchedBeyondOurselves(eprosima::fastdds::dds::DataWriter* writer) {
         return dds::matchedReaders(writer) >= 2;

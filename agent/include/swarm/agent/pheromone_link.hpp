@@ -16,16 +16,22 @@ namespace swarm::agent {
 /// its tiles, which the controller reads, and the deposit reported after each move.
 class PheromoneLink {
   public:
-    PheromoneLink(dds::Node& node, eprosima::fastdds::dds::Subscriber* subscriber,
-                  eprosima::fastdds::dds::Publisher* publisher, const core::AreaGrid& area)
-        : copy_(area),
-          tiles_(node.reader(subscriber, node.topic<msg::PheromoneTilePubSubType>(dds::kPheromoneTileTopic),
-                             dds::kStateReaderProfile)),
-          deposits_(node.writer(publisher,
-                                node.topic<msg::PheromoneDepositPubSubType>(dds::kPheromoneDepositTopic),
-                                dds::kEventWriterProfile)) {}
+    /// Reads the world's tiles and writes the deposits; fails with the message of the endpoint that could
+    /// not be made.
+    static core::Result<PheromoneLink> open(dds::Node& node, eprosima::fastdds::dds::Subscriber* subscriber,
+                                            eprosima::fastdds::dds::Publisher* publisher,
+                                            const core::AreaGrid& area) {
+        dds::EndpointBatch made;
+        auto* tiles = made(node.readerOn<msg::PheromoneTilePubSubType>(subscriber, dds::kPheromoneTileTopic,
+                                                                       dds::kStateReaderProfile));
+        auto* deposits = made(node.writerOn<msg::PheromoneDepositPubSubType>(
+            publisher, dds::kPheromoneDepositTopic, dds::kEventWriterProfile));
+        if (!made.status()) {
+            return core::Error{made.status().error()};
+        }
+        return PheromoneLink(area, tiles, deposits);
+    }
 
-    bool ready() const { return tiles_ != nullptr && deposits_ != nullptr; }
     /// Takes the tiles that came, from the run's world only.
     void take(dds::StateIntake& state) { state.takePheromone(tiles_, copy_); }
     const core::PheromoneField& field() const { return copy_.field(); }
@@ -40,6 +46,10 @@ class PheromoneLink {
     }
 
   private:
+    PheromoneLink(const core::AreaGrid& area, eprosima::fastdds::dds::DataReader* tiles,
+                  eprosima::fastdds::dds::DataWriter* deposits)
+        : copy_(area), tiles_(tiles), deposits_(deposits) {}
+
     dds::PheromoneAssembler copy_;
     eprosima::fastdds::dds::DataReader* tiles_;
     eprosima::fastdds::dds::DataWriter* deposits_;

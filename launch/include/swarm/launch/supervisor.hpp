@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "swarm/core/result.hpp"
+
 namespace swarm::launch {
 
 class Supervisor {
@@ -30,9 +32,9 @@ class Supervisor {
     /// Starts `argv` (argv[0] is the program path); output goes to `logFile`, or ours when empty. With
     /// `netnsPath` (/run/netns/NAME) the child runs in that network namespace; `niceness` > 0 lowers its
     /// CPU priority (nice(2)). A child started again under the same name appends to its log. Returns the
-    /// child's index, or -1 when it could not be started.
-    int start(const std::string& name, const std::vector<std::string>& argv, const std::string& logFile,
-              const std::string& netnsPath = "", int niceness = 0);
+    /// child's index; fails when no process could be made (a program that cannot run ends with status 127).
+    core::Result<int> start(const std::string& name, const std::vector<std::string>& argv,
+                            const std::string& logFile, const std::string& netnsPath = "", int niceness = 0);
     /// Reaps children that ended; returns the indices of those that ended now.
     std::vector<int> reap();
     /// Notes which /dev/shm files the running children have mapped (call now and then).

@@ -88,55 +88,82 @@ class Node {
     Node(const Node&) = delete;
     Node& operator=(const Node&) = delete;
 
-    /// The topic `name` of type T (a fastddsgen PubSubType), registering the type on first use.
-    template <typename PubSubType>
-    eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-        return topic(name, eprosima::fastdds::dds::TypeSupport(new Decoding<PubSubType>()));
-    }
-
     eprosima::fastdds::dds::Publisher* publisher();
     eprosima::fastdds::dds::Subscriber* subscriber();
 
-    /// A writer/reader with an XML profile; nullptr (and a message in lastError()) on failure.
-    eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Publisher* publisher,
-                                               eprosima::fastdds::dds::Topic* topic,
-                                               const std::string& profile);
-    eprosima::fastdds::dds::DataReader* reader(
-        eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::Topic* topic,
-        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr);
-
-    /// The same on the topic `topicName` of type PubSubType (topic<PubSubType>).
+    /// A writer on the topic `topicName` of type PubSubType (a fastddsgen PubSubType, registered on first
+    /// use) with the XML profile `profile`; fails with a message naming the topic and the profile.
     template <typename PubSubType>
-    eprosima::fastdds::dds::DataWriter* writerOn(eprosima::fastdds::dds::Publisher* publisher,
-                                                 const std::string& topicName, const std::string& profile) {
-        return writer(publisher, topic<PubSubType>(topicName), profile);
+    core::Result<eprosima::fastdds::dds::DataWriter*> writerOn(eprosima::fastdds::dds::Publisher* publisher,
+                                                               const std::string& topicName,
+                                                               const std::string& profile) {
+        auto made = topic<PubSubType>(topicName);
+        if (!made) {
+            return core::Error{made.error()};
+        }
+        return writer(publisher, made.value(), profile);
     }
+    /// The same for a reader, whose samples go to `listener` when one is given.
     template <typename PubSubType>
-    eprosima::fastdds::dds::DataReader* readerOn(
+    core::Result<eprosima::fastdds::dds::DataReader*> readerOn(
         eprosima::fastdds::dds::Subscriber* subscriber, const std::string& topicName,
         const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr) {
-        return reader(subscriber, topic<PubSubType>(topicName), profile, listener);
+        auto made = topic<PubSubType>(topicName);
+        if (!made) {
+            return core::Error{made.error()};
+        }
+        return reader(subscriber, made.value(), profile, listener);
     }
 
-    /// Deletes a writer or reader made by writer()/reader() before the Node ends (the Node deletes the rest).
+    /// Deletes a writer or reader made by writerOn()/readerOn() before the Node ends (the Node deletes the
+    /// rest).
     void remove(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer);
     void remove(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader);
 
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
-    const std::string& lastError() const { return lastError_; }
     /// Who discovery has found on the domain, and who has left it, since this Node began.
     const Presence& presence() const;
 
   private:
     class PresenceListener;
     Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener);
-    eprosima::fastdds::dds::Topic* topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+    template <typename PubSubType>
+    core::Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name) {
+        return topic(name, eprosima::fastdds::dds::TypeSupport(new Decoding<PubSubType>()));
+    }
+    core::Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name,
+                                                       eprosima::fastdds::dds::TypeSupport type);
+    core::Result<eprosima::fastdds::dds::DataWriter*> writer(eprosima::fastdds::dds::Publisher* publisher,
+                                                             eprosima::fastdds::dds::Topic* topic,
+                                                             const std::string& profile);
+    core::Result<eprosima::fastdds::dds::DataReader*> reader(
+        eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::Topic* topic,
+        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener);
 
     // Declared first: the listener outlives the participant it listens to (~Node deletes the participant).
     std::unique_ptr<PresenceListener> presenceListener_;
     eprosima::fastdds::dds::DomainParticipant* participant_;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
-    std::string lastError_;
+};
+
+/// Endpoints made one after another and checked once: each one made passes through, a failure becomes
+/// nullptr and the first failure is what status() says.
+class EndpointBatch {
+  public:
+    template <typename Endpoint>
+    Endpoint* operator()(core::Result<Endpoint*> made) {
+        if (made) {
+            return made.value();
+        }
+        if (status_.ok()) {
+            status_ = core::Error{made.error()};
+        }
+        return nullptr;
+    }
+    const core::Status& status() const { return status_; }
+
+  private:
+    core::Status status_;
 };
 
 /// How many readers `writer` is matched with now (0 when the middleware cannot say).
