@@ -9,5 +9,5 @@ target_link_libraries(swarm_netlab PUBLIC swarm::core swarm::record PRIVATE swar
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETFILTER_QUEUE REQUIRED IMPORTED_TARGET libnetfilter_queue)
 add_executable(swarm-netdelay netdelay_main.cpp)
-target_link_libraries(swarm-netdelay PRIVATE swarm::netlab swarm::app PkgConfig::NETFILTER_QUEUE swarm::warnings)
+target_link_libraries(swarm-netdelay PRIVATE swarm::netlab swarm::app PkgConfig::NETFILTER_QUEUE spdlog::spdlog swarm::warnings)
 set_target_properties(swarm-netdelay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -15,10 +15,11 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
-#include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
+
+#include <spdlog/spdlog.h>
 
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/exit_code.hpp"
@@ -59,8 +60,7 @@ bool openQueue(const std::string& netnsPath, int number, Context* context, Queue
     if (!netnsPath.empty()) {
         const int target = open(netnsPath.c_str(), O_RDONLY | O_CLOEXEC);
         if (target < 0 || setns(target, CLONE_NEWNET) != 0) {
-            std::fprintf(stderr, "swarm-netdelay: cannot enter %s: %s\n", netnsPath.c_str(),
-                         std::strerror(errno));
+            spdlog::error("swarm-netdelay: cannot enter {}: {}", netnsPath, std::strerror(errno));
             return false;
         }
         close(target);
@@ -78,8 +78,8 @@ bool openQueue(const std::string& netnsPath, int number, Context* context, Queue
         out.fd = nfq_fd(out.handle);
     }
     if (!ok) {
-        std::fprintf(stderr, "swarm-netdelay: cannot open NFQUEUE %d in %s (root, nfnetlink_queue?)\n",
-                     number, netnsPath.empty() ? "this namespace" : netnsPath.c_str());
+        spdlog::error("swarm-netdelay: cannot open NFQUEUE {} in {} (root, nfnetlink_queue?)", number,
+                      netnsPath.empty() ? "this namespace" : netnsPath);
     }
     if (!netnsPath.empty()) {
         setns(ownNamespace, CLONE_NEWNET);
@@ -162,16 +162,13 @@ int main(int argc, char** argv) {
         }
         polls.push_back({queues[i].fd, POLLIN, 0});
     }
-    std::printf("swarm-netdelay: %zu namespaces, queue %d, delay %.1f ms, jitter %.1f ms\n",
-                namespaces.size(), queueNumber, delayMs, jitterMs);
-    std::fflush(stdout);
+    spdlog::info("swarm-netdelay: {} namespaces, queue {}, delay {:.1f} ms, jitter {:.1f} ms", namespaces.size(),
+                 queueNumber, delayMs, jitterMs);
 
     const std::uint64_t overflows =
         serveQueues(line, queues, polls, monotonicNs() + static_cast<long long>(maxSeconds * 1e9));
-    std::printf("swarm-netdelay: delayed %llu packets, mean %.1f ms, %llu queue overflows\n",
-                static_cast<unsigned long long>(line.packets()),
-                line.packets() > 0 ? line.delaySumMs() / static_cast<double>(line.packets()) : 0.0,
-                static_cast<unsigned long long>(overflows));
+    spdlog::info("swarm-netdelay: delayed {} packets, mean {:.1f} ms, {} queue overflows", line.packets(),
+                 line.packets() > 0 ? line.delaySumMs() / static_cast<double>(line.packets()) : 0.0, overflows);
     for (Queue& q : queues) {
         nfq_destroy_queue(q.queue);
         nfq_close(q.handle);
