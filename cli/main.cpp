@@ -184,8 +184,16 @@ CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
         "impair",
         "Run a command while the kernel drops and delays UDP from the other agents (root, NET_ADMIN)");
     swarm::app::addKernelImpairmentFlags(*cmd, impair.impairment);
-    cmd->add_option("--from", impair.agentSubnet, "The other agents' subnet, e.g. 172.28.128.0/17")
-        ->required();
+    // Exactly one way of telling which packets are the other agents'.
+    CLI::Option_group* source = cmd->add_option_group("source", "Which packets are the other agents'");
+    source->add_option("--from", impair.from.subnet, "The other agents' subnet, e.g. 172.28.128.0/17")
+        ->check(
+            [](const std::string& v) { return v.empty() ? std::string("give a subnet") : std::string(); });
+    source->add_flag("--from-marked")
+        ->description(
+            "Tell the other agents' packets by the DSCP mark every agent host sets (this one too): for "
+            "orchestrators that hand out the addresses (docs/orchestrators.md)");
+    source->require_option(1);
     cmd->add_option("--seed", impair.seed, "Random seed of the delays");
     cmd->add_option("command", impair.command, "The command to run, after --");
     return cmd;

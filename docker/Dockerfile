@@ -1,6 +1,6 @@
-# The swarm-dvf runtime image: swarm-world, swarm-monitor, swarm-agent, swarm-netdelay and the `swarm`
-# CLI, with the built-in scenarios, maps, QoS profiles and dashboard page. One image serves every
-# service of docker/compose.yml; docker/entrypoint.sh picks the role.
+# The swarm-dvf runtime image: swarm-world, swarm-monitor, swarm-agent, swarm-netdelay, the `swarm` CLI and
+# Fast DDS's discovery server, with the built-in scenarios, maps, QoS profiles and dashboard page. One image
+# serves every service of docker/compose.yml and docker/stack.yml; docker/entrypoint.sh picks the role.
 #
 #   docker build -f docker/Dockerfile -t swarm-dvf .        (from the repository root)
 #
@@ -13,6 +13,10 @@ FROM ${BASE_IMAGE} AS build
 # fastddsgen's Java fails to configure on slim images without the man folder update-alternatives links into.
 COPY scripts/setup.sh /tmp/setup.sh
 RUN mkdir -p /usr/share/man/man1 && bash /tmp/setup.sh --build && rm -rf /var/lib/apt/lists/*
+# Debian's fast-discovery-server, for docker/stack.yml's discovery services: only its binary goes on (it
+# loads libfastrtps, which the programs load too; its package would bring Python for the fastdds wrapper).
+RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends fastdds-tools \
+    && rm -rf /var/lib/apt/lists/*
 # The programs find scenarios, maps, QoS and web files by the paths they were built in: build where the
 # runtime stage puts them. Only what the build reads, so that a change to tests or docs keeps the cache.
 COPY CMakeLists.txt /opt/swarm-dvf/
@@ -49,6 +53,7 @@ RUN apt-get update \
          $(cat /opt/swarm-dvf/runtime-packages) iproute2 iptables \
     && rm -rf /var/lib/apt/lists/*
 COPY --from=build /opt/swarm-dvf/bin /opt/swarm-dvf/bin
+COPY --from=build /usr/bin/fast-discovery-server /opt/swarm-dvf/bin/fast-discovery-server
 COPY --from=build /opt/swarm-dvf/scenarios /opt/swarm-dvf/scenarios
 COPY --from=build /opt/swarm-dvf/maps /opt/swarm-dvf/maps
 COPY --from=build /opt/swarm-dvf/web /opt/swarm-dvf/web

@@ -1,6 +1,6 @@
 #!/bin/sh
-# Entrypoint of the swarm-dvf image. `world`, `monitor` and `agent` start that process of a container
-# swarm (docker/compose.yml) over UDP on the container's eth0, configured by environment variables
+# Entrypoint of the swarm-dvf image. `world`, `monitor`, `agent` and `discovery` start that process of a
+# container swarm (docker/compose.yml, docker/stack.yml) over UDP, configured by environment variables
 # (docker/README.md lists them); any other command runs as given (`swarm sim circle`, `bash`).
 set -eu
 
@@ -14,14 +14,41 @@ fail() {
 
 usage() {
   cat <<'EOF'
-swarm-dvf image: docker run IMAGE world|monitor|agent   (normally through docker/compose.yml)
-                 docker run IMAGE swarm sim circle       (any other command runs as given)
+swarm-dvf image: docker run IMAGE world|monitor|agent|discovery   (normally through docker/compose.yml
+                                                                  or docker/stack.yml)
+                 docker run IMAGE swarm sim circle                 (any other command runs as given)
 EOF
 }
 
-# The one address Fast DDS may use: the container's on the swarm network.
+# The one address Fast DDS may use: the container's on the swarm network, which is the one in SWARM_SUBNET
+# when set (a Swarm mode task has other networks too, in no fixed order), else eth0's.
 address() {
-  ip -4 -o addr show dev eth0 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }'
+  if [ -n "${SWARM_SUBNET:-}" ]; then
+    ip -4 -o addr show to "$SWARM_SUBNET" 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }'
+  else
+    ip -4 -o addr show dev eth0 2>/dev/null | awk '{ split($4, a, "/"); print a[1]; exit }'
+  fi
+}
+
+# --discovery-server for each HOST:PORT of SWARM_DISCOVERY (separated by commas), the i-th being the server
+# of id i. Each name is waited for (SWARM_DISCOVERY_WAIT s): an orchestrator starts services in no order,
+# and a name resolves only once its task runs.
+discovery_args() {
+  [ -n "${SWARM_DISCOVERY:-}" ] || return 0
+  number SWARM_DISCOVERY_WAIT "${SWARM_DISCOVERY_WAIT:-120}"
+  args=""
+  for server in $(echo "$SWARM_DISCOVERY" | tr ',' ' '); do
+    host="${server%:*}"
+    [ "$host" != "$server" ] || fail "SWARM_DISCOVERY=$SWARM_DISCOVERY: $server is not HOST:PORT"
+    waited=0
+    until getent hosts "$host" >/dev/null; do
+      [ "$waited" -lt "${SWARM_DISCOVERY_WAIT:-120}" ] || fail "SWARM_DISCOVERY: $host did not resolve within ${SWARM_DISCOVERY_WAIT:-120} s"
+      sleep 1
+      waited=$((waited + 1))
+    done
+    args="$args --discovery-server $server"
+  done
+  echo "$args"
 }
 
 scenario_file() {
@@ -41,9 +68,16 @@ number() {  # number NAME VALUE: VALUE must be a whole number
   esac
 }
 
-network_args() {
+own_address() {
   ip="$(address)"
-  [ -n "$ip" ] || fail "no IPv4 address on eth0: is the container on the swarm network?"
+  where="on eth0"
+  [ -z "${SWARM_SUBNET:-}" ] || where="in SWARM_SUBNET=$SWARM_SUBNET"
+  [ -n "$ip" ] || fail "no IPv4 address $where: is the container on the swarm network?"
+  echo "$ip"
+}
+
+network_args() {
+  ip="$(own_address)"
   number SWARM_DOMAIN "${SWARM_DOMAIN:-0}"
   echo "--transport udp --interface $ip --domain ${SWARM_DOMAIN:-0} --max-seconds ${SWARM_MAX_SECONDS:-3600}"
 }
@@ -75,7 +109,8 @@ case "$role" in
   world | monitor | agent)
     net="$(network_args)"
     security="$(security_args "$role")"
-    net="$net $security"
+    servers="$(discovery_args)"
+    net="$net $servers $security"
     ;;
 esac
 case "$role" in
@@ -114,10 +149,20 @@ case "$role" in
       # shellcheck disable=SC2086
       run swarm-agent $net
     fi
-    [ -n "${SWARM_AGENT_SUBNET:-}" ] || fail "SWARM_KERNEL_* needs SWARM_AGENT_SUBNET (the agents' addresses, CIDR)"
+    # The other agents' packets: from SWARM_AGENT_SUBNET where the addresses are planned (compose.yml),
+    # else by the DSCP mark every agent sets (stack.yml: the orchestrator hands out the addresses).
+    from="--from-marked"
+    [ -z "${SWARM_AGENT_SUBNET:-}" ] || from="--from $SWARM_AGENT_SUBNET"
     seed="$(hostname | cksum | cut -d' ' -f1)"
     # shellcheck disable=SC2086
-    run swarm impair $kernel --from "$SWARM_AGENT_SUBNET" --seed "$seed" -- swarm-agent $net
+    run swarm impair $kernel $from --seed "$seed" -- swarm-agent $net
+    ;;
+  discovery)
+    # A Fast DDS Discovery Server: SWARM_DISCOVERY_ID is its place in the agents' SWARM_DISCOVERY list.
+    ip="$(own_address)"
+    number SWARM_DISCOVERY_ID "${SWARM_DISCOVERY_ID:-0}"
+    number SWARM_DISCOVERY_PORT "${SWARM_DISCOVERY_PORT:-11811}"
+    run fast-discovery-server -i "${SWARM_DISCOVERY_ID:-0}" -l "$ip" -p "${SWARM_DISCOVERY_PORT:-11811}"
     ;;
   help | --help | -h)
     usage

@@ -9,6 +9,7 @@
 #include <linux/netfilter.h>
 #include <poll.h>
 #include <sched.h>
+#include <spdlog/spdlog.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -18,8 +19,6 @@
 #include <cstring>
 #include <string>
 #include <vector>
-
-#include <spdlog/spdlog.h>
 
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/exit_code.hpp"
@@ -162,13 +161,14 @@ int main(int argc, char** argv) {
         }
         polls.push_back({queues[i].fd, POLLIN, 0});
     }
-    spdlog::info("swarm-netdelay: {} namespaces, queue {}, delay {:.1f} ms, jitter {:.1f} ms", namespaces.size(),
-                 queueNumber, delayMs, jitterMs);
+    spdlog::info("swarm-netdelay: {} namespaces, queue {}, delay {:.1f} ms, jitter {:.1f} ms",
+                 namespaces.size(), queueNumber, delayMs, jitterMs);
 
     const std::uint64_t overflows =
         serveQueues(line, queues, polls, monotonicNs() + static_cast<long long>(maxSeconds * 1e9));
     spdlog::info("swarm-netdelay: delayed {} packets, mean {:.1f} ms, {} queue overflows", line.packets(),
-                 line.packets() > 0 ? line.delaySumMs() / static_cast<double>(line.packets()) : 0.0, overflows);
+                 line.packets() > 0 ? line.delaySumMs() / static_cast<double>(line.packets()) : 0.0,
+                 overflows);
     for (Queue& q : queues) {
         nfq_destroy_queue(q.queue);
         nfq_close(q.handle);

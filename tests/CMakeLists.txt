@@ -47,6 +47,8 @@ gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 6
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:swarm> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
 # Every process of a short run, under this build's sanitizers if it has any.
+add_test(NAME cli.impair_marked COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/impair_marked.sh $<TARGET_FILE:swarm>)
+set_tests_properties(cli.impair_marked PROPERTIES LABELS cli RUN_SERIAL TRUE TIMEOUT 60 SKIP_RETURN_CODE 77)
 add_test(NAME cli.distributed_run_clean COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/distributed_run.sh $<TARGET_FILE:swarm>)
 set_tests_properties(cli.distributed_run_clean PROPERTIES LABELS cli RUN_SERIAL TRUE TIMEOUT 200)
 
@@ -74,6 +76,11 @@ gtest_discover_tests(swarm_scale_tests PROPERTIES LABELS scale RUN_SERIAL TRUE T
 add_test(NAME docker.compose_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/compose_swarm_test.sh ${PROJECT_SOURCE_DIR}
                                           $<TARGET_FILE:swarm>)
 set_tests_properties(docker.compose_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 2700)
+# The same image as a Docker Swarm mode stack (docker/stack.yml) on a single-node swarm it starts if none
+# is active; after the Compose test, whose image build it reuses.
+add_test(NAME docker.stack_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/stack_swarm_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docker.stack_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 1800
+                                                   DEPENDS docker.compose_swarm)
 
 # Standard DDS: a participant of another implementation (Eclipse Cyclone DDS, types from its own idlc)
 # reads a plain UDP run (label interop). Without cyclonedds-dev the test is skipped with the reason.

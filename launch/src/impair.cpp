@@ -75,9 +75,9 @@ int runImpair(const ImpairOptions& options) {
         return app::kExitBadInput;
     }
     static const std::regex cidr(R"(([0-9]{1,3}\.){3}[0-9]{1,3}/[0-9]{1,2})");
-    if (!std::regex_match(options.agentSubnet, cidr)) {
+    if (!options.from.byMark() && !std::regex_match(options.from.subnet, cidr)) {
         app::complainf("swarm impair: --from '%s' is not an IPv4 subnet such as 172.28.128.0/17\n",
-                       options.agentSubnet.c_str());
+                       options.from.subnet.c_str());
         return app::kExitBadInput;
     }
     std::vector<std::string> command = options.command;
@@ -93,17 +93,22 @@ int runImpair(const ImpairOptions& options) {
         app::complainf("swarm impair: %s is missing: build all targets\n", delayer[0].c_str());
         return app::kExitFailure;
     }
-    const bool impairs = impairment.lossProbability > 0 || impairment.delays();
+    // By mark, the rules go in even with nothing to impair here: the mark is what tells other agents' hosts
+    // that this one is an agent.
+    const bool impairs = impairment.lossProbability > 0 || impairment.delays() || options.from.byMark();
     if (impairs) {
-        if (auto installed = netlab::installImpairment(impairment, options.agentSubnet); !installed) {
+        if (auto installed = netlab::installImpairment(impairment, options.from); !installed) {
             app::complainf("swarm impair: %s", installed.error().c_str());
             return app::kExitFailure;
         }
         app::tellf(
             "swarm impair: UDP from %s: the kernel drops %.1f %% (iptables) and delays %.1f ms ± %.1f ms "
             "(%s)\n",
-            options.agentSubnet.c_str(), 100.0 * impairment.lossProbability, impairment.delayMs,
-            impairment.jitterMs, impairment.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer");
+            options.from.byMark()
+                ? ("the agents (DSCP " + std::to_string(netlab::kAgentDscp) + ", set here too)").c_str()
+                : options.from.subnet.c_str(),
+            100.0 * impairment.lossProbability, impairment.delayMs, impairment.jitterMs,
+            impairment.delays() ? "swarm-netdelay, NFQUEUE" : "no delayer");
     }
 
     app::installStopHandlers();

@@ -22,7 +22,7 @@ double percentile(std::vector<double> values, double q) {
 record::NetworkSummary networkSummary(const SummaryInputs& in) {
     record::NetworkSummary net;
     net.transport = dds::transportName(in.options.network.transport);
-    net.discovery = in.options.network.discoveryServer ? "server" : "simple";
+    net.discovery = in.options.network.discoveryServers.empty() ? "simple" : "server";
     net.ddsChosenBy = in.options.ddsChosenBy;
     net.security = in.options.network.securityDir ? "dds-security" : "none";
     double ageSumMs = 0.0;

@@ -10,9 +10,10 @@ namespace swarm::netlab {
 namespace fs = std::filesystem;
 namespace {
 
-// A chain of our own, hooked into INPUT: installed with --noflush, so rules already there stay, and
-// removing it removes exactly what we added.
+// Chains of our own, hooked into INPUT (filter) and OUTPUT (mangle): installed with --noflush, so rules
+// already there stay, and removing them removes exactly what we added.
 constexpr const char* kChain = "SWARM-IMPAIR";
+constexpr const char* kMarkChain = "SWARM-MARK";
 
 std::string decimal(double value) {
     std::ostringstream s;
@@ -27,11 +28,14 @@ void removeImpairment() {
     app::runTool({"iptables", "-D", "INPUT", "-j", kChain});
     app::runTool({"iptables", "-F", kChain});
     app::runTool({"iptables", "-X", kChain});
+    app::runTool({"iptables", "-t", "mangle", "-D", "OUTPUT", "-j", kMarkChain});
+    app::runTool({"iptables", "-t", "mangle", "-F", kMarkChain});
+    app::runTool({"iptables", "-t", "mangle", "-X", kMarkChain});
 }
 
-core::Status installImpairment(const record::KernelImpairment& impairment, const std::string& agentSubnet) {
-    removeImpairment();  // a chain left by an earlier run that was killed
-    const std::string rules = impairmentRules(impairment, agentSubnet);
+core::Status installImpairment(const record::KernelImpairment& impairment, const AgentSource& source) {
+    removeImpairment();  // chains left by an earlier run that was killed
+    const std::string rules = impairmentRules(impairment, source);
     if (const app::ToolResult r = app::runTool({"iptables-restore", "--noflush"}, rules); r.status != 0) {
         return core::Error{
             "iptables-restore failed (root with NET_ADMIN needed; in docker: cap_add NET_ADMIN): " +
@@ -40,15 +44,21 @@ core::Status installImpairment(const record::KernelImpairment& impairment, const
     return {};
 }
 
-std::string impairmentRules(const record::KernelImpairment& impairment, const std::string& agentSubnet) {
-    std::string rules = std::string("*filter\n:") + kChain + " - [0:0]\n";
+std::string impairmentRules(const record::KernelImpairment& impairment, const AgentSource& source) {
+    const std::string dscp = std::to_string(kAgentDscp);
+    const std::string from = source.byMark() ? " -m dscp --dscp " + dscp : " -s " + source.subnet;
+    std::string rules;
+    if (source.byMark()) {
+        rules += std::string("*mangle\n:") + kMarkChain + " - [0:0]\n-A " + kMarkChain +
+                 " -p udp -j DSCP --set-dscp " + dscp + "\n-A OUTPUT -j " + kMarkChain + "\nCOMMIT\n";
+    }
+    rules += std::string("*filter\n:") + kChain + " - [0:0]\n";
     if (impairment.lossProbability > 0) {
-        rules += std::string("-A ") + kChain + " -s " + agentSubnet +
-                 " -p udp -m statistic --mode random --probability " + decimal(impairment.lossProbability) +
-                 " -j DROP\n";
+        rules += std::string("-A ") + kChain + from + " -p udp -m statistic --mode random --probability " +
+                 decimal(impairment.lossProbability) + " -j DROP\n";
     }
     if (impairment.delays()) {
-        rules += std::string("-A ") + kChain + " -s " + agentSubnet + " -p udp -j NFQUEUE --queue-num " +
+        rules += std::string("-A ") + kChain + from + " -p udp -j NFQUEUE --queue-num " +
                  std::to_string(kDelayQueue) + "\n";
     }
     rules += std::string("-A INPUT -j ") + kChain + "\nCOMMIT\n";

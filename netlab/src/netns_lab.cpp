@@ -182,7 +182,7 @@ core::Status NetnsLab::create(NetnsLab& lab, const std::vector<std::string>& inf
         }
     }
     if (impairment.lossProbability > 0 || impairment.delays()) {
-        const std::string rules = impairmentRules(impairment, kAgentSubnet);
+        const std::string rules = impairmentRules(impairment, AgentSource{kAgentSubnet});
         for (int i = 0; i < agents; ++i) {
             const std::string& ns = names[static_cast<std::size_t>(1 + lab.infrastructure_ + i)];
             if (auto r = step({"ip", "netns", "exec", ns, "iptables-restore", "--noflush"}, rules); !r) {

@@ -84,11 +84,19 @@ expect 2 "--from '10.0.0' is not an IPv4 subnet" -- impair --kernel-loss 20% --f
 expect 2 "nosuch-program: no such program on PATH" -- impair --kernel-loss 20% --from 10.0.0.0/8 -- nosuch-program
 expect 2 "20x: not a probability" -- impair --kernel-loss 20x --from 10.0.0.0/8 -- true
 expect 3 "" -- impair --from 10.0.0.0/8 -- sh -c "exit 3"
+expect 2 "--from|source" -- impair --kernel-loss 20% -- true
+expect 2 "--from|source" -- impair --kernel-loss 20% --from 10.0.0.0/8 --from-marked -- true
+expect 2 "give a subnet" -- impair --kernel-loss 20% --from "" -- true
 # Every program ends a refused flag with 2, not CLI11's own codes, and --help with 0 (README, "Exit status").
 for daemon in swarm-world swarm-agent swarm-monitor swarm-netdelay; do
   expect_daemon "$daemon" 2 "bogus|is required" -- --bogus
   expect_daemon "$daemon" 0 "Usage" -- --help
 done
+# A discovery server given badly is bad input; one whose name does not resolve fails at the start, named.
+expect_daemon swarm-agent 2 "discovery server \"discovery-0\" is not allowed: give HOST:PORT" -- \
+  --transport udp --discovery-server discovery-0
+expect_daemon swarm-agent 1 "discovery server \"nowhere.invalid:11811\": cannot resolve nowhere.invalid" -- \
+  --transport udp --discovery-server 127.0.0.1:11811 --discovery-server nowhere.invalid:11811 --max-seconds 5
 
 [ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
 echo "$passed passed, $failed failed"

@@ -58,23 +58,12 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# between LO VALUE HI: true when VALUE is a number in [LO, HI] ("null" is not).
-between() {
-  python3 -c "import sys
-try:
-    lo, value, hi = map(float, sys.argv[1:])
-except ValueError:
-    sys.exit(1)
-sys.exit(0 if lo <= value <= hi else 1)" "$1" "$2" "$3"
-}
-
 echo "== docker swarm test: project $project, ${compose[*]}, network $SWARM_NET.0.0/16, dashboard port $SWARM_WEB_PORT"
 started="$(now)"
 build_images || fatal "the images did not build (docker/base-image.sh, docker/Dockerfile)"
 build_seconds="$(seconds_since "$started")"
 
 # A bad setting stops a container at once, with status 2 and the variable named.
-image="swarm-dvf:${SWARM_IMAGE_TAG:-latest}"
 has() { grep -qF -- "$2" <<<"$1"; }
 status=0
 out="$(docker run --rm -e SWARM_SCENARIO=nope "$image" world 2>&1)" || status=$?

@@ -15,12 +15,31 @@ namespace msg = swarm::msg;
 
 constexpr int kDomain = 129;
 
-std::unique_ptr<swarm::dds::Node> makeNode() {
+swarm::dds::NetworkOptions udpOptions() {
     swarm::dds::NetworkOptions network;
     network.domain = kDomain;
     network.qosFile = kSource + "/common/dds/swarm_qos.xml";
     network.transport = swarm::dds::Transport::Udp;
-    return swarm::dds::Node::create(network, "node-test").value();
+    return network;
+}
+
+std::unique_ptr<swarm::dds::Node> makeNode() {
+    return swarm::dds::Node::create(udpOptions(), "node-test").value();
+}
+
+TEST(Node, FindsDiscoveryServersByNameAndSaysWhichNameDoesNotResolve) {
+    swarm::dds::NetworkOptions byName = udpOptions();
+    byName.discoveryServers = {"127.0.0.1:11811", "localhost:11812"};
+    auto client = swarm::dds::Node::create(byName, "node-test-client");
+    EXPECT_TRUE(client) << client.error();
+
+    swarm::dds::NetworkOptions unknown = udpOptions();
+    unknown.discoveryServers = {"localhost:11811", "no-such-server.invalid:11811"};
+    auto refused = swarm::dds::Node::create(unknown, "node-test-unknown");
+    ASSERT_FALSE(refused);
+    EXPECT_NE(refused.error().find("discovery server \"no-such-server.invalid:11811\": cannot resolve"),
+              std::string::npos)
+        << refused.error();
 }
 
 TEST(Node, MakesTheEndpointsItIsAskedForAndSaysWhyItCannotMakeOthers) {

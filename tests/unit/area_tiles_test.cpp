@@ -128,10 +128,16 @@ TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingSta
     EXPECT_NE(swarm::dds::validate(o).error().find("0..232"), std::string::npos);
     o.domain = 5;
     o.transport = swarm::dds::Transport::Udp;
-    o.discoveryServer = "localhost";
-    EXPECT_NE(swarm::dds::validate(o).error().find("IPv4:PORT"), std::string::npos);
-    o.discoveryServer = "127.0.0.1:11811";
+    for (const char* bad : {"localhost", "discovery-0:", "discovery-0:0", "discovery-0:65536", ":11811",
+                            "disc overy:11811", "10.0.0.1:11811x"}) {
+        o.discoveryServers = {bad};
+        EXPECT_NE(swarm::dds::validate(o).error().find("HOST:PORT"), std::string::npos) << bad;
+    }
+    o.discoveryServers = {"127.0.0.1:11811", "discovery-1:11811", "ds.swarm_net.local:7400"};
     EXPECT_TRUE(swarm::dds::validate(o));
+    o.discoveryServers.assign(swarm::dds::kMaxDiscoveryServers + 1, "127.0.0.1:11811");
+    EXPECT_NE(swarm::dds::validate(o).error().find("at most"), std::string::npos);
+    o.discoveryServers = {"127.0.0.1:11811"};
     o.transport = swarm::dds::Transport::Shm;
     EXPECT_NE(swarm::dds::validate(o).error().find("udp"), std::string::npos);
 }

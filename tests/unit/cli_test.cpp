@@ -81,7 +81,7 @@ TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfThei
     record::KernelImpairment both;
     both.lossProbability = 0.2;
     both.delayMs = 100;
-    const std::string rules = netlab::impairmentRules(both, "172.28.128.0/17");
+    const std::string rules = netlab::impairmentRules(both, netlab::AgentSource{"172.28.128.0/17"});
     EXPECT_EQ(
         rules,
         "*filter\n"
@@ -93,15 +93,37 @@ TEST(KernelImpairment, RulesDropThenQueueOnlyUdpFromTheAgentSubnetInAChainOfThei
 
     record::KernelImpairment lossOnly;
     lossOnly.lossProbability = 0.05;
-    const std::string loss = netlab::impairmentRules(lossOnly, "10.77.128.0/17");
+    const std::string loss = netlab::impairmentRules(lossOnly, netlab::AgentSource{"10.77.128.0/17"});
     EXPECT_NE(loss.find("--probability 0.05 -j DROP"), std::string::npos) << loss;
     EXPECT_EQ(loss.find("NFQUEUE"), std::string::npos) << "no delayer, no queue: " << loss;
 
     record::KernelImpairment jitterOnly;
     jitterOnly.jitterMs = 10;
-    const std::string jitter = netlab::impairmentRules(jitterOnly, "10.77.128.0/17");
+    const std::string jitter = netlab::impairmentRules(jitterOnly, netlab::AgentSource{"10.77.128.0/17"});
     EXPECT_EQ(jitter.find("DROP"), std::string::npos) << jitter;
     EXPECT_NE(jitter.find("-j NFQUEUE --queue-num 0"), std::string::npos) << jitter;
+}
+
+TEST(KernelImpairment, ByMarkTheHostMarksTheUdpItSendsAndImpairsOnlyMarkedUdp) {
+    record::KernelImpairment both;
+    both.lossProbability = 0.25;
+    both.delayMs = 50;
+    const std::string rules = netlab::impairmentRules(both, netlab::AgentSource{});
+    EXPECT_EQ(
+        rules,
+        "*mangle\n"
+        ":SWARM-MARK - [0:0]\n"
+        "-A SWARM-MARK -p udp -j DSCP --set-dscp 11\n"
+        "-A OUTPUT -j SWARM-MARK\n"
+        "COMMIT\n"
+        "*filter\n"
+        ":SWARM-IMPAIR - [0:0]\n"
+        "-A SWARM-IMPAIR -m dscp --dscp 11 -p udp -m statistic --mode random --probability 0.25 -j DROP\n"
+        "-A SWARM-IMPAIR -m dscp --dscp 11 -p udp -j NFQUEUE --queue-num 0\n"
+        "-A INPUT -j SWARM-IMPAIR\n"
+        "COMMIT\n");
+    EXPECT_EQ(netlab::impairmentRules(both, netlab::AgentSource{"10.0.0.0/8"}).find("mangle"),
+              std::string::npos);
 }
 
 TEST(KernelImpairment, TheDelayerServesThisNamespaceWithTheConfiguredLaw) {

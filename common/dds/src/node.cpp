@@ -1,9 +1,12 @@
 #include "swarm/dds/node.hpp"
 
+#include <arpa/inet.h>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <netdb.h>
+#include <netinet/in.h>
 
 #include <algorithm>
 #include <cctype>
@@ -28,29 +31,71 @@ namespace {
 constexpr std::uint32_t kSocketBufferBytes = 2 * 1024 * 1024;
 
 struct ServerAddress {
-    std::string ip;
+    std::string host;
     std::uint32_t port = 0;
 };
 
+/// HOST:PORT with a port in 1..65535 and a host that is an IPv4 address or could be a DNS name.
 std::optional<ServerAddress> parseServer(const std::string& text) {
     const auto colon = text.rfind(':');
     if (colon == std::string::npos || colon == 0) {
         return std::nullopt;
     }
     ServerAddress address{text.substr(0, colon), 0};
-    try {
-        const long port = std::stol(text.substr(colon + 1));
-        if (port < 1 || port > 65535) {
-            return std::nullopt;
-        }
-        address.port = static_cast<std::uint32_t>(port);
-    } catch (...) {
+    const std::string port = text.substr(colon + 1);
+    if (port.empty() || port.size() > 5 ||
+        !std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c) != 0; })) {
         return std::nullopt;
     }
-    if (!rtps::IPLocator::isIPv4(address.ip)) {
+    address.port = static_cast<std::uint32_t>(std::stoul(port));
+    const bool hostChars = std::all_of(address.host.begin(), address.host.end(), [](unsigned char c) {
+        return std::isalnum(c) != 0 || c == '-' || c == '.' || c == '_';
+    });
+    if (address.port < 1 || address.port > 65535 || !hostChars) {
         return std::nullopt;
     }
     return address;
+}
+
+/// The IPv4 address of `host` (itself when it is one; else what the resolver says, e.g. a Docker service's
+/// name on its network).
+core::Result<std::string> resolveIPv4(const std::string& host) {
+    if (rtps::IPLocator::isIPv4(host)) {
+        return host;
+    }
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* found = nullptr;
+    if (const int code = getaddrinfo(host.c_str(), nullptr, &hints, &found); code != 0) {
+        return core::Error{"cannot resolve " + host + ": " + gai_strerror(code)};
+    }
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(found->ai_addr)->sin_addr, text, sizeof text);
+    freeaddrinfo(found);
+    return std::string(text);
+}
+
+/// The discovery servers as Fast DDS's client wants them: the i-th with the GUID prefix of server id i.
+core::Result<std::vector<eprosima::fastdds::rtps::RemoteServerAttributes>> remoteServers(
+    const std::vector<std::string>& servers) {
+    std::vector<eprosima::fastdds::rtps::RemoteServerAttributes> remote;
+    for (std::size_t id = 0; id < servers.size(); ++id) {
+        const ServerAddress address = *parseServer(servers[id]);
+        auto ip = resolveIPv4(address.host);
+        if (!ip) {
+            return core::Error{"discovery server \"" + servers[id] + "\": " + ip.error()};
+        }
+        eprosima::fastdds::rtps::RemoteServerAttributes server;
+        eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(id),
+                                                                      server.guidPrefix);
+        rtps::Locator_t locator;
+        rtps::IPLocator::setIPv4(locator, ip.value());
+        locator.port = address.port;
+        server.metatrafficUnicastLocatorList.push_back(locator);
+        remote.push_back(server);
+    }
+    return remote;
 }
 
 /// Loads the XML profiles once per process, never a DEFAULT_FASTRTPS_PROFILES.xml lying in the
@@ -78,14 +123,19 @@ core::Status validate(const NetworkOptions& options) {
         return core::Error{"DDS domain " + std::to_string(options.domain) + " is not allowed: use 0.." +
                            std::to_string(kMaxDomainId)};
     }
-    if (options.discoveryServer) {
-        if (!parseServer(*options.discoveryServer)) {
-            return core::Error{"discovery server \"" + *options.discoveryServer +
-                               "\" is not allowed: give IPv4:PORT, e.g. 127.0.0.1:11811"};
+    if (options.discoveryServers.size() > kMaxDiscoveryServers) {
+        return core::Error{"at most " + std::to_string(kMaxDiscoveryServers) + " discovery servers, not " +
+                           std::to_string(options.discoveryServers.size())};
+    }
+    for (const std::string& server : options.discoveryServers) {
+        if (!parseServer(server)) {
+            return core::Error{
+                "discovery server \"" + server +
+                "\" is not allowed: give HOST:PORT, e.g. 127.0.0.1:11811 or discovery-0:11811"};
         }
-        if (options.transport == Transport::Shm) {
-            return core::Error{"a discovery server is reached over UDP: use it with the udp transport"};
-        }
+    }
+    if (!options.discoveryServers.empty() && options.transport == Transport::Shm) {
+        return core::Error{"a discovery server is reached over UDP: use it with the udp transport"};
     }
     if (options.participantId && (*options.participantId < 0 || *options.participantId > 10000)) {
         return core::Error{"participant id " + std::to_string(*options.participantId) +
@@ -146,16 +196,15 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
     // through beacon deadlines, so this only bounds how long a dead participant is remembered.
     discovery.leaseDuration = {kLeaseSeconds, 0};
     discovery.leaseDuration_announcementperiod = {1, 0};
-    if (options.discoveryServer) {
-        const ServerAddress address = *parseServer(*options.discoveryServer);
-        eprosima::fastdds::rtps::RemoteServerAttributes server;
-        eprosima::fastdds::rtps::get_server_client_default_guidPrefix(0, server.guidPrefix);
-        rtps::Locator_t locator;
-        rtps::IPLocator::setIPv4(locator, address.ip);
-        locator.port = address.port;
-        server.metatrafficUnicastLocatorList.push_back(locator);
+    if (!options.discoveryServers.empty()) {
+        auto servers = remoteServers(options.discoveryServers);
+        if (!servers) {
+            return core::Error{servers.error()};
+        }
         discovery.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
-        discovery.m_DiscoveryServers.push_back(server);
+        for (auto& server : servers.value()) {
+            discovery.m_DiscoveryServers.push_back(server);
+        }
     }
     const std::string identity = options.securityIdentity.value_or(name);
     if (options.securityDir) {

@@ -6,13 +6,14 @@
 #include <string>
 #include <vector>
 
+#include "swarm/netlab/kernel_impairment.hpp"
 #include "swarm/record/run_record.hpp"
 
 namespace swarm::launch {
 
 struct ImpairOptions {
     record::KernelImpairment impairment;
-    std::string agentSubnet;           ///< CIDR of the other agents' addresses
+    netlab::AgentSource from;          ///< which packets are the other agents'
     std::uint64_t seed = 1;            ///< of the delays
     std::vector<std::string> command;  ///< what runs while the rules are in place
 };

@@ -38,7 +38,9 @@ struct NetworkOptions {
     int domain = 0;  ///< 0..232; each run has its own
     Transport transport =
         Transport::Shm;  ///< exactly one data transport (never both: samples would go twice)
-    std::optional<std::string> discoveryServer;  ///< "IP:PORT" of a Fast DDS Discovery Server; else SIMPLE
+    /// "HOST:PORT" (an IPv4 address or a name DNS resolves) of each Fast DDS Discovery Server, the i-th
+    /// being the server started with id i (`fast-discovery-server -i i`); empty: SIMPLE discovery.
+    std::vector<std::string> discoveryServers;
     std::vector<std::string> interfaces{"127.0.0.1"};  ///< UDP: the only interfaces used
     std::string qosFile;                               ///< the XML profile file
     /// RTPS participant id (sets the ports: 7410 + 250 * domain + 2 * id). Automatic ids probe ports
@@ -53,6 +55,9 @@ struct NetworkOptions {
 
 /// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
 inline constexpr int kParticipantIdsPerDomain = 120;
+
+/// Discovery servers a participant may list (their ids, 0.., fit the GUID prefix's one byte).
+inline constexpr std::size_t kMaxDiscoveryServers = 16;
 
 /// Largest DDS domain id accepted; Fast DDS 2.9 exits the process for ids >= 233.
 inline constexpr int kMaxDomainId = 232;
