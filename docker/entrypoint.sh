@@ -162,7 +162,9 @@ case "$role" in
     ip="$(own_address)"
     number SWARM_DISCOVERY_ID "${SWARM_DISCOVERY_ID:-0}"
     number SWARM_DISCOVERY_PORT "${SWARM_DISCOVERY_PORT:-11811}"
-    run fast-discovery-server -i "${SWARM_DISCOVERY_ID:-0}" -l "$ip" -p "${SWARM_DISCOVERY_PORT:-11811}"
+    # The profile gives the server 4 MiB socket buffers, as under `swarm run` (docs/dds.md).
+    run fast-discovery-server -i "${SWARM_DISCOVERY_ID:-0}" -l "$ip" -p "${SWARM_DISCOVERY_PORT:-11811}" \
+      -x "swarm.discovery_server@$data/common/dds/swarm_qos.xml"
     ;;
   help | --help | -h)
     usage

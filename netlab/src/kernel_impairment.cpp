@@ -46,11 +46,12 @@ core::Status installImpairment(const record::KernelImpairment& impairment, const
 
 std::string impairmentRules(const record::KernelImpairment& impairment, const AgentSource& source) {
     const std::string dscp = std::to_string(kAgentDscp);
-    const std::string from = source.byMark() ? " -m dscp --dscp " + dscp : " -s " + source.subnet;
+    // Never on loopback: a container's resolver (Docker's 127.0.0.11) answers over it.
+    const std::string from = source.byMark() ? " ! -i lo -m dscp --dscp " + dscp : " -s " + source.subnet;
     std::string rules;
     if (source.byMark()) {
         rules += std::string("*mangle\n:") + kMarkChain + " - [0:0]\n-A " + kMarkChain +
-                 " -p udp -j DSCP --set-dscp " + dscp + "\n-A OUTPUT -j " + kMarkChain + "\nCOMMIT\n";
+                 " ! -o lo -p udp -j DSCP --set-dscp " + dscp + "\n-A OUTPUT -j " + kMarkChain + "\nCOMMIT\n";
     }
     rules += std::string("*filter\n:") + kChain + " - [0:0]\n";
     if (impairment.lossProbability > 0) {

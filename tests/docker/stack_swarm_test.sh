@@ -107,9 +107,9 @@ docker kill "${containers[@]:0:$killed}" >/dev/null
 survivor="${containers[$killed]}"
 echo "killed the agent containers of agents ${victims[*]}"
 check "an agent marks the UDP it sends" \
-  sh -c "docker exec $survivor iptables -t mangle -S SWARM-MARK | grep -q -- '-p udp -j DSCP --set-dscp 0x0b'"
+  sh -c "docker exec $survivor iptables -t mangle -S SWARM-MARK | grep -q -- '! -o lo -p udp -j DSCP --set-dscp 0x0b'"
 check "an agent's kernel drops 20 % of the marked UDP it receives" \
-  sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '-m dscp --dscp 0x0b -m statistic --mode random --probability 0.2'"
+  sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '! -i lo -p udp -m dscp --dscp 0x0b -m statistic --mode random --probability 0.2'"
 wait_for_record 300 impaired || fatal "no record of the impaired run"
 for id in "${victims[@]}"; do
   lost="$(grep "lost agent=$id " "$run/events.log" || true)"

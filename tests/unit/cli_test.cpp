@@ -109,19 +109,19 @@ TEST(KernelImpairment, ByMarkTheHostMarksTheUdpItSendsAndImpairsOnlyMarkedUdp) {
     both.lossProbability = 0.25;
     both.delayMs = 50;
     const std::string rules = netlab::impairmentRules(both, netlab::AgentSource{});
-    EXPECT_EQ(
-        rules,
-        "*mangle\n"
-        ":SWARM-MARK - [0:0]\n"
-        "-A SWARM-MARK -p udp -j DSCP --set-dscp 11\n"
-        "-A OUTPUT -j SWARM-MARK\n"
-        "COMMIT\n"
-        "*filter\n"
-        ":SWARM-IMPAIR - [0:0]\n"
-        "-A SWARM-IMPAIR -m dscp --dscp 11 -p udp -m statistic --mode random --probability 0.25 -j DROP\n"
-        "-A SWARM-IMPAIR -m dscp --dscp 11 -p udp -j NFQUEUE --queue-num 0\n"
-        "-A INPUT -j SWARM-IMPAIR\n"
-        "COMMIT\n");
+    EXPECT_EQ(rules,
+              "*mangle\n"
+              ":SWARM-MARK - [0:0]\n"
+              "-A SWARM-MARK ! -o lo -p udp -j DSCP --set-dscp 11\n"
+              "-A OUTPUT -j SWARM-MARK\n"
+              "COMMIT\n"
+              "*filter\n"
+              ":SWARM-IMPAIR - [0:0]\n"
+              "-A SWARM-IMPAIR ! -i lo -m dscp --dscp 11 -p udp -m statistic --mode random --probability "
+              "0.25 -j DROP\n"
+              "-A SWARM-IMPAIR ! -i lo -m dscp --dscp 11 -p udp -j NFQUEUE --queue-num 0\n"
+              "-A INPUT -j SWARM-IMPAIR\n"
+              "COMMIT\n");
     EXPECT_EQ(netlab::impairmentRules(both, netlab::AgentSource{"10.0.0.0/8"}).find("mangle"),
               std::string::npos);
 }

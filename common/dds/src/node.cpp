@@ -16,6 +16,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <mutex>
+#include <thread>
 
 #include "swarm/dds/security.hpp"
 #include "swarm/dds/topics.hpp"
@@ -26,6 +27,8 @@ namespace fdds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
+
+constexpr int kResolveAttempts = 5;
 
 // UDP socket buffers: the 212 KB default overflows at about 100 agents (docs/dds.md).
 constexpr std::uint32_t kSocketBufferBytes = 2 * 1024 * 1024;
@@ -67,7 +70,15 @@ core::Result<std::string> resolveIPv4(const std::string& host) {
     hints.ai_family = AF_INET;
     hints.ai_socktype = SOCK_DGRAM;
     addrinfo* found = nullptr;
-    if (const int code = getaddrinfo(host.c_str(), nullptr, &hints, &found); code != 0) {
+    int code = EAI_AGAIN;
+    // A resolver that says "try again" (a lost datagram) is asked again, a few times.
+    for (int attempt = 0; attempt < kResolveAttempts && code == EAI_AGAIN; ++attempt) {
+        if (attempt > 0) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+        code = getaddrinfo(host.c_str(), nullptr, &hints, &found);
+    }
+    if (code != 0) {
         return core::Error{"cannot resolve " + host + ": " + gai_strerror(code)};
     }
     char text[INET_ADDRSTRLEN] = {};

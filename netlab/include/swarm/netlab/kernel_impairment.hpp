@@ -31,7 +31,7 @@ inline constexpr int kAgentDscp = 0x0b;
 /// iptables-restore input: UDP from `source` is dropped with the configured probability, then (when
 /// delaying) queued for swarm-netdelay, in the filter table's chain of our own. The drop comes first, so a
 /// lost packet is not also delayed; with no delayer running NFQUEUE drops, so a dead delayer shows. By
-/// mark, the mangle table also marks the UDP this host sends.
+/// mark, the mangle table also marks the UDP this host sends, and loopback is left alone both ways.
 std::string impairmentRules(const record::KernelImpairment& impairment, const AgentSource& source);
 
 /// swarm-netdelay's command line (from `binDir`) for this impairment, serving this network namespace;
