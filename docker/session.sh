@@ -98,3 +98,21 @@ neighbour_table_check() {
     return 1
   fi
 }
+
+# Kills $1 agent containers half a second after the world's delay to tick 0 ($2 s, from wait_for_start) has
+# passed: everything slow is done before, since the run ends when the agents converge and a kill after that
+# is no kill at all. Sets victims (their robot ids) and survivor (an agent container left running).
+kill_agents_after_start() {
+  local count="$1" delay="$2" container id
+  local -a containers
+  mapfile -t containers < <(agent_containers)
+  victims=()
+  for container in "${containers[@]:0:$count}"; do
+    id="$(docker logs "$container" 2>&1 | sed -n 's/.*agent \([0-9]*\): joined run.*/\1/p' | sed -n 1p)"
+    [ -n "$id" ] || { echo "agent container $container never said which id it has" >&2; return 1; }
+    victims+=("$id")
+  done
+  sleep "$(python3 -c "print($delay + 0.5)")"
+  docker kill "${containers[@]:0:$count}" >/dev/null
+  survivor="${containers[$count]}"
+}

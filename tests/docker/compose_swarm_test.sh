@@ -36,17 +36,8 @@ unset SWARM_AGENTS SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY SWARM_KERNEL_JITTER SWAR
   SWARM_KEYS SWARM_DOMAIN
 agents=20
 
-failures=0
-check() {  # check DESCRIPTION COMMAND...: a failed check is reported, and the test goes on
-  local what="$1"
-  shift
-  if "$@"; then
-    echo "ok: $what"
-  else
-    echo "FAILED: $what"
-    failures=$((failures + 1))
-  fi
-}
+# shellcheck source=checks.sh
+source "$root/tests/docker/checks.sh"
 fatal() {
   echo "FAILED: $*"
   dc logs --no-color --tail 40 world monitor 2>&1 | tail -80 || true
@@ -64,7 +55,6 @@ build_images || fatal "the images did not build (docker/base-image.sh, docker/Do
 build_seconds="$(seconds_since "$started")"
 
 # A bad setting stops a container at once, with status 2 and the variable named.
-has() { grep -qF -- "$2" <<<"$1"; }
 status=0
 out="$(docker run --rm -e SWARM_SCENARIO=nope "$image" world 2>&1)" || status=$?
 check "SWARM_SCENARIO=nope stops the world with status 2 ($status)" test "$status" -eq 2
@@ -102,28 +92,15 @@ swarm_down
 export SWARM_AGENTS=$agents SWARM_KERNEL_LOSS=20% SWARM_KERNEL_DELAY=100ms
 dc up -d >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
 delay="$(wait_for_start 120)" || fatal "the impaired swarm did not start"
-# The kill comes right after tick 0, everything slow before it done first: the run ends when the
-# agents converge (77 ticks, 7.7 s, at the fastest seen), and a kill after that is no kill at all.
-containers=($(dc ps -q agent))
-victims=()
-for container in "${containers[@]:0:3}"; do
-  id="$(docker logs "$container" 2>&1 | sed -n 's/.*agent \([0-9]*\): joined run.*/\1/p' | sed -n 1p)"
-  [ -n "$id" ] || fatal "agent container $container never said which id it has"
-  victims+=("$id")
-done
-sleep "$(python3 -c "print($delay + 0.5)")"
-docker kill "${containers[@]:0:3}" >/dev/null
-survivor="${containers[3]}"
+# Right after tick 0: the run ends when the agents converge (77 ticks, 7.7 s, at the fastest seen).
+kill_agents_after_start 3 "$delay" || fatal "could not kill agents of the impaired swarm"
 check "the agent's kernel drops 20 % of UDP from the other agents" \
   sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '-s $SWARM_NET.128.0/17 -p udp -m statistic --mode random --probability 0.2'"
 check "the agent's kernel queues UDP from the other agents for swarm-netdelay" \
   sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '-j NFQUEUE --queue-num 0'"
 echo "killed the agent containers of agents ${victims[*]}"
 wait_for_record 300 impaired || fatal "no record of the impaired swarm"
-for id in "${victims[@]}"; do
-  lost="$(grep "lost agent=$id " "$run/events.log" || true)"
-  check "the monitor reported agent $id lost (${lost:-no such event})" test -n "$lost"
-done
+check_victims_lost
 check "the other 17 converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
 check "17 agents alive at the end ($(summary alive))" test "$(summary alive)" = 17
 loss="$(summary agent_loss_rate)"
@@ -167,8 +144,4 @@ check "no volume left" test -z "$(docker volume ls -q --filter "$label")"
 echo "timings: images ${build_seconds} s (base image if missing, then the build), up -d ${up_seconds} s," \
   "start-up ${startup_seconds} s (up to tick 0 announced), convergence ${convergence_seconds} s" \
   "(tick 0 announced to summary.json, converged at tick ${clean_ticks})"
-if [ $failures -ne 0 ]; then
-  echo "docker swarm test: $failures checks failed"
-  exit 1
-fi
-echo "docker swarm test: passed"
+checks_end "docker swarm test"

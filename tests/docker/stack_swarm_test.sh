@@ -32,17 +32,8 @@ unset SWARM_KERNEL_LOSS SWARM_KERNEL_DELAY SWARM_KERNEL_JITTER SWARM_LOSS SWARM_
 agents=20
 killed=2
 
-failures=0
-check() {  # check DESCRIPTION COMMAND...: a failed check is reported, and the test goes on
-  local what="$1"
-  shift
-  if "$@"; then
-    echo "ok: $what"
-  else
-    echo "FAILED: $what"
-    failures=$((failures + 1))
-  fi
-}
+# shellcheck source=checks.sh
+source "$root/tests/docker/checks.sh"
 fatal() {
   echo "FAILED: $*"
   world_logs 2>&1 | tail -40 || true
@@ -60,7 +51,6 @@ echo "== docker stack test: stack $stack, network $SWARM_NET.0.0/16, dashboard p
 build_images || fatal "the images did not build (docker/base-image.sh, docker/Dockerfile)"
 
 # --- 1. bad discovery settings ----------------------------------------------------------------
-has() { grep -qF -- "$2" <<<"$1"; }
 status=0
 out="$(docker run --rm -e SWARM_DISCOVERY=nowhere-0:11811 -e SWARM_DISCOVERY_WAIT=2 "$image" agent 2>&1)" || status=$?
 check "an unknown discovery server stops the agent with status 2 ($status)" test "$status" -eq 2
@@ -95,26 +85,14 @@ swarm_down || fatal "the clean stack did not go away"
 export SWARM_KERNEL_LOSS=20%
 swarm_up $agents || fatal "stack deploy failed"
 delay="$(wait_for_start 240)" || fatal "the impaired stack's world did not start the run"
-mapfile -t containers < <(agent_containers)
-victims=()
-for container in "${containers[@]:0:$killed}"; do
-  id="$(docker logs "$container" 2>&1 | sed -n 's/.*agent \([0-9]*\): joined run.*/\1/p' | sed -n 1p)"
-  [ -n "$id" ] || fatal "agent container $container never said which id it has"
-  victims+=("$id")
-done
-sleep "$(python3 -c "print($delay + 0.5)")"
-docker kill "${containers[@]:0:$killed}" >/dev/null
-survivor="${containers[$killed]}"
+kill_agents_after_start $killed "$delay" || fatal "could not kill agents of the impaired stack"
 echo "killed the agent containers of agents ${victims[*]}"
 check "an agent marks the UDP it sends" \
   sh -c "docker exec $survivor iptables -t mangle -S SWARM-MARK | grep -q -- '! -o lo -p udp -j DSCP --set-dscp 0x0b'"
 check "an agent's kernel drops 20 % of the marked UDP it receives" \
   sh -c "docker exec $survivor iptables -S SWARM-IMPAIR | grep -q -- '! -i lo -p udp -m dscp --dscp 0x0b -m statistic --mode random --probability 0.2'"
 wait_for_record 300 impaired || fatal "no record of the impaired run"
-for id in "${victims[@]}"; do
-  lost="$(grep "lost agent=$id " "$run/events.log" || true)"
-  check "the monitor reported agent $id lost (${lost:-no such event})" test -n "$lost"
-done
+check_victims_lost
 check "the other $((agents - killed)) converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
 check "$((agents - killed)) agents alive at the end ($(summary alive))" test "$(summary alive)" = $((agents - killed))
 loss="$(summary agent_loss_rate)"
@@ -140,8 +118,4 @@ else
 fi
 
 echo "timings: stack deploy to tick 0 announced ${startup_seconds} s, tick 0 to summary.json ${record_seconds} s ($agents replicas)"
-if [ $failures -ne 0 ]; then
-  echo "docker stack test: $failures checks failed"
-  exit 1
-fi
-echo "docker stack test: passed"
+checks_end "docker stack test"
