@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "swarm/app/exit_code.hpp"
+#include "swarm/app/network_flags.hpp"
 #include "swarm/bench/stats.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/config/data_dir.hpp"
@@ -143,4 +144,17 @@ TEST(Stats, MeanStdAndStudentConfidenceInterval) {
     EXPECT_NEAR(d.ciHigh - d.mean, 2.776 * 1.5811388 / std::sqrt(5.0), 1e-6);
     EXPECT_NEAR(bench::studentT975(29), 2.045, 1e-9);
     EXPECT_NEAR(bench::studentT975(120), 1.980, 0.002);
+}
+
+TEST(NetworkFlags, EachDiscoveryServerFlagTakesOneServerAndLeavesTheScenarioAlone) {
+    CLI::App cli;
+    swarm::dds::NetworkOptions network;
+    std::string scenario;
+    app::addNetworkFlags(cli, network);
+    cli.add_option("scenario", scenario)->required();
+    // As `swarm run` starts the world: the flags before the scenario.
+    cli.parse("--discovery-server discovery-0:11811 --discovery-server discovery-1:11811 scenario.textproto",
+              false);
+    EXPECT_EQ(network.discoveryServers, (std::vector<std::string>{"discovery-0:11811", "discovery-1:11811"}));
+    EXPECT_EQ(scenario, "scenario.textproto");
 }

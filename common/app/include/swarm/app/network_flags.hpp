@@ -26,9 +26,12 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
         ->check(CLI::Range(0, dds::kMaxDomainId));
     cli.add_option("--transport", network.transport, "Data transport: shm (one host) or udp")
         ->transform(CLI::CheckedTransformer(transportsByName()));
+    // One value per flag, repeated for more: a list flag would take the scenario after it as one more.
     cli.add_option(
-        "--discovery-server", network.discoveryServers,
-        "Use the Discovery Server(s) at HOST:PORT (IPv4 or a DNS name); the i-th given is server id i");
+           "--discovery-server", network.discoveryServers,
+           "Use the Discovery Server at HOST:PORT (IPv4 or a DNS name); repeat the flag for more, the "
+           "i-th given being server id i")
+        ->allow_extra_args(false);
     cli.add_option("--interface", network.interfaces,
                    "UDP: interface address(es) to use (default 127.0.0.1)");
     cli.add_option("--qos", network.qosFile, "Fast DDS XML QoS profiles")->check(CLI::ExistingFile);
