@@ -35,7 +35,7 @@ if [ $stack_mode -eq 1 ]; then
   # shellcheck source=../docker/stack_session.sh
   source "$root/docker/stack_session.sh"
   stack_find || { echo "$stack_problem"; exit 1; }
-  trap 'swarm_down || true; stack_leave; rm -rf "$scratch"' EXIT
+  trap 'swarm_down || true; stack_leave || true; rm -rf "$scratch"' EXIT
   export SWARM_NET="${SWARM_BENCH_NET:-10.80}"
   tool="docker stack deploy (swarm mode$([ "$swarm_started" -eq 0 ] || echo ", single node started here"))"
 else

@@ -34,11 +34,24 @@ stack_find() {
   [ -z "$stack_problem" ]
 }
 
-# Leaves the swarm if stack_find started it, and removes the docker_gwbridge network it made.
+# Leaves the swarm if stack_find started it, and removes the docker_gwbridge network it made: the engine lets
+# go of the network's last endpoint some seconds after the leave, so it is asked again for 30 s. Seen once
+# here, Engine 20.10.24 kept an endpoint for good ("has active endpoints" with no container on it; a daemon
+# restart clears it): then this says so (stack_problem) and returns 1.
 stack_leave() {
+  local until=$(($(date +%s) + 30))
   if [ "$swarm_started" -eq 1 ]; then
+    swarm_started=0
     docker swarm leave --force >/dev/null 2>&1 || true
-    [ "$gwbridge_was_there" -eq 1 ] || docker network rm docker_gwbridge >/dev/null 2>&1 || true
+    [ "$gwbridge_was_there" -eq 0 ] || return 0
+    until docker network rm docker_gwbridge >/dev/null 2>&1 || ! docker network inspect docker_gwbridge >/dev/null 2>&1; do
+      if [ "$(date +%s)" -ge "$until" ]; then
+        stack_problem="the engine kept docker_gwbridge (an endpoint it did not release; restart the daemon to clear it)"
+        echo "warning: $stack_problem" >&2
+        return 1
+      fi
+      sleep 1
+    done
   fi
   swarm_started=0
 }
