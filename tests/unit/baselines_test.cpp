@@ -56,7 +56,7 @@ TEST(VirtualForce, OnlyOavfaFeelsTheEdgeCloserThanHalfTheThreshold) {
     EXPECT_EQ(virtualForce(at, {}, w.boundary, vfa, 20.0), Vec2::Zero());
     const Vec2 pushed = virtualForce(at, {}, w.boundary, oavfa, 20.0);
     EXPECT_GT(pushed.x(), 0.0);
-    EXPECT_NEAR(pushed.norm(), 10.0 / w.boundary.nearest(at)->distance, 1e-12);
+    EXPECT_NEAR(pushed.norm(), 10.0 / w.boundary.nearestWithin(at, 1e9)->distance, 1e-12);
 }
 
 TEST(VirtualForce, ARobotPushedAgainstTheEdgeStopsAtTheWall) {

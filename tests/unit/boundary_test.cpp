@@ -43,7 +43,7 @@ TEST(Boundary, ObstacleHoleIsRingedByBoundaryPoints) {
     EXPECT_TRUE(hasPoint(field, AreaGrid::centre({4, 4})));
 }
 
-TEST(Boundary, NearestMatchesBruteForceEverywhere) {
+TEST(Boundary, NearestWithinARadiusMatchesBruteForceEverywhere) {
     AreaGrid grid = swarm::test::gridWithRect(40, 30, 3, 4, 25, 33);
     for (int r = 10; r < 14; ++r) {
         for (int c = 12; c < 20; ++c) {
@@ -58,9 +58,25 @@ TEST(Boundary, NearestMatchesBruteForceEverywhere) {
         for (const Vec2& q : field.points()) {
             best = std::min(best, (q - p).norm());
         }
-        const auto hit = field.nearest(p);
-        ASSERT_TRUE(hit.has_value());
-        ASSERT_NEAR(hit->distance, best, 1e-12) << "at " << p.transpose();
-        ASSERT_NEAR((hit->point - p).norm(), best, 1e-12);
+        const double radius = rng.uniform(0, 12);
+        const auto hit = field.nearestWithin(p, radius);
+        ASSERT_EQ(hit.has_value(), best <= radius) << "at " << p.transpose() << " within " << radius;
+        if (hit) {
+            ASSERT_NEAR(hit->distance, best, 1e-12) << "at " << p.transpose();
+            ASSERT_NEAR((hit->point - p).norm(), best, 1e-12);
+        }
+        const auto anywhere = field.nearestWithin(p, std::numeric_limits<double>::infinity());
+        ASSERT_TRUE(anywhere.has_value());
+        ASSERT_NEAR(anywhere->distance, best, 1e-12) << "at " << p.transpose();
     }
+}
+
+TEST(Boundary, NearestWithinRefusesPositionsAndRadiiThatAreNotNumbers) {
+    const BoundaryField field(AreaGrid(5, 5, 1));
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(field.nearestWithin(Vec2(nan, 1), 3).has_value());
+    EXPECT_FALSE(field.nearestWithin(Vec2(1, 1), nan).has_value());
+    EXPECT_FALSE(field.nearestWithin(Vec2(1, 1), -1).has_value());
+    EXPECT_FALSE(field.nearestWithin(Vec2(1e300, -1e300), 3).has_value());
+    EXPECT_TRUE(field.nearestWithin(Vec2(1e6, 2), std::numeric_limits<double>::infinity()).has_value());
 }

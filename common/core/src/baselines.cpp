@@ -74,7 +74,7 @@ Vec2 virtualForce(const Vec2& self, std::span<const Perceived> neighbours, const
         }
     }
     if (params.obstacleRepulsion > 0) {
-        if (const auto hit = boundary.nearest(self);
+        if (const auto hit = boundary.nearestWithin(self, 0.5 * params.thresholdCells);
             hit && hit->distance < 0.5 * params.thresholdCells && hit->distance > 1e-9) {
             force += params.obstacleRepulsion / hit->distance * ((self - hit->point) / hit->distance);
         }

@@ -74,7 +74,7 @@ ForceResult computeForce(const Vec2& self, double previousDAlpha, std::span<cons
     }
 
     // Eq. 9: the nearest boundary point within d_α pushes us only if we are the robot nearest to it.
-    if (const auto hit = boundary.nearest(self);
+    if (const auto hit = boundary.nearestWithin(self, result.dAlpha);
         hit && hit->distance < result.dAlpha && hit->distance > 1e-9) {
         const double ownSq = hit->distance * hit->distance;
         const bool nearestRobot = std::none_of(neighbours.begin(), neighbours.end(), [&](const Perceived& n) {

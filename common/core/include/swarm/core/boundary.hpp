@@ -26,14 +26,16 @@ class BoundaryField {
 
     const std::vector<Vec2>& points() const { return points_; }
 
-    /// The boundary point nearest to `pos`, exact, or nothing when the area has no boundary.
-    /// Not thread-safe: it fills a per-cell cache as it is asked.
-    std::optional<BoundaryHit> nearest(const Vec2& pos) const;
+    /// The boundary point nearest to `pos` (cells), exact, when it is within `radiusCells` of it; nothing
+    /// when no boundary point is that close. Of points equally near, the first in bucket order (rows of
+    /// buckets from the top, then points in index order), whatever the radius. Safe to call from several
+    /// threads at once: it only reads. Costs O(points within radius + buckets the radius spans).
+    std::optional<BoundaryHit> nearestWithin(const Vec2& pos, double radiusCells) const;
 
   private:
-    std::optional<BoundaryHit> nearestBySearch(const Vec2& pos) const;
-    const std::vector<std::uint32_t>& candidatesFor(Cell cell) const;
     int bucketIndex(int bx, int by) const { return by * bucketCols_ + bx; }
+    /// The bucket column (or row) holding coordinate `cells`, clamped into the bucket grid.
+    int bucketOf(double cells, int buckets) const;
 
     std::vector<Vec2> points_;
     // Points sorted into square buckets of kBucketCells cells (counting sort: start offsets + items).
@@ -43,11 +45,6 @@ class BoundaryField {
     int bucketRows_ = 0;
     std::vector<std::uint32_t> bucketStart_;
     std::vector<std::uint32_t> bucketItems_;
-    // For each grid cell, the few points that can be nearest to SOME position in that cell.
-    int gridWidth_ = 0;
-    int gridHeight_ = 0;
-    mutable std::vector<std::vector<std::uint32_t>> candidates_;
-    mutable std::vector<bool> candidatesReady_;
 };
 
 }  // namespace swarm::core
