@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "swarm/core/rng.hpp"
@@ -15,7 +16,7 @@ TEST(SpatialIndex, RadiusQueryFindsExactlyTheBruteForceSet) {
     for (int i = 0; i < 500; ++i) {
         positions.emplace_back(rng.uniform(-5, 105), rng.uniform(-5, 105));  // some beyond the edge
     }
-    SpatialIndex index(100, 100, 20);
+    SpatialIndex index(Vec2::Zero(), 100, 100, 20);
     index.rebuild(positions);
     for (int q = 0; q < 200; ++q) {
         const Vec2 centre(rng.uniform(0, 100), rng.uniform(0, 100));
@@ -31,4 +32,45 @@ TEST(SpatialIndex, RadiusQueryFindsExactlyTheBruteForceSet) {
         std::sort(found.begin(), found.end());
         ASSERT_EQ(found, expected);
     }
+}
+
+double bruteForceNearestSquared(const std::vector<Vec2>& positions, std::size_t i) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j < positions.size(); ++j) {
+        if (j != i) {
+            best = std::min(best, (positions[i] - positions[j]).squaredNorm());
+        }
+    }
+    return best;
+}
+
+TEST(SpatialIndex, NearestOtherEqualsTheBruteForceMinimumBitForBit) {
+    Rng rng(12, 0);
+    std::vector<Vec2> positions;
+    for (int i = 0; i < 400; ++i) {
+        positions.emplace_back(rng.uniform(0, 300), rng.uniform(0, 40));  // sparse and wide
+    }
+    for (int i = 0; i < 400; ++i) {
+        positions.emplace_back(rng.uniform(10, 12), rng.uniform(10, 12));  // and a dense clump
+    }
+    positions.push_back(positions[5]);  // two on one point: nearest at 0
+    const SpatialIndex index = SpatialIndex::over(positions);
+    for (std::uint32_t i = 0; i < positions.size(); ++i) {
+        ASSERT_EQ(index.nearestOtherSquared(i), bruteForceNearestSquared(positions, i)) << "item " << i;
+    }
+}
+
+TEST(SpatialIndex, NearestOtherSearchesEverythingWhenPositionsLieBeyondTheEdge) {
+    std::vector<Vec2> positions{{5, 5}, {-400, 5}, {5, 900}, {95, 95}};
+    SpatialIndex index(Vec2::Zero(), 100, 100, 10);
+    index.rebuild(positions);
+    for (std::uint32_t i = 0; i < positions.size(); ++i) {
+        ASSERT_EQ(index.nearestOtherSquared(i), bruteForceNearestSquared(positions, i)) << "item " << i;
+    }
+}
+
+TEST(SpatialIndex, NearestOtherOfALoneItemIsInfinitelyFar) {
+    const std::vector<Vec2> positions{{3, 4}};
+    const SpatialIndex index = SpatialIndex::over(positions);
+    EXPECT_EQ(index.nearestOtherSquared(0), std::numeric_limits<double>::infinity());
 }

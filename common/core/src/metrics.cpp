@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "swarm/core/spatial_index.hpp"
+
 namespace swarm::core {
 namespace {
 
@@ -54,16 +56,11 @@ void measureSpacing(std::span<const Vec2> robots, PlacementMetrics& out) {
     if (robots.size() < 2) {
         return;
     }
+    const SpatialIndex index = SpatialIndex::over(robots);
     double sum = 0.0;
     double sumSq = 0.0;
     for (std::size_t i = 0; i < robots.size(); ++i) {
-        double best = std::numeric_limits<double>::infinity();
-        for (std::size_t j = 0; j < robots.size(); ++j) {
-            if (j != i) {
-                best = std::min(best, (robots[i] - robots[j]).squaredNorm());
-            }
-        }
-        const double d = std::sqrt(best);
+        const double d = std::sqrt(index.nearestOtherSquared(static_cast<std::uint32_t>(i)));
         sum += d;
         sumSq += d * d;
     }

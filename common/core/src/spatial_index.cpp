@@ -2,30 +2,64 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace swarm::core {
+namespace {
 
-SpatialIndex::SpatialIndex(double width, double height, double bucketSize)
-    : inverseBucket_(1.0 / bucketSize),
+// Beyond this many buckets a side, an index over a few far-flung positions would cost more to clear than
+// to search; the bucket grows instead.
+constexpr double kMostBucketsPerSide = 4096;
+
+}  // namespace
+
+SpatialIndex::SpatialIndex(const Vec2& origin, double width, double height, double bucketSize)
+    : origin_(origin),
+      bucketSize_(bucketSize),
+      inverseBucket_(1.0 / bucketSize),
       cols_(std::max(1, static_cast<int>(std::ceil(width / bucketSize)))),
       rows_(std::max(1, static_cast<int>(std::ceil(height / bucketSize)))),
       start_(static_cast<std::size_t>(cols_) * rows_ + 1, 0) {}
 
+SpatialIndex SpatialIndex::over(std::span<const Vec2> positions) {
+    Vec2 low = Vec2::Zero();
+    Vec2 high = Vec2::Zero();
+    if (!positions.empty()) {
+        low = positions.front();
+        high = positions.front();
+        for (const Vec2& p : positions) {
+            low = low.cwiseMin(p);
+            high = high.cwiseMax(p);
+        }
+    }
+    const Vec2 extent = (high - low).cwiseMax(Vec2(1, 1));
+    const double perItem = std::sqrt(extent.x() * extent.y() / static_cast<double>(std::max<std::size_t>(1, positions.size())));
+    const double bucket = std::max({perItem, extent.x() / kMostBucketsPerSide, extent.y() / kMostBucketsPerSide});
+    // One bucket of slack on the far side, so that the highest position is inside and not clamped in.
+    SpatialIndex index(low, extent.x() + bucket, extent.y() + bucket, bucket);
+    index.rebuild(positions);
+    return index;
+}
+
 int SpatialIndex::bucketX(double x) const {
-    return std::clamp(static_cast<int>(std::floor(x * inverseBucket_)), 0, cols_ - 1);
+    return std::clamp(static_cast<int>(std::floor((x - origin_.x()) * inverseBucket_)), 0, cols_ - 1);
 }
 
 int SpatialIndex::bucketY(double y) const {
-    return std::clamp(static_cast<int>(std::floor(y * inverseBucket_)), 0, rows_ - 1);
+    return std::clamp(static_cast<int>(std::floor((y - origin_.y()) * inverseBucket_)), 0, rows_ - 1);
 }
 
 void SpatialIndex::rebuild(std::span<const Vec2> positions) {
     positions_ = positions;
     std::fill(start_.begin(), start_.end(), 0);
     bucketOf_.resize(positions.size());
+    anyBeyondEdge_ = false;
+    const Vec2 far = origin_ + Vec2(cols_ * bucketSize_, rows_ * bucketSize_);
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        bucketOf_[i] =
-            static_cast<std::uint32_t>(bucketY(positions[i].y()) * cols_ + bucketX(positions[i].x()));
+        const Vec2& p = positions[i];
+        anyBeyondEdge_ = anyBeyondEdge_ || !(p.x() >= origin_.x() && p.y() >= origin_.y() && p.x() < far.x() &&
+                                             p.y() < far.y());
+        bucketOf_[i] = static_cast<std::uint32_t>(bucketY(p.y()) * cols_ + bucketX(p.x()));
         ++start_[bucketOf_[i] + 1];
     }
     for (std::size_t b = 1; b < start_.size(); ++b) {
@@ -37,6 +71,37 @@ void SpatialIndex::rebuild(std::span<const Vec2> positions) {
     for (std::size_t i = 0; i < positions.size(); ++i) {
         items_[cursor_[bucketOf_[i]]++] = static_cast<std::uint32_t>(i);
     }
+}
+
+double SpatialIndex::nearestOtherSquared(std::uint32_t i) const {
+    const Vec2& self = positions_[i];
+    const int cx = bucketX(self.x());
+    const int cy = bucketY(self.y());
+    double bestSq = std::numeric_limits<double>::infinity();
+    const int lastRing = std::max(cols_, rows_);
+    for (int ring = 0; ring <= lastRing; ++ring) {
+        // Items in this ring or beyond are at least (ring - 1) buckets away from a position in its bucket.
+        const double reach = (ring - 1) * bucketSize_;
+        if (!anyBeyondEdge_ && ring > 0 && reach * reach >= bestSq) {
+            break;
+        }
+        for (int by = std::max(0, cy - ring); by <= std::min(rows_ - 1, cy + ring); ++by) {
+            const bool edgeRow = by == cy - ring || by == cy + ring;
+            const int step = edgeRow ? 1 : 2 * ring;
+            for (int bx = cx - ring; bx <= cx + ring; bx += step) {
+                if (bx < 0 || bx >= cols_) {
+                    continue;
+                }
+                const int b = by * cols_ + bx;
+                for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
+                    if (items_[k] != i) {
+                        bestSq = std::min(bestSq, (positions_[items_[k]] - self).squaredNorm());
+                    }
+                }
+            }
+        }
+    }
+    return bestSq;
 }
 
 }  // namespace swarm::core

@@ -11,7 +11,7 @@ Simulation::Simulation(const config::ScenarioSpec& spec)
       area_(spec.map),
       boundary_(area_),
       worldRng_(spec.seed, schedule::kWorldStream),
-      index_(spec.map.width(), spec.map.height(), spec.robot.perceptionCells) {
+      index_(Vec2::Zero(), spec.map.width(), spec.map.height(), spec.robot.perceptionCells) {
     const std::vector<Vec2> start = schedule::initialPositions(spec, worldRng_);
     const std::size_t n = start.size();
     robots_.reserve(n);

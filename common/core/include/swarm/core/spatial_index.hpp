@@ -11,11 +11,16 @@ namespace swarm::core {
 
 class SpatialIndex {
   public:
-    /// Buckets of `bucketSize` cells covering [0, width) x [0, height); positions beyond the edge fall
-    /// into the nearest edge bucket, so they are still found.
-    SpatialIndex(double width, double height, double bucketSize);
+    /// Buckets of `bucketSize` cells covering [origin, origin + (width, height)); positions beyond the edge
+    /// fall into the nearest edge bucket, so they are still found.
+    SpatialIndex(const Vec2& origin, double width, double height, double bucketSize);
 
-    /// Re-buckets all positions (index i of the span is item i). O(n + buckets).
+    /// An index over `positions` (rebuilt), its buckets spanning their bounding box with about one position
+    /// per bucket, for nearest-neighbour queries. Keeps a view of `positions`: they must outlive it.
+    static SpatialIndex over(std::span<const Vec2> positions);
+
+    /// Re-buckets all positions (index i of the span is item i). O(n + buckets). Keeps a view of
+    /// `positions`: they must stay put until the next rebuild.
     void rebuild(std::span<const Vec2> positions);
 
     /// Calls visit(i) for every item within `radius` of `centre` (distance <= radius).
@@ -39,13 +44,21 @@ class SpatialIndex {
         }
     }
 
+    /// The squared distance from item `i` to the nearest other item, computed as
+    /// (positions[i] - positions[j]).squaredNorm() so that it equals a brute-force minimum bit for bit;
+    /// infinity when there is no other item. O(items in the rings of buckets up to the nearest).
+    double nearestOtherSquared(std::uint32_t i) const;
+
   private:
     int bucketX(double x) const;
     int bucketY(double y) const;
 
+    Vec2 origin_;
+    double bucketSize_;
     double inverseBucket_;
     int cols_;
     int rows_;
+    bool anyBeyondEdge_ = false;  // then ring distances bound nothing, and a nearest search is exhaustive
     std::span<const Vec2> positions_;
     std::vector<std::uint32_t> start_;
     std::vector<std::uint32_t> items_;
