@@ -6,12 +6,20 @@
 
 namespace swarm::core {
 
-ForceLaw::ForceLaw(const DvfParams& params) : inverseLogBase_(1.0 / std::log(params.forceBase)), scale_(256) {
+ForceLaw::ForceLaw(const DvfParams& params)
+    : inverseLogBase_(1.0 / std::log(params.forceBase)), inverseLambda_(1.0 / params.densityLambda) {
+    for (std::size_t level = 0; level < scale_.size(); ++level) {
+        scale_[level] = std::pow(inverseLambda_, std::max(0, static_cast<int>(level) - 1));
+    }
+}
+
+double ForceLaw::densityScale(AreaGrid::Level level) const {
     // Eq. 12 with T_k = T_1 + k − 1, divided by its level-1 value so that level 1 feels the plain F
     // as Sec. 3.4 says; T_1 itself cancels (docs/algorithm.md).
-    for (int level = 0; level < 256; ++level) {
-        scale_[level] = std::pow(1.0 / params.densityLambda, std::max(0, level - 1));
+    if (level < scale_.size()) {
+        return scale_[level == 0 ? 1 : level];
     }
+    return std::pow(inverseLambda_, level - 1);
 }
 
 double ForceLaw::magnitude(double distance, double dAlpha) const {

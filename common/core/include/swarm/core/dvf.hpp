@@ -5,6 +5,7 @@
 /// Units: distances in cells, time in ticks. Every interpretation of the paper is explained in
 /// docs/algorithm.md; the equation numbers below are the paper's.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -31,19 +32,22 @@ struct DvfParams {
     std::unique_ptr<Controller> make(const RobotParams& robot) const;
 };
 
-/// Constants derived once from DvfParams, so the per-tick force loop does no pow() or log(a).
+/// Constants derived once from DvfParams, so the per-tick force loop does no log(a), and no pow() on the
+/// density levels maps use. Small: every robot holds one.
 class ForceLaw {
   public:
     explicit ForceLaw(const DvfParams& params);
 
     /// Eq. 12 relative to level 1: (1/λ)^(k − 1) for density level k. Level 0 is treated as 1.
-    double densityScale(AreaGrid::Level level) const { return scale_[level == 0 ? 1 : level]; }
+    double densityScale(AreaGrid::Level level) const;
     /// Eq. 8/9 magnitude: log_a(d / d_α) for d < d_α, else 0. Positive (repulsive) for a in (0,1).
     double magnitude(double distance, double dAlpha) const;
 
   private:
     double inverseLogBase_;
-    std::vector<double> scale_;
+    double inverseLambda_;
+    // Levels up to 7 cover every map here; a higher one costs a pow() per use.
+    std::array<double, 8> scale_{};
 };
 
 struct ForceResult {
