@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
@@ -222,7 +223,7 @@ bool writeTable8(const BenchBaselinesOptions& options, const std::vector<std::si
 
 int runBenchBaselines(const BenchBaselinesOptions& options) {
     const auto started = std::chrono::steady_clock::now();
-    const int threads = workerCount(options.threads);
+    const int threads = core::threadsFor(options.threads);
     const std::vector<std::size_t> rows = rowsFor(options.problems);
     const auto specs = scenarios(rows);
     if (!specs) {

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
@@ -108,7 +109,7 @@ int runBenchLoss(const BenchLossOptions& options) {
     }
     std::vector<std::vector<Outcome>> outcomes;
     std::vector<Job> jobs = jobsFor(specs, options.reps, outcomes);
-    const int threads = workerCount(options.threads);
+    const int threads = core::threadsFor(options.threads);
     app::tellf("swarm bench loss: %s, %zu runs (%zu conditions x %d seeds) on %d threads\n",
                base.name.c_str(), jobs.size(), specs.size(), options.reps, threads);
     app::ProgressLine progress("swarm bench loss");

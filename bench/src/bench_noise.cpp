@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
@@ -270,7 +271,7 @@ int runBenchNoise(const BenchNoiseOptions& options) {
     const std::vector<config::ScenarioSpec>& specs = grid.value().specs;
     std::vector<std::vector<Outcome>> simulated;
     std::vector<Job> jobs = jobsFor(specs, options.reps, simulated);
-    const int threads = workerCount(options.threads);
+    const int threads = core::threadsFor(options.threads);
     app::tell("swarm bench noise: " + std::to_string(jobs.size()) + " simulated runs (" +
               std::to_string(specs.size()) + " conditions x " + std::to_string(options.reps) + " seeds) on " +
               std::to_string(threads) + " threads");

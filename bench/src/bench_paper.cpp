@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
@@ -88,7 +89,7 @@ bool writeTable3(const BenchPaperOptions& options, const std::vector<config::Sce
 
 int runBenchPaper(const BenchPaperOptions& options) {
     const auto started = std::chrono::steady_clock::now();
-    const int threads = workerCount(options.threads);
+    const int threads = core::threadsFor(options.threads);
     std::vector<config::ScenarioSpec> problems;
     for (const PaperTable3Row& row : kPaperTable3) {
         auto spec = config::loadScenario(paperProblemPath(row.problem));

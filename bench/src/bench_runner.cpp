@@ -157,8 +157,4 @@ std::string paperProblemPath(int problem) {
     return (std::filesystem::path(config::dataDir()) / "scenarios" / "paper" / name).string();
 }
 
-int workerCount(int requested) {
-    return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 }  // namespace swarm::bench

@@ -12,6 +12,7 @@ add_library(swarm_core
   src/link_model.cpp
   src/metrics.cpp
   src/noise.cpp
+  src/parallel.cpp
   src/perception.cpp
   src/pheromone.cpp
   src/pgm.cpp
@@ -21,4 +22,4 @@ add_library(swarm_core
 add_library(swarm::core ALIAS swarm_core)
 target_include_directories(swarm_core PUBLIC include)
 target_compile_features(swarm_core PUBLIC cxx_std_20)
-target_link_libraries(swarm_core PUBLIC Eigen3::Eigen PRIVATE swarm::warnings)
+target_link_libraries(swarm_core PUBLIC Eigen3::Eigen PRIVATE swarm::warnings Threads::Threads)

@@ -1,43 +1,129 @@
 #include "swarm/core/metrics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
+#include "swarm/core/parallel.hpp"
 #include "swarm/core/spatial_index.hpp"
 
 namespace swarm::core {
 namespace {
 
-void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, PlacementMetrics& out) {
-    // Each inside cell within r_cov of a robot is covered, and credited to its nearest robot (C_i).
-    constexpr float kUncovered = std::numeric_limits<float>::infinity();
-    std::vector<float> bestSq(static_cast<std::size_t>(grid.width()) * grid.height(), kUncovered);
-    std::vector<int> owner(bestSq.size(), -1);
-    const double rSq = rCov * rCov;
+// Coverage is measured in bands of rows, each with its own scratch, so that bands can go to different
+// threads and the scratch stays a band's size however large the map.
+constexpr int kBandRows = 64;
+
+/// Which cells of the band its robots cover, each credited to its nearest robot.
+struct BandScratch {
+    std::vector<float> bestSq;  // squared distance to the nearest covering robot so far, per cell
+    std::vector<int> owner;     // that robot, or -1
+};
+
+/// The rows a robot's disc of radius rCov reaches, clamped to the grid (empty when first > last).
+struct RowSpan {
+    int first = 0;
+    int last = -1;
+};
+
+RowSpan rowsReached(const AreaGrid& grid, const Vec2& p, double rCov) {
+    return {std::max(0, static_cast<int>(std::floor(p.y() - rCov))),
+            std::min(grid.height() - 1, static_cast<int>(std::floor(p.y() + rCov)))};
+}
+
+/// For each band, the robots whose disc reaches it, in increasing index order (a counting sort).
+struct BandMembers {
+    std::vector<std::uint32_t> start;  // band b's robots are items[start[b] .. start[b + 1])
+    std::vector<std::uint32_t> items;
+};
+
+BandMembers robotsByBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, int bands) {
+    BandMembers members;
+    members.start.assign(static_cast<std::size_t>(bands) + 1, 0);
+    const auto eachBand = [&](std::size_t i, const auto& visit) {
+        const RowSpan rows = rowsReached(grid, robots[i], rCov);
+        for (int b = rows.first / kBandRows; rows.first <= rows.last && b <= rows.last / kBandRows; ++b) {
+            visit(b);
+        }
+    };
     for (std::size_t i = 0; i < robots.size(); ++i) {
+        eachBand(i, [&](int b) { ++members.start[b + 1]; });
+    }
+    for (std::size_t b = 1; b < members.start.size(); ++b) {
+        members.start[b] += members.start[b - 1];
+    }
+    members.items.resize(members.start.back());
+    std::vector<std::uint32_t> fill(members.start.begin(), members.start.end() - 1);
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        eachBand(i, [&](int b) { members.items[fill[b]++] = static_cast<std::uint32_t>(i); });
+    }
+    return members;
+}
+
+/// Credits each inside cell of band `band` within r_cov of a robot to its nearest robot (the first of equals
+/// in index order), adding to share[robot] and to `covered`.
+void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, const BandMembers& members,
+                 int band, BandScratch& scratch, std::vector<int>& share, int& covered) {
+    const int top = band * kBandRows;
+    const int bottom = std::min(grid.height(), top + kBandRows);
+    const auto cells = static_cast<std::size_t>(bottom - top) * grid.width();
+    scratch.bestSq.assign(cells, std::numeric_limits<float>::infinity());
+    scratch.owner.assign(cells, -1);
+    const double rSq = rCov * rCov;
+    for (std::uint32_t k = members.start[band]; k < members.start[band + 1]; ++k) {
+        const std::uint32_t i = members.items[k];
         const Vec2& p = robots[i];
-        const int r0 = std::max(0, static_cast<int>(std::floor(p.y() - rCov)));
-        const int r1 = std::min(grid.height() - 1, static_cast<int>(std::floor(p.y() + rCov)));
+        const RowSpan rows = rowsReached(grid, p, rCov);
         const int c0 = std::max(0, static_cast<int>(std::floor(p.x() - rCov)));
         const int c1 = std::min(grid.width() - 1, static_cast<int>(std::floor(p.x() + rCov)));
-        for (int r = r0; r <= r1; ++r) {
-            for (int c = c0; c <= c1; ++c) {
+        for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
+            // Only the columns the disc can reach on this row, one cell of slack each side for rounding; the
+            // test below stays the exact one.
+            const double dy = r + 0.5 - p.y();
+            const double halfWidth = std::sqrt(std::max(0.0, rSq - dy * dy));
+            const int from = std::max(c0, static_cast<int>(std::floor(p.x() - halfWidth - 0.5)) - 1);
+            const int to = std::min(c1, static_cast<int>(std::floor(p.x() + halfWidth - 0.5)) + 1);
+            for (int c = from; c <= to; ++c) {
                 const double dSq = (AreaGrid::centre({r, c}) - p).squaredNorm();
-                const std::size_t k = grid.index({r, c});
-                if (dSq <= rSq && dSq < bestSq[k] && grid.levels()[k] > 0) {
-                    bestSq[k] = static_cast<float>(dSq);
-                    owner[k] = static_cast<int>(i);
+                const std::size_t local = static_cast<std::size_t>(r - top) * grid.width() + c;
+                if (dSq <= rSq && dSq < scratch.bestSq[local] && grid.levels()[grid.index({r, c})] > 0) {
+                    scratch.bestSq[local] = static_cast<float>(dSq);
+                    scratch.owner[local] = static_cast<int>(i);
                 }
             }
         }
     }
-    std::vector<int> share(robots.size(), 0);
-    for (const int o : owner) {
+    for (const int o : scratch.owner) {
         if (o >= 0) {
             ++share[o];
-            ++out.coveredCells;
+            ++covered;
         }
     }
+}
+
+void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, int threads,
+                     PlacementMetrics& out) {
+    // Each inside cell within r_cov of a robot is covered, and credited to its nearest robot (C_i).
+    const int bands = (grid.height() + kBandRows - 1) / kBandRows;
+    const BandMembers members = robotsByBand(grid, robots, rCov, bands);
+    const int workers = std::max(1, std::min(threads, bands));
+    std::vector<std::vector<int>> shares(workers, std::vector<int>(robots.size(), 0));
+    std::vector<int> covered(workers, 0);
+    parallelFor(workers, static_cast<std::size_t>(bands), [&](std::size_t begin, std::size_t end, int worker) {
+        BandScratch scratch;
+        for (std::size_t b = begin; b < end; ++b) {
+            measureBand(grid, robots, rCov, members, static_cast<int>(b), scratch, shares[worker], covered[worker]);
+        }
+    });
+    // Whole numbers summed: the same whatever the split.
+    std::vector<int>& share = shares.front();
+    for (int w = 1; w < workers; ++w) {
+        for (std::size_t i = 0; i < share.size(); ++i) {
+            share[i] += shares[w][i];
+        }
+        covered.front() += covered[w];
+    }
+    out.coveredCells = covered.front();
     out.areaCells = grid.insideCount();
     out.coverageRate = out.areaCells > 0 ? static_cast<double>(out.coveredCells) / out.areaCells : 0.0;
     if (out.coveredCells > 0) {
@@ -52,15 +138,21 @@ void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double 
         robots.size() > 1 ? out.entropy / std::log(static_cast<double>(robots.size())) : 0.0;
 }
 
-void measureSpacing(std::span<const Vec2> robots, PlacementMetrics& out) {
+void measureSpacing(std::span<const Vec2> robots, int threads, PlacementMetrics& out) {
     if (robots.size() < 2) {
         return;
     }
     const SpatialIndex index = SpatialIndex::over(robots);
+    std::vector<double> nearest(robots.size());
+    parallelFor(threads, robots.size(), [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t i = begin; i < end; ++i) {
+            nearest[i] = std::sqrt(index.nearestOtherSquared(static_cast<std::uint32_t>(i)));
+        }
+    });
+    // Summed in index order, so that the sums do not depend on the threads.
     double sum = 0.0;
     double sumSq = 0.0;
-    for (std::size_t i = 0; i < robots.size(); ++i) {
-        const double d = std::sqrt(index.nearestOtherSquared(static_cast<std::uint32_t>(i)));
+    for (const double d : nearest) {
         sum += d;
         sumSq += d * d;
     }
@@ -73,10 +165,11 @@ void measureSpacing(std::span<const Vec2> robots, PlacementMetrics& out) {
 
 }  // namespace
 
-PlacementMetrics measurePlacement(const AreaGrid& grid, std::span<const Vec2> robots, double rCovCells) {
+PlacementMetrics measurePlacement(const AreaGrid& grid, std::span<const Vec2> robots, double rCovCells,
+                                  int threads) {
     PlacementMetrics out;
-    measureCoverage(grid, robots, rCovCells, out);
-    measureSpacing(robots, out);
+    measureCoverage(grid, robots, rCovCells, threads, out);
+    measureSpacing(robots, threads, out);
     out.robotsPerLevel.assign(static_cast<std::size_t>(grid.maxLevel()) + 1, 0);
     for (const Vec2& p : robots) {
         const auto level = grid.levelAt(p);

@@ -67,7 +67,5 @@ bool writeFile(const std::filesystem::path& path, const std::string& text);
 std::optional<std::filesystem::path> resultsDirectory(const std::string& requested);
 /// DATA/scenarios/paper/pNN.textproto: the paper's benchmark problem No. `problem` (Table 2).
 std::string paperProblemPath(int problem);
-/// The worker count: `requested`, or one per core when 0.
-int workerCount(int requested);
 
 }  // namespace swarm::bench

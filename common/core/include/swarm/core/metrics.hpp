@@ -23,7 +23,9 @@ struct PlacementMetrics {
     std::vector<int> robotsPerLevel;
 };
 
-/// Measures `robots` on `grid` with coverage radius `rCovCells`.
-PlacementMetrics measurePlacement(const AreaGrid& grid, std::span<const Vec2> robots, double rCovCells);
+/// Measures `robots` on `grid` with coverage radius `rCovCells`, on up to `threads` threads; the same
+/// result, bit for bit, on any number of them.
+PlacementMetrics measurePlacement(const AreaGrid& grid, std::span<const Vec2> robots, double rCovCells,
+                                  int threads = 1);
 
 }  // namespace swarm::core
