@@ -38,6 +38,12 @@ CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
     addOverrideFlags(*cmd, sim.overrides, swarm::core::kMaxAgents, "Number of robots");
     cmd->add_option("--r-cov", sim.overrides.rCovCells, "Coverage radius, cells")->check(CLI::PositiveNumber);
     cmd->add_option("--out", sim.outDir, "Write summary.json, final_positions.csv, metrics.csv here");
+    cmd->add_option("--sample-every", sim.sampleEveryTicks,
+                    "With --out: record metrics and positions every K ticks (default: 1 under 2,000 robots, "
+                    "then robots / 1000, at most 10); the last tick always")
+        ->check(CLI::Range(1, swarm::core::kMaxTicks));
+    cmd->add_option("--threads", sim.threads, "Threads for the robots and the metrics (default: one per core)")
+        ->check(CLI::Range(0, 256));
     return cmd;
 }
 

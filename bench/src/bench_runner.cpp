@@ -57,7 +57,7 @@ void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
         for (std::size_t k = next++; k < jobs.size(); k = next++) {
             config::ScenarioSpec spec = *jobs[k].spec;
             spec.seed = jobs[k].seed;
-            const record::RunRecord run = sim::runScenario(spec, false);
+            const record::RunRecord run = sim::runScenario(spec, {});
             *jobs[k].out = {run.summary.final.coverageRate, run.summary.final.entropy,
                             run.summary.final.entropyNormalized, run.summary.totalDistance,
                             run.summary.convergenceTick};

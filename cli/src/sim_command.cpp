@@ -7,10 +7,29 @@
 #include "swarm/app/progress.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/config/data_dir.hpp"
+#include "swarm/core/parallel.hpp"
 #include "swarm/render/render.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace swarm::cli {
+namespace {
+
+/// The progress line's detail: the tick, the coverage of the last sample when the run records (measuring
+/// it here would cost a sample per redraw), and how many robots have converged.
+std::string progressDetail(const sim::Simulation& sim, const record::RunRecord& soFar) {
+    char detail[112];
+    if (soFar.series.empty()) {
+        std::snprintf(detail, sizeof detail, "tick %d  converged %d/%d", sim.tick(), sim.convergedCount(),
+                      sim.aliveCount());
+    } else {
+        std::snprintf(detail, sizeof detail, "tick %d  coverage %.2f %% (tick %d)  converged %d/%d", sim.tick(),
+                      100.0 * soFar.series.back().placement.coverageRate, soFar.series.back().tick,
+                      sim.convergedCount(), sim.aliveCount());
+    }
+    return detail;
+}
+
+}  // namespace
 
 int runSim(const SimOptions& options) {
     const std::string path = config::resolveScenarioPath(options.scenario);
@@ -23,14 +42,14 @@ int runSim(const SimOptions& options) {
     app::tellf("swarm sim: %s: %d robots (%s) on %s (%d x %d, %d area cells), seed %llu\n", s.name.c_str(),
                s.agents, core::controllerName(s.controller).c_str(), s.mapPath.c_str(), s.map.width(),
                s.map.height(), s.map.insideCount(), static_cast<unsigned long long>(s.seed));
+    const sim::RunSettings settings{options.outDir.has_value(),
+                                    options.sampleEveryTicks.value_or(sim::defaultSampleEveryTicks(s.agents)),
+                                    core::threadsFor(options.threads)};
     app::ProgressLine progress("swarm sim " + s.name);
     const record::RunRecord run =
-        sim::runScenario(s, options.outDir.has_value(), [&](const sim::Simulation& sim) {
+        sim::runScenario(s, settings, [&](const sim::Simulation& sim, const record::RunRecord& soFar) {
             if (progress.due()) {
-                char detail[96];
-                std::snprintf(detail, sizeof detail, "tick %d  coverage %.2f %%  converged %d/%d", sim.tick(),
-                              100.0 * sim.measure().coverageRate, sim.convergedCount(), sim.aliveCount());
-                progress.update(sim.tick(), s.maxTicks, detail);
+                progress.update(sim.tick(), s.maxTicks, progressDetail(sim, soFar));
             }
         });
     progress.finish();
@@ -59,6 +78,10 @@ int runSim(const SimOptions& options) {
             "  wrote %s/{summary.json,final_positions.csv,metrics.csv,positions.bin,areas/,"
             "snapshot_{start,middle,end}.png,coverage.png,distance.png}\n",
             options.outDir->c_str());
+        if (settings.sampleEveryTicks > 1) {
+            app::tellf("  metrics.csv and positions.bin: every %d ticks and the last (--sample-every)\n",
+                       settings.sampleEveryTicks);
+        }
     }
     return app::kExitOk;
 }

@@ -130,7 +130,7 @@ TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsI
         << "failure { tick: 170 count: 2 }\n";
     const auto spec = swarm::config::loadScenario((dir / "late.textproto").string());
     ASSERT_TRUE(spec) << spec.error();
-    const auto simulated = swarm::sim::runScenario(spec.value(), false);
+    const auto simulated = swarm::sim::runScenario(spec.value(), {});
 
     const fs::path run = dir / "run";
     const pid_t pid = spawnSwarm({"run", (dir / "late.textproto").string(), "--domain", "79", "--out",

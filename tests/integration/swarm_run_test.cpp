@@ -316,7 +316,7 @@ TEST(SwarmRun, TheWorldRunsTheAreaAndFailureScheduleExactlyAsTheSimulator) {
         << "failure { tick: 30 count: 2 }\n";
     const auto spec = swarm::config::loadScenario((dir / "schedule.textproto").string());
     ASSERT_TRUE(spec) << spec.error();
-    const auto simulated = swarm::sim::runScenario(spec.value(), false);
+    const auto simulated = swarm::sim::runScenario(spec.value(), {});
 
     const pid_t pid = spawnSwarm({"run", (dir / "schedule.textproto").string(), "--domain", "67", "--out",
                                   (dir / "run").string(), "--quiet", "--max-seconds", "120"},
@@ -367,8 +367,8 @@ TEST(SwarmRun, APartitionCutsTheAgentsAsInTheSimulatorAndTheMonitorRecordsItAndT
     const auto cutSpec = swarm::config::loadScenario((dir / "cut.textproto").string());
     const auto uncutSpec = swarm::config::loadScenario((dir / "uncut.textproto").string());
     ASSERT_TRUE(cutSpec && uncutSpec);
-    const auto cutSim = swarm::sim::runScenario(cutSpec.value(), true);
-    const auto uncutSim = swarm::sim::runScenario(uncutSpec.value(), true);
+    const auto cutSim = swarm::sim::runScenario(cutSpec.value(), {.recordSeries = true});
+    const auto uncutSim = swarm::sim::runScenario(uncutSpec.value(), {.recordSeries = true});
     const double simAtHeal = cutSim.summary.partitions.at(0).coverageAtHeal;
     const double uncutAtHeal = uncutSim.series.at(100).placement.coverageRate;
     ASSERT_LT(simAtHeal, uncutAtHeal - 0.05) << "the scenario must show the cut (sim: 20.5 % against 27.8 %)";
@@ -531,7 +531,7 @@ TEST(SwarmRun, EachBaselineControllerRunsAsProcessesAndMeasuresWhatTheSimulatorD
         const auto spec =
             swarm::config::loadScenario(kSource + "/scenarios/" + scenario + ".textproto", same);
         ASSERT_TRUE(spec) << spec.error();
-        const auto simulated = swarm::sim::runScenario(spec.value(), false);
+        const auto simulated = swarm::sim::runScenario(spec.value(), {});
         EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), simulated.summary.final.coverageRate, 0.03)
             << controller << ": " << summary;
         // And it moved as the simulated robots do, not sat where it started (a BAPS robot alone stands).

@@ -239,8 +239,8 @@ TEST(Baps, TheSimulatorSharesOnePheromoneFieldAndTheRunIsTheSameTwice) {
     ASSERT_TRUE(spec) << spec.error();
     spec.value().controller = BapsParams{};
     spec.value().maxTicks = 200;
-    const auto first = swarm::sim::runScenario(spec.value(), false);
-    const auto second = swarm::sim::runScenario(spec.value(), false);
+    const auto first = swarm::sim::runScenario(spec.value(), {});
+    const auto second = swarm::sim::runScenario(spec.value(), {});
     EXPECT_EQ(first.summary.final.coverageRate, second.summary.final.coverageRate);
     EXPECT_GT(first.summary.totalDistance, 0.0);
     swarm::sim::Simulation sim(spec.value());

@@ -71,7 +71,7 @@ TEST(Render, AKnownPlacementGivesAPngOfTheMapSizeWithEachRobotWhereItStands) {
 TEST(Render, EveryRunDirectoryPictureIsWrittenFromASimulatedRun) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec) << spec.error();
-    const record::RunRecord run = sim::runScenario(spec.value(), true);
+    const record::RunRecord run = sim::runScenario(spec.value(), {.recordSeries = true});
     const auto dir = test::scratchDir("run");
     ASSERT_TRUE(render::writeRunPictures(run, dir.string()));
     for (const char* name : {"snapshot_start.png", "snapshot_middle.png", "snapshot_end.png"}) {

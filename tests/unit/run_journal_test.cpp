@@ -17,7 +17,7 @@ namespace {
 record::RunRecord p05Run() {
     auto spec = config::loadScenario(test::sourcePath("scenarios/paper/p05.textproto"));  // 3 area changes
     EXPECT_TRUE(spec) << spec.error();
-    return sim::runScenario(spec.value(), true);
+    return sim::runScenario(spec.value(), {.recordSeries = true});
 }
 
 /// A journal of the first `ticks` samples of `run`, as a monitor writes it (frame, then row).

@@ -15,7 +15,7 @@ TEST(RunRecord, ARunDirectoryReadsBackWithEveryFrameAndAreaVersion) {
     auto spec =
         config::loadScenario(test::sourcePath("scenarios/paper/p05.textproto"));  // the area grows 3 times
     ASSERT_TRUE(spec) << spec.error();
-    const record::RunRecord run = sim::runScenario(spec.value(), true);
+    const record::RunRecord run = sim::runScenario(spec.value(), {.recordSeries = true});
     const auto dir = test::scratchDir("run");
     ASSERT_TRUE(record::writeRunDirectory(run, dir.string()));
     EXPECT_EQ(std::filesystem::file_size(dir / "positions.bin"),
@@ -46,7 +46,7 @@ TEST(RunRecord, ATruncatedPositionsFileIsReportedByName) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec);
     const auto dir = test::scratchDir("cut");
-    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), true), dir.string()));
+    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
     std::filesystem::resize_file(dir / "positions.bin", 30);
     const auto back = record::readRunDirectory(dir.string());
     ASSERT_FALSE(back);
@@ -66,7 +66,7 @@ TEST(RunRecord, ASummaryWithCountsOutOfRangeOrFieldsMissingIsRefusedByName) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec);
     const auto dir = test::scratchDir("bad-summary");
-    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), true), dir.string()));
+    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
     std::ifstream in(dir / "summary.json");
     const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto readWith = [&](const std::string& from, const std::string& to) {
@@ -101,7 +101,7 @@ TEST(RunRecord, ASummaryWithCountsOutOfRangeOrFieldsMissingIsRefusedByName) {
 TEST(RunRecord, TheSummaryReadsBackWithItsFinalFiguresAndANullConvergenceIsNone) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec);
-    const record::RunRecord run = sim::runScenario(spec.value(), true);
+    const record::RunRecord run = sim::runScenario(spec.value(), {.recordSeries = true});
     ASSERT_TRUE(run.summary.convergenceTick);
     const auto dir = test::scratchDir("figures");
     ASSERT_TRUE(record::writeRunDirectory(run, dir.string()));

@@ -18,8 +18,8 @@ config::ScenarioSpec load(const std::string& scenario, const config::Overrides& 
 TEST(Simulation, SameSeedGivesBitIdenticalRuns) {
     config::ScenarioSpec spec = load("star_noisy");  // noise on: drops, range noise, delay
     spec.maxTicks = 300;
-    const auto a = sim::runScenario(spec, true);
-    const auto b = sim::runScenario(spec, true);
+    const auto a = sim::runScenario(spec, {.recordSeries = true});
+    const auto b = sim::runScenario(spec, {.recordSeries = true});
     ASSERT_EQ(a.finalPositions.size(), b.finalPositions.size());
     for (std::size_t i = 0; i < a.finalPositions.size(); ++i) {
         EXPECT_EQ(a.finalPositions[i].pos.x(), b.finalPositions[i].pos.x());
@@ -33,9 +33,9 @@ TEST(Simulation, SameSeedGivesBitIdenticalRuns) {
 TEST(Simulation, DifferentSeedsGiveDifferentRuns) {
     config::ScenarioSpec spec = load("circle");
     spec.seed = 1;
-    const auto a = sim::runScenario(spec, false);
+    const auto a = sim::runScenario(spec, {});
     spec.seed = 2;
-    const auto b = sim::runScenario(spec, false);
+    const auto b = sim::runScenario(spec, {});
     EXPECT_NE(a.finalPositions[0].pos, b.finalPositions[0].pos);
 }
 
@@ -45,7 +45,7 @@ TEST(Simulation, FortySevenRobotsCoverTheCircleAndConverge) {
     for (std::uint64_t seed : {1, 2, 3}) {
         config::ScenarioSpec spec = load("circle");
         spec.seed = seed;
-        const auto run = sim::runScenario(spec, false);
+        const auto run = sim::runScenario(spec, {});
         EXPECT_GE(run.summary.final.coverageRate, 0.85) << "seed " << seed;
         ASSERT_TRUE(run.summary.convergenceTick.has_value()) << "seed " << seed;
         EXPECT_LT(*run.summary.convergenceTick, spec.maxTicks);
@@ -58,7 +58,7 @@ TEST(Simulation, RobotsSpreadFromAConcentratedStart) {
     config::ScenarioSpec spec = load("paper/p15");
     const sim::Simulation start(spec);
     const auto before = start.measure();
-    const auto run = sim::runScenario(spec, false);
+    const auto run = sim::runScenario(spec, {});
     EXPECT_GT(run.summary.final.nearestNeighbourMean, 2.0 * before.nearestNeighbourMean);
     EXPECT_GT(run.summary.final.coverageRate, before.coverageRate);
 }
@@ -68,7 +68,7 @@ TEST(Simulation, LoneRobotThatNeverMovesConvergesAfterQTicks) {
     spec.agents = 1;
     spec.placement.kind = config::Placement::Kind::Explicit;
     spec.placement.positions = {{50, 50}};  // 45 cells from the edge: no force within d_max
-    const auto run = sim::runScenario(spec, false);
+    const auto run = sim::runScenario(spec, {});
     ASSERT_TRUE(run.summary.convergenceTick.has_value());
     EXPECT_EQ(*run.summary.convergenceTick, std::get<swarm::core::DvfParams>(spec.controller).historyMoves);
     EXPECT_DOUBLE_EQ(run.summary.totalDistance, 0.0);
@@ -96,8 +96,8 @@ TEST(Simulation, APartitionLowersCoverageWhileItLastsAndCoverageRecoversAfterThe
     ASSERT_EQ(cut.partitions.size(), 1U);
     config::ScenarioSpec whole = cut;
     whole.partitions.clear();
-    const record::RunRecord withCut = sim::runScenario(cut, true);
-    const record::RunRecord without = sim::runScenario(whole, true);
+    const record::RunRecord withCut = sim::runScenario(cut, {.recordSeries = true});
+    const record::RunRecord without = sim::runScenario(whole, {.recordSeries = true});
     const auto coverageAt = [](const record::RunRecord& r, int tick) {
         return r.series.at(static_cast<std::size_t>(tick)).placement.coverageRate;
     };
@@ -130,7 +130,7 @@ TEST(Simulation, ConvergenceIsOnlyCountedAfterTheLastScheduledChange) {
 
 TEST(Simulation, DensityDivisionDrawsMoreRobotsPerCellIntoTheDenseLevel) {
     config::ScenarioSpec spec = load("paper/p20");
-    const auto run = sim::runScenario(spec, false);
+    const auto run = sim::runScenario(spec, {});
     int cells[3] = {0, 0, 0};
     for (const auto level : spec.map.levels()) {
         ++cells[level];
@@ -144,7 +144,7 @@ TEST(Simulation, DensityDivisionDrawsMoreRobotsPerCellIntoTheDenseLevel) {
 
 TEST(Simulation, SeriesHasOneSamplePerTickFromZero) {
     config::ScenarioSpec spec = load("circle");
-    const auto run = sim::runScenario(spec, true);
+    const auto run = sim::runScenario(spec, {.recordSeries = true});
     ASSERT_EQ(static_cast<int>(run.series.size()), run.summary.ticks + 1);
     for (std::size_t t = 0; t < run.series.size(); ++t) {
         EXPECT_EQ(run.series[t].tick, static_cast<int>(t));

@@ -15,7 +15,7 @@ constexpr long long kSecond = 1'000'000'000;
 TEST(WorldTimeline, TheAreaChangesAtTheSimulatorsTicksIntoTheSimulatorsArea) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/paper/p05.textproto"));  // grows 3 times
     ASSERT_TRUE(spec) << spec.error();
-    const record::RunRecord simulated = sim::runScenario(spec.value(), true);
+    const record::RunRecord simulated = sim::runScenario(spec.value(), {.recordSeries = true});
     ASSERT_EQ(simulated.areas.size(), 4u);
 
     WorldTimeline timeline(spec.value());

@@ -93,12 +93,14 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
             }
         }
     }
+    int coveredHere = 0;  // counted apart: `covered` shares a cache line with the other threads' counts
     for (const int o : scratch.owner) {
         if (o >= 0) {
             ++share[o];
-            ++covered;
+            ++coveredHere;
         }
     }
+    covered += coveredHere;
 }
 
 void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, int threads,

@@ -273,6 +273,7 @@ std::string summaryJson(const RunSummary& s) {
         << "  \"r_cov\": " << files::number(s.rCovCells) << ",\n"
         << "  \"tick_ms\": " << files::number(s.tickMs) << ",\n"
         << "  \"ticks\": " << s.ticks << ",\n"
+        << "  \"sample_every_ticks\": " << s.sampleEveryTicks << ",\n"
         << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null")
         << ",\n"
         << "  \"coverage_rate\": " << files::number(m.coverageRate) << ",\n"
@@ -504,6 +505,15 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     }
     s.agents = agents.value();
     s.ticks = ticks.value();
+    // Records made before sampling hold every tick.
+    if (summaryNumber(*summary, "sample_every_ticks")) {
+        const auto every = summaryCount(*summary, "sample_every_ticks", core::kMaxTicks, where("summary.json"));
+        if (!every || every.value() < 1) {
+            return core::Error{every ? where("summary.json") + ": \"sample_every_ticks\" must be at least 1"
+                                     : every.error()};
+        }
+        s.sampleEveryTicks = every.value();
+    }
     s.rCovCells = rCov.value();
     s.tickMs = tickMs.value();
     const auto alive = summaryCount(*summary, "alive", core::kMaxAgents, where("summary.json"));

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 
+#include "swarm/core/parallel.hpp"
+
 namespace swarm::sim {
 
 using core::Vec2;
 
-Simulation::Simulation(const config::ScenarioSpec& spec)
+Simulation::Simulation(const config::ScenarioSpec& spec, int threads)
     : spec_(spec),
+      threads_(std::max(1, threads)),
       area_(spec.map),
       boundary_(area_),
       worldRng_(spec.seed, schedule::kWorldStream),
@@ -97,14 +100,17 @@ bool Simulation::step() {
         positions_[i] = robots_[i].position();
     }
     index_.rebuild(positions_);
-    std::vector<core::Perceived> perceived;
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-        if (alive_[i]) {
-            observe(i, now, perceived);
-            commands_[i] = robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
-                                             robotRngs_[i], pheromone());
+    // Each robot reads the shared state and writes only its own perception, rng, controller and command.
+    core::parallelFor(threads_, robots_.size(), [&](std::size_t begin, std::size_t end, int) {
+        std::vector<core::Perceived> perceived;  // the thread's own: its end pointer is written per neighbour
+        for (std::size_t i = begin; i < end; ++i) {
+            if (alive_[i]) {
+                observe(i, now, perceived);
+                commands_[i] = robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
+                                                 robotRngs_[i], pheromone());
+            }
         }
-    }
+    });
     bool allConverged = true;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         if (alive_[i]) {
@@ -166,7 +172,7 @@ double Simulation::totalDistance() const {
 
 core::PlacementMetrics Simulation::measure() const {
     const std::vector<Vec2> positions = alivePositions();
-    return core::measurePlacement(area_, positions, spec_.rCovCells);
+    return core::measurePlacement(area_, positions, spec_.rCovCells, threads_);
 }
 
 record::TickSample Simulation::sample() const {
@@ -182,29 +188,53 @@ record::Frame Simulation::frame() const {
     return f;
 }
 
-record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries,
-                              const std::function<void(const Simulation&)>& afterTick) {
-    Simulation sim(spec);
-    record::RunRecord record;
-    // The series, every robot's state and each version of the area, after every tick.
-    const auto recordTick = [&] {
-        if (!recordSeries || (!record.series.empty() && record.series.back().tick == sim.tick())) {
+int defaultSampleEveryTicks(int robots) {
+    return std::clamp(robots / 1000, 1, 10);
+}
+
+namespace {
+
+/// The metrics and every robot's state at the sampled ticks (each once), and each version of the area
+/// from the tick it took effect.
+class SeriesRecorder {
+  public:
+    SeriesRecorder(const RunSettings& settings, record::RunRecord& record)
+        : settings_(settings), record_(record) {}
+
+    void afterTick(const Simulation& sim, bool last) {
+        if (!settings_.recordSeries) {
             return;
         }
-        record.series.push_back(sim.sample());
-        record.frames.push_back(sim.frame());
-        if (record.areas.empty() || record.areas.back().version != sim.areaVersion()) {
-            record.areas.push_back({sim.tick(), sim.areaVersion(), sim.area()});
+        if (record_.areas.empty() || record_.areas.back().version != sim.areaVersion()) {
+            record_.areas.push_back({sim.tick(), sim.areaVersion(), sim.area()});
         }
-    };
-    recordTick();
-    while (sim.step()) {
-        recordTick();
-        if (afterTick) {
-            afterTick(sim);
+        const bool due = sim.tick() % std::max(1, settings_.sampleEveryTicks) == 0 || last;
+        if (due && (record_.series.empty() || record_.series.back().tick != sim.tick())) {
+            record_.series.push_back(sim.sample());
+            record_.frames.push_back(sim.frame());
         }
     }
-    recordTick();
+
+  private:
+    const RunSettings& settings_;
+    record::RunRecord& record_;
+};
+
+}  // namespace
+
+record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSettings& settings,
+                              const AfterTick& afterTick) {
+    Simulation sim(spec, settings.threads);
+    record::RunRecord record;
+    SeriesRecorder recorder(settings, record);
+    recorder.afterTick(sim, sim.finished());
+    while (sim.step()) {
+        recorder.afterTick(sim, false);
+        if (afterTick) {
+            afterTick(sim, record);
+        }
+    }
+    recorder.afterTick(sim, true);
     record::RunSummary& s = record.summary;
     s.scenario = spec.name;
     s.mode = "sim";
@@ -215,6 +245,7 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSerie
     s.alive = sim.aliveCount();
     s.rCovCells = spec.rCovCells;
     s.tickMs = spec.tickMs;
+    s.sampleEveryTicks = std::max(1, settings.sampleEveryTicks);
     s.ticks = sim.tick();
     s.convergenceTick = sim.convergenceTick();
     s.totalDistance = sim.totalDistance();

@@ -13,6 +13,8 @@ struct SimOptions {
     std::string scenario;
     config::Overrides overrides;
     std::optional<std::string> outDir;
+    std::optional<int> sampleEveryTicks;  ///< default: sim::defaultSampleEveryTicks(robots)
+    int threads = 0;                      ///< 0: one per core
 };
 /// `swarm sim`: the scenario in the simulator, in this process.
 int runSim(const SimOptions& options);

@@ -123,6 +123,9 @@ struct RunSummary {
     double rCovCells = 0.0;
     double tickMs = 0.0;
     int ticks = 0;  ///< ticks run
+    /// metrics.csv and positions.bin hold tick 0, every k-th tick after it and the last tick; the final
+    /// metrics here are always of the last tick (docs/records.md, "Sampled series").
+    int sampleEveryTicks = 1;
     std::optional<int> convergenceTick;
     double totalDistance = 0.0;
     core::PlacementMetrics final;            ///< measured on the final positions

@@ -24,7 +24,9 @@ namespace swarm::sim {
 
 class Simulation {
   public:
-    explicit Simulation(const config::ScenarioSpec& spec);
+    /// The scenario at tick 0. Robots decide on up to `threads` threads; the run is the same bit for bit on
+    /// any number of them.
+    explicit Simulation(const config::ScenarioSpec& spec, int threads = 1);
 
     /// Advances one tick; false once the run is over (converged with stop_at_convergence, tick
     /// limit reached, or no robot left).
@@ -50,7 +52,7 @@ class Simulation {
     int convergedCount() const;
     double totalDistance() const;
 
-    /// The metrics of the current placement.
+    /// The metrics of the current placement (on the simulation's threads).
     core::PlacementMetrics measure() const;
     record::TickSample sample() const;
 
@@ -59,6 +61,7 @@ class Simulation {
     void observe(std::size_t i, int now, std::vector<core::Perceived>& out);
 
     config::ScenarioSpec spec_;
+    int threads_;
     core::AreaGrid area_;
     core::BoundaryField boundary_;
     int areaVersion_ = 0;
@@ -80,9 +83,24 @@ class Simulation {
     std::optional<int> convergenceTick_;
 };
 
-/// Runs a scenario to its end. With `recordSeries`, records the metrics, every robot's state and the area
-/// (each version) after every tick. `afterTick` (when set) is called after every tick, e.g. for progress.
-record::RunRecord runScenario(const config::ScenarioSpec& spec, bool recordSeries,
-                              const std::function<void(const Simulation&)>& afterTick = {});
+/// How runScenario runs and what it records.
+struct RunSettings {
+    /// Record the metrics and every robot's state (metrics.csv, positions.bin) at tick 0, every
+    /// `sampleEveryTicks` ticks and at the last tick, and the area each time it changes.
+    bool recordSeries = false;
+    int sampleEveryTicks = 1;
+    int threads = 1;  ///< for the robots and the metrics; any number gives the same record
+};
+
+/// The sampling interval `swarm sim` records a swarm of `robots` at unless told: every tick up to 1,999
+/// robots, then one tick in robots / 1000, at most 10 (docs/records.md, "Sampled series").
+int defaultSampleEveryTicks(int robots);
+
+/// Called after every tick with the simulation and the record so far (e.g. for progress).
+using AfterTick = std::function<void(const Simulation&, const record::RunRecord&)>;
+
+/// Runs a scenario to its end, recording what `settings` asks for.
+record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSettings& settings,
+                              const AfterTick& afterTick = {});
 
 }  // namespace swarm::sim
