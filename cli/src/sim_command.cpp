@@ -70,7 +70,7 @@ int runSim(const SimOptions& options) {
             app::complain(written.error());
             return app::kExitFailure;
         }
-        if (auto drawn = render::writeRunPictures(run, *options.outDir); !drawn) {
+        if (auto drawn = render::writeRunPictures(run, *options.outDir, settings.threads); !drawn) {
             app::complain(drawn.error());
             return app::kExitFailure;
         }

@@ -37,11 +37,6 @@ bool Partition::cuts(int tick, std::uint32_t a, std::uint32_t b) const {
     return aInside != bInside;
 }
 
-bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a, std::uint32_t b) {
-    return std::any_of(partitions.begin(), partitions.end(),
-                       [&](const Partition& p) { return p.cuts(tick, a, b); });
-}
-
 bool anyHeals(const std::vector<Partition>& partitions, int tick) {
     return std::any_of(partitions.begin(), partitions.end(),
                        [&](const Partition& p) { return p.endTick == tick; });

@@ -67,7 +67,12 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
     const int top = band * kBandRows;
     const int bottom = std::min(grid.height(), top + kBandRows);
     const auto cells = static_cast<std::size_t>(bottom - top) * grid.width();
-    scratch.bestSq.assign(cells, std::numeric_limits<float>::infinity());
+    // A cell outside the area starts nearer than any robot can be, so that the hot loop needs no level test.
+    scratch.bestSq.resize(cells);
+    const AreaGrid::Level* bandLevels = grid.levels().data() + grid.index({top, 0});
+    for (std::size_t k = 0; k < cells; ++k) {
+        scratch.bestSq[k] = bandLevels[k] > 0 ? std::numeric_limits<float>::infinity() : -1.0F;
+    }
     scratch.owner.assign(cells, -1);
     const double rSq = rCov * rCov;
     for (std::uint32_t k = members.start[band]; k < members.start[band + 1]; ++k) {
@@ -78,18 +83,21 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
         const int c1 = std::min(grid.width() - 1, static_cast<int>(std::floor(p.x() + rCov)));
         for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
             // Only the columns the disc can reach on this row, one cell of slack each side for rounding; the
-            // test below stays the exact one.
+            // test below stays the exact one. dx² + dy² is (centre - p).squaredNorm() term by term.
             const double dy = r + 0.5 - p.y();
-            const double halfWidth = std::sqrt(std::max(0.0, rSq - dy * dy));
+            const double dySq = dy * dy;
+            const double halfWidth = std::sqrt(std::max(0.0, rSq - dySq));
             const int from = std::max(c0, static_cast<int>(std::floor(p.x() - halfWidth - 0.5)) - 1);
             const int to = std::min(c1, static_cast<int>(std::floor(p.x() + halfWidth - 0.5)) + 1);
+            float* bestSq = scratch.bestSq.data() + static_cast<std::size_t>(r - top) * grid.width();
+            int* owner = scratch.owner.data() + static_cast<std::size_t>(r - top) * grid.width();
             for (int c = from; c <= to; ++c) {
-                const double dSq = (AreaGrid::centre({r, c}) - p).squaredNorm();
-                const std::size_t local = static_cast<std::size_t>(r - top) * grid.width() + c;
-                if (dSq <= rSq && dSq < scratch.bestSq[local] && grid.levels()[grid.index({r, c})] > 0) {
-                    scratch.bestSq[local] = static_cast<float>(dSq);
-                    scratch.owner[local] = static_cast<int>(i);
-                }
+                const double dx = c + 0.5 - p.x();
+                const double dSq = dx * dx + dySq;
+                // Without branches: whether a disc is nearer than the last one is a coin toss per cell.
+                const bool nearer = dSq <= rSq && dSq < bestSq[c];
+                bestSq[c] = nearer ? static_cast<float>(dSq) : bestSq[c];
+                owner[c] = nearer ? static_cast<int>(i) : owner[c];
             }
         }
     }

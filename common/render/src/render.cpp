@@ -1,14 +1,19 @@
 #include "swarm/render/render.hpp"
 
 #include <cairo.h>
+#include <png.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include "swarm/core/boundary.hpp"
+#include "swarm/core/parallel.hpp"
 
 namespace swarm::render {
 namespace {
@@ -25,9 +30,32 @@ using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
 core::Status writePng(cairo_surface_t* surface, const std::string& path) {
     cairo_surface_flush(surface);
-    const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
-    if (status != CAIRO_STATUS_SUCCESS) {
-        return core::Error{path + ": cannot write the PNG: " + cairo_status_to_string(status)};
+    // Written by libpng's fast setting rather than cairo's own writer: at a million pixels and more, the
+    // default compression took longer than drawing, for pictures that are mostly flat colour anyway.
+    const int width = cairo_image_surface_get_width(surface);
+    const int height = cairo_image_surface_get_height(surface);
+    const int stride = cairo_image_surface_get_stride(surface);
+    const unsigned char* data = cairo_image_surface_get_data(surface);
+    std::vector<unsigned char> rgb(static_cast<std::size_t>(width) * height * 3);
+    for (int y = 0; y < height; ++y) {
+        const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+        unsigned char* out = rgb.data() + static_cast<std::size_t>(y) * width * 3;
+        for (int x = 0; x < width; ++x) {
+            out[3 * x] = static_cast<unsigned char>(row[x] >> 16U);
+            out[3 * x + 1] = static_cast<unsigned char>(row[x] >> 8U);
+            out[3 * x + 2] = static_cast<unsigned char>(row[x]);
+        }
+    }
+    png_image image{};
+    image.version = PNG_IMAGE_VERSION;
+    image.width = static_cast<png_uint_32>(width);
+    image.height = static_cast<png_uint_32>(height);
+    image.format = PNG_FORMAT_RGB;
+    image.flags = PNG_IMAGE_FLAG_FAST;
+    if (png_image_write_to_file(&image, path.c_str(), 0, rgb.data(), width * 3, nullptr) == 0) {
+        const std::string why = image.message;
+        png_image_free(&image);
+        return core::Error{path + ": cannot write the PNG: " + why};
     }
     return {};
 }
@@ -86,55 +114,95 @@ std::string tickText(double v) {
 
 }  // namespace
 
-int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels) {
+double pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels) {
     const int side = std::max(1, std::max(grid.width(), grid.height()));
+    if (side > kMostPictureSide) {
+        return static_cast<double>(kMostPictureSide) / side;
+    }
     return std::max(1, targetPixels / side);
 }
 
-core::Status writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell) {
-    if (scene.grid == nullptr || scene.grid->width() <= 0 || scene.grid->height() <= 0) {
-        return core::Error{path + ": nothing to draw (no map)"};
+namespace {
+
+std::uint32_t packedRgb(const Rgb& c) {
+    const auto channel = [](double v) { return static_cast<std::uint32_t>(std::lround(255.0 * v)); };
+    return (channel(c.r) << 16U) | (channel(c.g) << 8U) | channel(c.b);
+}
+
+/// The pixels of a cairo RGB24 surface, one 0x00RRGGBB word each.
+class Pixels {
+  public:
+    explicit Pixels(cairo_surface_t* surface)
+        : surface_(surface),
+          data_(cairo_image_surface_get_data(surface)),
+          width_(cairo_image_surface_get_width(surface)),
+          height_(cairo_image_surface_get_height(surface)),
+          stride_(cairo_image_surface_get_stride(surface)) {
+        cairo_surface_flush(surface);
     }
-    const core::AreaGrid& grid = *scene.grid;
-    const double ppc = pixelsPerCell;
-    // The map at one pixel per cell, scaled up without smoothing.
-    SurfacePtr cells(cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width(), grid.height()),
-                     &cairo_surface_destroy);
-    cairo_surface_flush(cells.get());
-    unsigned char* data = cairo_image_surface_get_data(cells.get());
-    const int stride = cairo_image_surface_get_stride(cells.get());
-    const core::AreaGrid::Level maxLevel = grid.maxLevel();
-    for (int r = 0; r < grid.height(); ++r) {
-        auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
-        for (int c = 0; c < grid.width(); ++c) {
-            const std::uint32_t g = cellGrey(grid.level({r, c}), maxLevel);
-            row[c] = (g << 16U) | (g << 8U) | g;
+    ~Pixels() { cairo_surface_mark_dirty(surface_); }
+    Pixels(const Pixels&) = delete;
+    Pixels& operator=(const Pixels&) = delete;
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    std::uint32_t& at(int x, int y) {
+        return reinterpret_cast<std::uint32_t*>(data_ + static_cast<std::ptrdiff_t>(y) * stride_)[x];
+    }
+
+    /// Calls visit(x, y) for each pixel whose centre is within `radius` pixels of (cx, cy).
+    template <typename Visit>
+    void forEachInDisc(double cx, double cy, double radius, Visit&& visit) const {
+        const int y0 = std::max(0, static_cast<int>(std::floor(cy - radius)));
+        const int y1 = std::min(height_ - 1, static_cast<int>(std::floor(cy + radius)));
+        for (int y = y0; y <= y1; ++y) {
+            const double dy = y + 0.5 - cy;
+            const double half = std::sqrt(std::max(0.0, radius * radius - dy * dy));
+            const int x0 = std::max(0, static_cast<int>(std::ceil(cx - half - 0.5)));
+            const int x1 = std::min(width_ - 1, static_cast<int>(std::floor(cx + half - 0.5)));
+            for (int x = x0; x <= x1; ++x) {
+                visit(x, y);
+            }
         }
     }
-    cairo_surface_mark_dirty(cells.get());
 
-    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, grid.width() * pixelsPerCell,
-                                                  grid.height() * pixelsPerCell),
-                       &cairo_surface_destroy);
-    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
-    cairo_t* cr = context.get();
-    cairo_save(cr);
-    cairo_scale(cr, ppc, ppc);
-    cairo_set_source_surface(cr, cells.get(), 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-    cairo_paint(cr);
-    cairo_restore(cr);
+  private:
+    cairo_surface_t* surface_;
+    unsigned char* data_;
+    int width_;
+    int height_;
+    int stride_;
+};
 
-    const double dot = std::max(2.0, 0.8 * ppc);
-    setColour(cr, {0.95, 0.55, 0.1});
-    const core::BoundaryField boundary(grid);
-    for (const core::Vec2& p : boundary.points()) {
-        cairo_arc(cr, p.x() * ppc, p.y() * ppc, std::max(1.0, 0.3 * ppc), 0, 2 * M_PI);
-        cairo_fill(cr);
+/// The map, each pixel the grey of the cell under its centre.
+void paintMap(cairo_surface_t* surface, const core::AreaGrid& grid, double ppc) {
+    Pixels pixels(surface);
+    const core::AreaGrid::Level maxLevel = grid.maxLevel();
+    std::vector<int> colOf(pixels.width());
+    for (int x = 0; x < pixels.width(); ++x) {
+        colOf[x] = std::min(grid.width() - 1, static_cast<int>((x + 0.5) / ppc));
     }
+    for (int y = 0; y < pixels.height(); ++y) {
+        const int row = std::min(grid.height() - 1, static_cast<int>((y + 0.5) / ppc));
+        for (int x = 0; x < pixels.width(); ++x) {
+            const std::uint32_t g = cellGrey(grid.level({row, colOf[x]}), maxLevel);
+            pixels.at(x, y) = (g << 16U) | (g << 8U) | g;
+        }
+    }
+}
+
+constexpr Rgb kDiscBlue{0.15, 0.35, 0.9};
+constexpr double kDiscAlpha = 0.13;
+constexpr Rgb kConvergedGreen{0.1, 0.6, 0.2};
+constexpr Rgb kMovingBlue{0.1, 0.2, 0.7};
+constexpr Rgb kFailedRed{0.85, 0.1, 0.1};
+
+/// Few robots: each disc, dot and cross antialiased by cairo, with ids when there is room for them.
+void drawRobotsOneByOne(cairo_t* cr, const Scene& scene, double ppc) {
+    const double dot = std::max(2.0, 0.8 * ppc);
     for (const RobotMark& robot : scene.robots) {
         if (robot.alive) {
-            cairo_set_source_rgba(cr, 0.15, 0.35, 0.9, 0.13);
+            setColour(cr, kDiscBlue, kDiscAlpha);
             cairo_arc(cr, robot.pos.x() * ppc, robot.pos.y() * ppc, scene.rCovCells * ppc, 0, 2 * M_PI);
             cairo_fill(cr);
         }
@@ -144,7 +212,7 @@ core::Status writeScenePng(const Scene& scene, const std::string& path, int pixe
         const double x = robot.pos.x() * ppc;
         const double y = robot.pos.y() * ppc;
         if (!robot.alive) {
-            cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+            setColour(cr, kFailedRed);
             cairo_move_to(cr, x - dot, y - dot);
             cairo_line_to(cr, x + dot, y + dot);
             cairo_move_to(cr, x - dot, y + dot);
@@ -152,12 +220,90 @@ core::Status writeScenePng(const Scene& scene, const std::string& path, int pixe
             cairo_stroke(cr);
             continue;
         }
-        setColour(cr, robot.converged ? Rgb{0.1, 0.6, 0.2} : Rgb{0.1, 0.2, 0.7});
+        setColour(cr, robot.converged ? kConvergedGreen : kMovingBlue);
         cairo_arc(cr, x, y, dot, 0, 2 * M_PI);
         cairo_fill(cr);
         if (ppc >= 4) {
             drawText(cr, x + dot, y - dot, std::to_string(robot.id), std::max(8.0, 1.6 * ppc));
         }
+    }
+}
+
+/// Many robots, straight into the pixels: the discs as the tint that as many translucent discs over a
+/// pixel would give (so that overlaps and holes show as with few robots), each robot a small solid dot,
+/// each failed one a small red cross.
+void paintRobotsDense(cairo_surface_t* surface, const Scene& scene, double ppc) {
+    Pixels pixels(surface);
+    std::vector<std::uint8_t> discsOver(static_cast<std::size_t>(pixels.width()) * pixels.height(), 0);
+    for (const RobotMark& robot : scene.robots) {
+        if (robot.alive) {
+            pixels.forEachInDisc(robot.pos.x() * ppc, robot.pos.y() * ppc, scene.rCovCells * ppc, [&](int x, int y) {
+                std::uint8_t& n = discsOver[static_cast<std::size_t>(y) * pixels.width() + x];
+                n = n == 255 ? n : static_cast<std::uint8_t>(n + 1);
+            });
+        }
+    }
+    const auto blend = [](std::uint32_t under, const Rgb& over, double alpha) {
+        const auto mix = [&](unsigned shift, double v) {
+            const double below = static_cast<double>((under >> shift) & 0xFFU);
+            return static_cast<std::uint32_t>(std::lround(below * (1 - alpha) + 255.0 * v * alpha)) << shift;
+        };
+        return mix(16U, over.r) | mix(8U, over.g) | mix(0U, over.b);
+    };
+    std::array<double, 256> alphaOver{};  // of n discs over one pixel, as cairo's "over" would make it
+    for (std::size_t n = 0; n < alphaOver.size(); ++n) {
+        alphaOver[n] = 1.0 - std::pow(1.0 - kDiscAlpha, static_cast<double>(n));
+    }
+    for (int y = 0; y < pixels.height(); ++y) {
+        for (int x = 0; x < pixels.width(); ++x) {
+            if (const std::uint8_t n = discsOver[static_cast<std::size_t>(y) * pixels.width() + x]; n > 0) {
+                pixels.at(x, y) = blend(pixels.at(x, y), kDiscBlue, alphaOver[n]);
+            }
+        }
+    }
+    const double dot = std::max(1.5, 0.8 * ppc);
+    for (const RobotMark& robot : scene.robots) {
+        const double cx = robot.pos.x() * ppc;
+        const double cy = robot.pos.y() * ppc;
+        if (robot.alive) {
+            const std::uint32_t colour = packedRgb(robot.converged ? kConvergedGreen : kMovingBlue);
+            pixels.forEachInDisc(cx, cy, dot, [&](int x, int y) { pixels.at(x, y) = colour; });
+            continue;
+        }
+        const std::uint32_t red = packedRgb(kFailedRed);
+        pixels.forEachInDisc(cx, cy, 2 * dot, [&](int x, int y) {
+            if (std::abs(std::abs(x + 0.5 - cx) - std::abs(y + 0.5 - cy)) < 0.75) {
+                pixels.at(x, y) = red;
+            }
+        });
+    }
+}
+
+}  // namespace
+
+core::Status writeScenePng(const Scene& scene, const std::string& path, double pixelsPerCell) {
+    if (scene.grid == nullptr || scene.grid->width() <= 0 || scene.grid->height() <= 0) {
+        return core::Error{path + ": nothing to draw (no map)"};
+    }
+    const core::AreaGrid& grid = *scene.grid;
+    const double ppc = pixelsPerCell;
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24,
+                                                  std::max(1, static_cast<int>(std::lround(grid.width() * ppc))),
+                                                  std::max(1, static_cast<int>(std::lround(grid.height() * ppc)))),
+                       &cairo_surface_destroy);
+    paintMap(surface.get(), grid, ppc);
+    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
+    cairo_t* cr = context.get();
+    setColour(cr, {0.95, 0.55, 0.1});
+    const core::BoundaryField boundary(grid);
+    for (const core::Vec2& p : boundary.points()) {
+        cairo_arc(cr, p.x() * ppc, p.y() * ppc, std::max(1.0, 0.3 * ppc), 0, 2 * M_PI);
+        cairo_fill(cr);
+    }
+    if (scene.robots.size() <= kMostRobotsDrawnOneByOne) {
+        drawRobotsOneByOne(cr, scene, ppc);
+    } else {
+        paintRobotsDense(surface.get(), scene, ppc);
     }
     if (!scene.caption.empty()) {
         drawText(cr, 8, 22, scene.caption, 15, true);
@@ -324,23 +470,19 @@ Scene sceneAt(const record::RunRecord& record, int tick) {
     return scene;
 }
 
-core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir) {
+core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir, int threads) {
     namespace fs = std::filesystem;
     if (record.frames.empty() || record.areas.empty() || record.series.empty()) {
         return core::Error{dir + ": the record has no positions or no series to draw"};
     }
     const int first = record.frames.front().tick;
     const int last = record.frames.back().tick;
-    const std::pair<const char*, int> snapshots[] = {{"snapshot_start.png", first},
-                                                     {"snapshot_middle.png", (first + last) / 2},
-                                                     {"snapshot_end.png", last}};
-    for (const auto& [name, tick] : snapshots) {
-        const Scene scene = sceneAt(record, tick);
-        if (auto r = writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid));
-            !r) {
-            return r;
-        }
-    }
+    const auto snapshot = [&](const char* name, int tick) {
+        return [&record, &dir, name, tick]() {
+            const Scene scene = sceneAt(record, tick);
+            return writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid));
+        };
+    };
     Series coverage{"coverage", {}, {}, {}, {}, false};
     Series distance{"total distance", {}, {}, {}, {}, false};
     for (const record::TickSample& t : record.series) {
@@ -351,9 +493,6 @@ core::Status writeRunPictures(const record::RunRecord& record, const std::string
     }
     const Plot coveragePlot{
         record.summary.scenario + ": coverage over time", "tick", "coverage (%)", {coverage}, 0.0, 100.0, {}};
-    if (auto r = writePlotPng(coveragePlot, (fs::path(dir) / "coverage.png").string()); !r) {
-        return r;
-    }
     const Plot distancePlot{record.summary.scenario + ": distance moved by all robots",
                             "tick",
                             "distance (cells)",
@@ -361,7 +500,26 @@ core::Status writeRunPictures(const record::RunRecord& record, const std::string
                             0.0,
                             std::nullopt,
                             {}};
-    return writePlotPng(distancePlot, (fs::path(dir) / "distance.png").string());
+    const std::function<core::Status()> pictures[] = {
+        snapshot("snapshot_start.png", first),
+        snapshot("snapshot_middle.png", (first + last) / 2),
+        snapshot("snapshot_end.png", last),
+        [&] { return writePlotPng(coveragePlot, (fs::path(dir) / "coverage.png").string()); },
+        [&] { return writePlotPng(distancePlot, (fs::path(dir) / "distance.png").string()); },
+    };
+    // Each picture on its own thread: at 100,000 robots a snapshot is a second of drawing.
+    std::vector<core::Status> drawn(std::size(pictures));
+    core::parallelFor(threads, drawn.size(), [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t k = begin; k < end; ++k) {
+            drawn[k] = pictures[k]();
+        }
+    });
+    for (const core::Status& r : drawn) {
+        if (!r) {
+            return r;
+        }
+    }
+    return {};
 }
 
 }  // namespace swarm::render

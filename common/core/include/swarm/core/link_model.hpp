@@ -60,8 +60,16 @@ struct Partition {
     bool cuts(int tick, std::uint32_t a, std::uint32_t b) const;
 };
 
-/// Whether any of `partitions` cuts the link between a and b at `tick`.
-bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a, std::uint32_t b);
+/// Whether any of `partitions` cuts the link between a and b at `tick`. Inline: it is asked for every pair
+/// of neighbours every tick, and most runs have no partition.
+inline bool anyCuts(const std::vector<Partition>& partitions, int tick, std::uint32_t a, std::uint32_t b) {
+    for (const Partition& p : partitions) {
+        if (p.cuts(tick, a, b)) {
+            return true;
+        }
+    }
+    return false;
+}
 /// Whether a partition heals at exactly `tick` (robots then meet neighbours they could not hear).
 bool anyHeals(const std::vector<Partition>& partitions, int tick);
 

@@ -2,6 +2,7 @@
 /// Pictures of a run, drawn with cairo into PNG files: the swarm on its map (the paper's Figures 11-16)
 /// and line or error-bar plots of figures over time or over conditions (Figures 18 and 20, bench tables).
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -28,14 +29,24 @@ struct Scene {
     std::string caption;     ///< drawn at the top left, e.g. "tick 80  coverage 90.7 %"
 };
 
-/// Pixels per cell so that the longer side of `grid` is about `targetPixels`, at least 1.
-int pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels = 800);
+/// Pictures of maps up to this many cells a side give every cell whole pixels; larger maps are drawn this
+/// many pixels a side.
+inline constexpr int kMostPictureSide = 2048;
+/// Past this many robots a scene is drawn by density: the coverage discs as one tint (as dark as that many
+/// translucent discs over each pixel), robots as solid dots of a few pixels, no ids.
+inline constexpr std::size_t kMostRobotsDrawnOneByOne = 2000;
+
+/// Pixels per cell: whole pixels, so that the longer side of `grid` is about `targetPixels` and at least
+/// one pixel per cell, for maps up to kMostPictureSide cells a side; below one for larger maps, which are
+/// drawn kMostPictureSide pixels a side.
+double pixelsPerCellFor(const core::AreaGrid& grid, int targetPixels = 800);
 
 /// Draws `scene` at `pixelsPerCell` into a PNG of (width x height) x pixelsPerCell pixels: outside and
 /// obstacle cells dark grey, area cells lighter the lower their density level, boundary points of the
 /// area (Definition 5) in orange, each robot's coverage disc translucent blue, each robot a dot (green when
-/// converged) with its id, failed robots a red cross. Fails with a message naming the file.
-core::Status writeScenePng(const Scene& scene, const std::string& path, int pixelsPerCell);
+/// converged) with its id when there is room, failed robots a red cross; past kMostRobotsDrawnOneByOne
+/// robots by density (see there). Fails with a message naming the file.
+core::Status writeScenePng(const Scene& scene, const std::string& path, double pixelsPerCell);
 
 struct Series {
     std::string name;
@@ -66,7 +77,7 @@ Scene sceneAt(const record::RunRecord& record, int tick);
 /// The pictures of a run directory: snapshot_start.png, snapshot_middle.png, snapshot_end.png (the swarm
 /// at the first, middle and last recorded tick, like the paper's Figures 11-16 a/b/c), coverage.png
 /// (coverage over time, Figure 18) and distance.png (total distance over time, Figure 20). Needs the
-/// record's frames, areas and series; fails with a message naming the file.
-core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir);
+/// record's frames, areas and series; draws on up to `threads` threads. Fails with a message naming the file.
+core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir, int threads = 1);
 
 }  // namespace swarm::render
