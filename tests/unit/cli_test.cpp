@@ -9,6 +9,7 @@
 #include "swarm/cli/commands.hpp"
 #include "swarm/config/data_dir.hpp"
 #include "swarm/netlab/kernel_impairment.hpp"
+#include "swarm/record/run_record.hpp"
 #include "test_support.hpp"
 
 using namespace swarm;
@@ -59,6 +60,50 @@ TEST(CliReplay, ARecordedRunIsDrawnAgainExactlyFromItsRecord) {
     }
     replay.runDir = (dir / "missing").string();
     EXPECT_EQ(cli::runReplay(replay), app::kExitBadInput);
+}
+
+TEST(CliSim, OneAndTwoThreadsWriteTheSameRecordByteForByte) {
+    // Enough robots on a map of several metric bands, with range noise, drops and a delay, so that every
+    // part that runs on threads (decisions, coverage bands, nearest neighbours, pictures) does.
+    const auto dir = test::scratchDir("cli-threads");
+    const auto runWith = [&](int threads) {
+        cli::SimOptions options;
+        options.scenario = test::sourcePath("scenarios/star_noisy.textproto");
+        options.overrides.mapPath = test::sourcePath("maps/circle_large.pgm");
+        options.overrides.agents = 400;
+        options.overrides.maxTicks = 120;
+        options.threads = threads;
+        options.outDir = (dir / ("threads" + std::to_string(threads))).string();
+        EXPECT_EQ(cli::runSim(options), app::kExitOk);
+        return std::filesystem::path(*options.outDir);
+    };
+    const auto one = runWith(1);
+    const auto two = runWith(2);
+    for (const char* name : {"summary.json", "final_positions.csv", "metrics.csv", "positions.bin",
+                             "snapshot_middle.png", "coverage.png"}) {
+        const std::string written = readAll(one / name);
+        EXPECT_FALSE(written.empty()) << name;
+        EXPECT_EQ(readAll(two / name), written) << name;
+    }
+}
+
+TEST(CliSim, ASampledRecordSaysSoAndEndsAtTheLastTick) {
+    const auto dir = test::scratchDir("cli-sampled");
+    cli::SimOptions options;
+    options.scenario = test::sourcePath("scenarios/circle.textproto");
+    options.sampleEveryTicks = 25;
+    options.outDir = (dir / "run").string();
+    ASSERT_EQ(cli::runSim(options), app::kExitOk);
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_NE(summary.find("\"sample_every_ticks\": 25"), std::string::npos) << summary;
+    const auto back = record::readRunDirectory((dir / "run").string());
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back.value().summary.sampleEveryTicks, 25);
+    ASSERT_GE(back.value().series.size(), 2u);
+    EXPECT_EQ(back.value().series.back().tick, back.value().summary.ticks);
+    for (std::size_t k = 0; k + 1 < back.value().series.size(); ++k) {
+        EXPECT_EQ(back.value().series[k].tick, 25 * static_cast<int>(k));
+    }
 }
 
 TEST(CliSim, BuiltInScenarioNamesResolve) {

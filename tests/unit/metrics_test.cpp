@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "swarm/core/rng.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;
@@ -55,4 +56,72 @@ TEST(Metrics, UnevenSpacingRaisesTheCoefficientOfVariation) {
     EXPECT_DOUBLE_EQ(m.nearestNeighbourMean, 6.0);
     EXPECT_NEAR(m.nearestNeighbourCv, 4.0 / 6.0, 1e-12);
     EXPECT_LT(m.entropyNormalized, measurePlacement(grid, even, 5).entropyNormalized);
+}
+
+namespace {
+
+/// The metrics' definition, written the plain way: every robot's disc over one full-grid array, the first
+/// nearest robot owning a cell (distances kept as float, as the measure keeps them).
+PlacementMetrics bruteForceCoverage(const AreaGrid& grid, const std::vector<Vec2>& robots, double rCov) {
+    std::vector<float> bestSq(static_cast<std::size_t>(grid.width()) * grid.height(), INFINITY);
+    std::vector<int> owner(bestSq.size(), -1);
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+        for (int r = 0; r < grid.height(); ++r) {
+            for (int c = 0; c < grid.width(); ++c) {
+                const double dSq = (AreaGrid::centre({r, c}) - robots[i]).squaredNorm();
+                const std::size_t k = grid.index({r, c});
+                if (dSq <= rCov * rCov && dSq < bestSq[k] && grid.levels()[k] > 0) {
+                    bestSq[k] = static_cast<float>(dSq);
+                    owner[k] = static_cast<int>(i);
+                }
+            }
+        }
+    }
+    PlacementMetrics out;
+    std::vector<int> share(robots.size(), 0);
+    for (const int o : owner) {
+        if (o >= 0) {
+            ++share[o];
+            ++out.coveredCells;
+        }
+    }
+    for (const int s : share) {
+        if (s > 0) {
+            const double beta = static_cast<double>(s) / out.coveredCells;
+            out.entropy += beta * std::log(1.0 / beta);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(Metrics, BandsAndThreadsGiveThePlainDefinitionBitForBit) {
+    // Taller than several bands, with a hole, robots on band edges, in clumps and beyond the grid.
+    AreaGrid grid = swarm::test::gridWithRect(150, 230, 2, 3, 225, 146);
+    for (int r = 60; r < 70; ++r) {
+        for (int c = 40; c < 90; ++c) {
+            grid.setLevel({r, c}, 0);
+        }
+    }
+    Rng rng(21, 0);
+    std::vector<Vec2> robots;
+    for (int i = 0; i < 500; ++i) {
+        robots.emplace_back(rng.uniform(-10, 160), rng.uniform(-10, 240));
+    }
+    for (int i = 0; i < 100; ++i) {
+        robots.emplace_back(rng.uniform(70, 72), 64.0 + rng.uniform(-0.5, 0.5));  // across a band edge
+    }
+    robots.push_back(robots[3]);  // two robots on one point: the first owns their cells
+    const double rCov = 8.3;
+    const PlacementMetrics plain = bruteForceCoverage(grid, robots, rCov);
+    ASSERT_GT(plain.coveredCells, 0);
+    for (const int threads : {1, 2, 3}) {
+        const PlacementMetrics m = measurePlacement(grid, robots, rCov, threads);
+        EXPECT_EQ(m.coveredCells, plain.coveredCells) << threads << " threads";
+        EXPECT_EQ(m.entropy, plain.entropy) << threads << " threads";
+        const PlacementMetrics one = measurePlacement(grid, robots, rCov, 1);
+        EXPECT_EQ(m.nearestNeighbourMean, one.nearestNeighbourMean) << threads << " threads";
+        EXPECT_EQ(m.nearestNeighbourCv, one.nearestNeighbourCv) << threads << " threads";
+    }
 }

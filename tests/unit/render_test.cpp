@@ -68,6 +68,45 @@ TEST(Render, AKnownPlacementGivesAPngOfTheMapSizeWithEachRobotWhereItStands) {
     EXPECT_GT(disc.b, disc.r);
 }
 
+TEST(Render, ADenseSwarmIsDrawnByDensityWithEachRobotStillADot) {
+    const core::AreaGrid grid = test::gridWithRect(300, 300, 0, 0, 299, 299);
+    render::Scene scene{&grid, {}, 4.0, ""};
+    // 2,500 robots 5 cells apart, but none in the square [200, 260) x [200, 260): a hole in the coverage.
+    for (int row = 0; row < 60; ++row) {
+        for (int col = 0; col < 60; ++col) {
+            const core::Vec2 at(2.5 + 5 * col, 2.5 + 5 * row);
+            if (!(at.x() >= 200 && at.x() < 260 && at.y() >= 200 && at.y() < 260)) {
+                scene.robots.push_back({static_cast<std::uint32_t>(scene.robots.size()), at, true, true});
+            }
+        }
+    }
+    ASSERT_GT(scene.robots.size(), render::kMostRobotsDrawnOneByOne);
+    scene.robots.front().alive = false;
+    const std::string path = (test::scratchDir("dense") / "scene.png").string();
+    ASSERT_TRUE(render::writeScenePng(scene, path, 2));
+
+    const Png png(path);
+    ASSERT_TRUE(png.ok());
+    EXPECT_EQ(png.width(), 600);
+    const Pixel robot = png.at(2 * 52, 2 * 52);  // the robot at (52.5, 52.5): a green dot
+    EXPECT_GT(robot.g, 120);
+    EXPECT_LT(robot.r, 60);
+    const Pixel between = png.at(2 * 55, 2 * 55);  // between four robots: under their discs, tinted blue
+    EXPECT_GT(between.b, between.r + 20);
+    const Pixel hole = png.at(2 * 230, 2 * 230);  // in the hole: the bare area
+    EXPECT_GT(hole.r, 220);
+    EXPECT_EQ(hole.r, hole.b);
+    const Pixel failed = png.at(2 * 2 + 2, 2 * 2 + 2);  // robot 0 failed: its cross, red
+    EXPECT_GT(failed.r, 180);
+    EXPECT_LT(failed.g, 60);
+}
+
+TEST(Render, MapsLargerThanAPictureAreScaledDownToIt) {
+    EXPECT_EQ(render::pixelsPerCellFor(core::AreaGrid(100, 80, 1)), 8.0);
+    EXPECT_EQ(render::pixelsPerCellFor(core::AreaGrid(1000, 1000, 1)), 1.0);
+    EXPECT_EQ(render::pixelsPerCellFor(core::AreaGrid(4096, 4096, 1)) * 4096, render::kMostPictureSide);
+}
+
 TEST(Render, EveryRunDirectoryPictureIsWrittenFromASimulatedRun) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec) << spec.error();

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "swarm/config/scenario.hpp"
 #include "test_support.hpp"
 
@@ -28,6 +30,43 @@ TEST(Simulation, SameSeedGivesBitIdenticalRuns) {
     EXPECT_EQ(record::summaryJson(a.summary), record::summaryJson(b.summary));
     ASSERT_EQ(a.series.size(), b.series.size());
     EXPECT_EQ(record::metricsCsvRow(a.series.back()), record::metricsCsvRow(b.series.back()));
+}
+
+TEST(Simulation, SampledMetricsAndPositionsAreTheExactOnesAtTheSampledTicks) {
+    config::ScenarioSpec spec = load("star_noisy");
+    spec.maxTicks = 200;
+    const auto every = sim::runScenario(spec, {.recordSeries = true});
+    const auto sampled = sim::runScenario(spec, {.recordSeries = true, .sampleEveryTicks = 7});
+    ASSERT_GT(every.series.size(), sampled.series.size());
+    const auto at = [&](int tick) {
+        return std::find_if(every.series.begin(), every.series.end(),
+                            [&](const record::TickSample& t) { return t.tick == tick; });
+    };
+    for (std::size_t k = 0; k < sampled.series.size(); ++k) {
+        const record::TickSample& s = sampled.series[k];
+        const bool last = k + 1 == sampled.series.size();
+        EXPECT_TRUE(s.tick % 7 == 0 || last) << "tick " << s.tick;
+        const auto exact = at(s.tick);
+        ASSERT_NE(exact, every.series.end()) << "tick " << s.tick;
+        EXPECT_EQ(record::metricsCsvRow(s), record::metricsCsvRow(*exact));
+        const auto frame = static_cast<std::size_t>(exact - every.series.begin());
+        ASSERT_EQ(sampled.frames[k].robots.size(), every.frames[frame].robots.size());
+        for (std::size_t i = 0; i < sampled.frames[k].robots.size(); ++i) {
+            EXPECT_EQ(sampled.frames[k].robots[i].pos, every.frames[frame].robots[i].pos);
+        }
+    }
+    EXPECT_EQ(sampled.series.back().tick, every.series.back().tick);  // the last tick is always kept
+    EXPECT_EQ(sampled.summary.sampleEveryTicks, 7);
+    EXPECT_EQ(sampled.summary.final.coverageRate, every.summary.final.coverageRate);
+    EXPECT_EQ(sampled.summary.final.entropy, every.summary.final.entropy);
+}
+
+TEST(Simulation, TheDefaultSamplingRecordsEveryTickUpToTwoThousandRobots) {
+    EXPECT_EQ(sim::defaultSampleEveryTicks(47), 1);
+    EXPECT_EQ(sim::defaultSampleEveryTicks(1999), 1);
+    EXPECT_EQ(sim::defaultSampleEveryTicks(5000), 5);
+    EXPECT_EQ(sim::defaultSampleEveryTicks(10000), 10);
+    EXPECT_EQ(sim::defaultSampleEveryTicks(100000), 10);
 }
 
 TEST(Simulation, DifferentSeedsGiveDifferentRuns) {

@@ -246,7 +246,7 @@ void paintRobotsDense(cairo_surface_t* surface, const Scene& scene, double ppc) 
     const auto blend = [](std::uint32_t under, const Rgb& over, double alpha) {
         const auto mix = [&](unsigned shift, double v) {
             const double below = static_cast<double>((under >> shift) & 0xFFU);
-            return static_cast<std::uint32_t>(std::lround(below * (1 - alpha) + 255.0 * v * alpha)) << shift;
+            return static_cast<std::uint32_t>(below * (1 - alpha) + 255.0 * v * alpha + 0.5) << shift;
         };
         return mix(16U, over.r) | mix(8U, over.g) | mix(0U, over.b);
     };
