@@ -14,9 +14,19 @@ namespace {
 // threads and the scratch stays a band's size however large the map.
 constexpr int kBandRows = 64;
 
+/// floor(v) as an int, without a call into libm (x86-64's baseline has no rounding instruction, and this
+/// runs for every row of every disc). Positions far off the grid are clamped first: they cover nothing.
+int floorToInt(double v) {
+    const double bounded = std::clamp(v, -1e9, 1e9);
+    const auto truncated = static_cast<int>(bounded);
+    return truncated - (static_cast<double>(truncated) > bounded ? 1 : 0);
+}
+
 /// Which cells of the band its robots cover, each credited to its nearest robot.
 struct BandScratch {
-    std::vector<float> bestSq;  // squared distance to the nearest covering robot so far, per cell
+    // Squared distance to the nearest covering robot so far, per cell, rounded to float as the measure has
+    // always kept it (which robot owns a cell at a near tie depends on it), held as double to compare.
+    std::vector<double> bestSq;
     std::vector<int> owner;     // that robot, or -1
 };
 
@@ -27,8 +37,7 @@ struct RowSpan {
 };
 
 RowSpan rowsReached(const AreaGrid& grid, const Vec2& p, double rCov) {
-    return {std::max(0, static_cast<int>(std::floor(p.y() - rCov))),
-            std::min(grid.height() - 1, static_cast<int>(std::floor(p.y() + rCov)))};
+    return {std::max(0, floorToInt(p.y() - rCov)), std::min(grid.height() - 1, floorToInt(p.y() + rCov))};
 }
 
 /// For each band, the robots whose disc reaches it, in increasing index order (a counting sort).
@@ -71,7 +80,7 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
     scratch.bestSq.resize(cells);
     const AreaGrid::Level* bandLevels = grid.levels().data() + grid.index({top, 0});
     for (std::size_t k = 0; k < cells; ++k) {
-        scratch.bestSq[k] = bandLevels[k] > 0 ? std::numeric_limits<float>::infinity() : -1.0F;
+        scratch.bestSq[k] = bandLevels[k] > 0 ? std::numeric_limits<double>::infinity() : -1.0;
     }
     scratch.owner.assign(cells, -1);
     const double rSq = rCov * rCov;
@@ -79,24 +88,43 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
         const std::uint32_t i = members.items[k];
         const Vec2& p = robots[i];
         const RowSpan rows = rowsReached(grid, p, rCov);
-        const int c0 = std::max(0, static_cast<int>(std::floor(p.x() - rCov)));
-        const int c1 = std::min(grid.width() - 1, static_cast<int>(std::floor(p.x() + rCov)));
+        const int c0 = std::max(0, floorToInt(p.x() - rCov));
+        const int c1 = std::min(grid.width() - 1, floorToInt(p.x() + rCov));
         for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
             // Only the columns the disc can reach on this row, one cell of slack each side for rounding; the
             // test below stays the exact one. dx² + dy² is (centre - p).squaredNorm() term by term.
             const double dy = r + 0.5 - p.y();
             const double dySq = dy * dy;
             const double halfWidth = std::sqrt(std::max(0.0, rSq - dySq));
-            const int from = std::max(c0, static_cast<int>(std::floor(p.x() - halfWidth - 0.5)) - 1);
-            const int to = std::min(c1, static_cast<int>(std::floor(p.x() + halfWidth - 0.5)) + 1);
-            float* bestSq = scratch.bestSq.data() + static_cast<std::size_t>(r - top) * grid.width();
+            // The columns whose centre is within r_cov: estimated from the half width, then moved cell by
+            // cell until the exact test (dx² + dy² is (centre - p).squaredNorm() term by term) holds at both
+            // ends, so that the hot loop below needs no test of the radius.
+            const auto within = [&](int c) {
+                const double dx = c + 0.5 - p.x();
+                return dx * dx + dySq <= rSq;
+            };
+            int from = std::clamp(floorToInt(p.x() - halfWidth - 0.5), c0, c1 + 1);
+            while (from > c0 && within(from - 1)) {
+                --from;
+            }
+            while (from <= c1 && !within(from)) {
+                ++from;
+            }
+            int to = std::clamp(floorToInt(p.x() + halfWidth - 0.5), from - 1, c1);
+            while (to < c1 && within(to + 1)) {
+                ++to;
+            }
+            while (to >= from && !within(to)) {
+                --to;
+            }
+            double* bestSq = scratch.bestSq.data() + static_cast<std::size_t>(r - top) * grid.width();
             int* owner = scratch.owner.data() + static_cast<std::size_t>(r - top) * grid.width();
             for (int c = from; c <= to; ++c) {
                 const double dx = c + 0.5 - p.x();
                 const double dSq = dx * dx + dySq;
                 // Without branches: whether a disc is nearer than the last one is a coin toss per cell.
-                const bool nearer = dSq <= rSq && dSq < bestSq[c];
-                bestSq[c] = nearer ? static_cast<float>(dSq) : bestSq[c];
+                const bool nearer = dSq < bestSq[c];
+                bestSq[c] = nearer ? static_cast<double>(static_cast<float>(dSq)) : bestSq[c];
                 owner[c] = nearer ? static_cast<int>(i) : owner[c];
             }
         }

@@ -5,8 +5,12 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cerrno>
+#include <csetjmp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -28,34 +32,54 @@ constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63,
 using SurfacePtr = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
 using ContextPtr = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 
+/// libpng's part of writePng, apart so that only plain values live where its longjmp can land.
+bool writePngRows(std::FILE* file, png_bytepp rows, int width, int height) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png == nullptr ? nullptr : png_create_info_struct(png);
+    if (info == nullptr) {
+        png_destroy_write_struct(&png, nullptr);
+        return false;
+    }
+    if (setjmp(png_jmpbuf(png))) {  // NOLINT(cert-err52-cpp): libpng reports errors by longjmp
+        png_destroy_write_struct(&png, &info);
+        return false;
+    }
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    // Fast settings: at a million pixels and more the default compression took longer than the drawing.
+    // Measured on a 10,000-robot snapshot: level 1 without row filters is the fastest of the settings tried
+    // and, on these flat-coloured pictures, smaller than with them or with run-length coding.
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_write_info(png, info);
+    // Cairo's RGB24 pixel is a native-endian 0x00RRGGBB word: B, G, R, unused in memory on little-endian.
+    png_set_bgr(png);
+    png_set_filler(png, 0, PNG_FILLER_AFTER);
+    png_write_image(png, rows);
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return true;
+}
+
 core::Status writePng(cairo_surface_t* surface, const std::string& path) {
+    static_assert(std::endian::native == std::endian::little, "writePng reads cairo's pixels as B, G, R, x");
     cairo_surface_flush(surface);
-    // Written by libpng's fast setting rather than cairo's own writer: at a million pixels and more, the
-    // default compression took longer than drawing, for pictures that are mostly flat colour anyway.
     const int width = cairo_image_surface_get_width(surface);
     const int height = cairo_image_surface_get_height(surface);
     const int stride = cairo_image_surface_get_stride(surface);
-    const unsigned char* data = cairo_image_surface_get_data(surface);
-    std::vector<unsigned char> rgb(static_cast<std::size_t>(width) * height * 3);
+    unsigned char* data = cairo_image_surface_get_data(surface);
+    std::vector<png_bytep> rows(static_cast<std::size_t>(height));
     for (int y = 0; y < height; ++y) {
-        const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
-        unsigned char* out = rgb.data() + static_cast<std::size_t>(y) * width * 3;
-        for (int x = 0; x < width; ++x) {
-            out[3 * x] = static_cast<unsigned char>(row[x] >> 16U);
-            out[3 * x + 1] = static_cast<unsigned char>(row[x] >> 8U);
-            out[3 * x + 2] = static_cast<unsigned char>(row[x]);
-        }
+        rows[y] = data + static_cast<std::ptrdiff_t>(y) * stride;
     }
-    png_image image{};
-    image.version = PNG_IMAGE_VERSION;
-    image.width = static_cast<png_uint_32>(width);
-    image.height = static_cast<png_uint_32>(height);
-    image.format = PNG_FORMAT_RGB;
-    image.flags = PNG_IMAGE_FLAG_FAST;
-    if (png_image_write_to_file(&image, path.c_str(), 0, rgb.data(), width * 3, nullptr) == 0) {
-        const std::string why = image.message;
-        png_image_free(&image);
-        return core::Error{path + ": cannot write the PNG: " + why};
+    std::FILE* file = std::fopen(path.c_str(), "wb");
+    if (file == nullptr) {
+        return core::Error{path + ": cannot write the PNG: " + std::strerror(errno)};
+    }
+    const bool written = writePngRows(file, rows.data(), width, height);
+    if (std::fclose(file) != 0 || !written) {
+        return core::Error{path + ": cannot write the PNG (disk full?)"};
     }
     return {};
 }
