@@ -42,7 +42,8 @@ CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
                     "With --out: record metrics and positions every K ticks (default: 1 under 2,000 robots, "
                     "then robots / 1000, at most 10); the last tick always")
         ->check(CLI::Range(1, swarm::core::kMaxTicks));
-    cmd->add_option("--threads", sim.threads, "Threads for the robots and the metrics (default: one per core)")
+    cmd->add_option("--threads", sim.threads,
+                    "Threads for the robots and the metrics (default: one per core)")
         ->check(CLI::Range(0, 256));
     return cmd;
 }

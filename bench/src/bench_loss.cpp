@@ -6,12 +6,12 @@
 #include <iostream>
 #include <sstream>
 
-#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/bench/bench_runner.hpp"
 #include "swarm/config/data_dir.hpp"
+#include "swarm/core/parallel.hpp"
 
 namespace swarm::bench {
 namespace {

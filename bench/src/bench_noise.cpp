@@ -10,12 +10,12 @@
 #include <sstream>
 #include <vector>
 
-#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/bench/bench_runner.hpp"
 #include "swarm/bench/paper_reference.hpp"
+#include "swarm/core/parallel.hpp"
 #include "swarm/netlab/netns_lab.hpp"
 #include "swarm/record/run_record.hpp"
 

@@ -11,13 +11,13 @@
 #include <thread>
 #include <vector>
 
-#include "swarm/core/parallel.hpp"
 #include "swarm/app/console.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/bench/bench_runner.hpp"
 #include "swarm/bench/paper_reference.hpp"
 #include "swarm/bench/stats.hpp"
+#include "swarm/core/parallel.hpp"
 #include "swarm/sim/simulation.hpp"
 
 namespace swarm::bench {

@@ -22,9 +22,9 @@ std::string progressDetail(const sim::Simulation& sim, const record::RunRecord& 
         std::snprintf(detail, sizeof detail, "tick %d  converged %d/%d", sim.tick(), sim.convergedCount(),
                       sim.aliveCount());
     } else {
-        std::snprintf(detail, sizeof detail, "tick %d  coverage %.2f %% (tick %d)  converged %d/%d", sim.tick(),
-                      100.0 * soFar.series.back().placement.coverageRate, soFar.series.back().tick,
-                      sim.convergedCount(), sim.aliveCount());
+        std::snprintf(detail, sizeof detail, "tick %d  coverage %.2f %% (tick %d)  converged %d/%d",
+                      sim.tick(), 100.0 * soFar.series.back().placement.coverageRate,
+                      soFar.series.back().tick, sim.convergedCount(), sim.aliveCount());
     }
     return detail;
 }

@@ -46,7 +46,8 @@ TEST(RunRecord, ATruncatedPositionsFileIsReportedByName) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec);
     const auto dir = test::scratchDir("cut");
-    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
+    ASSERT_TRUE(
+        record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
     std::filesystem::resize_file(dir / "positions.bin", 30);
     const auto back = record::readRunDirectory(dir.string());
     ASSERT_FALSE(back);
@@ -66,7 +67,8 @@ TEST(RunRecord, ASummaryWithCountsOutOfRangeOrFieldsMissingIsRefusedByName) {
     auto spec = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
     ASSERT_TRUE(spec);
     const auto dir = test::scratchDir("bad-summary");
-    ASSERT_TRUE(record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
+    ASSERT_TRUE(
+        record::writeRunDirectory(sim::runScenario(spec.value(), {.recordSeries = true}), dir.string()));
     std::ifstream in(dir / "summary.json");
     const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const auto readWith = [&](const std::string& from, const std::string& to) {

@@ -27,7 +27,7 @@ struct BandScratch {
     // Squared distance to the nearest covering robot so far, per cell, rounded to float as the measure has
     // always kept it (which robot owns a cell at a near tie depends on it), held as double to compare.
     std::vector<double> bestSq;
-    std::vector<int> owner;     // that robot, or -1
+    std::vector<int> owner;  // that robot, or -1
 };
 
 /// The rows a robot's disc of radius rCov reaches, clamped to the grid (empty when first > last).
@@ -147,12 +147,14 @@ void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double 
     const int workers = std::max(1, std::min(threads, bands));
     std::vector<std::vector<int>> shares(workers, std::vector<int>(robots.size(), 0));
     std::vector<int> covered(workers, 0);
-    parallelFor(workers, static_cast<std::size_t>(bands), [&](std::size_t begin, std::size_t end, int worker) {
-        BandScratch scratch;
-        for (std::size_t b = begin; b < end; ++b) {
-            measureBand(grid, robots, rCov, members, static_cast<int>(b), scratch, shares[worker], covered[worker]);
-        }
-    });
+    parallelFor(workers, static_cast<std::size_t>(bands),
+                [&](std::size_t begin, std::size_t end, int worker) {
+                    BandScratch scratch;
+                    for (std::size_t b = begin; b < end; ++b) {
+                        measureBand(grid, robots, rCov, members, static_cast<int>(b), scratch, shares[worker],
+                                    covered[worker]);
+                    }
+                });
     // Whole numbers summed: the same whatever the split.
     std::vector<int>& share = shares.front();
     for (int w = 1; w < workers; ++w) {

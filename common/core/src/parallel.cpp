@@ -21,7 +21,8 @@ void parallelFor(int threads, std::size_t count,
     std::vector<std::jthread> helpers;
     helpers.reserve(parts - 1);
     for (std::size_t part = 1; part < parts; ++part) {
-        helpers.emplace_back([&, part] { work(part * count / parts, (part + 1) * count / parts, static_cast<int>(part)); });
+        helpers.emplace_back(
+            [&, part] { work(part * count / parts, (part + 1) * count / parts, static_cast<int>(part)); });
     }
     work(0, count / parts, 0);
 }

@@ -33,8 +33,10 @@ SpatialIndex SpatialIndex::over(std::span<const Vec2> positions) {
         }
     }
     const Vec2 extent = (high - low).cwiseMax(Vec2(1, 1));
-    const double perItem = std::sqrt(extent.x() * extent.y() / static_cast<double>(std::max<std::size_t>(1, positions.size())));
-    const double bucket = std::max({perItem, extent.x() / kMostBucketsPerSide, extent.y() / kMostBucketsPerSide});
+    const double perItem =
+        std::sqrt(extent.x() * extent.y() / static_cast<double>(std::max<std::size_t>(1, positions.size())));
+    const double bucket =
+        std::max({perItem, extent.x() / kMostBucketsPerSide, extent.y() / kMostBucketsPerSide});
     // One bucket of slack on the far side, so that the highest position is inside and not clamped in.
     SpatialIndex index(low, extent.x() + bucket, extent.y() + bucket, bucket);
     index.rebuild(positions);
@@ -57,8 +59,8 @@ void SpatialIndex::rebuild(std::span<const Vec2> positions) {
     const Vec2 far = origin_ + Vec2(cols_ * bucketSize_, rows_ * bucketSize_);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const Vec2& p = positions[i];
-        anyBeyondEdge_ = anyBeyondEdge_ || !(p.x() >= origin_.x() && p.y() >= origin_.y() && p.x() < far.x() &&
-                                             p.y() < far.y());
+        anyBeyondEdge_ = anyBeyondEdge_ || !(p.x() >= origin_.x() && p.y() >= origin_.y() &&
+                                             p.x() < far.x() && p.y() < far.y());
         bucketOf_[i] = static_cast<std::uint32_t>(bucketY(p.y()) * cols_ + bucketX(p.x()));
         ++start_[bucketOf_[i] + 1];
     }

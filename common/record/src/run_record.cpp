@@ -511,7 +511,8 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     s.ticks = ticks.value();
     // Records made before sampling hold every tick.
     if (summaryNumber(*summary, "sample_every_ticks")) {
-        const auto every = summaryCount(*summary, "sample_every_ticks", core::kMaxTicks, where("summary.json"));
+        const auto every =
+            summaryCount(*summary, "sample_every_ticks", core::kMaxTicks, where("summary.json"));
         if (!every || every.value() < 1) {
             return core::Error{every ? where("summary.json") + ": \"sample_every_ticks\" must be at least 1"
                                      : every.error()};

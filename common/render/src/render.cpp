@@ -7,8 +7,8 @@
 #include <array>
 #include <bit>
 #include <cerrno>
-#include <csetjmp>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -46,7 +46,8 @@ bool writePngRows(std::FILE* file, png_bytepp rows, int width, int height) {
     }
     png_init_io(png, file);
     png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
-                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+                 PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
     // Fast settings: at a million pixels and more the default compression took longer than the drawing.
     // Measured on a 10,000-robot snapshot: level 1 without row filters is the fastest of the settings tried
     // and, on these flat-coloured pictures, smaller than with them or with run-length coding.
@@ -261,10 +262,11 @@ void paintRobotsDense(cairo_surface_t* surface, const Scene& scene, double ppc) 
     std::vector<std::uint8_t> discsOver(static_cast<std::size_t>(pixels.width()) * pixels.height(), 0);
     for (const RobotMark& robot : scene.robots) {
         if (robot.alive) {
-            pixels.forEachInDisc(robot.pos.x() * ppc, robot.pos.y() * ppc, scene.rCovCells * ppc, [&](int x, int y) {
-                std::uint8_t& n = discsOver[static_cast<std::size_t>(y) * pixels.width() + x];
-                n = n == 255 ? n : static_cast<std::uint8_t>(n + 1);
-            });
+            pixels.forEachInDisc(
+                robot.pos.x() * ppc, robot.pos.y() * ppc, scene.rCovCells * ppc, [&](int x, int y) {
+                    std::uint8_t& n = discsOver[static_cast<std::size_t>(y) * pixels.width() + x];
+                    n = n == 255 ? n : static_cast<std::uint8_t>(n + 1);
+                });
         }
     }
     const auto blend = [](std::uint32_t under, const Rgb& over, double alpha) {
@@ -311,9 +313,9 @@ core::Status writeScenePng(const Scene& scene, const std::string& path, double p
     }
     const core::AreaGrid& grid = *scene.grid;
     const double ppc = pixelsPerCell;
-    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24,
-                                                  std::max(1, static_cast<int>(std::lround(grid.width() * ppc))),
-                                                  std::max(1, static_cast<int>(std::lround(grid.height() * ppc)))),
+    SurfacePtr surface(cairo_image_surface_create(
+                           CAIRO_FORMAT_RGB24, std::max(1, static_cast<int>(std::lround(grid.width() * ppc))),
+                           std::max(1, static_cast<int>(std::lround(grid.height() * ppc)))),
                        &cairo_surface_destroy);
     paintMap(surface.get(), grid, ppc);
     ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
