@@ -32,28 +32,13 @@ trap 'rm -rf "$work"' EXIT
 
 side_for() { case "$1" in 1000) echo 320 ;; 10000) echo 1000 ;; 100000) echo 4096 ;; esac; }
 
-# A disc touching the map's edges but for two cells, as a binary PGM (level 1 inside, 0 outside).
-make_disc_map() {
-  python3 - "$1" "$2" <<'EOF'
-import sys
-side, path = int(sys.argv[1]), sys.argv[2]
-c, r = side / 2.0, side / 2.0 - 2
-rows = bytearray()
-for y in range(side):
-    dy = y + 0.5 - c
-    rows += bytes(1 if (x + 0.5 - c) ** 2 + dy * dy <= r * r else 0 for x in range(side))
-with open(path, "wb") as f:
-    f.write(b"P5\n%d %d\n1\n" % (side, side) + bytes(rows))
-EOF
-}
-
 echo "command: bench/sim_scale.sh --runs $runs --threads $threads ${sizes[*]}"
 echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)  threads: $threads (0: one per core, $(nproc) here)"
 results="$work/results.tsv"
 for n in "${sizes[@]}"; do
   side=$(side_for "$n")
   map="$work/disc$side.pgm"
-  make_disc_map "$side" "$map"
+  python3 "$root/scripts/make_maps.py" --disc "$side" "$map"
   for mode in plain out; do
     for r in $(seq 1 "$runs"); do
       flags=(--map "$map" --agents "$n" --max-ticks 300 --threads "$threads")

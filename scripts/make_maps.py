@@ -4,9 +4,12 @@
 Pixel value 0 = outside the area or obstacle, k >= 1 = inside at density level k. Every map is
 100 x 100 cells; a cell is inside when its centre is inside the shape. Run again after editing a shape:
     python3 scripts/make_maps.py
+Large maps for the simulator's scale benchmark (bench/sim_scale.sh), as binary PGM:
+    python3 scripts/make_maps.py --disc SIDE OUT.pgm     (a disc of radius SIDE / 2 - 2 on SIDE x SIDE cells)
 """
 import math
 import os
+import sys
 
 SIZE = 100
 
@@ -131,7 +134,23 @@ LARGE_MAPS = {
     "circle_large": ("Circle of radius 95 on 200 x 200 cells (scale benchmark)", [(disc(100, 100, 95), 1)], 200),
 }
 
+def write_disc(side, path):
+    """A disc on side x side cells as binary PGM (P5), row by row: text and per-cell shapes are too slow at
+    16 million cells."""
+    centre, radius = side / 2.0, side / 2.0 - 2
+    with open(path, "wb") as f:
+        f.write(b"P5\n%d %d\n1\n" % (side, side))
+        for r in range(side):
+            dy = r + 0.5 - centre
+            f.write(bytes(1 if (c + 0.5 - centre) ** 2 + dy * dy <= radius * radius else 0 for c in range(side)))
+
+
 if __name__ == "__main__":
+    if len(sys.argv) > 1:
+        if len(sys.argv) != 4 or sys.argv[1] != "--disc" or not sys.argv[2].isdigit() or not 8 <= int(sys.argv[2]) <= 4096:
+            sys.exit("usage: make_maps.py [--disc SIDE OUT.pgm]   (SIDE in 8..4096)")
+        write_disc(int(sys.argv[2]), sys.argv[3])
+        sys.exit(0)
     for name, (comment, levels) in MAPS.items():
         write(name, render(levels), comment)
     for name, (comment, levels, size) in LARGE_MAPS.items():
