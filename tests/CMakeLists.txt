@@ -44,6 +44,10 @@ target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The command line as a user meets it: exit codes and messages of the real binary.
+# What the unit and cli labels run, for a build of only them (SWARM_TEST_TARGET in scripts/test).
+add_custom_target(unit_and_cli_tests)
+add_dependencies(unit_and_cli_tests swarm_unit_tests swarm swarm-world swarm-agent swarm-monitor swarm-netdelay)
+
 add_test(NAME cli.exit_codes COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/exit_codes.sh $<TARGET_FILE:swarm> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.exit_codes PROPERTIES LABELS cli)
 # Every process of a short run, under this build's sanitizers if it has any.
@@ -63,7 +67,8 @@ add_dependencies(swarm_integration_tests swarm swarm-world swarm-agent swarm-mon
 gtest_discover_tests(swarm_integration_tests PROPERTIES LABELS integration RUN_SERIAL TRUE TIMEOUT 240
                      DISCOVERY_TIMEOUT 60)
 
-# A hundred agent processes on this host (label scale): alone, because it loads both cores.
+# A hundred agent processes on this host, and the simulator at 100,000 robots (label scale): alone, because
+# they load both cores.
 add_executable(swarm_scale_tests integration/scale_test.cpp)
 target_compile_definitions(swarm_scale_tests PRIVATE SWARM_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
                                                      SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -44,6 +44,9 @@ expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- sim "$work
 expect 2 "unknown.textproto:3:[0-9]+: .*bogus" -- sim "$work/unknown.textproto"
 expect 2 "nope.textproto: cannot open the scenario file" -- sim "$work/nope.textproto"
 expect 2 "--agents" -- sim circle --agents 0
+expect 2 "--sample-every" -- sim circle --sample-every 0
+expect 2 "--threads" -- sim circle --threads 300
+expect 0 "every 5 ticks and the last" -- sim circle --agents 5 --max-ticks 50 --threads 2 --sample-every 5 --out "$work/sampled"
 expect 2 "--controller: ants not in \{dvf,vfa,oavfa,kmeans-dcc,baps,disperse\}" -- sim circle --controller ants
 expect 2 "--controller: ants not in" -- run circle --agents 3 --controller ants
 expect 0 "converged at tick|not converged" -- sim circle --agents 5 --max-ticks 50 --controller kmeans-dcc

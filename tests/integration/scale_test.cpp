@@ -2,7 +2,9 @@
 // every agent joins, beacons reach the neighbours in range, and nothing is left behind. Behaviour only:
 // the times are the benchmark's (bench/distributed_scale.sh), never asserted here.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include "swarm/core/pgm.hpp"
 #include "test_processes.hpp"
 
 using namespace swarm_test;
@@ -26,4 +28,44 @@ TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=100"), std::string::npos);
     EXPECT_TRUE(processesWith({"--domain 86"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+// The simulator's largest case (docs/simulator.md): 100,000 robots on a 4096 x 4096 map, with every record
+// and picture, within the 4 GB the issue allows, the record sampled, the pictures at their largest size.
+TEST(SimulatorScale, AHundredThousandRobotsRecordAndDrawWithinFourGigabytes) {
+    const fs::path dir = scratch("sim-100k");
+    constexpr int kSide = 4096;
+    swarm::core::AreaGrid disc(kSide, kSide);
+    for (int r = 0; r < kSide; ++r) {
+        for (int c = 0; c < kSide; ++c) {
+            const double dx = c + 0.5 - kSide / 2.0;
+            const double dy = r + 0.5 - kSide / 2.0;
+            disc.setLevel({r, c}, dx * dx + dy * dy <= (kSide / 2.0 - 2) * (kSide / 2.0 - 2) ? 1 : 0);
+        }
+    }
+    ASSERT_TRUE(swarm::core::savePgm(disc, (dir / "disc.pgm").string()));
+    const pid_t pid = spawnSwarm({"sim", "circle", "--map", (dir / "disc.pgm").string(), "--agents", "100000",
+                                  "--max-ticks", "20", "--out", (dir / "run").string()},
+                                 dir / "sim.log");
+    ASSERT_EQ(waitFor(pid, 300s), 0) << readAll(dir / "sim.log");
+    rusage children{};
+    getrusage(RUSAGE_CHILDREN, &children);  // the only child this test process has reaped
+    EXPECT_LT(children.ru_maxrss, 4L * 1024 * 1024) << "peak memory, kB";
+
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "agents"), 100000) << summary;
+    EXPECT_EQ(jsonNumber(summary, "ticks"), 20) << summary;
+    EXPECT_EQ(jsonNumber(summary, "sample_every_ticks"), 10) << summary;
+    // Ticks 0, 10 and 20, every robot at each.
+    EXPECT_EQ(fs::file_size(dir / "run" / "positions.bin"), 3U * 100000U * 20U);
+    const std::string png = readAll(dir / "run" / "snapshot_end.png");
+    ASSERT_GT(png.size(), 24U);
+    const auto bigEndian = [&](std::size_t at) {
+        return (static_cast<unsigned>(static_cast<unsigned char>(png[at])) << 24U) |
+               (static_cast<unsigned>(static_cast<unsigned char>(png[at + 1])) << 16U) |
+               (static_cast<unsigned>(static_cast<unsigned char>(png[at + 2])) << 8U) |
+               static_cast<unsigned>(static_cast<unsigned char>(png[at + 3]));
+    };
+    EXPECT_EQ(bigEndian(16), 2048U) << "width";  // the IHDR chunk
+    EXPECT_EQ(bigEndian(20), 2048U) << "height";
 }
