@@ -249,7 +249,8 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSetting
     s.ticks = sim.tick();
     s.convergenceTick = sim.convergenceTick();
     s.totalDistance = sim.totalDistance();
-    s.final = sim.measure();
+    // The last tick is always sampled when recording: its measure is the final one.
+    s.final = settings.recordSeries ? record.series.back().placement : sim.measure();
     s.link = spec.link;
     s.partitions = record::partitionEffects(record.series, spec.partitions);
     for (std::size_t i = 0; i < sim.robots().size(); ++i) {
