@@ -110,17 +110,16 @@ Result<AreaGrid> parsePgm(const std::string& data, const std::string& path) {
 }
 
 Status savePgm(const AreaGrid& grid, const std::string& path) {
-    std::ofstream out(path);
+    std::ofstream out(path, std::ios::binary);
     if (!out) {
         return Error{path + ": cannot write the map file"};
     }
+    // Binary: a run records every version of its area, and at 4096 x 4096 the text form was 33 MB and
+    // a tenth of a second of formatting numbers. Levels are one byte each, row by row.
     const int maxval = std::max<int>(1, grid.maxLevel());
-    out << "P2\n" << grid.width() << ' ' << grid.height() << '\n' << maxval << '\n';
-    for (int r = 0; r < grid.height(); ++r) {
-        for (int c = 0; c < grid.width(); ++c) {
-            out << static_cast<int>(grid.level({r, c})) << (c + 1 < grid.width() ? ' ' : '\n');
-        }
-    }
+    out << "P5\n" << grid.width() << ' ' << grid.height() << '\n' << maxval << '\n';
+    out.write(reinterpret_cast<const char*>(grid.levels().data()),
+              static_cast<std::streamsize>(grid.levels().size()));
     if (!out) {
         return Error{path + ": write failed"};
     }

@@ -18,7 +18,7 @@ Result<AreaGrid> loadPgm(const std::string& path);
 /// The same for a map's bytes; `path` only names it in messages.
 Result<AreaGrid> parsePgm(const std::string& data, const std::string& path);
 
-/// Writes a map as a P2 (text) PGM with maxval = the highest level (at least 1).
+/// Writes a map as a P5 (binary) PGM with maxval = the highest level (at least 1).
 Status savePgm(const AreaGrid& grid, const std::string& path);
 
 }  // namespace swarm::core
