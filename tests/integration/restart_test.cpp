@@ -194,8 +194,10 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     // Its arguments name a spare participant id, which it takes because its predecessor died with the first.
     const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
     const ChildGuard reapAgain(again);
+    // It takes its robot back once it has joined: well within the 13 s the whole test takes alone, but once
+    // not within 30 s in a full suite on a slow hour of a 2-core machine, so the deadline leaves room.
     ASSERT_TRUE(waitForLine(dir / "agent-5-again.log",
-                            std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"), 30s, log))
+                            std::regex("takes its robot back at \\(([0-9.]+), ([0-9.]+)\\)"), 60s, log))
         << log;
     EXPECT_NE(log.find("died as participant id 7; this one takes the spare id"), std::string::npos) << log;
     char expected[64];
