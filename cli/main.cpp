@@ -37,7 +37,10 @@ CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
     cmd->add_option("--map", sim.overrides.mapPath, "Map PGM, replacing the scenario's");
     addOverrideFlags(*cmd, sim.overrides, swarm::core::kMaxAgents, "Number of robots");
     cmd->add_option("--r-cov", sim.overrides.rCovCells, "Coverage radius, cells")->check(CLI::PositiveNumber);
-    cmd->add_option("--out", sim.outDir, "Write summary.json, final_positions.csv, metrics.csv here");
+    cmd->add_option(
+        "--out", sim.outDir,
+        "Write the run directory here: summary.json, final_positions.csv, metrics.csv, positions.bin, "
+        "areas/ and the pictures (docs/records.md)");
     cmd->add_option("--sample-every", sim.sampleEveryTicks,
                     "With --out: record metrics and positions every K ticks (default: 1 under 2,000 robots, "
                     "then robots / 1000, at most 10); the last tick always")
