@@ -91,8 +91,6 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
         const int c0 = std::max(0, floorToInt(p.x() - rCov));
         const int c1 = std::min(grid.width() - 1, floorToInt(p.x() + rCov));
         for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
-            // Only the columns the disc can reach on this row, one cell of slack each side for rounding; the
-            // test below stays the exact one. dx² + dy² is (centre - p).squaredNorm() term by term.
             const double dy = r + 0.5 - p.y();
             const double dySq = dy * dy;
             const double halfWidth = std::sqrt(std::max(0.0, rSq - dySq));

@@ -43,12 +43,19 @@ SpatialIndex SpatialIndex::over(std::span<const Vec2> positions) {
     return index;
 }
 
+int SpatialIndex::bucketOf(double offset, int buckets) const {
+    // Clamped as a double first, so that a coordinate far off the grid (or a query radius of infinity)
+    // cannot overflow the int.
+    const double bucket = std::floor(offset * inverseBucket_);
+    return static_cast<int>(std::clamp(bucket, 0.0, static_cast<double>(buckets - 1)));
+}
+
 int SpatialIndex::bucketX(double x) const {
-    return std::clamp(static_cast<int>(std::floor((x - origin_.x()) * inverseBucket_)), 0, cols_ - 1);
+    return bucketOf(x - origin_.x(), cols_);
 }
 
 int SpatialIndex::bucketY(double y) const {
-    return std::clamp(static_cast<int>(std::floor((y - origin_.y()) * inverseBucket_)), 0, rows_ - 1);
+    return bucketOf(y - origin_.y(), rows_);
 }
 
 void SpatialIndex::rebuild(std::span<const Vec2> positions) {

@@ -198,17 +198,17 @@ namespace {
 /// from the tick it took effect.
 class SeriesRecorder {
   public:
-    SeriesRecorder(const RunSettings& settings, record::RunRecord& record)
-        : settings_(settings), record_(record) {}
+    SeriesRecorder(bool recording, int sampleEveryTicks, record::RunRecord& record)
+        : recording_(recording), sampleEveryTicks_(sampleEveryTicks), record_(record) {}
 
     void afterTick(const Simulation& sim, bool last) {
-        if (!settings_.recordSeries) {
+        if (!recording_) {
             return;
         }
         if (record_.areas.empty() || record_.areas.back().version != sim.areaVersion()) {
             record_.areas.push_back({sim.tick(), sim.areaVersion(), sim.area()});
         }
-        const bool due = sim.tick() % std::max(1, settings_.sampleEveryTicks) == 0 || last;
+        const bool due = sim.tick() % sampleEveryTicks_ == 0 || last;
         if (due && (record_.series.empty() || record_.series.back().tick != sim.tick())) {
             record_.series.push_back(sim.sample());
             record_.frames.push_back(sim.frame());
@@ -216,7 +216,8 @@ class SeriesRecorder {
     }
 
   private:
-    const RunSettings& settings_;
+    bool recording_;
+    int sampleEveryTicks_;
     record::RunRecord& record_;
 };
 
@@ -226,7 +227,8 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSetting
                               const AfterTick& afterTick) {
     Simulation sim(spec, settings.threads);
     record::RunRecord record;
-    SeriesRecorder recorder(settings, record);
+    const int sampleEveryTicks = std::max(1, settings.sampleEveryTicks);
+    SeriesRecorder recorder(settings.recordSeries, sampleEveryTicks, record);
     recorder.afterTick(sim, sim.finished());
     while (sim.step()) {
         recorder.afterTick(sim, false);
@@ -245,7 +247,7 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSetting
     s.alive = sim.aliveCount();
     s.rCovCells = spec.rCovCells;
     s.tickMs = spec.tickMs;
-    s.sampleEveryTicks = std::max(1, settings.sampleEveryTicks);
+    s.sampleEveryTicks = sampleEveryTicks;
     s.ticks = sim.tick();
     s.convergenceTick = sim.convergenceTick();
     s.totalDistance = sim.totalDistance();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
+#include "swarm/core/spatial_index.hpp"
 
 namespace swarm::core {
 
@@ -21,8 +22,14 @@ struct BoundaryHit {
 
 class BoundaryField {
   public:
-    BoundaryField() = default;
+    BoundaryField();
     explicit BoundaryField(const AreaGrid& grid);
+    // The index views points_: a move keeps the vector's storage, a copy would not.
+    BoundaryField(BoundaryField&&) = default;
+    BoundaryField& operator=(BoundaryField&&) = default;
+    BoundaryField(const BoundaryField&) = delete;
+    BoundaryField& operator=(const BoundaryField&) = delete;
+    ~BoundaryField() = default;
 
     const std::vector<Vec2>& points() const { return points_; }
 
@@ -33,18 +40,8 @@ class BoundaryField {
     std::optional<BoundaryHit> nearestWithin(const Vec2& pos, double radiusCells) const;
 
   private:
-    int bucketIndex(int bx, int by) const { return by * bucketCols_ + bx; }
-    /// The bucket column (or row) holding coordinate `cells`, clamped into the bucket grid.
-    int bucketOf(double cells, int buckets) const;
-
     std::vector<Vec2> points_;
-    // Points sorted into square buckets of kBucketCells cells (counting sort: start offsets + items).
-    static constexpr int kBucketCells = 8;
-    int originCells_ = 0;  // bucket grid starts at (-originCells_, -originCells_)
-    int bucketCols_ = 0;
-    int bucketRows_ = 0;
-    std::vector<std::uint32_t> bucketStart_;
-    std::vector<std::uint32_t> bucketItems_;
+    SpatialIndex index_;  // over points_, in buckets of 8 cells from (-8, -8)
 };
 
 }  // namespace swarm::core

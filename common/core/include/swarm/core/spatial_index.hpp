@@ -50,6 +50,7 @@ class SpatialIndex {
     double nearestOtherSquared(std::uint32_t i) const;
 
   private:
+    int bucketOf(double offset, int buckets) const;
     int bucketX(double x) const;
     int bucketY(double y) const;
 
