@@ -18,20 +18,9 @@ RUN mkdir -p /usr/share/man/man1 && bash /tmp/setup.sh --build && rm -rf /var/li
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends fastdds-tools \
     && rm -rf /var/lib/apt/lists/*
 # The programs find scenarios, maps, QoS and web files by the paths they were built in: build where the
-# runtime stage puts them. Only what the build reads, so that a change to tests or docs keeps the cache.
-COPY CMakeLists.txt /opt/swarm-dvf/
-COPY idl /opt/swarm-dvf/idl
-COPY common /opt/swarm-dvf/common
-COPY agent /opt/swarm-dvf/agent
-COPY world /opt/swarm-dvf/world
-COPY monitor /opt/swarm-dvf/monitor
-COPY netlab /opt/swarm-dvf/netlab
-COPY launch /opt/swarm-dvf/launch
-COPY bench /opt/swarm-dvf/bench
-COPY cli /opt/swarm-dvf/cli
-COPY scenarios /opt/swarm-dvf/scenarios
-COPY maps /opt/swarm-dvf/maps
-COPY web /opt/swarm-dvf/web
+# runtime stage puts them. The context is only what the build reads and the entrypoint (.dockerignore), so
+# that a change to tests or docs keeps the cache; one COPY, since each layer costs seconds to commit.
+COPY . /opt/swarm-dvf/
 RUN cmake -S /opt/swarm-dvf -B /tmp/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
         -DSWARM_BUILD_TESTS=OFF -DSWARM_BUILD_BENCH=OFF >/tmp/configure.log \
     && cmake --build /tmp/build -j2 --target swarm swarm-world swarm-agent swarm-monitor swarm-netdelay \
@@ -58,7 +47,7 @@ COPY --from=build /opt/swarm-dvf/scenarios /opt/swarm-dvf/scenarios
 COPY --from=build /opt/swarm-dvf/maps /opt/swarm-dvf/maps
 COPY --from=build /opt/swarm-dvf/web /opt/swarm-dvf/web
 COPY --from=build /opt/swarm-dvf/common/dds/swarm_qos.xml /opt/swarm-dvf/common/dds/swarm_qos.xml
-COPY docker/entrypoint.sh /opt/swarm-dvf/bin/entrypoint.sh
+COPY --from=build /opt/swarm-dvf/docker/entrypoint.sh /opt/swarm-dvf/bin/entrypoint.sh
 ENV PATH=/opt/swarm-dvf/bin:$PATH
 VOLUME /runs
 ENTRYPOINT ["/opt/swarm-dvf/bin/entrypoint.sh"]
