@@ -10,9 +10,7 @@ core::Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id) {
         return schedule::initialPositions(spec, worldRng)[id];
     }
     core::Rng rng(spec.seed, id);
-    const auto cells = spec.map.insideCells();
-    const core::Cell c = cells[rng.below(cells.size())];
-    return {c.col + rng.uniform01(), c.row + rng.uniform01()};
+    return schedule::randomInsidePoint(core::InsideCellRanks(spec.map), rng);
 }
 
 }  // namespace swarm::agent

@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "swarm/core/rng.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;
@@ -40,4 +45,27 @@ TEST(AreaGrid, NearestInsideCellIsTheClosestCentre) {
     EXPECT_EQ(grid.nearestInside({30.0, 30.0}), (Cell{9, 9}));
     EXPECT_EQ(grid.nearestInside({7.5, 7.5}), (Cell{7, 7}));
     EXPECT_FALSE(AreaGrid(5, 5).nearestInside({1, 1}).has_value());
+}
+
+TEST(InsideCellRanks, TheKthIsTheKthInsideCellInRowMajorOrder) {
+    Rng rng(5, 0);
+    for (const auto& [width, height] : {std::pair{1, 1}, {63, 2}, {64, 3}, {65, 65}, {130, 7}}) {
+        AreaGrid grid(width, height);
+        std::vector<Cell> listed;
+        for (int r = 0; r < height; ++r) {
+            for (int c = 0; c < width; ++c) {
+                if (rng.uniform01() < 0.4) {
+                    grid.setLevel({r, c}, static_cast<AreaGrid::Level>(1 + rng.below(3)));
+                    listed.push_back({r, c});
+                }
+            }
+        }
+        const InsideCellRanks ranks(grid);
+        ASSERT_EQ(ranks.count(), listed.size());
+        ASSERT_EQ(ranks.count(), static_cast<std::size_t>(grid.insideCount()));
+        for (std::size_t k = 0; k < listed.size(); ++k) {
+            ASSERT_EQ(ranks.at(k), listed[k]) << width << " x " << height << ", rank " << k;
+        }
+        EXPECT_THROW(ranks.at(listed.size()), std::out_of_range);
+    }
 }

@@ -22,7 +22,10 @@ TEST(SpatialIndex, RadiusQueryFindsExactlyTheBruteForceSet) {
         const Vec2 centre(rng.uniform(0, 100), rng.uniform(0, 100));
         const double radius = rng.uniform(1, 30);
         std::vector<std::uint32_t> found;
-        index.forEachWithin(centre, radius, [&](std::uint32_t i) { found.push_back(i); });
+        index.forEachWithin(centre, radius, [&](std::uint32_t i, const Vec2& position) {
+            EXPECT_EQ(position, positions[i]);
+            found.push_back(i);
+        });
         std::vector<std::uint32_t> expected;
         for (std::uint32_t i = 0; i < positions.size(); ++i) {
             if ((positions[i] - centre).norm() <= radius) {

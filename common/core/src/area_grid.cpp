@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace swarm::core {
 
@@ -20,19 +22,6 @@ void AreaGrid::setLevel(Cell cell, Level level) {
 
 AreaGrid::Level AreaGrid::maxLevel() const {
     return levels_.empty() ? Level{0} : *std::max_element(levels_.begin(), levels_.end());
-}
-
-std::vector<Cell> AreaGrid::insideCells() const {
-    std::vector<Cell> cells;
-    cells.reserve(insideCount_);
-    for (int r = 0; r < height_; ++r) {
-        for (int c = 0; c < width_; ++c) {
-            if (levels_[index({r, c})] > 0) {
-                cells.push_back({r, c});
-            }
-        }
-    }
-    return cells;
 }
 
 std::optional<Cell> AreaGrid::nearestInside(const Vec2& pos) const {
@@ -69,6 +58,33 @@ std::optional<Cell> AreaGrid::nearestInside(const Vec2& pos) const {
         }
     }
     return best;
+}
+
+InsideCellRanks::InsideCellRanks(const AreaGrid& grid) : grid_(grid) {
+    const std::vector<AreaGrid::Level>& levels = grid.levels();
+    before_.reserve(levels.size() / kBlockCells + 1);
+    for (std::size_t k = 0; k < levels.size(); ++k) {
+        if (k % kBlockCells == 0) {
+            before_.push_back(count_);
+        }
+        count_ += levels[k] > 0 ? 1 : 0;
+    }
+}
+
+Cell InsideCellRanks::at(std::size_t k) const {
+    // The last block with fewer than k + 1 inside cells before it holds the one of rank k.
+    const auto block =
+        static_cast<std::size_t>(std::upper_bound(before_.begin(), before_.end(), k) - before_.begin() - 1);
+    const std::vector<AreaGrid::Level>& levels = grid_.levels();
+    std::size_t rank = before_[block];
+    for (std::size_t cell = block * kBlockCells; cell < levels.size(); ++cell) {
+        if (levels[cell] > 0 && rank++ == k) {
+            const auto width = static_cast<std::size_t>(grid_.width());
+            return {static_cast<int>(cell / width), static_cast<int>(cell % width)};
+        }
+    }
+    throw std::out_of_range("InsideCellRanks::at: rank " + std::to_string(k) + " of " +
+                            std::to_string(count_));
 }
 
 }  // namespace swarm::core

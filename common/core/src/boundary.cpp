@@ -48,8 +48,8 @@ std::optional<BoundaryHit> BoundaryField::nearestWithin(const Vec2& pos, double 
     }
     std::optional<std::uint32_t> best;
     double bestSq = std::numeric_limits<double>::infinity();
-    index_.forEachWithin(pos, radiusCells, [&](std::uint32_t i) {
-        const double dSq = (points_[i] - pos).squaredNorm();
+    index_.forEachWithin(pos, radiusCells, [&](std::uint32_t i, const Vec2& point) {
+        const double dSq = (point - pos).squaredNorm();
         if (dSq < bestSq) {
             bestSq = dSq;
             best = i;

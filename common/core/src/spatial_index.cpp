@@ -59,17 +59,16 @@ int SpatialIndex::bucketY(double y) const {
 }
 
 void SpatialIndex::rebuild(std::span<const Vec2> positions) {
-    positions_ = positions;
     std::fill(start_.begin(), start_.end(), 0);
-    bucketOf_.resize(positions.size());
+    slotOf_.resize(positions.size());
     anyBeyondEdge_ = false;
     const Vec2 far = origin_ + Vec2(cols_ * bucketSize_, rows_ * bucketSize_);
     for (std::size_t i = 0; i < positions.size(); ++i) {
         const Vec2& p = positions[i];
         anyBeyondEdge_ = anyBeyondEdge_ || !(p.x() >= origin_.x() && p.y() >= origin_.y() &&
                                              p.x() < far.x() && p.y() < far.y());
-        bucketOf_[i] = static_cast<std::uint32_t>(bucketY(p.y()) * cols_ + bucketX(p.x()));
-        ++start_[bucketOf_[i] + 1];
+        slotOf_[i] = static_cast<std::uint32_t>(bucketY(p.y()) * cols_ + bucketX(p.x()));
+        ++start_[slotOf_[i] + 1];
     }
     for (std::size_t b = 1; b < start_.size(); ++b) {
         start_[b] += start_[b - 1];
@@ -77,13 +76,18 @@ void SpatialIndex::rebuild(std::span<const Vec2> positions) {
     // Counting sort; items stay in increasing index order within a bucket.
     cursor_.assign(start_.begin(), start_.end() - 1);
     items_.resize(positions.size());
+    sorted_.resize(positions.size());
     for (std::size_t i = 0; i < positions.size(); ++i) {
-        items_[cursor_[bucketOf_[i]]++] = static_cast<std::uint32_t>(i);
+        const std::uint32_t slot = cursor_[slotOf_[i]]++;
+        items_[slot] = static_cast<std::uint32_t>(i);
+        sorted_[slot] = positions[i];
+        slotOf_[i] = slot;
     }
 }
 
 double SpatialIndex::nearestOtherSquared(std::uint32_t i) const {
-    const Vec2& self = positions_[i];
+    const std::uint32_t own = slotOf_[i];
+    const Vec2& self = sorted_[own];
     const int cx = bucketX(self.x());
     const int cy = bucketY(self.y());
     double bestSq = std::numeric_limits<double>::infinity();
@@ -103,8 +107,8 @@ double SpatialIndex::nearestOtherSquared(std::uint32_t i) const {
                 }
                 const int b = by * cols_ + bx;
                 for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
-                    if (items_[k] != i) {
-                        bestSq = std::min(bestSq, (positions_[items_[k]] - self).squaredNorm());
+                    if (k != own) {
+                        bestSq = std::min(bestSq, (sorted_[k] - self).squaredNorm());
                     }
                 }
             }

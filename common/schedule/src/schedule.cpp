@@ -13,19 +13,19 @@ namespace {
 
 constexpr int kPlacementTries = 1000;
 
-Vec2 randomInsidePoint(const std::vector<core::Cell>& cells, core::Rng& rng) {
-    const core::Cell cell = cells[rng.below(cells.size())];
+}  // namespace
+
+Vec2 randomInsidePoint(const core::InsideCellRanks& cells, core::Rng& rng) {
+    const core::Cell cell = cells.at(rng.below(cells.count()));
     return {cell.col + rng.uniform01(), cell.row + rng.uniform01()};
 }
-
-}  // namespace
 
 std::vector<Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& rng) {
     using Kind = config::Placement::Kind;
     if (spec.placement.kind == Kind::Explicit) {
         return spec.placement.positions;
     }
-    const std::vector<core::Cell> cells = spec.map.insideCells();
+    const core::InsideCellRanks cells(spec.map);
     std::vector<Vec2> positions;
     positions.reserve(spec.agents);
     if (spec.placement.kind == Kind::Random) {

@@ -67,17 +67,17 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     if (!spec_.link.any()) {
         // Every beacon of the tick before delivered at once: the robots in range now, sensed directly.
         out.clear();
-        index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j) {
+        index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j, const Vec2& position) {
             if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, selfId, j)) {
-                perception.sense(j, positions_[j], self, rng, out);
+                perception.sense(j, position, self, rng, out);
             }
         });
         return;
     }
     // Every robot in range sends the beacon of the tick before to us over its own link, as the agents do.
-    index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j) {
+    index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j, const Vec2& position) {
         if (j != i && sentBeacon_[j]) {
-            perception.offer({j, positions_[j], now - 1}, self, now, rng);
+            perception.offer({j, position, now - 1}, self, now, rng);
         }
     });
     perception.perceive(self, now, rng, out);

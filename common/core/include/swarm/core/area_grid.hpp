@@ -53,8 +53,6 @@ class AreaGrid {
     /// Number of cells inside the area (level >= 1).
     int insideCount() const { return insideCount_; }
     Level maxLevel() const;
-    /// All inside cells, row-major.
-    std::vector<Cell> insideCells() const;
     /// The inside cell whose centre is nearest to `pos`, or nothing when the area is empty.
     std::optional<Cell> nearestInside(const Vec2& pos) const;
 
@@ -70,6 +68,25 @@ class AreaGrid {
     int height_ = 0;
     int insideCount_ = 0;
     std::vector<Level> levels_;
+};
+
+/// The inside cells of a grid by rank, the k-th in row-major order, without listing them (a list of every
+/// inside cell is 8 bytes a cell: 100 MB at 4096 x 4096). Reads the grid it was made of, which must stay as
+/// it was.
+class InsideCellRanks {
+  public:
+    explicit InsideCellRanks(const AreaGrid& grid);
+
+    std::size_t count() const { return count_; }
+    /// The inside cell of rank k; std::out_of_range when k >= count().
+    Cell at(std::size_t k) const;
+
+  private:
+    static constexpr std::size_t kBlockCells = 64;
+
+    const AreaGrid& grid_;
+    std::size_t count_ = 0;
+    std::vector<std::size_t> before_;  // inside cells in the blocks of kBlockCells before block b
 };
 
 }  // namespace swarm::core

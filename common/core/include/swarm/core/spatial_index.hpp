@@ -1,5 +1,7 @@
 #pragma once
-/// A uniform-grid spatial hash over robot positions: a radius query costs O(robots nearby), not O(n).
+/// A uniform-grid spatial hash over robot positions: a radius query costs O(robots nearby), not O(n). It
+/// keeps its own copy of the positions in bucket order, so that a query reads memory in sequence however the
+/// items are numbered.
 
 #include <cstdint>
 #include <span>
@@ -16,14 +18,18 @@ class SpatialIndex {
     SpatialIndex(const Vec2& origin, double width, double height, double bucketSize);
 
     /// An index over `positions` (rebuilt), its buckets spanning their bounding box with about one position
-    /// per bucket, for nearest-neighbour queries. Keeps a view of `positions`: they must outlive it.
+    /// per bucket, for nearest-neighbour queries.
     static SpatialIndex over(std::span<const Vec2> positions);
 
-    /// Re-buckets all positions (index i of the span is item i). O(n + buckets). Keeps a view of
-    /// `positions`: they must stay put until the next rebuild.
+    /// Re-buckets all positions (index i of the span is item i). O(n + buckets).
     void rebuild(std::span<const Vec2> positions);
 
-    /// Calls visit(i) for every item within `radius` of `centre` (distance <= radius).
+    /// Every item, bucket by bucket (row-major), in increasing order within a bucket: items near each other
+    /// in space are near each other here.
+    std::span<const std::uint32_t> itemsInBucketOrder() const { return items_; }
+
+    /// Calls visit(i, position of i) for every item within `radius` of `centre` (distance <= radius), bucket
+    /// by bucket in the order of itemsInBucketOrder().
     template <typename Visit>
     void forEachWithin(const Vec2& centre, double radius, Visit&& visit) const {
         const double rSq = radius * radius;
@@ -35,9 +41,8 @@ class SpatialIndex {
             for (int bx = x0; bx <= x1; ++bx) {
                 const int b = by * cols_ + bx;
                 for (std::uint32_t k = start_[b]; k < start_[b + 1]; ++k) {
-                    const std::uint32_t i = items_[k];
-                    if ((positions_[i] - centre).squaredNorm() <= rSq) {
-                        visit(i);
+                    if ((sorted_[k] - centre).squaredNorm() <= rSq) {
+                        visit(items_[k], sorted_[k]);
                     }
                 }
             }
@@ -60,10 +65,10 @@ class SpatialIndex {
     int cols_;
     int rows_;
     bool anyBeyondEdge_ = false;  // then ring distances bound nothing, and a nearest search is exhaustive
-    std::span<const Vec2> positions_;
-    std::vector<std::uint32_t> start_;
-    std::vector<std::uint32_t> items_;
-    std::vector<std::uint32_t> bucketOf_;
+    std::vector<std::uint32_t> start_;   // bucket b's items are at slots start_[b] .. start_[b + 1]
+    std::vector<std::uint32_t> items_;   // per slot: the item
+    std::vector<Vec2> sorted_;           // per slot: its position
+    std::vector<std::uint32_t> slotOf_;  // per item: its slot (while sorting, its bucket)
     std::vector<std::uint32_t> cursor_;
 };
 
