@@ -27,7 +27,8 @@ struct BandScratch {
     // Squared distance to the nearest covering robot so far, per cell, rounded to float as the measure has
     // always kept it (which robot owns a cell at a near tie depends on it), held as double to compare.
     std::vector<double> bestSq;
-    std::vector<int> owner;  // that robot, or -1
+    std::vector<int> owner;             // that robot, or -1
+    std::vector<double> columnCentres;  // c + 0.5 for each column c
 };
 
 /// The rows a robot's disc of radius rCov reaches, clamped to the grid (empty when first > last).
@@ -90,38 +91,20 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
         const RowSpan rows = rowsReached(grid, p, rCov);
         const int c0 = std::max(0, floorToInt(p.x() - rCov));
         const int c1 = std::min(grid.width() - 1, floorToInt(p.x() + rCov));
+        const double px = p.x();  // held apart: the stores below could alias the robot's position
+        const double* centres = scratch.columnCentres.data();
         for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
             const double dy = r + 0.5 - p.y();
             const double dySq = dy * dy;
-            const double halfWidth = std::sqrt(std::max(0.0, rSq - dySq));
-            // The columns whose centre is within r_cov: estimated from the half width, then moved cell by
-            // cell until the exact test (dx² + dy² is (centre - p).squaredNorm() term by term) holds at both
-            // ends, so that the hot loop below needs no test of the radius.
-            const auto within = [&](int c) {
-                const double dx = c + 0.5 - p.x();
-                return dx * dx + dySq <= rSq;
-            };
-            int from = std::clamp(floorToInt(p.x() - halfWidth - 0.5), c0, c1 + 1);
-            while (from > c0 && within(from - 1)) {
-                --from;
-            }
-            while (from <= c1 && !within(from)) {
-                ++from;
-            }
-            int to = std::clamp(floorToInt(p.x() + halfWidth - 0.5), from - 1, c1);
-            while (to < c1 && within(to + 1)) {
-                ++to;
-            }
-            while (to >= from && !within(to)) {
-                --to;
-            }
             double* bestSq = scratch.bestSq.data() + static_cast<std::size_t>(r - top) * grid.width();
             int* owner = scratch.owner.data() + static_cast<std::size_t>(r - top) * grid.width();
-            for (int c = from; c <= to; ++c) {
-                const double dx = c + 0.5 - p.x();
+            // Every column of the disc's bounding box, the radius tested per cell: cheaper than finding the
+            // row's exact span first (a square root and a few tests per row, for rows of a dozen cells).
+            for (int c = c0; c <= c1; ++c) {
+                const double dx = centres[c] - px;
                 const double dSq = dx * dx + dySq;
-                // Without branches: whether a disc is nearer than the last one is a coin toss per cell.
-                const bool nearer = dSq < bestSq[c];
+                // Within r_cov and nearer than every disc so far (the first of equals keeps the cell).
+                const bool nearer = (dSq <= rSq) & (dSq < bestSq[c]);
                 bestSq[c] = nearer ? static_cast<double>(static_cast<float>(dSq)) : bestSq[c];
                 owner[c] = nearer ? static_cast<int>(i) : owner[c];
             }
@@ -148,6 +131,10 @@ void measureCoverage(const AreaGrid& grid, std::span<const Vec2> robots, double 
     parallelFor(workers, static_cast<std::size_t>(bands),
                 [&](std::size_t begin, std::size_t end, int worker) {
                     BandScratch scratch;
+                    scratch.columnCentres.resize(static_cast<std::size_t>(grid.width()));
+                    for (int c = 0; c < grid.width(); ++c) {
+                        scratch.columnCentres[c] = c + 0.5;
+                    }
                     for (std::size_t b = begin; b < end; ++b) {
                         measureBand(grid, robots, rCov, members, static_cast<int>(b), scratch, shares[worker],
                                     covered[worker]);
