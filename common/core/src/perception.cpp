@@ -64,14 +64,6 @@ void Perception::perceive(const Vec2& position, int now, Rng& rng, std::vector<P
     }
 }
 
-void Perception::sense(std::uint32_t id, const Vec2& pos, const Vec2& position, Rng& rng,
-                       std::vector<Perceived>& out) const {
-    const Vec2 seen = sigmaCells_ > 0 ? perturbRange(position, pos, sigmaCells_, rng) : pos;
-    if ((seen - position).norm() <= robot_.perceptionCells) {
-        out.push_back({id, seen});
-    }
-}
-
 std::size_t Perception::freshInRange(const Vec2& position, int now) const {
     const double reachSq = robot_.perceptionCells * robot_.perceptionCells;
     std::size_t fresh = 0;

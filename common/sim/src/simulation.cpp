@@ -1,6 +1,7 @@
 #include "swarm/sim/simulation.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 #include "swarm/core/parallel.hpp"
 
@@ -29,7 +30,6 @@ Simulation::Simulation(const config::ScenarioSpec& spec, int threads)
     }
     alive_.assign(n, true);
     surroundingsChanged_.assign(n, false);
-    commands_.assign(n, Vec2::Zero());
     pheromoneParams_ = core::sharedPheromone(spec.controller);
     if (pheromoneParams_) {
         pheromone_.emplace(area_);
@@ -94,30 +94,29 @@ bool Simulation::step() {
     }
     applySchedule(now);
 
-    // Everyone decides from the positions at the start of the tick, then everyone moves.
+    // Everyone decides from the positions at the start of the tick (positions_ and the index hold them), so
+    // a robot can move as soon as it has decided.
     positions_.resize(robots_.size());
     for (std::size_t i = 0; i < robots_.size(); ++i) {
         positions_[i] = robots_[i].position();
     }
     index_.rebuild(positions_);
-    // Each robot reads the shared state and writes only its own perception, rng, controller and command.
-    core::parallelFor(threads_, robots_.size(), [&](std::size_t begin, std::size_t end, int) {
+    // Each robot reads the shared state and writes only its own perception, rng, controller and position.
+    std::vector<std::uint8_t> convergedByWorker(static_cast<std::size_t>(threads_), 1);
+    core::parallelFor(threads_, robots_.size(), [&](std::size_t begin, std::size_t end, int worker) {
         std::vector<core::Perceived> perceived;  // the thread's own: its end pointer is written per neighbour
+        bool allConverged = true;
         for (std::size_t i = begin; i < end; ++i) {
             if (alive_[i]) {
                 observe(i, now, perceived);
-                commands_[i] = robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
-                                                 robotRngs_[i], pheromone());
+                robots_[i].move(robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
+                                                  robotRngs_[i], pheromone()));
+                allConverged = allConverged && robots_[i].converged();
             }
         }
+        convergedByWorker[worker] = allConverged ? 1 : 0;
     });
-    bool allConverged = true;
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-        if (alive_[i]) {
-            robots_[i].move(commands_[i]);
-            allConverged = allConverged && robots_[i].converged();
-        }
-    }
+    const bool allConverged = std::ranges::all_of(convergedByWorker, [](std::uint8_t c) { return c == 1; });
     if (pheromone_) {
         // What the robots lay in this tick acts from the next one, after a step of diffusion and evaporation.
         for (std::size_t i = 0; i < robots_.size(); ++i) {

@@ -57,8 +57,14 @@ class Perception {
 
     /// The range sensor: `pos` with the range noise drawn from `rng`, added to `out` when it falls within
     /// range. Without a link model the simulator senses the robots around it directly, the same way.
+    /// Inline: the simulator calls it for every robot in range of every robot, every tick.
     void sense(std::uint32_t id, const Vec2& pos, const Vec2& position, Rng& rng,
-               std::vector<Perceived>& out) const;
+               std::vector<Perceived>& out) const {
+        const Vec2 seen = sigmaCells_ > 0 ? perturbRange(position, pos, sigmaCells_, rng) : pos;
+        if ((seen - position).norm() <= robot_.perceptionCells) {
+            out.push_back({id, seen});
+        }
+    }
 
     /// The newest beacon held of each neighbour now (after the last perceive()), by sender.
     const std::map<std::uint32_t, Beacon>& held() const { return held_; }

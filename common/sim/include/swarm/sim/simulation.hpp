@@ -76,7 +76,6 @@ class Simulation {
     std::optional<core::PheromoneParams> pheromoneParams_;  // BAPS: the robots share a pheromone field
     std::optional<core::PheromoneField> pheromone_;
     std::vector<core::Vec2> positions_;  // scratch: positions at the start of the tick
-    std::vector<core::Vec2> commands_;   // scratch: this tick's commands
     core::SpatialIndex index_;
     int tick_ = 0;
     bool finished_ = false;
