@@ -21,10 +21,14 @@ if(SWARM_SANITIZE)
   target_compile_options(swarm_warnings INTERFACE -fsanitize=${SWARM_SANITIZE} -fno-sanitize-recover=all
                                                   -fno-omit-frame-pointer)
   target_link_options(swarm_warnings INTERFACE -fsanitize=${SWARM_SANITIZE})
-  # -O1, as the sanitizers' own documentation advises: instrumented code at -O3 took twice as long to
-  # compile (agent_app.cpp: 50 s against 26 s under address,undefined) for no finding -O1 misses.
-  set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
-  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  # AddressSanitizer at -O1, as its documentation advises: instrumented code at -O3 took twice as long to
+  # compile (agent_app.cpp: 50 s against 26 s under address,undefined). Not ThreadSanitizer: at -O1 it
+  # reported libfastrtps's own locking (tests/sanitizers/tsan.supp) in every DDS process, which it does
+  # not at -O3.
+  if(NOT SWARM_SANITIZE MATCHES "thread")
+    set(CMAKE_C_FLAGS_RELEASE "-O1 -DNDEBUG")
+    set(CMAKE_CXX_FLAGS_RELEASE "-O1 -DNDEBUG")
+  endif()
 endif()
 
 # Where the built-in maps and scenarios live; the CLI falls back to it when no path is given.
