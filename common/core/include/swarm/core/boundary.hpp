@@ -24,12 +24,6 @@ class BoundaryField {
   public:
     BoundaryField();
     explicit BoundaryField(const AreaGrid& grid);
-    // The index views points_: a move keeps the vector's storage, a copy would not.
-    BoundaryField(BoundaryField&&) = default;
-    BoundaryField& operator=(BoundaryField&&) = default;
-    BoundaryField(const BoundaryField&) = delete;
-    BoundaryField& operator=(const BoundaryField&) = delete;
-    ~BoundaryField() = default;
 
     const std::vector<Vec2>& points() const { return points_; }
 
@@ -41,7 +35,7 @@ class BoundaryField {
 
   private:
     std::vector<Vec2> points_;
-    SpatialIndex index_;  // over points_, in buckets of 8 cells from (-8, -8)
+    SpatialIndex index_;  // of points_, in buckets of 8 cells from (-8, -8)
 };
 
 }  // namespace swarm::core

@@ -24,12 +24,8 @@ class SpatialIndex {
     /// Re-buckets all positions (index i of the span is item i). O(n + buckets).
     void rebuild(std::span<const Vec2> positions);
 
-    /// Every item, bucket by bucket (row-major), in increasing order within a bucket: items near each other
-    /// in space are near each other here.
-    std::span<const std::uint32_t> itemsInBucketOrder() const { return items_; }
-
     /// Calls visit(i, position of i) for every item within `radius` of `centre` (distance <= radius), bucket
-    /// by bucket in the order of itemsInBucketOrder().
+    /// by bucket (row-major), in increasing order within a bucket.
     template <typename Visit>
     void forEachWithin(const Vec2& centre, double radius, Visit&& visit) const {
         const double rSq = radius * radius;
