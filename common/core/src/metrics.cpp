@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "swarm/core/parallel.hpp"
 #include "swarm/core/spatial_index.hpp"
@@ -70,6 +73,54 @@ BandMembers robotsByBand(const AreaGrid& grid, std::span<const Vec2> robots, dou
     return members;
 }
 
+/// A disc's row: the column centres, the disc's centre column px, and (in cells squared) the row's squared
+/// distance from the centre and the squared radius.
+struct DiscRow {
+    const double* centres;
+    double px;
+    double dySq;
+    double rSq;
+};
+
+/// Gives robot `robot` each cell of columns [c0, c1] of the row that lies within the disc and nearer than
+/// every disc so far (the first of equals keeps the cell). The squared distance is kept rounded to float, as
+/// the measure has always kept it: which robot owns a cell at a near tie depends on it. Callers pass the
+/// disc's bounding box: testing the radius per cell is cheaper than finding the row's exact span first (a
+/// square root and a few tests per row, for rows of a dozen cells).
+void claimRowCells(const DiscRow& row, int c0, int c1, int robot, double* bestSq, int* owner) {
+    int c = c0;
+#if defined(__SSE2__)
+    // Two cells at a time, the same operations in the same order as the loop below (so the same bits):
+    // a third of the scalar loop's time, which the compiler would not vectorise (owner is int, bestSq
+    // double).
+    const __m128d px = _mm_set1_pd(row.px);
+    const __m128d dySq = _mm_set1_pd(row.dySq);
+    const __m128d rSq = _mm_set1_pd(row.rSq);
+    const __m128i robots = _mm_set1_epi32(robot);
+    for (; c < c1; c += 2) {
+        const __m128d dx = _mm_sub_pd(_mm_loadu_pd(row.centres + c), px);
+        const __m128d dSq = _mm_add_pd(_mm_mul_pd(dx, dx), dySq);
+        const __m128d best = _mm_loadu_pd(bestSq + c);
+        const __m128d nearer = _mm_and_pd(_mm_cmple_pd(dSq, rSq), _mm_cmplt_pd(dSq, best));
+        const __m128d rounded = _mm_cvtps_pd(_mm_cvtpd_ps(dSq));
+        _mm_storeu_pd(bestSq + c, _mm_or_pd(_mm_and_pd(nearer, rounded), _mm_andnot_pd(nearer, best)));
+        // The two 64-bit lane masks as two 32-bit ones, for the two owners.
+        const __m128i nearerPair = _mm_shuffle_epi32(_mm_castpd_si128(nearer), _MM_SHUFFLE(2, 0, 2, 0));
+        auto* ownerPair = reinterpret_cast<__m128i*>(owner + c);
+        const __m128i owners = _mm_loadl_epi64(ownerPair);
+        _mm_storel_epi64(
+            ownerPair, _mm_or_si128(_mm_and_si128(nearerPair, robots), _mm_andnot_si128(nearerPair, owners)));
+    }
+#endif
+    for (; c <= c1; ++c) {
+        const double dx = row.centres[c] - row.px;
+        const double dSq = dx * dx + row.dySq;
+        const bool nearer = (dSq <= row.rSq) & (dSq < bestSq[c]);
+        bestSq[c] = nearer ? static_cast<double>(static_cast<float>(dSq)) : bestSq[c];
+        owner[c] = nearer ? robot : owner[c];
+    }
+}
+
 /// Credits each inside cell of band `band` within r_cov of a robot to its nearest robot (the first of equals
 /// in index order), adding to share[robot] and to `covered`.
 void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov, const BandMembers& members,
@@ -91,23 +142,11 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
         const RowSpan rows = rowsReached(grid, p, rCov);
         const int c0 = std::max(0, floorToInt(p.x() - rCov));
         const int c1 = std::min(grid.width() - 1, floorToInt(p.x() + rCov));
-        const double px = p.x();  // held apart: the stores below could alias the robot's position
-        const double* centres = scratch.columnCentres.data();
         for (int r = std::max(rows.first, top); r <= std::min(rows.last, bottom - 1); ++r) {
             const double dy = r + 0.5 - p.y();
-            const double dySq = dy * dy;
-            double* bestSq = scratch.bestSq.data() + static_cast<std::size_t>(r - top) * grid.width();
-            int* owner = scratch.owner.data() + static_cast<std::size_t>(r - top) * grid.width();
-            // Every column of the disc's bounding box, the radius tested per cell: cheaper than finding the
-            // row's exact span first (a square root and a few tests per row, for rows of a dozen cells).
-            for (int c = c0; c <= c1; ++c) {
-                const double dx = centres[c] - px;
-                const double dSq = dx * dx + dySq;
-                // Within r_cov and nearer than every disc so far (the first of equals keeps the cell).
-                const bool nearer = (dSq <= rSq) & (dSq < bestSq[c]);
-                bestSq[c] = nearer ? static_cast<double>(static_cast<float>(dSq)) : bestSq[c];
-                owner[c] = nearer ? static_cast<int>(i) : owner[c];
-            }
+            const std::size_t rowStart = static_cast<std::size_t>(r - top) * grid.width();
+            claimRowCells({scratch.columnCentres.data(), p.x(), dy * dy, rSq}, c0, c1, static_cast<int>(i),
+                          scratch.bestSq.data() + rowStart, scratch.owner.data() + rowStart);
         }
     }
     int coveredHere = 0;  // counted apart: `covered` shares a cache line with the other threads' counts
