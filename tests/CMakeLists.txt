@@ -23,6 +23,7 @@ add_executable(swarm_unit_tests
   unit/monitor_parts_test.cpp
   unit/network_choice_test.cpp
   unit/noise_test.cpp
+  unit/parallel_test.cpp
   unit/perception_test.cpp
   unit/pgm_test.cpp
   unit/pheromone_tiles_test.cpp

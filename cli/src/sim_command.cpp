@@ -66,12 +66,9 @@ int runSim(const SimOptions& options) {
         100.0 * r.final.coverageRate, r.rCovCells, r.final.entropy, r.final.entropyNormalized,
         r.final.nearestNeighbourMean, r.final.nearestNeighbourCv, r.totalDistance);
     if (options.outDir) {
-        if (auto written = record::writeRunDirectory(run, *options.outDir); !written) {
+        if (auto written = render::writeRunDirectoryAndPictures(run, *options.outDir, settings.threads);
+            !written) {
             app::complain(written.error());
-            return app::kExitFailure;
-        }
-        if (auto drawn = render::writeRunPictures(run, *options.outDir, settings.threads); !drawn) {
-            app::complain(drawn.error());
             return app::kExitFailure;
         }
         app::tellf(

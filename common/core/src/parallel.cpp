@@ -1,6 +1,7 @@
 #include "swarm/core/parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <thread>
 #include <vector>
 
@@ -25,6 +26,15 @@ void parallelFor(int threads, std::size_t count,
             [&, part] { work(part * count / parts, (part + 1) * count / parts, static_cast<int>(part)); });
     }
     work(0, count / parts, 0);
+}
+
+void runEach(int threads, std::span<const std::function<void()>> jobs) {
+    std::atomic<std::size_t> next{0};
+    parallelFor(threads, jobs.size(), [&](std::size_t, std::size_t, int) {
+        for (std::size_t k = next++; k < jobs.size(); k = next++) {
+            jobs[k]();
+        }
+    });
 }
 
 }  // namespace swarm::core

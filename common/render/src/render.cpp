@@ -496,15 +496,20 @@ Scene sceneAt(const record::RunRecord& record, int tick) {
     return scene;
 }
 
-core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir, int threads) {
+namespace {
+
+using Job = std::function<core::Status()>;
+
+constexpr std::size_t kSnapshotCount = 3;  // start, middle, end
+
+/// writeRunPictures's pictures, a job each, the kSnapshotCount snapshots (the slowest) first.
+core::Result<std::vector<Job>> pictureJobs(const record::RunRecord& record, const std::string& dir) {
     namespace fs = std::filesystem;
     if (record.frames.empty() || record.areas.empty() || record.series.empty()) {
         return core::Error{dir + ": the record has no positions or no series to draw"};
     }
-    const int first = record.frames.front().tick;
-    const int last = record.frames.back().tick;
-    const auto snapshot = [&](const char* name, int tick) {
-        return [&record, &dir, name, tick]() {
+    const auto snapshot = [&record, &dir](const char* name, int tick) -> Job {
+        return [&record, &dir, name, tick] {
             const Scene scene = sceneAt(record, tick);
             return writeScenePng(scene, (fs::path(dir) / name).string(), pixelsPerCellFor(*scene.grid));
         };
@@ -517,35 +522,73 @@ core::Status writeRunPictures(const record::RunRecord& record, const std::string
         distance.x.push_back(t.tick);
         distance.y.push_back(t.totalDistance);
     }
-    const Plot coveragePlot{
+    Plot coveragePlot{
         record.summary.scenario + ": coverage over time", "tick", "coverage (%)", {coverage}, 0.0, 100.0, {}};
-    const Plot distancePlot{record.summary.scenario + ": distance moved by all robots",
-                            "tick",
-                            "distance (cells)",
-                            {distance},
-                            0.0,
-                            std::nullopt,
-                            {}};
-    const std::function<core::Status()> pictures[] = {
+    Plot distancePlot{record.summary.scenario + ": distance moved by all robots",
+                      "tick",
+                      "distance (cells)",
+                      {distance},
+                      0.0,
+                      std::nullopt,
+                      {}};
+    const int first = record.frames.front().tick;
+    const int last = record.frames.back().tick;
+    return std::vector<Job>{
         snapshot("snapshot_start.png", first),
         snapshot("snapshot_middle.png", (first + last) / 2),
         snapshot("snapshot_end.png", last),
-        [&] { return writePlotPng(coveragePlot, (fs::path(dir) / "coverage.png").string()); },
-        [&] { return writePlotPng(distancePlot, (fs::path(dir) / "distance.png").string()); },
+        [plot = std::move(coveragePlot), &dir] {
+            return writePlotPng(plot, (fs::path(dir) / "coverage.png").string());
+        },
+        [plot = std::move(distancePlot), &dir] {
+            return writePlotPng(plot, (fs::path(dir) / "distance.png").string());
+        },
     };
-    // Each picture on its own thread: at 100,000 robots a snapshot is a second of drawing.
-    std::vector<core::Status> drawn(std::size(pictures));
-    core::parallelFor(threads, drawn.size(), [&](std::size_t begin, std::size_t end, int) {
-        for (std::size_t k = begin; k < end; ++k) {
-            drawn[k] = pictures[k]();
-        }
-    });
-    for (const core::Status& r : drawn) {
+}
+
+/// Runs `jobs` on up to `threads` threads; the first failure in job order, if any.
+core::Status runJobs(int threads, const std::vector<Job>& jobs) {
+    std::vector<core::Status> results(jobs.size());
+    std::vector<std::function<void()>> runs;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        runs.emplace_back([&, k] { results[k] = jobs[k](); });
+    }
+    core::runEach(threads, runs);
+    for (const core::Status& r : results) {
         if (!r) {
             return r;
         }
     }
     return {};
+}
+
+}  // namespace
+
+core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir, int threads) {
+    auto jobs = pictureJobs(record, dir);
+    if (!jobs) {
+        return core::Error{jobs.error()};
+    }
+    return runJobs(threads, jobs.value());
+}
+
+core::Status writeRunDirectoryAndPictures(const record::RunRecord& record, const std::string& dir,
+                                          int threads) {
+    auto jobs = pictureJobs(record, dir);
+    if (!jobs) {
+        return core::Error{jobs.error()};
+    }
+    // The directory first, for the pictures; its files as one job after the snapshots, so that they are
+    // written while the other thread still draws.
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) {
+        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
+    }
+    std::vector<Job>& all = jobs.value();
+    all.insert(all.begin() + kSnapshotCount,
+               [&record, &dir] { return record::writeRunDirectory(record, dir); });
+    return runJobs(threads, all);
 }
 
 }  // namespace swarm::render

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <span>
 
 namespace swarm::core {
 
@@ -16,5 +17,10 @@ int threadsFor(int requested);
 /// of about equal size; with threads <= 1 or count < 2 it is one call on the calling thread.
 void parallelFor(int threads, std::size_t count,
                  const std::function<void(std::size_t begin, std::size_t end, int worker)>& work);
+
+/// Runs each of `jobs` once on up to `threads` threads (the calling thread one of them), each thread taking
+/// the next job not yet taken, in order; returns once all have returned. For a few jobs of unequal length,
+/// where parallelFor's equal ranges would leave a thread idle: put the longest first.
+void runEach(int threads, std::span<const std::function<void()>> jobs);
 
 }  // namespace swarm::core

@@ -80,4 +80,9 @@ Scene sceneAt(const record::RunRecord& record, int tick);
 /// record's frames, areas and series; draws on up to `threads` threads. Fails with a message naming the file.
 core::Status writeRunPictures(const record::RunRecord& record, const std::string& dir, int threads = 1);
 
+/// record::writeRunDirectory and writeRunPictures together, their files and pictures written on up to
+/// `threads` threads at once. Fails with the first failure's message (naming its file).
+core::Status writeRunDirectoryAndPictures(const record::RunRecord& record, const std::string& dir,
+                                          int threads);
+
 }  // namespace swarm::render
