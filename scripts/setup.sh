@@ -23,7 +23,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   libssl-dev libfoonathan-memory-dev libtinyxml2-dev
   libnetfilter-queue-dev
-  libcpp-httplib-dev libcairo2-dev libpng-dev
+  libcpp-httplib-dev libcairo2-dev libdeflate-dev
 )
 if [ $build_only -eq 0 ]; then
   packages+=(
