@@ -28,8 +28,8 @@ int floorToInt(double v) {
 /// Which cells of the band its robots cover, each credited to its nearest robot.
 struct BandScratch {
     // Squared distance to the nearest covering robot so far, per cell, rounded to float as the measure has
-    // always kept it (which robot owns a cell at a near tie depends on it), held as double to compare.
-    std::vector<double> bestSq;
+    // always kept it (which robot owns a cell at a near tie depends on it); compared in double.
+    std::vector<float> bestSq;
     std::vector<int> owner;             // that robot, or -1
     std::vector<double> columnCentres;  // c + 0.5 for each column c
 };
@@ -87,36 +87,42 @@ struct DiscRow {
 /// the measure has always kept it: which robot owns a cell at a near tie depends on it. Callers pass the
 /// disc's bounding box: testing the radius per cell is cheaper than finding the row's exact span first (a
 /// square root and a few tests per row, for rows of a dozen cells).
-void claimRowCells(const DiscRow& row, int c0, int c1, int robot, double* bestSq, int* owner) {
+void claimRowCells(const DiscRow& row, int c0, int c1, int robot, float* bestSq, int* owner) {
     int c = c0;
 #if defined(__SSE2__)
-    // Two cells at a time, the same operations in the same order as the loop below (so the same bits):
-    // a third of the scalar loop's time, which the compiler would not vectorise (owner is int, bestSq
-    // double).
+    // Four cells at a time, the same operations in the same order as the loop below (so the same bits), the
+    // distances in two pairs of doubles: a third of the scalar loop's time, which the compiler would not
+    // vectorise (double distances, float bests, int owners).
     const __m128d px = _mm_set1_pd(row.px);
     const __m128d dySq = _mm_set1_pd(row.dySq);
     const __m128d rSq = _mm_set1_pd(row.rSq);
     const __m128i robots = _mm_set1_epi32(robot);
-    for (; c < c1; c += 2) {
-        const __m128d dx = _mm_sub_pd(_mm_loadu_pd(row.centres + c), px);
-        const __m128d dSq = _mm_add_pd(_mm_mul_pd(dx, dx), dySq);
-        const __m128d best = _mm_loadu_pd(bestSq + c);
-        const __m128d nearer = _mm_and_pd(_mm_cmple_pd(dSq, rSq), _mm_cmplt_pd(dSq, best));
-        const __m128d rounded = _mm_cvtps_pd(_mm_cvtpd_ps(dSq));
-        _mm_storeu_pd(bestSq + c, _mm_or_pd(_mm_and_pd(nearer, rounded), _mm_andnot_pd(nearer, best)));
-        // The two 64-bit lane masks as two 32-bit ones, for the two owners.
-        const __m128i nearerPair = _mm_shuffle_epi32(_mm_castpd_si128(nearer), _MM_SHUFFLE(2, 0, 2, 0));
-        auto* ownerPair = reinterpret_cast<__m128i*>(owner + c);
-        const __m128i owners = _mm_loadl_epi64(ownerPair);
-        _mm_storel_epi64(
-            ownerPair, _mm_or_si128(_mm_and_si128(nearerPair, robots), _mm_andnot_si128(nearerPair, owners)));
+    for (; c + 3 <= c1; c += 4) {
+        const __m128d dxLow = _mm_sub_pd(_mm_loadu_pd(row.centres + c), px);
+        const __m128d dxHigh = _mm_sub_pd(_mm_loadu_pd(row.centres + c + 2), px);
+        const __m128d dSqLow = _mm_add_pd(_mm_mul_pd(dxLow, dxLow), dySq);
+        const __m128d dSqHigh = _mm_add_pd(_mm_mul_pd(dxHigh, dxHigh), dySq);
+        const __m128 best = _mm_loadu_ps(bestSq + c);
+        const __m128d nearerLow =
+            _mm_and_pd(_mm_cmple_pd(dSqLow, rSq), _mm_cmplt_pd(dSqLow, _mm_cvtps_pd(best)));
+        const __m128d nearerHigh = _mm_and_pd(_mm_cmple_pd(dSqHigh, rSq),
+                                              _mm_cmplt_pd(dSqHigh, _mm_cvtps_pd(_mm_movehl_ps(best, best))));
+        // The four 64-bit lane masks as four 32-bit ones, for the floats and the owners.
+        const __m128 nearer =
+            _mm_shuffle_ps(_mm_castpd_ps(nearerLow), _mm_castpd_ps(nearerHigh), _MM_SHUFFLE(2, 0, 2, 0));
+        const __m128 rounded = _mm_movelh_ps(_mm_cvtpd_ps(dSqLow), _mm_cvtpd_ps(dSqHigh));
+        _mm_storeu_ps(bestSq + c, _mm_or_ps(_mm_and_ps(nearer, rounded), _mm_andnot_ps(nearer, best)));
+        const __m128i nearerMask = _mm_castps_si128(nearer);
+        auto* owners = reinterpret_cast<__m128i*>(owner + c);
+        _mm_storeu_si128(owners, _mm_or_si128(_mm_and_si128(nearerMask, robots),
+                                              _mm_andnot_si128(nearerMask, _mm_loadu_si128(owners))));
     }
 #endif
     for (; c <= c1; ++c) {
         const double dx = row.centres[c] - row.px;
         const double dSq = dx * dx + row.dySq;
         const bool nearer = (dSq <= row.rSq) & (dSq < bestSq[c]);
-        bestSq[c] = nearer ? static_cast<double>(static_cast<float>(dSq)) : bestSq[c];
+        bestSq[c] = nearer ? static_cast<float>(dSq) : bestSq[c];
         owner[c] = nearer ? robot : owner[c];
     }
 }
@@ -132,7 +138,7 @@ void measureBand(const AreaGrid& grid, std::span<const Vec2> robots, double rCov
     scratch.bestSq.resize(cells);
     const AreaGrid::Level* bandLevels = grid.levels().data() + grid.index({top, 0});
     for (std::size_t k = 0; k < cells; ++k) {
-        scratch.bestSq[k] = bandLevels[k] > 0 ? std::numeric_limits<double>::infinity() : -1.0;
+        scratch.bestSq[k] = bandLevels[k] > 0 ? std::numeric_limits<float>::infinity() : -1.0F;
     }
     scratch.owner.assign(cells, -1);
     const double rSq = rCov * rCov;
