@@ -113,15 +113,17 @@ TEST(Metrics, BandsAndThreadsGiveThePlainDefinitionBitForBit) {
         robots.emplace_back(rng.uniform(70, 72), 64.0 + rng.uniform(-0.5, 0.5));  // across a band edge
     }
     robots.push_back(robots[3]);  // two robots on one point: the first owns their cells
-    const double rCov = 8.3;
-    const PlacementMetrics plain = bruteForceCoverage(grid, robots, rCov);
-    ASSERT_GT(plain.coveredCells, 0);
-    for (const int threads : {1, 2, 3}) {
-        const PlacementMetrics m = measurePlacement(grid, robots, rCov, threads);
-        EXPECT_EQ(m.coveredCells, plain.coveredCells) << threads << " threads";
-        EXPECT_EQ(m.entropy, plain.entropy) << threads << " threads";
-        const PlacementMetrics one = measurePlacement(grid, robots, rCov, 1);
-        EXPECT_EQ(m.nearestNeighbourMean, one.nearestNeighbourMean) << threads << " threads";
-        EXPECT_EQ(m.nearestNeighbourCv, one.nearestNeighbourCv) << threads << " threads";
+    // Radii whose rows span fewer cells than the measure takes at once, and more, with every remainder.
+    for (const double rCov : {0.7, 1.6, 2.5, 8.3}) {
+        const PlacementMetrics plain = bruteForceCoverage(grid, robots, rCov);
+        ASSERT_GT(plain.coveredCells, 0);
+        for (const int threads : {1, 2, 3}) {
+            const PlacementMetrics m = measurePlacement(grid, robots, rCov, threads);
+            EXPECT_EQ(m.coveredCells, plain.coveredCells) << threads << " threads, r_cov " << rCov;
+            EXPECT_EQ(m.entropy, plain.entropy) << threads << " threads, r_cov " << rCov;
+            const PlacementMetrics one = measurePlacement(grid, robots, rCov, 1);
+            EXPECT_EQ(m.nearestNeighbourMean, one.nearestNeighbourMean) << threads << " threads";
+            EXPECT_EQ(m.nearestNeighbourCv, one.nearestNeighbourCv) << threads << " threads";
+        }
     }
 }
