@@ -127,3 +127,25 @@ TEST(Metrics, BandsAndThreadsGiveThePlainDefinitionBitForBit) {
         }
     }
 }
+
+TEST(Metrics, OfTwoRobotsEquallyNearACellTheFirstOwnsIt) {
+    // Robots 0 and 1 are exactly as near every cell of the column halfway between them; robot 2 crowds
+    // robot 1 (no cell centre halfway between those two), so that the column's owner changes the entropy.
+    // Robot 1 left or right of robot 0, shifted a cell at a time, at several radii: the column falls on every
+    // place of robot 1's rows, where the measure takes cells four at a time and in the remainder after.
+    const AreaGrid grid = swarm::test::gridWithRect(60, 40, 0, 0, 39, 59);
+    for (const double rCov : {2.5, 5.0, 8.3}) {
+        for (const double apart : {2.0, 4.0, -2.0, -4.0}) {
+            for (int shift = 0; shift < 4; ++shift) {
+                const Vec2 first(25.5 + shift, 20.5);
+                const Vec2 second = first + Vec2(apart, 0);
+                const std::vector<Vec2> robots{first, second, second + Vec2(apart > 0 ? 3.0 : -3.0, 0)};
+                const PlacementMetrics plain = bruteForceCoverage(grid, robots, rCov);
+                const PlacementMetrics m = measurePlacement(grid, robots, rCov);
+                EXPECT_EQ(m.coveredCells, plain.coveredCells)
+                    << "r_cov " << rCov << ", " << apart << ", " << shift;
+                EXPECT_EQ(m.entropy, plain.entropy) << "r_cov " << rCov << ", " << apart << ", " << shift;
+            }
+        }
+    }
+}
