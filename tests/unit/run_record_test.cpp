@@ -2,10 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "swarm/config/scenario.hpp"
+#include "swarm/core/rng.hpp"
+#include "swarm/record/run_journal.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "test_support.hpp"
 
@@ -124,4 +130,55 @@ TEST(RunRecord, TheSummaryReadsBackWithItsFinalFiguresAndANullConvergenceIsNone)
     const auto again = record::readRunDirectory(other.string());
     ASSERT_TRUE(again) << again.error();
     EXPECT_FALSE(again.value().summary.convergenceTick);
+}
+
+namespace {
+
+/// The records' number format by its definition: the shortest %g form, from 6 significant digits up, that
+/// reads back as v.
+std::string shortestGeneralFromSixDigits(double v) {
+    char buffer[32];
+    std::to_chars_result written{};
+    for (int precision = 6; precision <= 17; ++precision) {
+        written = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, precision);
+        double back = 0;
+        std::from_chars(buffer, written.ptr, back);
+        if (back == v) {
+            break;
+        }
+    }
+    return {buffer, written.ptr};
+}
+
+}  // namespace
+
+TEST(RunRecord, NumbersAreWrittenInTheShortestGeneralFormFromSixDigitsThatReadsBack) {
+    // Positions as runs make them, and numbers at the edges of the format: whole numbers, short decimals,
+    // powers of two (where the gap between doubles changes), the very small and the very large.
+    std::vector<double> values{0.0,     -0.0,      1.0,   100.0, 123456.0, 1234567.0,
+                               1e21,    0.1,       0.25,  1e-7,  5e-324,   1.7976931348623157e308,
+                               123.456, 2.0 / 3.0, -7.125};
+    for (int e = -60; e <= 60; ++e) {
+        values.push_back(std::ldexp(1.0, e));
+        values.push_back(std::nextafter(std::ldexp(1.0, e), 0.0));
+    }
+    core::Rng rng(5, 0);
+    for (int i = 0; i < 20000; ++i) {
+        values.push_back(rng.uniform(-10, 4106));
+        values.push_back(std::round(rng.uniform(0, 4096) * 1000) / 1000);
+    }
+    record::RunRecord run;
+    for (std::size_t i = 0; i + 1 < values.size(); i += 2) {
+        run.finalPositions.push_back({static_cast<std::uint32_t>(i), {values[i], values[i + 1]}});
+    }
+    const auto dir = test::scratchDir("numbers");
+    ASSERT_TRUE(record::writeRunEnd(run, dir.string()));
+    std::ifstream in(dir / "final_positions.csv");
+    std::string line;
+    std::getline(in, line);  // header
+    for (const record::RobotPosition& p : run.finalPositions) {
+        ASSERT_TRUE(std::getline(in, line));
+        EXPECT_EQ(line, std::to_string(p.id) + ',' + shortestGeneralFromSixDigits(p.pos.x()) + ',' +
+                            shortestGeneralFromSixDigits(p.pos.y()));
+    }
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "record_files.hpp"
 #include "swarm/core/file.hpp"
@@ -163,6 +164,21 @@ std::pair<int, RobotState> readPositionRecord(const char* at) {
     return {static_cast<int>(readU32(at)), r};
 }
 
+/// The significant digits of a number written by to_chars in scientific form (a sign, digits with a point,
+/// an exponent), not counting leading or trailing zeros.
+int significantDigits(std::string_view written) {
+    int digits = 0;
+    int trailingZeros = 0;
+    for (const char c : written.substr(0, written.find('e'))) {
+        if (c < '0' || c > '9' || (digits == 0 && c == '0')) {
+            continue;
+        }
+        ++digits;
+        trailingZeros = c == '0' ? trailingZeros + 1 : 0;
+    }
+    return digits - trailingZeros;
+}
+
 }  // namespace
 
 void appendPositionRecord(std::string& out, int tick, const RobotState& r) {
@@ -179,9 +195,17 @@ std::string number(double v) {
     }
     // The shortest %g form, from 6 digits up, that reads back as v; to_chars/from_chars format and parse
     // exactly as printf/scanf do, without the locale, ten times faster (a record holds millions of numbers).
+    // No %g form with fewer significant digits than v's shortest round-trip form (scientific: the fixed one
+    // writes every digit of a large whole number) reads back as v, so the search starts there: one or two
+    // tries instead of up to twelve (most positions need 15 to 17 digits).
     char buffer[32];
-    std::to_chars_result written{};
-    for (int precision = 6; precision <= 17; ++precision) {
+    std::to_chars_result written =
+        std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::scientific);
+    int precision = 6;
+    if (const int digits = significantDigits({buffer, written.ptr}); digits > precision) {
+        precision = digits;
+    }
+    for (; precision <= 17; ++precision) {
         written = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, precision);
         double back = 0;
         std::from_chars(buffer, written.ptr, back);
