@@ -2,8 +2,9 @@
 
 #include <gtest/gtest.h>
 
-#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -134,20 +135,17 @@ TEST(RunRecord, TheSummaryReadsBackWithItsFinalFiguresAndANullConvergenceIsNone)
 
 namespace {
 
-/// The records' number format by its definition: the shortest %g form, from 6 significant digits up, that
-/// reads back as v.
+/// The records' number format by its definition, with printf and strtod: the shortest %g form, from 6
+/// significant digits up, that reads back as v.
 std::string shortestGeneralFromSixDigits(double v) {
-    char buffer[32];
-    std::to_chars_result written{};
+    char text[40];
     for (int precision = 6; precision <= 17; ++precision) {
-        written = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, precision);
-        double back = 0;
-        std::from_chars(buffer, written.ptr, back);
-        if (back == v) {
+        std::snprintf(text, sizeof text, "%.*g", precision, v);
+        if (std::strtod(text, nullptr) == v) {
             break;
         }
     }
-    return {buffer, written.ptr};
+    return text;
 }
 
 }  // namespace
