@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -49,8 +50,14 @@ void appendChunk(std::string& png, const char (&type)[5], std::string_view data)
 
 /// An 8-bit RGB PNG of cairo's RGB24 pixels: one IDAT, no row filter, compressed by libdeflate at level 1.
 /// Measured on a 10,000-robot snapshot (1000 x 1000): 7.9 ms and 312 kB, where zlib's fastest level took 15
-/// ms for 375 kB; row filters made these flat-coloured pictures larger and slower to write.
-std::string encodePng(const unsigned char* pixels, int width, int height, int stride) {
+/// ms for 375 kB; row filters made these flat-coloured pictures larger and slower to write. Nothing when the
+/// compressor cannot be made (out of memory).
+std::optional<std::string> encodePng(const unsigned char* pixels, int width, int height, int stride) {
+    using Compressor = std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)>;
+    const Compressor compressor(libdeflate_alloc_compressor(1), &libdeflate_free_compressor);
+    if (!compressor) {
+        return std::nullopt;
+    }
     // Each row: its filter type (0, none), then R, G, B per pixel. Cairo's RGB24 pixel is a native-endian
     // 0x00RRGGBB word: B, G, R, unused in memory on little-endian. The buffers are left uninitialised, so
     // that only what is written is touched (a page first touched costs a fault here): the compressed data's
@@ -68,8 +75,6 @@ std::string encodePng(const unsigned char* pixels, int width, int height, int st
             out[2] = in[0];
         }
     }
-    using Compressor = std::unique_ptr<libdeflate_compressor, decltype(&libdeflate_free_compressor)>;
-    const Compressor compressor(libdeflate_alloc_compressor(1), &libdeflate_free_compressor);
     const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), rawBytes);
     const auto compressed = std::make_unique_for_overwrite<char[]>(bound);
     const std::size_t compressedBytes =
@@ -90,14 +95,20 @@ std::string encodePng(const unsigned char* pixels, int width, int height, int st
 core::Status writePng(cairo_surface_t* surface, const std::string& path) {
     static_assert(std::endian::native == std::endian::little, "encodePng reads cairo's pixels as B, G, R, x");
     cairo_surface_flush(surface);
-    const std::string png =
-        encodePng(cairo_image_surface_get_data(surface), cairo_image_surface_get_width(surface),
-                  cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
+    const unsigned char* pixels = cairo_image_surface_get_data(surface);  // null when cairo ran out of memory
+    const std::optional<std::string> png =
+        pixels == nullptr
+            ? std::nullopt
+            : encodePng(pixels, cairo_image_surface_get_width(surface),
+                        cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
+    if (!png) {
+        return core::Error{path + ": cannot draw or compress the PNG (out of memory)"};
+    }
     std::FILE* file = std::fopen(path.c_str(), "wb");
     if (file == nullptr) {
         return core::Error{path + ": cannot write the PNG: " + std::strerror(errno)};
     }
-    const bool written = std::fwrite(png.data(), 1, png.size(), file) == png.size();
+    const bool written = std::fwrite(png->data(), 1, png->size(), file) == png->size();
     if (std::fclose(file) != 0 || !written) {
         return core::Error{path + ": cannot write the PNG (disk full?)"};
     }
