@@ -2,7 +2,6 @@
 // from its positions.bin, areas/ and metrics.csv: as pictures, or played on the live dashboard.
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -10,6 +9,7 @@
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/cli/commands.hpp"
+#include "swarm/record/run_journal.hpp"
 #include "swarm/render/render.hpp"
 #include "swarm/web/dashboard.hpp"
 
@@ -65,8 +65,10 @@ int runReplay(const ReplayOptions& options) {
     }
     if (options.png) {
         const std::string out = options.outDir.value_or(options.runDir);
-        std::error_code ec;
-        std::filesystem::create_directories(out, ec);
+        if (auto made = record::makeRunDirectory(out); !made) {
+            app::complain(made.error());
+            return app::kExitFailure;
+        }
         if (auto drawn = render::writeRunPictures(run, out); !drawn) {
             app::complain(drawn.error());
             return app::kExitFailure;

@@ -27,12 +27,11 @@ std::string wholeLines(const std::string& text) {
 }  // namespace
 
 core::Result<RunJournal> RunJournal::create(const std::string& dir) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec) {
-        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
+    if (auto made = makeRunDirectory(dir); !made) {
+        return core::Error{made.error()};
     }
     // Files appended on first use must not keep an earlier record's content.
+    std::error_code ec;
     for (const char* name : {kPositions, kAreaIndex, kEvents}) {
         fs::remove(fs::path(dir) / name, ec);
     }
@@ -170,6 +169,15 @@ core::Status RunJournal::append(File& file, const char* name, const std::string&
     }
     if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) {
         return core::Error{path + ": write failed"};
+    }
+    return {};
+}
+
+core::Status makeRunDirectory(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) {
+        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
     }
     return {};
 }

@@ -164,19 +164,16 @@ std::pair<int, RobotState> readPositionRecord(const char* at) {
     return {static_cast<int>(readU32(at)), r};
 }
 
-/// The significant digits of a number written by to_chars in scientific form (a sign, digits with a point,
-/// an exponent), not counting leading or trailing zeros.
-int significantDigits(std::string_view written) {
-    int digits = 0;
-    int trailingZeros = 0;
-    for (const char c : written.substr(0, written.find('e'))) {
-        if (c < '0' || c > '9' || (digits == 0 && c == '0')) {
-            continue;
-        }
-        ++digits;
-        trailingZeros = c == '0' ? trailingZeros + 1 : 0;
-    }
-    return digits - trailingZeros;
+/// The significant digits of v's shortest round-trip form: the digits of its scientific form's mantissa,
+/// which starts with a non-zero digit (0 aside) and ends without a zero.
+int shortestDigits(double v) {
+    char buffer[32];
+    const std::to_chars_result written =
+        std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::scientific);
+    const std::string_view text(buffer, written.ptr);
+    const std::string_view mantissa = text.substr(0, text.find('e'));
+    return static_cast<int>(
+        std::count_if(mantissa.begin(), mantissa.end(), [](char c) { return c >= '0' && c <= '9'; }));
 }
 
 }  // namespace
@@ -199,13 +196,8 @@ std::string number(double v) {
     // writes every digit of a large whole number) reads back as v, so the search starts there: one or two
     // tries instead of up to twelve (most positions need 15 to 17 digits).
     char buffer[32];
-    std::to_chars_result written =
-        std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::scientific);
-    int precision = 6;
-    if (const int digits = significantDigits({buffer, written.ptr}); digits > precision) {
-        precision = digits;
-    }
-    for (; precision <= 17; ++precision) {
+    std::to_chars_result written{};
+    for (int precision = std::max(6, shortestDigits(v)); precision <= 17; ++precision) {
         written = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, precision);
         double back = 0;
         std::from_chars(buffer, written.ptr, back);

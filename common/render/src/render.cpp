@@ -19,6 +19,7 @@
 
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/parallel.hpp"
+#include "swarm/record/run_journal.hpp"
 
 namespace swarm::render {
 namespace {
@@ -610,10 +611,8 @@ core::Status writeRunDirectoryAndPictures(const record::RunRecord& record, const
     }
     // The directory first, for the pictures; its files as one job after the snapshots, so that they are
     // written while the other thread still draws.
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) {
-        return core::Error{dir + ": cannot create the run directory: " + ec.message()};
+    if (auto made = record::makeRunDirectory(dir); !made) {
+        return made;
     }
     std::vector<Job>& all = jobs.value();
     all.insert(all.begin() + kSnapshotCount,

@@ -52,6 +52,9 @@ class RunJournal {
     File events_;
 };
 
+/// Makes the run directory `dir` (and its parents) if it is not there; fails naming it.
+core::Status makeRunDirectory(const std::string& dir);
+
 /// summary.json and final_positions.csv: what a record holds only once the run is over.
 core::Status writeRunEnd(const RunRecord& record, const std::string& dir);
 
