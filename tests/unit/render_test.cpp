@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 
 #include "swarm/sim/simulation.hpp"
 #include "test_support.hpp"
@@ -99,6 +100,29 @@ TEST(Render, ADenseSwarmIsDrawnByDensityWithEachRobotStillADot) {
     const Pixel failed = png.at(2 * 2 + 2, 2 * 2 + 2);  // robot 0 failed: its cross, red
     EXPECT_GT(failed.r, 180);
     EXPECT_LT(failed.g, 60);
+}
+
+TEST(Render, APictureCairoCannotMakeFailsNamingTheFileAndWritesNothing) {
+    // 50 cells at 1000 pixels each is wider than cairo's 32,767-pixel limit: it gives an error surface
+    // without pixels, which was drawn on in vain and then reported as "out of memory".
+    const core::AreaGrid grid = test::gridWithRect(50, 40, 0, 0, 39, 49);
+    const render::Scene scene{&grid, {{0, core::Vec2(10.5, 20.5), true, false}}, 3.0, ""};
+    const std::string path = (test::scratchDir("png-too-large") / "scene.png").string();
+    const core::Status drawn = render::writeScenePng(scene, path, 1000);
+    ASSERT_FALSE(drawn);
+    EXPECT_NE(drawn.error().find(path + ": cannot draw a 50000 x 40000 picture"), std::string::npos)
+        << drawn.error();
+    EXPECT_FALSE(std::filesystem::exists(path));
+
+    render::Series coverage;
+    coverage.x = {0, 1};
+    coverage.y = {0.1, 0.2};
+    render::Plot plot;
+    plot.series.push_back(coverage);
+    const core::Status plotted = render::writePlotPng(plot, path, 40000, 300);
+    ASSERT_FALSE(plotted);
+    EXPECT_NE(plotted.error().find(path + ": cannot draw a 40000 x 300 picture"), std::string::npos)
+        << plotted.error();
 }
 
 TEST(Render, MapsLargerThanAPictureAreScaledDownToIt) {

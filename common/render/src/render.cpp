@@ -93,17 +93,26 @@ std::optional<std::string> encodePng(const unsigned char* pixels, int width, int
     return png;
 }
 
+/// A picture's surface, or why cairo could not make it (too large, or out of memory), before anything is
+/// drawn on a surface that has no pixels.
+core::Result<SurfacePtr> newSurface(int width, int height, const std::string& path) {
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), &cairo_surface_destroy);
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS) {
+        return core::Error{path + ": cannot draw a " + std::to_string(width) + " x " +
+                           std::to_string(height) +
+                           " picture: " + cairo_status_to_string(cairo_surface_status(surface.get()))};
+    }
+    return surface;
+}
+
 core::Status writePng(cairo_surface_t* surface, const std::string& path) {
     static_assert(std::endian::native == std::endian::little, "encodePng reads cairo's pixels as B, G, R, x");
     cairo_surface_flush(surface);
-    const unsigned char* pixels = cairo_image_surface_get_data(surface);  // null when cairo ran out of memory
     const std::optional<std::string> png =
-        pixels == nullptr
-            ? std::nullopt
-            : encodePng(pixels, cairo_image_surface_get_width(surface),
-                        cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
+        encodePng(cairo_image_surface_get_data(surface), cairo_image_surface_get_width(surface),
+                  cairo_image_surface_get_height(surface), cairo_image_surface_get_stride(surface));
     if (!png) {
-        return core::Error{path + ": cannot draw or compress the PNG (out of memory)"};
+        return core::Error{path + ": cannot compress the PNG (out of memory)"};
     }
     std::FILE* file = std::fopen(path.c_str(), "wb");
     if (file == nullptr) {
@@ -344,10 +353,12 @@ core::Status writeScenePng(const Scene& scene, const std::string& path, double p
     }
     const core::AreaGrid& grid = *scene.grid;
     const double ppc = pixelsPerCell;
-    SurfacePtr surface(cairo_image_surface_create(
-                           CAIRO_FORMAT_RGB24, std::max(1, static_cast<int>(std::lround(grid.width() * ppc))),
-                           std::max(1, static_cast<int>(std::lround(grid.height() * ppc)))),
-                       &cairo_surface_destroy);
+    auto made = newSurface(std::max(1, static_cast<int>(std::lround(grid.width() * ppc))),
+                           std::max(1, static_cast<int>(std::lround(grid.height() * ppc))), path);
+    if (!made) {
+        return core::Error{made.error()};
+    }
+    const SurfacePtr surface = std::move(made).value();
     paintMap(surface.get(), grid, ppc);
     ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
     cairo_t* cr = context.get();
@@ -401,7 +412,11 @@ core::Status writePlotPng(const Plot& plot, const std::string& path, int width, 
         yMax += 1;
     }
 
-    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), &cairo_surface_destroy);
+    auto made = newSurface(width, height, path);
+    if (!made) {
+        return core::Error{made.error()};
+    }
+    const SurfacePtr surface = std::move(made).value();
     ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
     cairo_t* cr = context.get();
     cairo_set_source_rgb(cr, 1, 1, 1);
