@@ -8,7 +8,7 @@ swarm_build() {
   mkdir -p "$build"
   local log="$build/build.log"
   if [ ! -f "$build/CMakeCache.txt" ]; then
-    echo "swarm: configuring a Release build in $build (the first build takes a minute or two)"
+    echo "swarm: configuring a Release build in $build (the first build takes 3 to 5 minutes on 2 cores)"
     if ! cmake -S "$root" -B "$build" "${configure[@]}" >"$log" 2>&1; then
       cat "$log"; echo "swarm: cmake configure failed (log: $log)"; return 1
     fi
