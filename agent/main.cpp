@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
     std::uint32_t id = 0;
     auto* idOpt = cli.add_option("--id", id, "Robot id (default: ask the world for one)");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
-        ->check(CLI::PositiveNumber);
+        ->check(swarm::app::positiveNumber());
     auto* bodyOpt =
         cli.add_option("--body", options.bodyPath,
                        "File that keeps where the robot is, so that an agent started again with this "
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
     cli.add_option(
            "--rejoin-after", options.rejoinAfterSeconds,
            "Join again as a new participant when the world's state has not come after this many seconds")
-        ->check(CLI::Range(1.0, 3600.0));
+        ->check(swarm::app::numberFromTo(1, 3600));
     cli.add_option("--spare-participant-id", options.spareParticipantId,
                    "Participant id to take instead of --participant-id when this robot's last process died "
                    "with it (the others still know that one's ports for a while)")

@@ -22,7 +22,7 @@ using swarm::app::addLinkFlags;
 void addOverrideFlags(CLI::App& command, swarm::config::Overrides& overrides, int mostAgents,
                       const char* agentsHelp) {
     command.add_option("--agents", overrides.agents, agentsHelp)->check(CLI::Range(1, mostAgents));
-    command.add_option("--seed", overrides.seed, "Random seed");
+    command.add_option("--seed", overrides.seed, "Random seed")->check(swarm::app::wholeNumber());
     command.add_option("--max-ticks", overrides.maxTicks, "Tick limit")
         ->check(CLI::Range(1, swarm::core::kMaxTicks));
     addLinkFlags(command, overrides.lossProbability, overrides.latencyMs, overrides.jitterMs);
@@ -36,7 +36,8 @@ CLI::App* addSim(CLI::App& app, swarm::cli::SimOptions& sim) {
         ->required();
     cmd->add_option("--map", sim.overrides.mapPath, "Map PGM, replacing the scenario's");
     addOverrideFlags(*cmd, sim.overrides, swarm::core::kMaxAgents, "Number of robots");
-    cmd->add_option("--r-cov", sim.overrides.rCovCells, "Coverage radius, cells")->check(CLI::PositiveNumber);
+    cmd->add_option("--r-cov", sim.overrides.rCovCells, "Coverage radius, cells")
+        ->check(swarm::app::positiveNumber());
     cmd->add_option(
         "--out", sim.outDir,
         "Write the run directory here: summary.json, final_positions.csv, metrics.csv, positions.bin, "
@@ -63,14 +64,15 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
                     "Data transport: shm or udp (default: shm under " +
                         std::to_string(swarm::launch::kDiscoveryServerFromAgents) +
                         " agents, else udp with a discovery server; udp with --netns)")
-        ->transform(CLI::CheckedTransformer(swarm::app::transportsByName()));
+        ->transform(swarm::app::transportByName());
     cmd->add_flag("--discovery-server", run.discoveryServer,
                   "Start a Fast DDS Discovery Server (implies udp)");
-    cmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")->check(CLI::PositiveNumber);
+    cmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
+        ->check(swarm::app::positiveNumber());
     cmd->add_option(
            "--join-timeout", run.joinTimeoutSeconds,
            "Give up when not every agent has joined after this many seconds (default 20 + 0.1 per agent)")
-        ->check(CLI::Range(1.0, 3600.0));
+        ->check(swarm::app::numberFromTo(1, 3600));
     cmd->add_flag("--quiet", run.quiet, "No progress lines");
     cmd->add_option("--web", run.webPort, "Live dashboard at http://127.0.0.1:PORT/ (served by the monitor)")
         ->check(CLI::Range(1, 65535));
@@ -171,9 +173,9 @@ CLI::App* addReplay(CLI::App& app, swarm::cli::ReplayOptions& replay) {
     cmd->add_option("--web", replay.webPort, "Play it on the dashboard at http://127.0.0.1:PORT/")
         ->check(CLI::Range(1, 65535));
     cmd->add_option("--speed", replay.speed, "Times the recorded tick rate (default 1)")
-        ->check(CLI::PositiveNumber);
+        ->check(swarm::app::positiveNumber());
     cmd->add_option("--hold-seconds", replay.holdSeconds, "How long the last frame stays up (default 3600)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(swarm::app::nonNegativeNumber());
     return cmd;
 }
 
@@ -204,7 +206,7 @@ CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
             "Tell the other agents' packets by the DSCP mark every agent host sets (this one too): for "
             "orchestrators that hand out the addresses (docs/orchestrators.md)");
     source->require_option(1);
-    cmd->add_option("--seed", impair.seed, "Random seed of the delays");
+    cmd->add_option("--seed", impair.seed, "Random seed of the delays")->check(swarm::app::wholeNumber());
     cmd->add_option("command", impair.command, "The command to run, after --");
     return cmd;
 }

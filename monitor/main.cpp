@@ -16,14 +16,14 @@ int main(int argc, char** argv) {
     swarm::app::addNetworkFlags(cli, options.network);
     cli.add_option("--out", options.outDir, "Run directory to write");
     cli.add_option("--lost-after-ms", options.lostAfterMs, "Report an agent lost after this long silent")
-        ->check(CLI::PositiveNumber);
+        ->check(swarm::app::positiveNumber());
     cli.add_option("--dds-chosen-by", options.ddsChosenBy,
                    "Recorded in summary.json: who chose the transport and discovery (auto or flags)")
         ->check(CLI::IsMember({"auto", "flags"}));
     bool quiet = false;
     cli.add_flag("--quiet", quiet, "No progress lines");
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
-        ->check(CLI::PositiveNumber);
+        ->check(swarm::app::positiveNumber());
     cli.add_option("--web", options.webPort, "Serve the live dashboard on this port")
         ->check(CLI::Range(1, 65535));
     cli.add_option("--web-address", options.webAddress,

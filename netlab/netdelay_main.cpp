@@ -139,8 +139,8 @@ int main(int argc, char** argv) {
     cli.add_option_function<std::string>(
         "--jitter", [&](const std::string& v) { jitterMs = swarm::app::parseMilliseconds(v); },
         "Jitter (standard deviation), e.g. 20ms");
-    cli.add_option("--seed", seed, "Random seed of the delays");
-    cli.add_option("--max-seconds", maxSeconds, "Stop after this long")->check(CLI::PositiveNumber);
+    cli.add_option("--seed", seed, "Random seed of the delays")->check(swarm::app::wholeNumber());
+    cli.add_option("--max-seconds", maxSeconds, "Stop after this long")->check(swarm::app::positiveNumber());
     if (const auto end = swarm::app::parseCommandLine(cli, argc, argv)) {
         return *end;
     }

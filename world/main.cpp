@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     std::uint64_t seed = 0;
     auto* agentsOpt =
         cli.add_option("--agents", agents, "Number of robots")->check(CLI::Range(1, swarm::core::kMaxAgents));
-    auto* seedOpt = cli.add_option("--seed", seed, "Random seed");
+    auto* seedOpt = cli.add_option("--seed", seed, "Random seed")->check(swarm::app::wholeNumber());
     int maxTicks = 0;
     auto* ticksOpt =
         cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, swarm::core::kMaxTicks));
@@ -39,20 +39,20 @@ int main(int argc, char** argv) {
         });
     cli.add_option("--join-timeout", options.joinTimeoutSeconds,
                    "Seconds to wait for every agent before giving up (default 20 + 0.1 per agent)")
-        ->check(CLI::Range(1.0, 3600.0));
+        ->check(swarm::app::numberFromTo(1, 3600));
     double joinSettle = 0;
     auto* joinSettleOpt =
         cli.add_option("--join-settle", joinSettle,
                        "Run with as many agents as join: start when none has joined for this many seconds")
-            ->check(CLI::PositiveNumber)
+            ->check(swarm::app::positiveNumber())
             ->excludes(agentsOpt);
     double startDelay = 0;
     auto* startDelayOpt =
         cli.add_option("--start-delay", startDelay,
                        "Seconds between the last join and tick 0 (default 1 + 0.05 per agent)")
-            ->check(CLI::NonNegativeNumber);
+            ->check(swarm::app::nonNegativeNumber());
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
-        ->check(CLI::PositiveNumber);
+        ->check(swarm::app::positiveNumber());
     auto* stateOpt =
         cli.add_option("--state", options.statePath,
                        "File that lets a world started again with these arguments resume the run "

@@ -68,7 +68,16 @@ expect 2 "nope.textproto: cannot open the scenario file" -- run "$work/nope.text
 expect 2 "needs --transport udp" -- run circle --discovery-server --transport shm
 expect 2 "neg.textproto:3:[0-9]+: dvf.speed = -0.5 is not allowed" -- run "$work/neg.textproto"
 expect 2 "--kernel-loss requires --netns" -- run circle --kernel-loss 20%
-expect 2 "--join-timeout: Value -3 not in range 1.0+ to 3600" -- run circle --join-timeout -3
+expect 2 "--join-timeout: -3 is not a number from 1 to 3600" -- run circle --join-timeout -3
+# Numbers that are not: nan passes every comparison, so these once started a run that then failed.
+expect 2 "--max-seconds: nan is not a finite number above 0" -- run circle --max-seconds nan --out "$work/nan"
+expect 2 "--join-timeout: nan is not a number from 1 to 3600" -- run circle --join-timeout nan --out "$work/nan"
+expect 2 "--r-cov: inf is not a finite number above 0" -- sim circle --r-cov inf
+expect 2 "nan: not a number" -- sim circle --loss nan
+expect 2 "inf: not a number" -- impair --kernel-delay inf --from 10.0.0.0/8 -- true
+expect 2 "--seed: -1 is not a whole number from 0 to 18446744073709551615" -- sim circle --seed -1
+expect 2 "--seed: 18446744073709551616 is not a whole number" -- run circle --seed 18446744073709551616
+expect 2 "--transport: foo is not a transport \(shm or udp\)" -- run circle --transport foo
 expect 2 "--netns needs --transport udp" -- run circle --netns --transport shm
 expect 2 "30x: not a probability" -- run circle --netns --kernel-loss 30x
 expect 2 "--netns does not work with --discovery-server" -- run circle --netns --discovery-server
@@ -94,6 +103,7 @@ expect 2 "give a subnet" -- impair --kernel-loss 20% --from "" -- true
 for daemon in swarm-world swarm-agent swarm-monitor swarm-netdelay; do
   expect_daemon "$daemon" 2 "bogus|is required" -- --bogus
   expect_daemon "$daemon" 0 "Usage" -- --help
+  expect_daemon "$daemon" 2 "--max-seconds: nan is not a finite number above 0" -- --max-seconds nan
 done
 # A discovery server given badly is bad input; one whose name does not resolve fails at the start, named.
 expect_daemon swarm-agent 2 "discovery server \"discovery-0\" is not allowed: give HOST:PORT" -- \
@@ -101,6 +111,8 @@ expect_daemon swarm-agent 2 "discovery server \"discovery-0\" is not allowed: gi
 expect_daemon swarm-agent 1 "discovery server \"nowhere.invalid:11811\": cannot resolve nowhere.invalid" -- \
   --transport udp --discovery-server 127.0.0.1:11811 --discovery-server nowhere.invalid:11811 --max-seconds 5
 
-[ -e "$work/neg" ] && { echo "FAIL: a rejected run left files behind"; failed=$((failed + 1)); }
+for refused in neg nan; do
+  [ -e "$work/$refused" ] && { echo "FAIL: a rejected run left $refused behind"; failed=$((failed + 1)); }
+done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

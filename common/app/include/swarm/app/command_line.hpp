@@ -2,7 +2,14 @@
 /// Reading a program's command line, the same way in every swarm-dvf program.
 
 #include <CLI/CLI.hpp>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <optional>
+#include <string>
 
 #include "swarm/app/exit_code.hpp"
 
@@ -17,6 +24,53 @@ inline std::optional<int> parseCommandLine(CLI::App& cli, int argc, char** argv)
         return cli.exit(e) == 0 ? kExitOk : kExitBadInput;
     }
     return std::nullopt;
+}
+
+/// A finite number from `lowest` (or above it, when `aboveLowest`) to `highest`, refused with "TEXT is not
+/// WHAT". CLI11's PositiveNumber and Range let "nan" through (every comparison with it is false), so a
+/// run started with `--max-seconds nan`, and word a refusal as a range up to 1.8e308.
+inline CLI::Validator finiteNumber(double lowest, bool aboveLowest, double highest, const std::string& what) {
+    return CLI::Validator(
+        [=](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            const bool inRange =
+                std::isfinite(value) && (aboveLowest ? value > lowest : value >= lowest) && value <= highest;
+            return !text.empty() && *end == '\0' && inRange ? std::string() : text + " is not " + what;
+        },
+        what, "");
+}
+
+inline CLI::Validator positiveNumber() {
+    return finiteNumber(0, true, DBL_MAX, "a finite number above 0");
+}
+
+inline CLI::Validator nonNegativeNumber() {
+    return finiteNumber(0, false, DBL_MAX, "a finite number >= 0");
+}
+
+inline CLI::Validator numberFromTo(double lowest, double highest) {
+    const auto shortest = [](double v) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        return std::string(text);
+    };
+    return finiteNumber(lowest, false, highest,
+                        "a number from " + shortest(lowest) + " to " + shortest(highest));
+}
+
+/// Digits only, within 64 bits: CLI11 read "-1" into an unsigned value as its largest, so `--seed -1` meant
+/// seed 2^64 - 1, and a number past 2^64 - 1 as 2^64 - 1.
+inline CLI::Validator wholeNumber() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            std::uint64_t value = 0;
+            const char* end = text.data() + text.size();
+            const auto [stop, error] = std::from_chars(text.data(), end, value);
+            const bool whole = !text.empty() && error == std::errc() && stop == end;
+            return whole ? std::string() : text + " is not a whole number from 0 to 18446744073709551615";
+        },
+        "0 to 2^64-1", "");
 }
 
 }  // namespace swarm::app

@@ -3,7 +3,7 @@
 /// swarm-agent, swarm-monitor and `swarm run` so that they read the same way everywhere.
 
 #include <CLI/CLI.hpp>
-#include <map>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -14,10 +14,20 @@
 
 namespace swarm::app {
 
-/// The values --transport takes, by their names (dds::transportName).
-inline std::map<std::string, dds::Transport> transportsByName() {
-    return {{dds::transportName(dds::Transport::Shm), dds::Transport::Shm},
-            {dds::transportName(dds::Transport::Udp), dds::Transport::Udp}};
+/// --transport's values by their names (dds::transportName), refused as "TEXT is not a transport (shm or
+/// udp)" (CLI11's CheckedTransformer said "Check TEXT value in {shm->0,udp->1} OR {0,1} FAILED").
+inline CLI::Validator transportByName() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            for (const dds::Transport t : {dds::Transport::Shm, dds::Transport::Udp}) {
+                if (text == dds::transportName(t)) {
+                    text = std::to_string(static_cast<int>(t));
+                    return {};
+                }
+            }
+            return text + " is not a transport (shm or udp)";
+        },
+        "shm or udp", "");
 }
 
 inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
@@ -25,7 +35,7 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
     cli.add_option("--domain", network.domain, "DDS domain id of the run")
         ->check(CLI::Range(0, dds::kMaxDomainId));
     cli.add_option("--transport", network.transport, "Data transport: shm (one host) or udp")
-        ->transform(CLI::CheckedTransformer(transportsByName()));
+        ->transform(transportByName());
     // One value per flag, repeated for more: a list flag would take the scenario after it as one more.
     cli.add_option(
            "--discovery-server", network.discoveryServers,
@@ -55,12 +65,15 @@ namespace swarm::app {
 /// CLI::ValidationError that repeats `text` and shows `example`.
 inline std::pair<double, std::string> numberWithUnit(const std::string& text, const std::string& example) {
     std::size_t used = 0;
+    double value = NAN;
     try {
-        const double value = std::stod(text, &used);
-        return {value, text.substr(used)};
+        value = std::stod(text, &used);
     } catch (...) {
+    }
+    if (!std::isfinite(value)) {  // "nan" and "inf" read as numbers, and no bound refuses nan
         throw CLI::ValidationError(text + ": not a number (give " + example + ")");
     }
+    return {value, text.substr(used)};
 }
 
 /// "20%" or "0.2" → 0.2; throws CLI::ValidationError outside [0, 1] or on junk.
