@@ -520,6 +520,9 @@ class Session {
                        s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate,
                        s.alive, s.agents, options_.outDir.c_str());
         }
+        if (const std::optional<std::string> lag = hostLagWarning(s)) {
+            spdlog::warn("monitor: {}", *lag);
+        }
         return app::kExitOk;
     }
 

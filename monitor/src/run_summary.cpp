@@ -1,6 +1,7 @@
 #include "swarm/monitor/run_summary.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "swarm/app/process.hpp"
 #include "swarm/core/controllers.hpp"
@@ -82,6 +83,21 @@ record::RunSummary summarizeRun(const SummaryInputs& in) {
     s.continuity = record::RecordContinuity{in.figures.restarts, in.figures.worldRestarts,
                                             record::ticksMissing(in.series) + in.ticksMissingAtEnd};
     return s;
+}
+
+std::optional<std::string> hostLagWarning(const record::RunSummary& summary) {
+    if (!summary.network || summary.network->loopOverruns == 0) {
+        return std::nullopt;
+    }
+    const double agentTicks = static_cast<double>(summary.agents) * summary.ticks;
+    char line[256];
+    std::snprintf(
+        line, sizeof line,
+        "agents fell behind their %g ms period and skipped %u of their %.0f ticks (%.2f %%); this run's "
+        "figures include that (summary.json: loop_overruns)",
+        summary.tickMs, summary.network->loopOverruns, agentTicks,
+        agentTicks > 0 ? 100.0 * summary.network->loopOverruns / agentTicks : 0.0);
+    return std::string(line);
 }
 
 double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry) {

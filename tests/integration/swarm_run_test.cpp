@@ -65,6 +65,22 @@ class HandStartedRun {
         return start("agent", join(argv, netArgs(domain_)),
                      (dir_ / ("agent" + std::to_string(k) + ".log")).string());
     }
+    /// The world for `agents`, the monitor and agents 0 .. agents-1 with their ids, their indices in
+    /// processes(); returns once the run has ticked for `secondsInto` (false, with the world's log in
+    /// `log`, when tick 0 did not come within 40 s).
+    bool startTicking(int agents, double secondsInto, std::vector<int>& indices, std::string& log) {
+        startWorld(agents);
+        startMonitor();
+        for (int i = 0; i < agents; ++i) {
+            indices.push_back(startAgent(i));
+        }
+        const auto start = waitForLine(dir_ / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 40s, log);
+        if (!start) {
+            return false;
+        }
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + secondsInto));
+        return true;
+    }
     /// Waits for the monitor to end the run; true if it did within `limit`.
     bool waitForMonitor(std::chrono::seconds limit) {
         const auto until = std::chrono::steady_clock::now() + limit;
@@ -248,17 +264,9 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     const auto shmBefore = sharedMemoryFiles();
     {
         HandStartedRun run(dir, 63);
-        run.startWorld(12);
-        run.startMonitor();
         std::vector<int> agents;
-        for (int i = 0; i < 12; ++i) {
-            agents.push_back(run.startAgent(i));
-        }
         std::string log;
-        // Kill at about tick 20: the world says when tick 0 starts.
-        const auto start = waitForLine(dir / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 40s, log);
-        ASSERT_TRUE(start.has_value()) << log;
-        std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + 2.0));
+        ASSERT_TRUE(run.startTicking(12, 2.0, agents, log)) << log;  // kill at about tick 20
         run.processes().scanSharedMemory();  // what the victims mapped, to clean up after them
         const long long killedAt = wallNs();
         run.processes().signal(agents[3], SIGKILL);
@@ -279,6 +287,26 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
     EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+TEST(SwarmRun, AnAgentHeldBackSkipsTicksAndTheMonitorSaysSoAtTheEnd) {
+    const fs::path dir = scratch("held-back");
+    {
+        HandStartedRun run(dir, 68);
+        std::vector<int> agents;
+        std::string log;
+        ASSERT_TRUE(run.startTicking(12, 2.0, agents, log)) << log;
+        // Six periods without the CPU, as a host that cannot keep up gives them; under the 1 s deadline.
+        run.processes().signal(agents[5], SIGSTOP);
+        std::this_thread::sleep_for(600ms);
+        run.processes().signal(agents[5], SIGCONT);
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
+    }
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_GE(jsonNumber(summary, "loop_overruns"), 4) << summary;
+    EXPECT_NE(readAll(dir / "monitor.log").find("agents fell behind their 100 ms period and skipped"),
+              std::string::npos)
+        << readAll(dir / "monitor.log");
 }
 
 TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {

@@ -166,5 +166,21 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     EXPECT_DOUBLE_EQ(measuredLoss(telemetry), 0.05);
 }
 
+TEST(RunSummary, SkippedTicksAreSaidAsAShareOfTheAgentsTicks) {
+    record::RunSummary s;
+    s.agents = 12;
+    s.ticks = 300;
+    s.tickMs = 100;
+    EXPECT_FALSE(hostLagWarning(s)) << "a simulated run has no network figures";
+    s.network.emplace();
+    EXPECT_FALSE(hostLagWarning(s)) << "none skipped";
+    s.network->loopOverruns = 5;
+    const std::optional<std::string> lag = hostLagWarning(s);
+    ASSERT_TRUE(lag);
+    EXPECT_EQ(*lag,
+              "agents fell behind their 100 ms period and skipped 5 of their 3600 ticks (0.14 %); this run's "
+              "figures include that (summary.json: loop_overruns)");
+}
+
 }  // namespace
 }  // namespace swarm::monitor

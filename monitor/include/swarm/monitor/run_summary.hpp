@@ -3,6 +3,8 @@
 /// the agents' telemetry, the run control and the monitor's own figures. Pure: no DDS, no files.
 
 #include <map>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "swarm/config/scenario.hpp"
@@ -26,6 +28,11 @@ struct SummaryInputs {
 };
 
 record::RunSummary summarizeRun(const SummaryInputs& in);
+
+/// When agents had to skip ticks, the line that says how many of theirs, for the end of the run: the host
+/// did not keep their period, so the run's figures are not the controller's alone (a BAPS run with 5 of
+/// 3,600 skipped moved 12 % less). Nothing when none was skipped or the run is not distributed.
+std::optional<std::string> hostLagWarning(const record::RunSummary& summary);
 
 /// The beacon loss the agents have measured so far (sequence gaps over heard + lost).
 double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry);
