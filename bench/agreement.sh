@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Agreement benchmark: the same scenarios and seeds in `swarm sim` (one process) and `swarm run` (one process
-# per robot over DDS), coverage side by side. Default: problems 1, 4 and 6, seeds 1-5, shared memory.
+# per robot over DDS), coverage side by side, then per problem the means, the median and the worst
+# difference. Default: problems 1, 4 and 6, seeds 1-5, shared memory.
 #
 #   bench/agreement.sh [--reps R] [--transport shm|udp] [PROBLEM ...]
 set -euo pipefail
@@ -20,6 +21,7 @@ done
 [ -x "$swarm" ] || { echo "build first: scripts/test or ./swarm"; exit 1; }
 work="$(mktemp -d /tmp/swarm-agreement.XXXXXX)"
 echo "command: bench/agreement.sh --reps $reps --transport $transport ${problems[*]}"
+echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 printf "%8s %5s %12s %12s %10s %10s %10s\n" problem seed sim_cov_% run_cov_% diff_pts sim_conv run_conv
 for p in "${problems[@]}"; do
   name=$(printf "paper/p%02d" "$p")
@@ -42,14 +44,24 @@ PY
   done
 done | tee "$work/table.txt"
 python3 - "$work/table.txt" <<'PY'
-import sys
-rows = [l.split() for l in open(sys.argv[1]) if l.split() and l.split()[0].isdigit() and len(l.split()) >= 5]
+import statistics, sys
+rows = [l.split() for l in open(sys.argv[1]) if l.split() and l.split()[0].isdigit()]
 by = {}
 for r in rows:
-    by.setdefault(r[0], []).append((float(r[2]), float(r[3])))
-print("\nmean coverage per problem (percent):")
-for p, v in by.items():
-    sim = sum(a for a, _ in v) / len(v); run = sum(b for _, b in v) / len(v)
-    print("  No. %s: sim %.2f  distributed %.2f  difference %+.2f points (%d seeds)" % (p, sim, run, run - sim, len(v)))
+    by.setdefault(r[0], []).append(r)
+print("\nper problem (coverage in percent; a difference is distributed minus simulated, in points):")
+for p, rs in by.items():
+    done = [(float(r[2]), float(r[3])) for r in rs if len(r) >= 5]
+    failed = len(rs) - len(done)
+    if not done:
+        print("  No. %s: every distributed run failed (%d)" % (p, failed))
+        continue
+    sim = statistics.mean(a for a, _ in done)
+    run = statistics.mean(b for _, b in done)
+    diffs = [b - a for a, b in done]
+    worst = max(diffs, key=abs)
+    print("  No. %s: sim %.2f  distributed %.2f  difference of the means %+.2f; |difference| median %.2f, "
+          "worst %+.2f (%d seeds, %d failed)" % (p, sim, run, run - sim, statistics.median(map(abs, diffs)),
+                                                worst, len(done), failed))
 PY
 echo "runs kept in $work"
