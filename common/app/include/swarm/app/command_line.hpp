@@ -27,8 +27,8 @@ inline std::optional<int> parseCommandLine(CLI::App& cli, int argc, char** argv)
 }
 
 /// A finite number from `lowest` (or above it, when `aboveLowest`) to `highest`, refused with "TEXT is not
-/// WHAT". CLI11's PositiveNumber and Range let "nan" through (every comparison with it is false), so a
-/// run started with `--max-seconds nan`, and word a refusal as a range up to 1.8e308.
+/// WHAT". CLI11's PositiveNumber and Range let "nan" through (every comparison with it is false: a run
+/// started with `--max-seconds nan`), and they word a refusal as a range up to 1.8e308.
 inline CLI::Validator finiteNumber(double lowest, bool aboveLowest, double highest, const std::string& what) {
     return CLI::Validator(
         [=](std::string& text) -> std::string {
