@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "swarm/app/exit_code.hpp"
 
@@ -26,17 +27,28 @@ inline std::optional<int> parseCommandLine(CLI::App& cli, int argc, char** argv)
     return std::nullopt;
 }
 
+/// The finite number `text` starts with and the rest of `text` after it; nothing when it starts with none
+/// ("nan", "inf" and a number past the largest double are none here).
+inline std::optional<std::pair<double, std::string>> leadingFiniteNumber(const std::string& text) {
+    char* end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || !std::isfinite(value)) {
+        return std::nullopt;
+    }
+    return std::pair{value, std::string(end)};
+}
+
 /// A finite number from `lowest` (or above it, when `aboveLowest`) to `highest`, refused with "TEXT is not
 /// WHAT". CLI11's PositiveNumber and Range let "nan" through (every comparison with it is false: a run
 /// started with `--max-seconds nan`), and they word a refusal as a range up to 1.8e308.
 inline CLI::Validator finiteNumber(double lowest, bool aboveLowest, double highest, const std::string& what) {
     return CLI::Validator(
         [=](std::string& text) -> std::string {
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            const bool inRange =
-                std::isfinite(value) && (aboveLowest ? value > lowest : value >= lowest) && value <= highest;
-            return !text.empty() && *end == '\0' && inRange ? std::string() : text + " is not " + what;
+            const auto number = leadingFiniteNumber(text);
+            const bool inRange = number && number->second.empty() &&
+                                 (aboveLowest ? number->first > lowest : number->first >= lowest) &&
+                                 number->first <= highest;
+            return inRange ? std::string() : text + " is not " + what;
         },
         what, "");
 }

@@ -3,12 +3,12 @@
 /// swarm-agent, swarm-monitor and `swarm run` so that they read the same way everywhere.
 
 #include <CLI/CLI.hpp>
-#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "swarm/app/command_line.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/record/run_record.hpp"
 
@@ -64,16 +64,11 @@ namespace swarm::app {
 /// A number followed by an optional unit ("20%", "100ms"): the number and the unit, or a
 /// CLI::ValidationError that repeats `text` and shows `example`.
 inline std::pair<double, std::string> numberWithUnit(const std::string& text, const std::string& example) {
-    std::size_t used = 0;
-    double value = NAN;
-    try {
-        value = std::stod(text, &used);
-    } catch (...) {
-    }
-    if (!std::isfinite(value)) {  // "nan" and "inf" read as numbers, and no bound refuses nan
+    auto number = leadingFiniteNumber(text);  // not nan or inf, which no bound after this would refuse
+    if (!number) {
         throw CLI::ValidationError(text + ": not a number (give " + example + ")");
     }
-    return {value, text.substr(used)};
+    return std::move(*number);
 }
 
 /// "20%" or "0.2" → 0.2; throws CLI::ValidationError outside [0, 1] or on junk.
