@@ -332,7 +332,7 @@ class Session {
                 const HeardBeacon heard{b.agent_id(), {b.x(), b.y()}, {b.vx(), b.vy()},    b.converged(),
                                         b.seq(),      b.stamp_ns(),   info.instance_handle};
                 const RobotTracks::News news = tracks_.hear(heard, now);
-                if (news == RobotTracks::News::Duplicate) {
+                if (news == RobotTracks::News::Duplicate || news == RobotTracks::News::FromFailed) {
                     return;
                 }
                 ++figures_.beaconsAtMonitor;

@@ -16,6 +16,9 @@ void RobotTracks::resumeFrom(const record::Frame& frame, long long nowNs) {
 }
 
 RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) {
+    if (failed_.count(beacon.id) > 0) {
+        return News::FromFailed;
+    }
     auto [it, fresh] = tracks_.try_emplace(beacon.id);
     Track& t = it->second;
     if (!fresh && beacon.stampNs <= t.stampNs) {
@@ -39,6 +42,7 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
 std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& ids) {
     std::vector<std::uint32_t> lost;
     for (const std::uint32_t id : ids) {
+        failed_.insert(id);
         if (auto it = tracks_.find(id); it != tracks_.end() && it->second.alive) {
             it->second.alive = false;
             lost.push_back(id);

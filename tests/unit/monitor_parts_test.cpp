@@ -71,6 +71,23 @@ TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAlive
     EXPECT_EQ(tracks.inRangeOf(42, 10), 0u);
 }
 
+TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComesAfter) {
+    RobotTracks tracks;
+    tracks.hear(beacon(4, {2, 2}, 1, 10), 0);
+    tracks.hear(beacon(5, {3, 3}, 1, 10), 0);
+    EXPECT_EQ(tracks.silent(2 * kSecond, kSecond), (std::vector<std::uint32_t>{4, 5}));
+    tracks.hear(beacon(4, {2, 2}, 2, 20), 2 * kSecond);
+    EXPECT_EQ(tracks.fail({4, 5}), std::vector<std::uint32_t>{4}) << "5 was already lost to silence";
+    EXPECT_EQ(tracks.hear(beacon(4, {2.5, 2}, 3, 30), 2 * kSecond), RobotTracks::News::FromFailed)
+        << "the beacon of the failing tick, still in flight, is no rejoin";
+    EXPECT_EQ(tracks.hear(beacon(5, {3, 3}, 2, 30), 2 * kSecond), RobotTracks::News::FromFailed);
+    EXPECT_TRUE(tracks.fail({4, 5}).empty()) << "so the scenario's failure is not reported again";
+    const SwarmSnapshot s = tracks.snapshot(3, 0);
+    EXPECT_TRUE(s.positions.empty());
+    ASSERT_EQ(s.frame.robots.size(), 2u);
+    EXPECT_EQ(s.frame.robots[0].pos, Vec2(2, 2)) << "where it was when it failed";
+}
+
 TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
     RobotTracks tracks;
     tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, false, false}}}, 5 * kSecond);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
@@ -48,10 +49,11 @@ struct SwarmSnapshot {
 class RobotTracks {
   public:
     enum class News {
-        Duplicate,  ///< a beacon it had, from the other cell of the robot's handover (docs/dds.md)
-        Joined,     ///< the robot's first beacon
-        Moved,      ///< a beacon of a robot it knew alive
-        Rejoined,   ///< the first beacon of a robot it had reported lost
+        Duplicate,   ///< a beacon it had, from the other cell of the robot's handover (docs/dds.md)
+        Joined,      ///< the robot's first beacon
+        Moved,       ///< a beacon of a robot it knew alive
+        Rejoined,    ///< the first beacon of a robot it had reported lost
+        FromFailed,  ///< a beacon of a robot the scenario failed, sent before it learned so: ignored
     };
 
     /// A restarted monitor starts from the robots of its record's last frame, heard `nowNs` (so that one
@@ -63,7 +65,8 @@ class RobotTracks {
     /// gap the straight chord from the last position heard (the best guess).
     News hear(const HeardBeacon& beacon, long long nowNs);
 
-    /// Marks these robots lost (the scenario failed them); returns those that were alive.
+    /// Marks these robots lost for good (the scenario failed them: none comes back, so a beacon still in
+    /// flight is not a rejoin); returns those that were alive.
     std::vector<std::uint32_t> fail(const std::vector<std::uint32_t>& ids);
     /// The reader missed the deadline of `instance`: robots on it silent for `silenceNs` are lost. A robot
     /// that moved to another cell misses the deadline on its old cell's reader, so a miss counts only for
@@ -86,6 +89,7 @@ class RobotTracks {
 
   private:
     std::map<std::uint32_t, Track> tracks_;
+    std::set<std::uint32_t> failed_;
 };
 
 /// The first tick of the stretch during which every robot has joined and every alive one says it has
