@@ -14,15 +14,6 @@ using namespace swarm_test;
 
 namespace {
 
-/// How many times `needle` occurs in `text`.
-std::size_t occurrences(const std::string& text, const std::string& needle) {
-    std::size_t n = 0;
-    for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
-        ++n;
-    }
-    return n;
-}
-
 /// `text` without a last line that has no newline yet (a row being written).
 std::string wholeLines(const std::string& text) {
     const auto end = text.rfind('\n');

@@ -292,7 +292,7 @@ TEST(SwarmRun, KilledAgentsAreReportedWithinTwoSecondsAndTheRunGoesOn) {
 TEST(SwarmRun, AnAgentHeldBackSkipsTicksAndTheMonitorSaysSoAtTheEnd) {
     const fs::path dir = scratch("held-back");
     {
-        HandStartedRun run(dir, 68);
+        HandStartedRun run(dir, 75);
         std::vector<int> agents;
         std::string log;
         ASSERT_TRUE(run.startTicking(12, 2.0, agents, log)) << log;
@@ -386,12 +386,7 @@ TEST(SwarmRun, TheWorldRunsTheAreaAndFailureScheduleExactlyAsTheSimulator) {
     EXPECT_EQ(jsonNumber(summary, "area_cells"), simulated.summary.final.areaCells) << summary;
     EXPECT_NE(events.find("map version=2"), std::string::npos) << events;
     EXPECT_EQ(jsonNumber(summary, "alive"), 10) << summary;
-    std::size_t failed = 0;
-    for (std::size_t at = events.find("reason=failed_by_scenario"); at != std::string::npos;
-         at = events.find("reason=failed_by_scenario", at + 1)) {
-        ++failed;
-    }
-    EXPECT_EQ(failed, 2u) << events;
+    EXPECT_EQ(occurrences(events, "reason=failed_by_scenario"), 2u) << events;
     EXPECT_GE(jsonNumber(summary, "convergence_tick"), 41) << "convergence counts only after the last change";
 }
 

@@ -44,6 +44,15 @@ inline std::string readAll(const fs::path& path) {
     return out.str();
 }
 
+/// How many times `needle` occurs in `text`.
+inline std::size_t occurrences(const std::string& text, const std::string& needle) {
+    std::size_t n = 0;
+    for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) {
+        ++n;
+    }
+    return n;
+}
+
 /// The number after "key": in summary.json text, or NaN when it is null or absent.
 inline double jsonNumber(const std::string& json, const std::string& key) {
     return swarm::record::summaryNumber(json, key).value_or(std::nan(""));
