@@ -2,11 +2,12 @@
 # Scale benchmark of the distributed swarm: N agent processes at 10 Hz on one host, R runs per N.
 # Each run is `swarm run bench/scale.textproto --agents N` (a radius-95 circle, Table 1 parameters, 200
 # ticks) with swarm run's own choice of transport and discovery unless --transport/--discovery-server
-# are given. Per N it prints how many runs joined every agent, then the median and the worst run of:
-# join time (monitor start to every agent heard), steady-state in-range delivery, beacon age p99 at the
-# monitor, tick stretch (1 + skipped ticks per agent tick: the agents keep the wall clock, so a host
-# that cannot keep up skips ticks instead of running longer), host CPU, PSS per agent process, and the
-# UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors).
+# are given. Per N it prints how many runs joined every agent (all heard, and all alive at the end), then the
+# median and the worst run of: join time (monitor start to every agent heard), steady-state in-range
+# delivery, beacon age p99 at the monitor, tick stretch (1 + skipped ticks per agent tick: the agents keep
+# the wall clock, so a host that cannot keep up skips ticks instead of running longer), agents alive at
+# the end, `lost` events (a robot silent past its deadline, back or not), host CPU, PSS per agent process,
+# and the UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors).
 #
 #   bench/distributed_scale.sh [--runs R] [--ticks T] [--transport shm|udp] [--discovery-server] [--secure] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
@@ -24,7 +25,7 @@ while [ $# -gt 0 ]; do
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
     --secure) flags+=(--secure); shift ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     -*) echo "distributed_scale.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: $1 is not a number of agents" >&2; exit 2; }
        sizes+=("$1"); shift ;;
@@ -85,12 +86,17 @@ def load(line):
     row.update(joined=net.get("all_joined_seconds"), delivered=net.get("in_range_delivery"),
                p99=net.get("beacon_age_p99_ms"),
                stretch=1.0 + net.get("loop_overruns", 0) / max(1, ticks * alive), alive=alive)
+    try:
+        row["lost"] = sum(" lost agent=" in event for event in open(out + "/events.log"))
+    except OSError:
+        pass
     return row
 
 rows = [load(l) for l in open(sys.argv[1]) if l.strip()]
 # name, key, format, which end is the worst
 cols = [("join_s", "joined", "%.1f", max), ("delivered", "delivered", "%.4f", min), ("age_p99_ms", "p99", "%.1f", max),
-        ("tick_stretch", "stretch", "%.3f", max), ("cpu_%", "cpu", "%.1f", max), ("pss_MB", "pss", "%.1f", max),
+        ("tick_stretch", "stretch", "%.3f", max), ("alive", "alive", "%d", min), ("lost", "lost", "%d", max),
+        ("cpu_%", "cpu", "%.1f", max), ("pss_MB", "pss", "%.1f", max),
         ("rcvbuf_drops", "drops", "%d", max)]
 print("%5s %8s  " % ("N", "joined") + "  ".join("%21s" % ("%s med/worst" % c[0]) for c in cols))
 for n in sorted({r["n"] for r in rows}):
