@@ -42,8 +42,10 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
 std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& ids) {
     std::vector<std::uint32_t> lost;
     for (const std::uint32_t id : ids) {
-        failed_.insert(id);
-        if (auto it = tracks_.find(id); it != tracks_.end() && it->second.alive) {
+        // One never heard is not marked: its first beacon joins it (every robot is heard once), and the
+        // next call fails it.
+        auto it = tracks_.find(id);
+        if (it != tracks_.end() && failed_.insert(id).second && it->second.alive) {
             it->second.alive = false;
             lost.push_back(id);
         }

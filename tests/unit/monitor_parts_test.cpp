@@ -88,6 +88,15 @@ TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComes
     EXPECT_EQ(s.frame.robots[0].pos, Vec2(2, 2)) << "where it was when it failed";
 }
 
+TEST(RobotTracks, ARobotFailedBeforeTheMonitorHeardItIsHeardOnceSoThatEveryRobotJoins) {
+    RobotTracks tracks;
+    EXPECT_TRUE(tracks.fail({7}).empty());
+    EXPECT_EQ(tracks.hear(beacon(7, {1, 1}, 1, 10), 0), RobotTracks::News::Joined);
+    EXPECT_EQ(tracks.heardCount(), 1u);
+    EXPECT_EQ(tracks.fail({7}), std::vector<std::uint32_t>{7});
+    EXPECT_EQ(tracks.hear(beacon(7, {1, 1}, 2, 20), 0), RobotTracks::News::FromFailed);
+}
+
 TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
     RobotTracks tracks;
     tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, false, false}}}, 5 * kSecond);
