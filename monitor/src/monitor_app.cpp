@@ -398,9 +398,10 @@ class Session {
              tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6))) {
             event(tick, "lost agent=" + std::to_string(id) + " reason=silent");
         }
-        if (spec_ && !figures_.allJoinedSeconds && static_cast<int>(tracks_.heardCount()) >= spec_->agents) {
+        if (spec_ && !figures_.allJoinedSeconds &&
+            static_cast<int>(tracks_.accountedFor()) >= spec_->agents) {
             figures_.allJoinedSeconds = app::nsToSeconds(now - figures_.bootNs);
-            event(tick, "all_joined agents=" + std::to_string(tracks_.heardCount()));
+            event(tick, "all_joined agents=" + std::to_string(tracks_.accountedFor()));
         }
     }
 
@@ -438,7 +439,7 @@ class Session {
         if (dashboardState_) {
             dashboardState_->setFrame(swarm.frame, sample, measuredLoss(telemetry_));
         }
-        const bool allJoined = static_cast<int>(tracks_.heardCount()) >= spec_->agents;
+        const bool allJoined = static_cast<int>(tracks_.accountedFor()) >= spec_->agents;
         if (judge_.judge(static_cast<int>(tick), allJoined, swarm, control_->last_change_tick())) {
             event(tick, "converged alive=" + std::to_string(swarm.positions.size()));
         }

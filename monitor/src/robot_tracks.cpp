@@ -1,5 +1,7 @@
 #include "swarm/monitor/robot_tracks.hpp"
 
+#include <algorithm>
+
 namespace swarm::monitor {
 
 using core::Vec2;
@@ -42,15 +44,23 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
 std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& ids) {
     std::vector<std::uint32_t> lost;
     for (const std::uint32_t id : ids) {
-        // One never heard is not marked: its first beacon joins it (every robot is heard once), and the
-        // next call fails it.
-        auto it = tracks_.find(id);
-        if (it != tracks_.end() && failed_.insert(id).second && it->second.alive) {
+        if (!failed_.insert(id).second) {
+            continue;
+        }
+        if (auto it = tracks_.find(id); it == tracks_.end()) {
+            lost.push_back(id);  // failed before the monitor heard it: lost now all the same
+        } else if (it->second.alive) {
             it->second.alive = false;
             lost.push_back(id);
         }
     }
     return lost;
+}
+
+std::size_t RobotTracks::accountedFor() const {
+    return tracks_.size() +
+           static_cast<std::size_t>(std::count_if(failed_.begin(), failed_.end(),
+                                                  [&](std::uint32_t id) { return !tracks_.count(id); }));
 }
 
 std::vector<std::uint32_t> RobotTracks::missedDeadline(

@@ -44,11 +44,10 @@ class HandStartedRun {
     }
 
     void startWorld(int agents) { startWorldWith({"--agents", std::to_string(agents)}); }
-    /// The world with `sizing`: --agents N, or --join-settle S (as many agents as join).
-    void startWorldWith(const std::vector<std::string>& sizing) {
-        start("world",
-              join(join({kBin + "/swarm-world", kSource + "/scenarios/circle.textproto"}, sizing),
-                   netArgs(domain_)),
+    /// The world of `scenario` with `sizing`: --agents N, or --join-settle S (as many agents as join).
+    void startWorldWith(const std::vector<std::string>& sizing,
+                        const std::string& scenario = kSource + "/scenarios/circle.textproto") {
+        start("world", join(join({kBin + "/swarm-world", scenario}, sizing), netArgs(domain_)),
               (dir_ / "world.log").string());
     }
     void startMonitor() {
@@ -307,6 +306,35 @@ TEST(SwarmRun, AnAgentHeldBackSkipsTicksAndTheMonitorSaysSoAtTheEnd) {
     EXPECT_NE(readAll(dir / "monitor.log").find("agents fell behind their 100 ms period and skipped"),
               std::string::npos)
         << readAll(dir / "monitor.log");
+}
+
+TEST(SwarmRun, AMonitorStartedAfterTheScenarioFailedRobotsReportsThemAndJudgesTheRun) {
+    const fs::path dir = scratch("late-monitor");
+    std::ofstream(dir / "early.textproto")
+        << "name: \"early\"\nmap: \"" << kSource << "/maps/circle.pgm\"\nagents: 6\nseed: 2\nmax_ticks: 400\n"
+        << "failure { tick: 5 count: 2 }\n";
+    {
+        HandStartedRun run(dir, 85);
+        run.startWorldWith({"--agents", "6"}, (dir / "early.textproto").string());
+        for (int i = 0; i < 6; ++i) {
+            run.startAgent(i);
+        }
+        std::string log;
+        const auto start = waitForLine(dir / "world.log", std::regex("tick 0 in ([0-9.]+) s"), 40s, log);
+        ASSERT_TRUE(start.has_value()) << log;
+        // Two seconds past the failures of tick 5: the two robots fell silent before the monitor was there.
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::stod((*start)[1]) + 2.0));
+        run.startMonitor();
+        ASSERT_TRUE(run.waitForMonitor(90s)) << readAll(dir / "monitor.log");
+        EXPECT_EQ(run.monitorStatus(), 0) << readAll(dir / "monitor.log");
+    }
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_EQ(occurrences(events, "reason=failed_by_scenario"), 2u) << events;
+    EXPECT_NE(events.find("all_joined agents=6"), std::string::npos) << events;
+    EXPECT_NE(events.find("end converged"), std::string::npos) << "not waiting for the two it never heard\n"
+                                                               << events;
+    EXPECT_EQ(jsonNumber(summary, "alive"), 4) << summary;
 }
 
 TEST(SwarmRun, CtrlCLeavesNoProcessAndNoSharedMemoryBehind) {

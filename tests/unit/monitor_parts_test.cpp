@@ -56,7 +56,7 @@ TEST(RobotTracks, ADeadlineMissCountsOnlyForARobotSilentEverywhere) {
     EXPECT_TRUE(tracks.missedDeadline(b.instance, kSecond / 2, kSecond).empty())
         << "heard half a second ago elsewhere: it moved cells";
     EXPECT_EQ(tracks.missedDeadline(b.instance, 2 * kSecond, kSecond), std::vector<std::uint32_t>{3});
-    EXPECT_TRUE(tracks.fail({3, 99}).empty()) << "already lost, or never heard";
+    EXPECT_TRUE(tracks.fail({3}).empty()) << "already lost";
 }
 
 TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAliveOthers) {
@@ -88,19 +88,22 @@ TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComes
     EXPECT_EQ(s.frame.robots[0].pos, Vec2(2, 2)) << "where it was when it failed";
 }
 
-TEST(RobotTracks, ARobotFailedBeforeTheMonitorHeardItIsHeardOnceSoThatEveryRobotJoins) {
+TEST(RobotTracks, ARobotFailedBeforeTheMonitorHeardItIsLostAtOnceAndNotWaitedFor) {
     RobotTracks tracks;
-    EXPECT_TRUE(tracks.fail({7}).empty());
-    EXPECT_EQ(tracks.hear(beacon(7, {1, 1}, 1, 10), 0), RobotTracks::News::Joined);
-    EXPECT_EQ(tracks.heardCount(), 1u);
+    tracks.hear(beacon(1, {1, 1}, 1, 10), 0);
+    EXPECT_EQ(tracks.accountedFor(), 1u);
     EXPECT_EQ(tracks.fail({7}), std::vector<std::uint32_t>{7});
-    EXPECT_EQ(tracks.hear(beacon(7, {1, 1}, 2, 20), 0), RobotTracks::News::FromFailed);
+    EXPECT_EQ(tracks.accountedFor(), 2u) << "so the monitor does not wait to hear it before it judges";
+    EXPECT_EQ(tracks.hear(beacon(7, {1, 1}, 1, 10), 0), RobotTracks::News::FromFailed);
+    EXPECT_EQ(tracks.accountedFor(), 2u);
+    EXPECT_TRUE(tracks.fail({7}).empty());
+    EXPECT_EQ(tracks.snapshot(0, 0).frame.robots.size(), 1u) << "nowhere to place it";
 }
 
 TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
     RobotTracks tracks;
     tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, false, false}}}, 5 * kSecond);
-    EXPECT_EQ(tracks.heardCount(), 2u);
+    EXPECT_EQ(tracks.accountedFor(), 2u);
     const SwarmSnapshot s = tracks.snapshot(50, 12.0);
     EXPECT_EQ(s.positions.size(), 1u);
     EXPECT_EQ(s.converged, 1);

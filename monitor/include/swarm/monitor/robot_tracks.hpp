@@ -66,7 +66,7 @@ class RobotTracks {
     News hear(const HeardBeacon& beacon, long long nowNs);
 
     /// Marks these robots lost for good (the scenario failed them: none comes back, so a beacon still in
-    /// flight is not a rejoin); returns those that were alive.
+    /// flight is not a rejoin); returns those newly failed that were not lost already, heard or not.
     std::vector<std::uint32_t> fail(const std::vector<std::uint32_t>& ids);
     /// The reader missed the deadline of `instance`: robots on it silent for `silenceNs` are lost. A robot
     /// that moved to another cell misses the deadline on its old cell's reader, so a miss counts only for
@@ -83,7 +83,8 @@ class RobotTracks {
     /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
     SwarmSnapshot snapshot(int tick, double distanceBefore) const;
 
-    std::size_t heardCount() const { return tracks_.size(); }
+    /// Robots heard, and those the scenario failed before they were: every robot there is to wait for.
+    std::size_t accountedFor() const;
     /// Where each alive robot is, for final_positions.csv.
     std::vector<record::RobotPosition> alivePositions() const;
 
