@@ -381,6 +381,9 @@ class Session {
         });
     }
 
+    /// Every robot of the run heard, or failed by the scenario before it was: none left to wait for.
+    bool everyRobotAccountedFor() const { return static_cast<int>(tracks_.accountedFor()) >= spec_->agents; }
+
     /// Robots the scenario failed are gone at once; others when their deadline passes silent, or after
     /// lostAfterMs of silence. And the moment every robot has been heard.
     void checkLiveness(long long now, long long tick) {
@@ -398,8 +401,7 @@ class Session {
              tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6))) {
             event(tick, "lost agent=" + std::to_string(id) + " reason=silent");
         }
-        if (spec_ && !figures_.allJoinedSeconds &&
-            static_cast<int>(tracks_.accountedFor()) >= spec_->agents) {
+        if (spec_ && !figures_.allJoinedSeconds && everyRobotAccountedFor()) {
             figures_.allJoinedSeconds = app::nsToSeconds(now - figures_.bootNs);
             event(tick, "all_joined agents=" + std::to_string(tracks_.accountedFor()));
         }
@@ -439,8 +441,8 @@ class Session {
         if (dashboardState_) {
             dashboardState_->setFrame(swarm.frame, sample, measuredLoss(telemetry_));
         }
-        const bool allJoined = static_cast<int>(tracks_.accountedFor()) >= spec_->agents;
-        if (judge_.judge(static_cast<int>(tick), allJoined, swarm, control_->last_change_tick())) {
+        if (judge_.judge(static_cast<int>(tick), everyRobotAccountedFor(), swarm,
+                         control_->last_change_tick())) {
             event(tick, "converged alive=" + std::to_string(swarm.positions.size()));
         }
         ended_ = (judge_.tick() && spec_->stopAtConvergence) || tick >= spec_->maxTicks;
