@@ -20,4 +20,8 @@ if(SWARM_BUILD_BENCH)
   target_compile_definitions(swarm_bench_core PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(swarm_bench_core PRIVATE swarm::sim swarm::config swarm::warnings)
   set_target_properties(swarm_bench_core PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+  # The machine's floor for the beacon pattern with plain UDP, printed beside the scale benchmark's figures.
+  add_executable(swarm-fanout-floor fanout_floor.c)
+  set_target_properties(swarm-fanout-floor PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()

@@ -7,7 +7,12 @@
 # delivery, beacon age p99 at the monitor, tick stretch (1 + skipped ticks per agent tick: the agents keep
 # the wall clock, so a host that cannot keep up skips ticks instead of running longer), agents alive at
 # the end, `lost` events (a robot silent past its deadline, back or not), host CPU, PSS per agent process,
-# and the UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors).
+# and the UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors). In steady state
+# (tick 50 to the end, read off the monitor's metrics.csv as it is written) it measures the host's CPU per
+# in-range beacon an agent received (summary.json's steady_state: everything on the host, discovery, the
+# world and the monitor included, over the beacons the agents' perception took) and the UDP datagrams the
+# host received per such beacon (nstat UdpInDatagrams; '-' with shared memory); beside them, the same
+# machine's floor for the pattern with plain UDP, measured in the same invocation (swarm-fanout-floor).
 #
 #   bench/distributed_scale.sh [--runs R] [--ticks T] [--transport shm|udp] [--discovery-server] [--secure] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
@@ -25,7 +30,7 @@ while [ $# -gt 0 ]; do
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
     --secure) flags+=(--secure); shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     -*) echo "distributed_scale.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: $1 is not a number of agents" >&2; exit 2; }
        sizes+=("$1"); shift ;;
@@ -38,6 +43,10 @@ work="$(mktemp -d /tmp/swarm-scale.XXXXXX)"
 
 cpu_busy() { awk '/^cpu /{print $2+$3+$4+$7+$8, $2+$3+$4+$5+$6+$7+$8}' /proc/stat; }
 rcvbuf_errors() { nstat -az UdpRcvbufErrors | awk '/UdpRcvbufErrors/{print $2}'; }
+udp_in() { nstat -az UdpInDatagrams | awk '/UdpInDatagrams/{print $2}'; }
+# The newest tick in the monitor's metrics.csv so far (0 before its first row).
+metrics_tick() { tail -n 1 "$1/metrics.csv" 2>/dev/null | awk -F, '$1 ~ /^[0-9]+$/ {t=$1} END {print t+0}'; }
+steady_from_tick=50
 
 echo "command: bench/distributed_scale.sh --runs $runs --ticks $ticks ${flags[*]} ${sizes[*]}"
 echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
@@ -50,10 +59,19 @@ for n in "${sizes[@]}"; do
     "$swarm" run "$root/bench/scale.textproto" --agents "$n" "${flags[@]}" --max-ticks "$ticks" --out "$out" \
       --quiet --max-seconds 900 >"$out.log" 2>&1 &
     run_pid=$!
-    # PSS of the agents a few seconds into the run.
+    # PSS of the agents a few seconds into the run; CPU and datagrams over the steady state.
     pss=""
+    steady=(- - - - - -)
     while kill -0 $run_pid 2>/dev/null; do
-      sleep 0.5
+      sleep 0.1
+      tick=$(metrics_tick "$out")
+      if [ "${steady[0]}" = - ] && [ "$tick" -ge $steady_from_tick ]; then
+        read -r b t < <(cpu_busy)
+        steady[0]=$tick; steady[1]=$b; steady[2]=$t; steady[3]=$(udp_in)
+      elif [ "${steady[0]}" != - ] && [ "${steady[4]}" = - ] && [ "$tick" -ge "$ticks" ]; then
+        read -r b t < <(cpu_busy)
+        steady[4]=$tick; steady[5]="$b $t $(udp_in)"
+      fi
       if [ -z "$pss" ] && grep -qs "tick 0 in" "$out/logs/world.log"; then
         sleep 3
         domain=$(sed -n 's/.*on DDS domain \([0-9]*\).*/\1/p' "$out.log" | head -1)
@@ -66,15 +84,25 @@ for n in "${sizes[@]}"; do
     set -e
     read -r busy1 total1 < <(cpu_busy)
     drops1=$(rcvbuf_errors)
-    echo "$n $r $status $busy0 $total0 $busy1 $total1 ${pss:--} $((drops1 - drops0)) $out" >>"$work/runs.txt"
+    [ "${steady[4]}" != - ] || steady[5]="- - -"
+    echo "$n $r $status $busy0 $total0 $busy1 $total1 ${pss:--} $((drops1 - drops0)) $out ${steady[*]}" >>"$work/runs.txt"
     echo "  N=$n run $r: exit $status ($(head -1 "$out.log" | sed 's/.* on DDS domain [0-9]* (\(.*\)), run directory.*/\1/'))" >&2
   done
 done
+# The floor: one sender to 18 receivers (about the agents a beacon reaches in bench/scale.textproto's
+# 3 x 3 cells at 100 agents), every datagram waking its receiver (100 Hz); and 18 a round at 10 Hz (the
+# neighbours that beacon in one phase of a tick) taken with one wake-up and a 5 ms wait.
+floor=("$(dirname "$swarm")/swarm-fanout-floor")
+if [ -x "${floor[0]}" ]; then
+  floor_lines=$("${floor[0]}" 100 18 5; "${floor[0]}" 10 18 5 18 5)
+else
+  floor_lines="(no $(dirname "$swarm")/swarm-fanout-floor: built with SWARM_BUILD_BENCH=OFF)"
+fi
 python3 - "$work/runs.txt" <<'PY'
 import json, statistics, sys
 
 def load(line):
-    n, r, status, b0, t0, b1, t1, pss, drops, out = line.split()
+    n, r, status, b0, t0, b1, t1, pss, drops, out, s_tick0, s_b0, s_t0, s_udp0, s_tick1, s_b1, s_t1, s_udp1 = line.split()
     row = {"n": int(n), "status": int(status), "cpu": 100.0 * (float(b1) - float(b0)) / max(1.0, float(t1) - float(t0)),
            "pss": None if pss == "-" else float(pss), "drops": int(drops)}
     try:
@@ -82,6 +110,15 @@ def load(line):
     except Exception:
         return row
     net = s.get("network", {})
+    steady = net.get("steady_state")
+    if steady and s_tick1 != "-":
+        # /proc/stat counts jiffies of 10 ms; the host's CPU-seconds over the steady stretch.
+        cpu_s = (float(s_b1) - float(s_b0)) / 100.0
+        beacons = steady["beacons_received_by_agents_per_tick"] * (int(s_tick1) - int(s_tick0))
+        if beacons > 0:
+            row["us_per_beacon"] = 1e6 * cpu_s / beacons
+            if net.get("transport") == "udp":
+                row["datagrams_per_beacon"] = (int(s_udp1) - int(s_udp0)) / beacons
     ticks, alive = s.get("ticks") or 0, s.get("alive") or 0
     row.update(joined=net.get("all_joined_seconds"), delivered=net.get("in_range_delivery"),
                p99=net.get("beacon_age_p99_ms"),
@@ -97,7 +134,8 @@ rows = [load(l) for l in open(sys.argv[1]) if l.strip()]
 cols = [("join_s", "joined", "%.1f", max), ("delivered", "delivered", "%.4f", min), ("age_p99_ms", "p99", "%.1f", max),
         ("tick_stretch", "stretch", "%.3f", max), ("alive", "alive", "%d", min), ("lost", "lost", "%d", max),
         ("cpu_%", "cpu", "%.1f", max), ("pss_MB", "pss", "%.1f", max),
-        ("rcvbuf_drops", "drops", "%d", max)]
+        ("rcvbuf_drops", "drops", "%d", max), ("us_per_beacon", "us_per_beacon", "%.1f", max),
+        ("datagrams_per_beacon", "datagrams_per_beacon", "%.2f", max)]
 print("%5s %8s  " % ("N", "joined") + "  ".join("%21s" % ("%s med/worst" % c[0]) for c in cols))
 for n in sorted({r["n"] for r in rows}):
     mine = [r for r in rows if r["n"] == n]
@@ -112,4 +150,6 @@ for n in sorted({r["n"] for r in rows}):
         cells.append("%21s" % (med + " / " + bad))
     print("%5d %4d of %-2d " % (n, full, len(mine)) + "  ".join(cells))
 PY
+echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to the end; datagrams_per_beacon: UDP datagrams received on the host per such beacon"
+echo "$floor_lines"
 echo "runs kept in $work"

@@ -368,6 +368,9 @@ class Session {
                 return;
             }
             telemetry_[t.agent_id()] = t;
+            if (t.tick() >= kSteadyStateFromTick) {
+                telemetryAtSteadyState_.try_emplace(t.agent_id(), t);
+            }
             telemetryUnsaved_ = true;
             // Counted from 5 s after every agent was heard: the delivery of a settled swarm, not of
             // discovery still under way (discovery has its own figure, all_joined_seconds).
@@ -497,8 +500,9 @@ class Session {
             spdlog::warn("monitor: stopped before the run started; no summary written");
             return app::kExitNothingRecorded;
         }
-        run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, figures_,
-                                     options_, agesMs_, ticksMissingAtEnd_});
+        run_.summary =
+            summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, telemetryAtSteadyState_,
+                          figures_, options_, agesMs_, ticksMissingAtEnd_});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
@@ -568,6 +572,7 @@ class Session {
     RobotTracks tracks_;
     ConvergenceJudge judge_;
     std::map<std::uint32_t, msg::Telemetry> telemetry_;
+    std::map<std::uint32_t, msg::Telemetry> telemetryAtSteadyState_;  ///< this monitor's; not checkpointed
     bool telemetryUnsaved_ = false;  ///< taken since monitor.telemetry was last written (agents send 1 Hz)
     std::vector<double> agesMs_;
 

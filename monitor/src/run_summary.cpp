@@ -51,6 +51,9 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     net.beaconAgeP50Ms = percentile(in.beaconAgesMs, 0.50);
     net.beaconAgeP99Ms = percentile(in.beaconAgesMs, 0.99);
     net.allJoinedSeconds = in.figures.allJoinedSeconds;
+    if (const auto perTick = steadyStateBeaconsPerTick(in.telemetryAtSteadyState, in.telemetry)) {
+        net.steadyState = record::SteadyStateBeacons{kSteadyStateFromTick, *perTick};
+    }
     if (in.figures.inRangeExpected > 0) {
         net.inRangeDelivery =
             static_cast<double>(in.figures.inRangeHeard) / static_cast<double>(in.figures.inRangeExpected);
@@ -98,6 +101,24 @@ std::optional<std::string> hostLagWarning(const record::RunSummary& summary) {
         summary.tickMs, summary.network->loopOverruns, agentTicks,
         agentTicks > 0 ? 100.0 * summary.network->loopOverruns / agentTicks : 0.0);
     return std::string(line);
+}
+
+std::optional<double> steadyStateBeaconsPerTick(const std::map<std::uint32_t, msg::Telemetry>& atSteadyState,
+                                                const std::map<std::uint32_t, msg::Telemetry>& last) {
+    double perTick = 0.0;
+    bool any = false;
+    for (const auto& [id, first] : atSteadyState) {
+        const auto now = last.find(id);
+        // A later process of the robot counts afresh, and its counters with it: not comparable.
+        if (now == last.end() || now->second.tick() <= first.tick() ||
+            now->second.beacons_received() < first.beacons_received()) {
+            continue;
+        }
+        perTick += static_cast<double>(now->second.beacons_received() - first.beacons_received()) /
+                   static_cast<double>(now->second.tick() - first.tick());
+        any = true;
+    }
+    return any ? std::optional<double>(perTick) : std::nullopt;
 }
 
 double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry) {

@@ -165,9 +165,10 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     MonitorOptions options;
     options.network.transport = dds::Transport::Udp;
     const std::vector<double> ages = {1, 2, 3, 4, 100};
+    const std::map<std::uint32_t, msg::Telemetry> noneSettled;
 
-    const record::RunSummary s =
-        summarizeRun({spec, control, series, 4, telemetry, figures, options, ages, /*ticksMissingAtEnd=*/2});
+    const record::RunSummary s = summarizeRun(
+        {spec, control, series, 4, telemetry, noneSettled, figures, options, ages, /*ticksMissingAtEnd=*/2});
     EXPECT_EQ(s.mode, "distributed");
     EXPECT_EQ(s.ticks, 5);
     EXPECT_EQ(s.convergenceTick, 4);
@@ -183,6 +184,7 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     EXPECT_DOUBLE_EQ(n.agentBeaconAgeMeanMs, 150.0);
     EXPECT_DOUBLE_EQ(n.beaconAgeP50Ms, 3.0);
     EXPECT_DOUBLE_EQ(*n.inRangeDelivery, 0.9);
+    EXPECT_FALSE(n.steadyState) << "no telemetry from the steady state on";
     EXPECT_EQ(n.beaconsAtMonitor, 55u);
     EXPECT_EQ(n.rejectedByAgents.at(dds::faultName(static_cast<dds::SampleFault>(0))), 7u);
     EXPECT_EQ(n.rejectedAtMonitor.at(dds::faultName(static_cast<dds::SampleFault>(2))), 3u);
@@ -193,6 +195,28 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     EXPECT_EQ(s.continuity->monitorRestarts, 1);
     EXPECT_EQ(s.continuity->ticksMissing, 3 + 2);
     EXPECT_DOUBLE_EQ(measuredLoss(telemetry), 0.05);
+}
+
+TEST(RunSummary, SteadyStateBeaconsAreEachAgentsReceivedBetweenItsFirstSettledAndLastTelemetryPerTick) {
+    const auto telemetryOf = [](unsigned tick, std::uint64_t received) {
+        msg::Telemetry t;
+        t.tick(tick);
+        t.beacons_received(received);
+        return t;
+    };
+    EXPECT_FALSE(steadyStateBeaconsPerTick({}, {}));
+    std::map<std::uint32_t, msg::Telemetry> atSteadyState{{0, telemetryOf(50, 1000)},
+                                                          {1, telemetryOf(60, 400)}};
+    std::map<std::uint32_t, msg::Telemetry> last{{0, telemetryOf(200, 2500)}, {1, telemetryOf(160, 900)}};
+    // 1500 beacons in 150 ticks, 500 in 100 ticks
+    EXPECT_DOUBLE_EQ(*steadyStateBeaconsPerTick(atSteadyState, last), 10.0 + 5.0);
+    // a robot's later process counts afresh: left out, as is one heard only once since
+    last[1] = telemetryOf(160, 20);
+    atSteadyState[2] = telemetryOf(190, 7);
+    last[2] = atSteadyState[2];
+    EXPECT_DOUBLE_EQ(*steadyStateBeaconsPerTick(atSteadyState, last), 10.0);
+    last.erase(0);
+    EXPECT_FALSE(steadyStateBeaconsPerTick(atSteadyState, last));
 }
 
 TEST(RunSummary, SkippedTicksAreSaidAsAShareOfTheAgentsTicks) {

@@ -334,6 +334,12 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"in_range_delivery\": "
             << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null") << ",\n"
             << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
+            << "    \"steady_state\": "
+            << (n.steadyState ? "{\"from_tick\": " + std::to_string(n.steadyState->fromTick) +
+                                    ", \"beacons_received_by_agents_per_tick\": " +
+                                    files::number(n.steadyState->beaconsReceivedByAgentsPerTick) + "}"
+                              : std::string("null"))
+            << ",\n"
             << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
             << ", \"by_agents\": " << countsObject(n.rejectedByAgents)
             << ", \"at_world\": " << countsObject(n.rejectedAtWorld) << "}\n  }";

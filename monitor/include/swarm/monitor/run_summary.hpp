@@ -21,6 +21,8 @@ struct SummaryInputs {
     const std::vector<record::TickSample>& series;  ///< not empty
     std::optional<int> convergenceTick;
     const std::map<std::uint32_t, msg::Telemetry>& telemetry;  ///< each agent's last
+    /// Each agent's first telemetry of tick kSteadyStateFromTick or later (steadyStateBeaconsPerTick).
+    const std::map<std::uint32_t, msg::Telemetry>& telemetryAtSteadyState;
     const Checkpoint& figures;  ///< the monitor's, over every monitor of the run
     const MonitorOptions& options;
     const std::vector<double>& beaconAgesMs;  ///< of the beacons this monitor received
@@ -28,6 +30,17 @@ struct SummaryInputs {
 };
 
 record::RunSummary summarizeRun(const SummaryInputs& in);
+
+/// The tick from which a run counts as settled for its steady-state figures: discovery and the first
+/// spreading moves are over by then in the scale benchmark's runs (docs/dds.md, Scale).
+inline constexpr unsigned kSteadyStateFromTick = 50;
+
+/// In-range beacons the whole swarm's agents received per tick from the steady state on: each agent's
+/// beacons_received between its first telemetry at or after kSteadyStateFromTick (`atSteadyState`) and its
+/// last (`last`), over the ticks between the two, summed over the agents. Nothing when no agent sent
+/// telemetry twice in that stretch (a short run, or a monitor restarted after it began).
+std::optional<double> steadyStateBeaconsPerTick(const std::map<std::uint32_t, msg::Telemetry>& atSteadyState,
+                                                const std::map<std::uint32_t, msg::Telemetry>& last);
 
 /// When agents had to skip ticks, the line that says how many of theirs, for the end of the run: the host
 /// did not keep their period, so the run's figures are not the controller's alone (a BAPS run with 5 of

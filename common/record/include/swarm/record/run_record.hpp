@@ -50,6 +50,12 @@ struct AreaVersion {
 };
 
 /// What the network did during a distributed run, as the monitor and the agents measured it.
+/// What the agents received once the run had settled (monitor::steadyStateBeaconsPerTick).
+struct SteadyStateBeacons {
+    unsigned fromTick = 0;
+    double beaconsReceivedByAgentsPerTick = 0.0;  ///< in-range beacons, the whole swarm's, per tick
+};
+
 struct NetworkSummary {
     std::string transport;                      ///< "shm" or "udp"
     std::string discovery;                      ///< "simple" or "server"
@@ -63,6 +69,7 @@ struct NetworkSummary {
     double beaconAgeP99Ms = 0.0;
     std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
     std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
+    std::optional<SteadyStateBeacons> steadyState;  ///< none in a run too short for one
     /// Mean latency of the beacons agents used: send stamp to the tick of use, link model included.
     double agentBeaconAgeMeanMs = 0.0;
     /// Neighbours within d_max whose beacon of this or the last tick an agent held, over all the
