@@ -4,7 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
+#include <charconv>
+#include <cstring>
 #include <filesystem>
 #include <map>
 
@@ -17,6 +18,33 @@ constexpr const char* kFormat = "swarm-agent-body 2";
 // Every record has this size, padded with spaces: a shorter one written in place would leave the tail
 // of a longer one behind.
 constexpr std::size_t kRecordBytes = 512;
+constexpr std::size_t kRunIdBytes = 200;  // at most, so that the numbers always fit after it
+
+/// Writes a record's words into a fixed buffer, each number in its shortest form that reads back as
+/// itself (std::to_chars: the record is written every tick, and printf's %.17g cost a tenth of an
+/// agent's tick).
+class RecordText {
+  public:
+    static constexpr std::size_t kNumberBytes =
+        32;  // more than the longest double or integer to_chars writes
+
+    explicit RecordText(char* begin) : end_(begin) {}
+    RecordText& text(const char* s, std::size_t n) {
+        std::memcpy(end_, s, n);
+        end_ += n;
+        return *this;
+    }
+    template <typename Number>
+    RecordText& number(Number v) {
+        *end_++ = ' ';
+        end_ = std::to_chars(end_, end_ + kNumberBytes, v).ptr;
+        return *this;
+    }
+    char* end() const { return end_; }
+
+  private:
+    char* end_;
+};
 }  // namespace
 
 core::Result<BodyFile> BodyFile::open(const std::string& path) {
@@ -40,15 +68,15 @@ BodyFile::~BodyFile() {
 }
 
 core::Status BodyFile::write(const BodyState& b) {
+    static_assert(sizeof "swarm-agent-body 2\nbody " + kRunIdBytes + 8 * (RecordText::kNumberBytes + 1) + 1 <
+                  kRecordBytes);
     char record[kRecordBytes];
-    const int n =
-        std::snprintf(record, sizeof record, "%s\nbody %.200s %lld %.17g %.17g %.17g %.17g %llu %.17g %d\n",
-                      kFormat, b.runId.c_str(), b.tick, b.x, b.y, b.vx, b.vy,
-                      static_cast<unsigned long long>(b.seq), b.distance, b.participantId);
-    if (n < 0 || static_cast<std::size_t>(n) >= sizeof record) {
-        return core::Error{path_ + ": the body record does not fit"};
-    }
-    std::fill(record + n, record + sizeof record, ' ');
+    RecordText out(record);
+    out.text(kFormat, std::strlen(kFormat)).text("\nbody ", 6);
+    out.text(b.runId.data(), std::min(b.runId.size(), kRunIdBytes));
+    out.number(b.tick).number(b.x).number(b.y).number(b.vx).number(b.vy).number(b.seq).number(b.distance);
+    out.number(b.participantId).text("\n", 1);
+    std::fill(out.end(), record + sizeof record, ' ');
     if (::pwrite(fd_, record, sizeof record, 0) != static_cast<ssize_t>(sizeof record)) {
         return core::Error{path_ + ": write failed"};
     }

@@ -110,6 +110,18 @@ TEST(RobotBody, TheLastRecordWrittenIsTheOneReadBack) {
     EXPECT_EQ(b.seq, 20U);
     EXPECT_EQ(b.distance, 3.5);
     EXPECT_EQ(b.participantId, 7);
+    // Every number reads back as itself, whatever its digits.
+    ASSERT_TRUE(file.value().write(
+        {"run-1", 1LL << 40, 1.0 / 3.0, 0.1 + 0.2, -1e-9, 123456.789e3, ~std::uint64_t{0}, 1e300, -1}));
+    const agent::BodyState c = *agent::BodyFile::load(path).value();
+    EXPECT_EQ(c.tick, 1LL << 40);
+    EXPECT_EQ(c.x, 1.0 / 3.0);
+    EXPECT_EQ(c.y, 0.1 + 0.2);
+    EXPECT_EQ(c.vx, -1e-9);
+    EXPECT_EQ(c.vy, 123456.789e3);
+    EXPECT_EQ(c.seq, ~std::uint64_t{0});
+    EXPECT_EQ(c.distance, 1e300);
+    EXPECT_EQ(c.participantId, -1);
     file.value().remove();
     EXPECT_FALSE(agent::BodyFile::load(path).value().has_value());
 }
