@@ -22,9 +22,11 @@
         <builtin><discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config></builtin>
       </rtps>
     </participant>
-    <!-- Beacons: the newest state of each robot is all that matters, so best effort, keep last 1.
-         Deadline and liveliness let the monitor notice a robot that stops sending. Resource limits are
-         explicit: the default of 10 instances would silently drop all but 10 neighbours. -->
+    <!-- Beacons: the newest state of each robot is all that matters, so best effort, keep last 1. No
+         deadline and no liveliness: the monitor notices a robot that stops sending by its own clock
+         (--lost-after-ms), and the writer's deadline timer and liveliness messages cost the host 18 % of
+         its CPU per beacon at 100 agents (docs/dds.md, Scale). Resource limits are explicit: the default of
+         10 instances would silently drop all but 10 neighbours. -->
     <data_writer profile_name="swarm.beacon.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
@@ -32,43 +34,13 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>1</sec></period></deadline>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration><sec>2</sec></lease_duration>
-          <announcement_period><sec>1</sec><nanosec>500000000</nanosec></announcement_period>
-        </liveliness>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
     </data_writer>
-    <!-- The monitor's beacon reader keeps the last 4 per robot, so that two beacons arriving between two
-         polls are both counted (only the newest is used); a sequence gap is then a real loss. -->
+    <!-- Beacon readers (an agent's of its 3 x 3 cells, the monitor's of every cell) keep the last 4 per
+         robot, so that two beacons arriving between two takes are both counted (only the newest is used);
+         a sequence gap is then a real loss. -->
     <data_reader profile_name="swarm.beacon.reader">
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
-        <resourceLimitsQos>
-          <max_samples>400000</max_samples>
-          <max_instances>100000</max_instances>
-          <max_samples_per_instance>4</max_samples_per_instance>
-          <allocated_samples>64</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-        <deadline><period><sec>1</sec></period></deadline>
-        <liveliness>
-          <kind>AUTOMATIC</kind>
-          <lease_duration><sec>2</sec></lease_duration>
-        </liveliness>
-      </qos>
-    </data_reader>
-
-    <!-- An agent's readers of its neighbourhood's beacons: the monitor's, less deadline and liveliness.
-         Agents take their beacons, and Fast DDS 2.9 logs "Could not set next deadline in the history"
-         each time a taken instance's deadline comes due (a neighbour that moved to another cell); they
-         need neither (a neighbour's age is in its beacon). Requesting no deadline matches any writer. -->
-    <data_reader profile_name="swarm.beacon.neighbour_reader">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>4</depth></historyQos>
         <resourceLimitsQos>

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <sstream>
 
 #include "swarm/app/console.hpp"
@@ -38,27 +37,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 constexpr long long kPollNs = 20'000'000;
-constexpr long long kDeadlineSilenceNs = 900'000'000;  // the beacon deadline (1 s) less a poll or two
-
-/// Collects deadline misses from the middleware thread; the main loop drains them.
-class DeadlineListener : public fdds::DataReaderListener {
-  public:
-    void on_requested_deadline_missed(fdds::DataReader*,
-                                      const fdds::RequestedDeadlineMissedStatus& status) override {
-        std::lock_guard<std::mutex> lock(mutex_);
-        missed_.push_back(status.last_instance_handle);
-    }
-    std::vector<fdds::InstanceHandle_t> drain() {
-        std::lock_guard<std::mutex> lock(mutex_);
-        std::vector<fdds::InstanceHandle_t> out;
-        out.swap(missed_);
-        return out;
-    }
-
-  private:
-    std::mutex mutex_;
-    std::vector<fdds::InstanceHandle_t> missed_;
-};
 
 /// Whether the run `control` describes is over at `nowNs`: the world stopped it, or its clock has passed
 /// max_ticks (the world stops then).
@@ -305,7 +283,7 @@ class Session {
         for (int cy = -1; cy <= maxY; ++cy) {
             for (int cx = -1; cx <= maxX; ++cx) {
                 auto made = node_->readerOn<msg::BeaconPubSubType>(
-                    beaconSubscriber_, dds::beaconTopic(cx, cy), dds::kBeaconReaderProfile, &deadlines_);
+                    beaconSubscriber_, dds::beaconTopic(cx, cy), dds::kBeaconReaderProfile);
                 if (!made) {
                     return stopWith(app::kExitFailure, made.error());
                 }
@@ -318,7 +296,7 @@ class Session {
     /// Every new beacon, checked (a refusal counted and logged once per sender and fault), into the tracks.
     void takeBeacons(long long now, long long tick, long long runTick) {
         for (fdds::DataReader* beaconReader : beaconReaders_) {
-            dds::readNew<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
                 const dds::SenderKey sender = dds::senderOf(info);
                 if (const auto fault = beaconCheck_->check(
                         {b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()}, sender, roster_, runTick)) {
@@ -329,8 +307,8 @@ class Session {
                     }
                     return;
                 }
-                const HeardBeacon heard{b.agent_id(), {b.x(), b.y()}, {b.vx(), b.vy()},    b.converged(),
-                                        b.seq(),      b.stamp_ns(),   info.instance_handle};
+                const HeardBeacon heard{b.agent_id(),  {b.x(), b.y()}, {b.vx(), b.vy()},
+                                        b.converged(), b.seq(),        b.stamp_ns()};
                 const RobotTracks::News news = tracks_.hear(heard, now);
                 if (news == RobotTracks::News::Duplicate || news == RobotTracks::News::FromFailed) {
                     return;
@@ -387,17 +365,12 @@ class Session {
     /// Every robot of the run heard, or failed by the scenario before it was: none left to wait for.
     bool everyRobotAccountedFor() const { return static_cast<int>(tracks_.accountedFor()) >= spec_->agents; }
 
-    /// Robots the scenario failed are gone at once; others when their deadline passes silent, or after
-    /// lostAfterMs of silence. And the moment every robot has been heard.
+    /// Robots the scenario failed are gone at once; others after lostAfterMs of silence. And the moment
+    /// every robot has been heard.
     void checkLiveness(long long now, long long tick) {
         if (control_) {
             for (const std::uint32_t id : tracks_.fail(control_->failed_agents())) {
                 event(tick, "lost agent=" + std::to_string(id) + " reason=failed_by_scenario");
-            }
-        }
-        for (const auto& handle : deadlines_.drain()) {
-            for (const std::uint32_t id : tracks_.missedDeadline(handle, now, kDeadlineSilenceNs)) {
-                event(tick, "lost agent=" + std::to_string(id) + " reason=deadline");
             }
         }
         for (const std::uint32_t id :
@@ -553,7 +526,6 @@ class Session {
     Checkpoint figures_;                 ///< the run's figures so far, as the checkpoint keeps them
     std::optional<Checkpoint> resumed_;  ///< the dead monitor's, when this one continues its record
     // Declared before the Node: readers use it until the Node has deleted them.
-    DeadlineListener deadlines_;
     std::unique_ptr<dds::Node> node_;
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Subscriber* beaconSubscriber_ = nullptr;

@@ -37,7 +37,6 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
     t.seq = beacon.seq;
     t.lastHeardNs = nowNs;
     t.alive = true;
-    t.instance = beacon.instance;
     return news;
 }
 
@@ -61,18 +60,6 @@ std::size_t RobotTracks::accountedFor() const {
     return tracks_.size() +
            static_cast<std::size_t>(std::count_if(failed_.begin(), failed_.end(),
                                                   [&](std::uint32_t id) { return !tracks_.count(id); }));
-}
-
-std::vector<std::uint32_t> RobotTracks::missedDeadline(
-    const eprosima::fastrtps::rtps::InstanceHandle_t& instance, long long nowNs, long long silenceNs) {
-    std::vector<std::uint32_t> lost;
-    for (auto& [id, t] : tracks_) {
-        if (t.alive && t.instance == instance && nowNs - t.lastHeardNs > silenceNs) {
-            t.alive = false;
-            lost.push_back(id);
-        }
-    }
-    return lost;
 }
 
 std::vector<std::uint32_t> RobotTracks::silent(long long nowNs, long long silenceNs) {

@@ -19,7 +19,6 @@ HeardBeacon beacon(std::uint32_t id, Vec2 pos, std::uint64_t seq, long long stam
     b.lastMove = move;
     b.seq = seq;
     b.stampNs = stampNs;
-    b.instance.value[0] = static_cast<std::uint8_t>(id + 1);
     return b;
 }
 
@@ -47,16 +46,6 @@ TEST(RobotTracks, SilentRobotsAreLostOnceAndComeBackAsRejoined) {
     EXPECT_EQ(tracks.snapshot(0, 0).positions.size(), 1u) << "a lost robot is not placed";
     EXPECT_EQ(tracks.hear(beacon(1, {1, 1}, 2, 20), 2 * kSecond), RobotTracks::News::Rejoined);
     EXPECT_EQ(tracks.alivePositions().size(), 2u);
-}
-
-TEST(RobotTracks, ADeadlineMissCountsOnlyForARobotSilentEverywhere) {
-    RobotTracks tracks;
-    const HeardBeacon b = beacon(3, {5, 5}, 1, 10);
-    tracks.hear(b, 0);
-    EXPECT_TRUE(tracks.missedDeadline(b.instance, kSecond / 2, kSecond).empty())
-        << "heard half a second ago elsewhere: it moved cells";
-    EXPECT_EQ(tracks.missedDeadline(b.instance, 2 * kSecond, kSecond), std::vector<std::uint32_t>{3});
-    EXPECT_TRUE(tracks.fail({3}).empty()) << "already lost";
 }
 
 TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAliveOthers) {

@@ -3,8 +3,6 @@
 /// how far it went. Pure: no DDS calls, no clock (times come in); the caller turns what changed into
 /// events.
 
-#include <fastdds/rtps/common/InstanceHandle.h>
-
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -24,7 +22,6 @@ struct Track {
     long long stampNs = 0;  // the newest beacon's send stamp
     long long lastHeardNs = 0;
     double distance = 0.0;  // integrated from beacons
-    eprosima::fastrtps::rtps::InstanceHandle_t instance;
 };
 
 /// One believed beacon, as the tracks take it.
@@ -35,7 +32,6 @@ struct HeardBeacon {
     bool converged = false;
     std::uint64_t seq = 0;
     long long stampNs = 0;
-    eprosima::fastrtps::rtps::InstanceHandle_t instance;
 };
 
 /// The alive robots' state at one sample, and the distance every robot has gone.
@@ -68,11 +64,6 @@ class RobotTracks {
     /// Marks these robots lost for good (the scenario failed them: none comes back, so a beacon still in
     /// flight is not a rejoin); returns those newly failed that were not lost already, heard or not.
     std::vector<std::uint32_t> fail(const std::vector<std::uint32_t>& ids);
-    /// The reader missed the deadline of `instance`: robots on it silent for `silenceNs` are lost. A robot
-    /// that moved to another cell misses the deadline on its old cell's reader, so a miss counts only for
-    /// a robot silent everywhere. Returns those lost now.
-    std::vector<std::uint32_t> missedDeadline(const eprosima::fastrtps::rtps::InstanceHandle_t& instance,
-                                              long long nowNs, long long silenceNs);
     /// Robots not heard for `silenceNs`, lost now.
     std::vector<std::uint32_t> silent(long long nowNs, long long silenceNs);
 

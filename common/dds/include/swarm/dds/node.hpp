@@ -189,19 +189,6 @@ void takeAll(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
     }
 }
 
-/// Reads every sample not read before, leaving it in the reader's history (so that the instance stays
-/// known to the reader, which its deadline bookkeeping needs), calling visit(sample, info) for each.
-template <typename T, typename Visit>
-void readNew(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
-    T sample;
-    eprosima::fastdds::dds::SampleInfo info;
-    while (reader->read_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) {
-            visit(sample, info);
-        }
-    }
-}
-
 /// Waits for data on a set of readers (a DDS WaitSet on their DATA_AVAILABLE status): a process that
 /// waits for state wakes when it arrives instead of polling. At 200 waiting agents, polling every 10 ms
 /// cost about a third of the host's CPU (docs/dds.md, Scale).

@@ -17,8 +17,7 @@ inline constexpr const char* kPheromoneDepositTopic = "swarm/pheromone_deposit";
 inline constexpr const char* kPheromoneTileTopic = "swarm/pheromone_tile";        ///< BAPS runs only
 
 inline constexpr const char* kBeaconWriterProfile = "swarm.beacon.writer";
-inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";  ///< the monitor's
-inline constexpr const char* kNeighbourBeaconReaderProfile = "swarm.beacon.neighbour_reader";  ///< agents'.
+inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";  ///< agents' and the monitor's
 inline constexpr const char* kStateWriterProfile = "swarm.state.writer";
 inline constexpr const char* kStateReaderProfile = "swarm.state.reader";
 inline constexpr const char* kEventWriterProfile = "swarm.event.writer";
