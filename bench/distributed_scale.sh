@@ -2,11 +2,13 @@
 # Scale benchmark of the distributed swarm: N agent processes at 10 Hz on one host, R runs per N.
 # Each run is `swarm run bench/scale.textproto --agents N` (a radius-95 circle, Table 1 parameters, 200
 # ticks) with swarm run's own choice of transport and discovery unless --transport/--discovery-server
-# are given. Per N it prints how many runs joined every agent (all heard, and all alive at the end), then the
-# median and the worst run of: join time (monitor start to every agent heard), steady-state in-range
+# are given. With --density constant the map grows with N instead: a disc of about 283 cells per robot
+# (the area per robot of the fixed map at 100 agents), drawn for each N (scripts/make_maps.py --disc).
+# Per N it prints how many runs joined every agent (all heard, and all alive at the end), then the median
+# and the worst run of: join time (monitor start to every agent heard), steady-state in-range
 # delivery, beacon age p99 at the monitor, tick stretch (1 + skipped ticks per agent tick: the agents keep
 # the wall clock, so a host that cannot keep up skips ticks instead of running longer), agents alive at
-# the end, `lost` events (a robot silent past its deadline, back or not), host CPU, PSS per agent process,
+# the end, `lost` events (a robot silent for a second, back or not), host CPU, PSS per agent process,
 # and the UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors). In steady state
 # (tick 50 to the end, read off the monitor's metrics.csv as it is written) it measures the host's CPU per
 # in-range beacon an agent received (summary.json's steady_state: everything on the host, discovery, the
@@ -14,13 +16,15 @@
 # host received per such beacon (nstat UdpInDatagrams; '-' with shared memory); beside them, the same
 # machine's floor for the pattern with plain UDP, measured in the same invocation (swarm-fanout-floor).
 #
-#   bench/distributed_scale.sh [--runs R] [--ticks T] [--transport shm|udp] [--discovery-server] [--secure] N ...
+#   bench/distributed_scale.sh [--runs R] [--ticks T] [--density fixed|constant] [--transport shm|udp]
+#                              [--discovery-server] [--secure] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 swarm="${SWARM_BUILD_DIR:-$root/build}/bin/swarm"
 runs=3
 ticks=200
+density=fixed
 flags=()
 sizes=()
 while [ $# -gt 0 ]; do
@@ -30,7 +34,9 @@ while [ $# -gt 0 ]; do
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
     --secure) flags+=(--secure); shift ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    --density) density="$2"; shift 2
+      [[ "$density" =~ ^(fixed|constant)$ ]] || { echo "distributed_scale.sh: --density is fixed or constant" >&2; exit 2; } ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     -*) echo "distributed_scale.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: $1 is not a number of agents" >&2; exit 2; }
        sizes+=("$1"); shift ;;
@@ -48,15 +54,30 @@ udp_in() { nstat -az UdpInDatagrams | awk '/UdpInDatagrams/{print $2}'; }
 metrics_tick() { tail -n 1 "$1/metrics.csv" 2>/dev/null | awk -F, '$1 ~ /^[0-9]+$/ {t=$1} END {print t+0}'; }
 steady_from_tick=50
 
-echo "command: bench/distributed_scale.sh --runs $runs --ticks $ticks ${flags[*]} ${sizes[*]}"
+# The scenario of N agents: the fixed map, or a disc of $cells_per_robot cells per robot.
+cells_per_robot=283
+scenario_for() {
+  if [ "$density" = fixed ]; then
+    echo "$root/bench/scale.textproto"
+    return
+  fi
+  local side
+  side=$(python3 -c "import math; print(2 * round(math.sqrt($cells_per_robot * $1 / math.pi)) + 4)")
+  python3 "$root/scripts/make_maps.py" --disc "$side" "$work/disc-$1.pgm"
+  sed "s|^map: .*|map: \"$work/disc-$1.pgm\"|" "$root/bench/scale.textproto" >"$work/scale-$1.textproto"
+  echo "$work/scale-$1.textproto"
+}
+
+echo "command: bench/distributed_scale.sh --runs $runs --ticks $ticks --density $density ${flags[*]} ${sizes[*]}"
 echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 for n in "${sizes[@]}"; do
+  scenario=$(scenario_for "$n")
   for r in $(seq 1 "$runs"); do
     out="$work/n$n-r$r"
     read -r busy0 total0 < <(cpu_busy)
     drops0=$(rcvbuf_errors)
     set +e
-    "$swarm" run "$root/bench/scale.textproto" --agents "$n" "${flags[@]}" --max-ticks "$ticks" --out "$out" \
+    "$swarm" run "$scenario" --agents "$n" "${flags[@]}" --max-ticks "$ticks" --out "$out" \
       --quiet --max-seconds 900 >"$out.log" 2>&1 &
     run_pid=$!
     # PSS of the agents a few seconds into the run; CPU and datagrams over the steady state.

@@ -294,7 +294,10 @@ int watch(Supervisor& supervisor, const ProcessPlan& plan, Children& children, d
         if (step != Step::End) {
             step = run.tick(std::chrono::steady_clock::now());
         }
-        if (std::chrono::steady_clock::now() - lastScan > kSharedMemoryScan) {
+        // Only shared memory leaves files in /dev/shm; reading every child's maps cost the host 2 % of its
+        // CPU at 100 agents.
+        if (plan.placement().network.transport == dds::Transport::Shm &&
+            std::chrono::steady_clock::now() - lastScan > kSharedMemoryScan) {
             lastScan = std::chrono::steady_clock::now();
             supervisor.scanSharedMemory();
         }
