@@ -47,8 +47,7 @@ core::Status BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
     }
     for (const std::string& name : wanted) {
         if (readers_.count(name) == 0) {
-            auto made =
-                node_.readerOn<msg::BeaconPubSubType>(subscriber_, name, dds::kBeaconReaderProfile);
+            auto made = node_.readerOn<msg::BeaconPubSubType>(subscriber_, name, dds::kBeaconReaderProfile);
             if (!made) {
                 return core::Error{made.error()};
             }
