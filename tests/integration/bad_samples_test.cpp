@@ -86,6 +86,9 @@ class Intruder {
         join.token("intruder-as-3");
         join.requested_id(3);
         joinWriter_->write(&join);
+        join.token("intruder-as-anyone");  // every robot is held by then: it was given robot 12 once
+        join.requested_id(-1);
+        joinWriter_->write(&join);
         msg::Telemetry telemetry;
         telemetry.agent_id(3);
         telemetry.distance(std::numeric_limits<double>::quiet_NaN());
@@ -97,7 +100,8 @@ class Intruder {
     }
 
     /// One round of lies on every topic: a NaN position, a far-away robot, a teleporting one, a robot the
-    /// world never admitted, and robot 3 (a real one) somewhere else with a sequence number far ahead.
+    /// world never admitted, robot 12 (the one its join for any robot would have been given), and robot 3
+    /// (a real one) somewhere else with a sequence number far ahead.
     void lie(std::uint64_t round) {
         const double nan = std::numeric_limits<double>::quiet_NaN();
         for (auto* writer : writers_) {
@@ -105,6 +109,7 @@ class Intruder {
             write(writer, 501, 1e9, -1e9, 0, round);
             write(writer, 502, 50, 50, 1000, round);
             write(writer, 503, 50, 50, 0, round);
+            write(writer, static_cast<std::uint32_t>(kAgents), 50, 50, 0, round);
             write(writer, 3, 10, 90, 0, 10'000'000'000ULL + round);
         }
     }
@@ -171,6 +176,8 @@ TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
     }
     const std::string atWorld = rejectedGroup(summary, "at_world");
     EXPECT_GT(jsonNumber(atWorld, "unknown_id"), 0) << "the join as robot 500: " << summary;
+    EXPECT_EQ(readAll(dir / "run" / "events.log").find("join agent=12"), std::string::npos)
+        << "the intruder's join for any robot, every one held, made no thirteenth robot";
     EXPECT_GT(jsonNumber(atWorld, "impersonation"), 0) << "the join as live robot 3: " << summary;
     EXPECT_NE(readAll(dir / "run" / "logs" / "world.log").find("robot 3 is held by participant"),
               std::string::npos);

@@ -37,6 +37,20 @@ TEST_F(JoinBookTest, AgentsWithoutAnIdGetTheLowestFreeOne) {
     EXPECT_EQ(book.joinedCount(), 3u);
 }
 
+TEST_F(JoinBookTest, AJoinForNoRobotInParticularIsRefusedWhenEveryRobotOfTheRunIsHeld) {
+    EXPECT_EQ(grantedId(book.ask(-1, "a", participant(1), presence, 2)), 0u);
+    EXPECT_EQ(grantedId(book.ask(1, "b", participant(2), presence, 2)), 1u);
+    const JoinBook::Answer extra = book.ask(-1, "stranger", participant(3), presence, 2);
+    ASSERT_TRUE(std::holds_alternative<NoneFree>(extra)) << "it would have been robot 2 of a run of 2";
+    EXPECT_EQ(std::get<NoneFree>(extra).robots, 2u);
+    EXPECT_EQ(book.joinedCount(), 2u);
+    EXPECT_EQ(book.waitingCount(), 0u);
+    EXPECT_EQ(grantedId(book.ask(-1, "a", participant(1), presence, 2)), 0u)
+        << "asking again is no new robot";
+    EXPECT_EQ(grantedId(book.ask(-1, "c", participant(3), presence)), 2u)
+        << "while the run takes as many as join, there is no count to keep to";
+}
+
 TEST_F(JoinBookTest, OnlyTheParticipantThatJoinedAsARobotSpeaksForIt) {
     grantedId(book.ask(-1, "a", participant(1), presence));
     EXPECT_EQ(book.speaksFor(0, participant(1)), std::nullopt);

@@ -9,8 +9,11 @@ JoinBook::JoinBook(const std::vector<Grant>& granted) {
 }
 
 JoinBook::Answer JoinBook::ask(std::int32_t requestedId, const std::string& token, const dds::SenderKey& from,
-                               const dds::Presence& presence) {
+                               const dds::Presence& presence, std::optional<std::uint32_t> robots) {
     const std::uint32_t id = idFor(requestedId, token);
+    if (robots && requestedId < 0 && id >= *robots && idsByToken_.count(token) == 0) {
+        return NoneFree{*robots};
+    }
     if (const auto held = holders_.find(id); held != holders_.end() && held->second.participant != from &&
                                              presence.isHere(held->second.participant)) {
         std::erase_if(waiting_, [&token](const Request& r) { return r.token == token; });  // asked again

@@ -35,8 +35,9 @@ constexpr long long kPredecessorGoneNs = (dds::kLeaseSeconds + 1) * 1'000'000'00
 
 /// Answers the join requests that came since the last call, and the waiting ones whose id has been freed
 /// since: an assignment for each join granted; a refusal counted (and logged once per sender) for a join
-/// as an id the run does not have (`idLimit`: the run's count, none while it takes as many as join) or as
-/// one that a participant still on the domain holds. True when any join was granted.
+/// as an id the run does not have (`idLimit`: the run's count, none while it takes as many as join), for
+/// no id in particular when all of them are held, or as one that a participant still on the domain holds.
+/// True when any join was granted.
 bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, const dds::Presence& presence,
                  std::optional<int> idLimit, JoinBook& book, dds::Refusals& refusals) {
     std::vector<Grant> granted = book.grantFreed(presence);
@@ -53,7 +54,18 @@ bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, cons
             }
             return;
         }
-        const JoinBook::Answer answer = book.ask(j.requested_id(), j.token(), from, presence);
+        const JoinBook::Answer answer = book.ask(
+            j.requested_id(), j.token(), from, presence,
+            idLimit ? std::optional<std::uint32_t>(static_cast<std::uint32_t>(*idLimit)) : std::nullopt);
+        if (const auto* full = std::get_if<NoneFree>(&answer)) {
+            if (refusals.count(dds::SampleFault::UnknownId, from)) {
+                spdlog::warn(
+                    "world: refused a join for no robot in particular from participant {}: all {} robots "
+                    "of the run are held (counted)",
+                    dds::hexOf(from), full->robots);
+            }
+            return;
+        }
         if (const auto* held = std::get_if<Held>(&answer)) {
             if (refusals.count(dds::SampleFault::Impersonation, from)) {
                 spdlog::warn(
@@ -337,8 +349,10 @@ class Session {
     int serve() {
         const long long deadlineNs = bootNs_ + static_cast<long long>(options_.maxSeconds * 1e9);
         while (!app::stopRequested() && dds::wallClockNs() < deadlineNs) {
+            // The run's robots are counted from the start, or once a run of as many as join has settled.
+            const bool counted = !settles() || control_.state() != msg::RunState::WAITING;
             if (answerJoins(joinReader_, assignmentWriter_, node_->presence(),
-                            settles() ? std::nullopt : std::optional<int>(spec_.agents), joins_, refusals_)) {
+                            counted ? std::optional<int>(spec_.agents) : std::nullopt, joins_, refusals_)) {
                 lastJoinNs_ = dds::wallClockNs();
                 keepState();
             }

@@ -28,6 +28,13 @@ struct Held {
     dds::SenderKey holder{};
 };
 
+/// A join that asks for no robot in particular when every one of the run's `robots` is held: a run has
+/// exactly the robots its scenario names, and such a join is refused (it was given robot `robots`, an extra
+/// robot whose beacons were believed, before).
+struct NoneFree {
+    std::uint32_t robots = 0;
+};
+
 /// A robot id belongs to the participant it was granted to for as long as that participant is on the
 /// domain. A join that claims it meanwhile, by asking for the id or by replaying the holder's token (join
 /// requests are readable by every participant), waits, and is granted once the holder has gone: an agent
@@ -35,17 +42,18 @@ struct Held {
 /// (docs/dds.md, "Bad data from the network").
 class JoinBook {
   public:
-    using Answer = std::variant<Grant, Held>;
+    using Answer = std::variant<Grant, Held, NoneFree>;
 
     JoinBook() = default;
     /// The book of a world resumed from its state (world_state.hpp): these joins were answered already.
     explicit JoinBook(const std::vector<Grant>& granted);
 
     /// A join request from the agent process `token`, sent by `from`: the id it was given before if it
-    /// asks again, else `requestedId` >= 0 claims that id and -1 asks for the lowest free one. Held: the
-    /// request waits (grantFreed() answers it later).
+    /// asks again, else `requestedId` >= 0 claims that id and -1 asks for the lowest free one, which must
+    /// be below `robots` when the run's count is known (NoneFree otherwise). Held: the request waits
+    /// (grantFreed() answers it later).
     Answer ask(std::int32_t requestedId, const std::string& token, const dds::SenderKey& from,
-               const dds::Presence& presence);
+               const dds::Presence& presence, std::optional<std::uint32_t> robots = std::nullopt);
     /// The waiting requests whose id's holder has left the domain since, granted now, in the order they
     /// came (later ones for the same id wait on).
     std::vector<Grant> grantFreed(const dds::Presence& presence);
