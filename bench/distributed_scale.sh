@@ -113,11 +113,11 @@ done
 # The floor: one sender to 18 receivers (about the agents a beacon reaches in bench/scale.textproto's
 # 3 x 3 cells at 100 agents), every datagram waking its receiver (100 Hz); and 18 a round at 10 Hz (the
 # neighbours that beacon in one phase of a tick) taken with one wake-up and a 5 ms wait.
-floor=("$(dirname "$swarm")/swarm-fanout-floor")
-if [ -x "${floor[0]}" ]; then
-  floor_lines=$("${floor[0]}" 100 18 5; "${floor[0]}" 10 18 5 18 5)
+floor="$(dirname "$swarm")/swarm-fanout-floor"
+if [ -x "$floor" ]; then
+  floor_lines=$("$floor" 100 18 5; "$floor" 10 18 5 18 5)
 else
-  floor_lines="(no $(dirname "$swarm")/swarm-fanout-floor: built with SWARM_BUILD_BENCH=OFF)"
+  floor_lines="(no $floor: built with SWARM_BUILD_BENCH=OFF)"
 fi
 python3 - "$work/runs.txt" <<'PY'
 import json, statistics, sys

@@ -53,7 +53,8 @@ static void receive(int port, double holdMs, int report) {
     if (s < 0 || bind(s, (struct sockaddr*)&address, sizeof address) != 0) {
         _exit(2);
     }
-    struct timespec hold = {0, (long)(holdMs * 1e6)};
+    const long holdNs = (long)(holdMs * 1e6);
+    struct timespec hold = {holdNs / 1000000000L, holdNs % 1000000000L};
     char buffer[2048];
     long received = 0;
     while (!stopped) {

@@ -525,7 +525,6 @@ class Session {
     long long deadlineNs_ = 0;
     Checkpoint figures_;                 ///< the run's figures so far, as the checkpoint keeps them
     std::optional<Checkpoint> resumed_;  ///< the dead monitor's, when this one continues its record
-    // Declared before the Node: readers use it until the Node has deleted them.
     std::unique_ptr<dds::Node> node_;
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Subscriber* beaconSubscriber_ = nullptr;

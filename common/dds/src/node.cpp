@@ -286,8 +286,8 @@ core::Result<fdds::DataWriter*> Node::writer(fdds::Publisher* publisher, fdds::T
 }
 
 core::Result<fdds::DataReader*> Node::reader(fdds::Subscriber* subscriber, fdds::Topic* topic,
-                                             const std::string& profile, fdds::DataReaderListener* listener) {
-    fdds::DataReader* made = subscriber->create_datareader_with_profile(topic, profile, listener);
+                                             const std::string& profile) {
+    fdds::DataReader* made = subscriber->create_datareader_with_profile(topic, profile);
     if (made == nullptr) {
         return core::Error{"cannot create a reader on " + topic->get_name() + " with profile " + profile};
     }

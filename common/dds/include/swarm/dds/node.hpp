@@ -108,16 +108,16 @@ class Node {
         }
         return writer(publisher, made.value(), profile);
     }
-    /// The same for a reader, whose samples go to `listener` when one is given.
+    /// The same for a reader.
     template <typename PubSubType>
-    core::Result<eprosima::fastdds::dds::DataReader*> readerOn(
-        eprosima::fastdds::dds::Subscriber* subscriber, const std::string& topicName,
-        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener = nullptr) {
+    core::Result<eprosima::fastdds::dds::DataReader*> readerOn(eprosima::fastdds::dds::Subscriber* subscriber,
+                                                               const std::string& topicName,
+                                                               const std::string& profile) {
         auto made = topic<PubSubType>(topicName);
         if (!made) {
             return core::Error{made.error()};
         }
-        return reader(subscriber, made.value(), profile, listener);
+        return reader(subscriber, made.value(), profile);
     }
 
     /// Deletes a writer or reader made by writerOn()/readerOn() before the Node ends (the Node deletes the
@@ -141,9 +141,9 @@ class Node {
     core::Result<eprosima::fastdds::dds::DataWriter*> writer(eprosima::fastdds::dds::Publisher* publisher,
                                                              eprosima::fastdds::dds::Topic* topic,
                                                              const std::string& profile);
-    core::Result<eprosima::fastdds::dds::DataReader*> reader(
-        eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::Topic* topic,
-        const std::string& profile, eprosima::fastdds::dds::DataReaderListener* listener);
+    core::Result<eprosima::fastdds::dds::DataReader*> reader(eprosima::fastdds::dds::Subscriber* subscriber,
+                                                             eprosima::fastdds::dds::Topic* topic,
+                                                             const std::string& profile);
 
     // Declared first: the listener outlives the participant it listens to (~Node deletes the participant).
     std::unique_ptr<PresenceListener> presenceListener_;

@@ -49,13 +49,13 @@ struct AreaVersion {
     core::AreaGrid grid;
 };
 
-/// What the network did during a distributed run, as the monitor and the agents measured it.
 /// What the agents received once the run had settled (monitor::steadyStateBeaconsPerTick).
 struct SteadyStateBeacons {
     unsigned fromTick = 0;
     double beaconsReceivedByAgentsPerTick = 0.0;  ///< in-range beacons, the whole swarm's, per tick
 };
 
+/// What the network did during a distributed run, as the monitor and the agents measured it.
 struct NetworkSummary {
     std::string transport;                      ///< "shm" or "udp"
     std::string discovery;                      ///< "simple" or "server"
