@@ -14,7 +14,8 @@
 namespace swarm::agent {
 
 namespace {
-constexpr const char* kFormat = "swarm-agent-body 2";
+constexpr char kFormat[] = "swarm-agent-body 2";
+constexpr char kBodyWord[] = "\nbody ";
 // Every record has this size, padded with spaces: a shorter one written in place would leave the tail
 // of a longer one behind.
 constexpr std::size_t kRecordBytes = 512;
@@ -25,8 +26,8 @@ constexpr std::size_t kRunIdBytes = 200;  // at most, so that the numbers always
 /// agent's tick).
 class RecordText {
   public:
-    static constexpr std::size_t kNumberBytes =
-        32;  // more than the longest double or integer to_chars writes
+    // More than the longest double or integer to_chars writes.
+    static constexpr std::size_t kNumberBytes = 32;
 
     explicit RecordText(char* begin) : end_(begin) {}
     RecordText& text(const char* s, std::size_t n) {
@@ -68,11 +69,11 @@ BodyFile::~BodyFile() {
 }
 
 core::Status BodyFile::write(const BodyState& b) {
-    static_assert(sizeof "swarm-agent-body 2\nbody " + kRunIdBytes + 8 * (RecordText::kNumberBytes + 1) + 1 <
+    static_assert(sizeof kFormat + sizeof kBodyWord + kRunIdBytes + 8 * (RecordText::kNumberBytes + 1) <
                   kRecordBytes);
     char record[kRecordBytes];
     RecordText out(record);
-    out.text(kFormat, std::strlen(kFormat)).text("\nbody ", 6);
+    out.text(kFormat, sizeof kFormat - 1).text(kBodyWord, sizeof kBodyWord - 1);
     out.text(b.runId.data(), std::min(b.runId.size(), kRunIdBytes));
     out.number(b.tick).number(b.x).number(b.y).number(b.vx).number(b.vy).number(b.seq).number(b.distance);
     out.number(b.participantId).text("\n", 1);
