@@ -11,6 +11,7 @@
 #include "swarm/agent/join_step.hpp"
 #include "swarm/agent/pheromone_link.hpp"
 #include "swarm/agent/reports.hpp"
+#include "swarm/agent/start_hearing.hpp"
 #include "swarm/agent/start_position.hpp"
 #include "swarm/agent/tick_schedule.hpp"
 #include "swarm/app/exit_code.hpp"
@@ -86,7 +87,13 @@ class AgentRun {
 
   private:
     bool timeLeft() const { return !app::stopRequested() && dds::wallClockNs() < deadlineNs_; }
-    void pollState() { joining_->assigned(state_->take(control_, area_, roster_)); }
+    void pollState() {
+        const std::vector<msg::Assignment> believed = state_->take(control_, area_, roster_);
+        joining_->assigned(believed);
+        for (const msg::Assignment& a : believed) {
+            joinedAtNs_.try_emplace(a.agent_id(), dds::wallClockNs());
+        }
+    }
 
     /// The participant, its state readers and its join and telemetry writers.
     Stop connect() {
@@ -138,6 +145,7 @@ class AgentRun {
                 return app::kExitOk;
             }
             if (joined == JoinStep::State::GiveUp) {
+                spdlog::warn("agent: the world's id, run control or map has not come");
                 return notJoined_;
             }
             stateArrives_->waitFor(kStateWaitNs);
@@ -174,6 +182,14 @@ class AgentRun {
         seq_ = body ? body->seq : 0;
         rng_.emplace(spec_.seed, self_);
         area_.takeChanges();
+        perception_.emplace(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions, spec_.tickMs);
+        intake_.emplace(
+            self_,
+            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(), spec_.robot.speedCellsPerTick,
+                                     static_cast<std::uint32_t>(spec_.agents)),
+            *perception_, roster_, refusals_, counters_);
+        hearing_.emplace(self_, robot_->position(), startPositions(spec_), spec_.robot.perceptionCells);
+        listeningSinceNs_ = dds::wallClockNs();
         beacons_.emplace(*node_, spec_.robot.perceptionCells);
         if (auto followed = beacons_->moveTo(robot_->position(), dds::wallClockNs()); !followed) {
             return stopWith(app::kExitFailure, followed.error());
@@ -193,6 +209,43 @@ class AgentRun {
         beacons_->write(beacon, beacon.stamp_ns());
     }
 
+    /// Takes the beacons heard before tick 0 (kept for the first tick) and, while the run waits, tells the
+    /// world each time one more of the robots that start within d_max has been heard: the world starts the
+    /// clock once every robot hears all of its own (docs/dds.md, Assembly).
+    void hearStartNeighbours() {
+        beacons_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            if (intake_->screen(b, dds::senderOf(info), 0) == Heard::Believed) {
+                hearing_->heard(b, dds::senderOf(info));
+            }
+        });
+        if (control_->state() == msg::RunState::WAITING &&
+            reportedHeard_ != static_cast<std::int64_t>(hearing_->neighboursHeard())) {
+            reportedHeard_ = hearing_->neighboursHeard();
+            msg::JoinRequest report = joining_->request(static_cast<std::int32_t>(hearing_->neighbours()),
+                                                        hearing_->neighboursHeard());
+            joinWriter_->write(&report);
+        }
+    }
+
+    /// With --rejoin-after, whether to join again as a new participant because a start neighbour that joined
+    /// has not been heard: a lost handshake (StartHearing::deafTo).
+    bool deafToAStartNeighbour() const {
+        if (!options_.rejoinAfterSeconds || control_->state() != msg::RunState::WAITING) {
+            return false;
+        }
+        const std::vector<std::uint32_t> deaf =
+            hearing_->deafTo(joinedAtNs_, dds::wallClockNs(), listeningSinceNs_,
+                             static_cast<long long>(*options_.rejoinAfterSeconds * 1e9));
+        if (deaf.empty()) {
+            return false;
+        }
+        spdlog::warn(
+            "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
+            "been heard",
+            self_, deaf.front(), *options_.rejoinAfterSeconds);
+        return true;
+    }
+
     /// Until tick 0 begins, beacons where it stands, twice a second: neighbours and the monitor discover
     /// and match it while the swarm is still assembling (not during the first ticks), and nobody takes it
     /// for dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone saturated two
@@ -204,6 +257,10 @@ class AgentRun {
         };
         while (timeLeft() && beforeStart()) {
             publishBeacon(0);
+            hearStartNeighbours();
+            if (deafToAStartNeighbour()) {
+                return notJoined_;
+            }
             const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
             app::sleepUntil(control_->state() == msg::RunState::RUNNING
                                 ? std::min<long long>(next, control_->start_ns())
@@ -219,14 +276,10 @@ class AgentRun {
     /// Tick after tick on the run's clock until the run stops, the scenario fails this robot or time is up.
     int runTicks() {
         const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
-        core::Perception perception(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions,
-                                    spec_.tickMs);
-        BeaconIntake intake(
-            self_,
-            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(), spec_.robot.speedCellsPerTick,
-                                     static_cast<std::uint32_t>(spec_.agents)),
-            perception, roster_, refusals_, counters_);
         long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
+        for (const KeptBeacon& k : hearing_->takeKept()) {
+            intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+        }
         const long long rejoinTicks =
             static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control_->tick_ns();
         lastTelemetryTick_ = 0;
@@ -244,7 +297,7 @@ class AgentRun {
                 waitForTheEnd();
                 break;
             }
-            if (const Stop stop = step(tick, perception, intake)) {
+            if (const Stop stop = step(tick)) {
                 return *stop;
             }
             const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs()));
@@ -273,7 +326,7 @@ class AgentRun {
     }
 
     /// One tick: the map's changes, hear, decide and move, then beacon, body, telemetry.
-    Stop step(long long tick, core::Perception& perception, BeaconIntake& intake) {
+    Stop step(long long tick) {
         // Any map change updates our copy; only one within d_max releases a converged robot.
         const auto changes = area_.takeChanges();
         const bool areaChangedNearby = std::any_of(changes.begin(), changes.end(), [&](const auto& rect) {
@@ -287,9 +340,9 @@ class AgentRun {
         // link model (drawn from our own stream, as in swarm sim) and holds it for its latency.
         const long long nowNs = dds::wallClockNs();
         beacons_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-            intake.take(b, dds::senderOf(info), tick, robot_->position(), *rng_);
+            intake_->take(b, dds::senderOf(info), tick, robot_->position(), *rng_);
         });
-        perception.perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
+        perception_->perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
         for (const core::Beacon& b : delivered_) {
             counters_.delivered(b, tick, nowNs);
         }
@@ -303,16 +356,20 @@ class AgentRun {
             robot_->decide(perceived_, spec_.map, *boundary_,
                            areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
                            *rng_, pheromone_ ? &pheromone_->field() : nullptr));
+        if (const auto fault = core::positionFault(self_, robot_->position(), spec_.map)) {
+            return stopWith(app::kExitFailure, "agent " + std::to_string(self_) + ": tick " +
+                                                   std::to_string(tick) + ": " + *fault + "; it stops");
+        }
         if (pheromone_) {
             pheromone_->deposit(self_, tick, robot_->position());
         }
         publishBeacon(tick);
-        return report(tick, perception);
+        return report(tick);
     }
 
     /// The body file, the beacon links for the new position, telemetry every kTelemetryEveryTicks, and
     /// whether the monitor ever heard it.
-    Stop report(long long tick, const core::Perception& perception) {
+    Stop report(long long tick) {
         const double distance = distanceBefore_ + robot_->distanceMoved();
         if (bodyFile_) {
             const BodyState now{control_->run_id(),
@@ -334,8 +391,8 @@ class AgentRun {
         if (tick - lastTelemetryTick_ >= kTelemetryEveryTicks) {
             lastTelemetryTick_ = tick;
             msg::Telemetry t =
-                telemetryOf({self_, tick, distance, perception.heldCount(),
-                             perception.freshInRange(robot_->position(), static_cast<int>(tick))},
+                telemetryOf({self_, tick, distance, perception_->heldCount(),
+                             perception_->freshInRange(robot_->position(), static_cast<int>(tick))},
                             counters_, refusals_);
             telemetryWriter_->write(&t);
         }
@@ -344,6 +401,7 @@ class AgentRun {
         if (options_.rejoinAfterSeconds && !monitorHeard_) {
             monitorHeard_ = dds::matchedReaders(telemetryWriter_) > 0;
             if (!monitorHeard_ && tick >= giveUpTick_) {
+                spdlog::warn("agent {}: the monitor has not matched its telemetry", self_);
                 return notJoined_;
             }
         }
@@ -382,6 +440,12 @@ class AgentRun {
     std::optional<PheromoneLink> pheromone_;
 
     BeaconCounters counters_;
+    std::optional<core::Perception> perception_;
+    std::optional<BeaconIntake> intake_;
+    std::optional<StartHearing> hearing_;
+    std::int64_t reportedHeard_ = -1;                ///< start neighbours heard as last told to the world
+    std::map<std::uint32_t, long long> joinedAtNs_;  ///< robots the world let in, and when we learned it
+    long long listeningSinceNs_ = 0;                 ///< when our robot began to beacon and listen
     std::vector<core::Perceived> perceived_;
     std::vector<core::Beacon> delivered_;
     long long lastTelemetryTick_ = 0;
@@ -410,10 +474,8 @@ int AgentApp::run() {
         if (status != kNotJoined) {
             return status;
         }
-        spdlog::warn(
-            "agent: the world or the monitor had not heard it {:.0f} s after joining (attempt {}): "
-            "joining again as a new participant",
-            *options_.rejoinAfterSeconds, attempt);
+        spdlog::warn("agent: joining again as a new participant (attempt {}; --rejoin-after {:.0f} s)",
+                     attempt, *options_.rejoinAfterSeconds);
     }
 }
 

@@ -4,8 +4,7 @@
 
 namespace swarm::agent {
 
-Heard BeaconIntake::take(const msg::Beacon& b, const dds::SenderKey& sender, long long tick,
-                         const core::Vec2& position, core::Rng& rng) {
+Heard BeaconIntake::screen(const msg::Beacon& b, const dds::SenderKey& sender, long long tick) {
     if (b.agent_id() == self_) {
         return Heard::Own;
     }
@@ -16,6 +15,14 @@ Heard BeaconIntake::take(const msg::Beacon& b, const dds::SenderKey& sender, lon
                          b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
         }
         return Heard::Refused;
+    }
+    return Heard::Believed;
+}
+
+Heard BeaconIntake::take(const msg::Beacon& b, const dds::SenderKey& sender, long long tick,
+                         const core::Vec2& position, core::Rng& rng) {
+    if (const Heard screened = screen(b, sender, tick); screened != Heard::Believed) {
+        return screened;
     }
     if (auto [newest, first] = newest_.try_emplace(b.agent_id(), Newest{sender, b.seq()}); !first) {
         if (newest->second.sender == sender && b.seq() <= newest->second.seq) {

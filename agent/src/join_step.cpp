@@ -2,10 +2,12 @@
 
 namespace swarm::agent {
 
-msg::JoinRequest JoinStep::request() const {
+msg::JoinRequest JoinStep::request(std::int32_t startNeighbours, std::uint32_t heard) const {
     msg::JoinRequest join;
     join.token(token_);
     join.requested_id(id_ ? static_cast<std::int32_t>(*id_) : -1);
+    join.start_neighbours(startNeighbours);
+    join.start_neighbours_heard(heard);
     return join;
 }
 

@@ -235,7 +235,10 @@ int runBenchBaselines(const BenchBaselinesOptions& options) {
     app::tellf("swarm bench baselines: %zu runs (%zu problems x %zu controllers x %d reps) on %d threads\n",
                jobs.size(), rows.size(), kMethodCount, options.reps, threads);
     app::ProgressLine progress("swarm bench baselines");
-    runJobs(jobs, threads, &progress);
+    if (const core::Status ran = runJobs(jobs, threads, &progress); !ran) {
+        app::complain("swarm bench: " + ran.error());
+        return app::kExitFailure;
+    }
     const std::vector<std::vector<Outcome>> distributed =
         options.distributedReps > 0
             ? runDistributedReps(

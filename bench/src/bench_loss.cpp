@@ -113,7 +113,10 @@ int runBenchLoss(const BenchLossOptions& options) {
     app::tellf("swarm bench loss: %s, %zu runs (%zu conditions x %d seeds) on %d threads\n",
                base.name.c_str(), jobs.size(), specs.size(), options.reps, threads);
     app::ProgressLine progress("swarm bench loss");
-    runJobs(jobs, threads, &progress);
+    if (const core::Status ran = runJobs(jobs, threads, &progress); !ran) {
+        app::complain("swarm bench: " + ran.error());
+        return app::kExitFailure;
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     std::ostringstream md, csv;

@@ -276,7 +276,10 @@ int runBenchNoise(const BenchNoiseOptions& options) {
               std::to_string(specs.size()) + " conditions x " + std::to_string(options.reps) + " seeds) on " +
               std::to_string(threads) + " threads");
     app::ProgressLine progress("swarm bench noise");
-    runJobs(jobs, threads, &progress);
+    if (const core::Status ran = runJobs(jobs, threads, &progress); !ran) {
+        app::complain("swarm bench: " + ran.error());
+        return app::kExitFailure;
+    }
     int failedRuns = 0;
     const std::vector<std::vector<Outcome>> distributed =
         options.distributedReps > 0 ? runDistributedGrid(options, grid.value(), progress, failedRuns)

@@ -105,7 +105,10 @@ int runBenchPaper(const BenchPaperOptions& options) {
     app::tellf("swarm bench paper: %zu runs (%zu scenarios x %d reps, seeds 1..%d) on %d threads\n",
                jobs.size(), outcomes.size(), options.reps, options.reps, threads);
     app::ProgressLine progress("swarm bench paper");
-    runJobs(jobs, threads, &progress);
+    if (const core::Status ran = runJobs(jobs, threads, &progress); !ran) {
+        app::complain("swarm bench: " + ran.error());
+        return app::kExitFailure;
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
     const auto results = resultsDirectory(options.resultsDir);

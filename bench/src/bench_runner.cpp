@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -48,9 +49,11 @@ std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int rep
     return jobs;
 }
 
-void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
+core::Status runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
     std::atomic<std::size_t> next{0};
     std::atomic<std::size_t> done{0};
+    std::mutex faultLock;
+    std::optional<std::string> firstFault;
     // Only the calling thread draws the progress line.
     const auto caller = std::this_thread::get_id();
     const auto worker = [&] {
@@ -58,6 +61,11 @@ void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
             config::ScenarioSpec spec = *jobs[k].spec;
             spec.seed = jobs[k].seed;
             const record::RunRecord run = sim::runScenario(spec, {});
+            if (run.fault) {
+                const std::lock_guard<std::mutex> hold(faultLock);
+                firstFault =
+                    firstFault.value_or(spec.name + " seed " + std::to_string(spec.seed) + ": " + *run.fault);
+            }
             *jobs[k].out = {run.summary.final.coverageRate, run.summary.final.entropy,
                             run.summary.final.entropyNormalized, run.summary.totalDistance,
                             run.summary.convergenceTick};
@@ -78,6 +86,10 @@ void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress) {
     if (progress != nullptr) {
         progress->finish();
     }
+    if (firstFault) {
+        return core::Error{*firstFault};
+    }
+    return {};
 }
 
 Column summarise(const std::vector<Outcome>& outcomes) {

@@ -53,6 +53,10 @@ int runSim(const SimOptions& options) {
             }
         });
     progress.finish();
+    if (run.fault) {
+        app::complain("swarm sim: " + *run.fault + "; the run stops and writes no record");
+        return app::kExitFailure;
+    }
     const record::RunSummary& r = run.summary;
     if (r.convergenceTick) {
         app::tellf("  converged at tick %d (%.1f s at %.0f ms per tick)\n", *r.convergenceTick,

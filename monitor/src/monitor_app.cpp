@@ -365,17 +365,20 @@ class Session {
     /// Every robot of the run heard, or failed by the scenario before it was: none left to wait for.
     bool everyRobotAccountedFor() const { return static_cast<int>(tracks_.accountedFor()) >= spec_->agents; }
 
-    /// Robots the scenario failed are gone at once; others after lostAfterMs of silence. And the moment
-    /// every robot has been heard.
+    /// Robots the scenario failed are gone at once; others after lostAfterMs of silence, or, not heard
+    /// since this monitor's restart, after the rediscovery allowance. And the moment every robot has been
+    /// heard.
     void checkLiveness(long long now, long long tick) {
         if (control_) {
             for (const std::uint32_t id : tracks_.fail(control_->failed_agents())) {
                 event(tick, "lost agent=" + std::to_string(id) + " reason=failed_by_scenario");
             }
         }
-        for (const std::uint32_t id :
-             tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6))) {
-            event(tick, "lost agent=" + std::to_string(id) + " reason=silent");
+        const long long rediscoveryNs = spec_ ? rediscoveryAllowanceNs(spec_->agents) : 0;
+        for (const Silenced& lost :
+             tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6), rediscoveryNs)) {
+            event(tick, "lost agent=" + std::to_string(lost.id) +
+                            (lost.sinceRestart ? " reason=unheard_since_restart" : " reason=silent"));
         }
         if (spec_ && !figures_.allJoinedSeconds && everyRobotAccountedFor()) {
             figures_.allJoinedSeconds = app::nsToSeconds(now - figures_.bootNs);
@@ -417,8 +420,10 @@ class Session {
         if (dashboardState_) {
             dashboardState_->setFrame(swarm.frame, sample, measuredLoss(telemetry_));
         }
-        if (judge_.judge(static_cast<int>(tick), everyRobotAccountedFor(), swarm,
-                         control_->last_change_tick())) {
+        // After a restart, the robots not heard again yet stand where the record last had them: no verdict
+        // on such a swarm, neither converged nor a broken converged stretch.
+        if (!tracks_.rehearing() && judge_.judge(static_cast<int>(tick), everyRobotAccountedFor(), swarm,
+                                                 control_->last_change_tick())) {
             event(tick, "converged alive=" + std::to_string(swarm.positions.size()));
         }
         ended_ = (judge_.tick() && spec_->stopAtConvergence) || tick >= spec_->maxTicks;
@@ -496,9 +501,7 @@ class Session {
         }
         progress_.finish();
         if (options_.progress) {
-            app::tellf("monitor: %s at tick %d; coverage %.2f %%, %d of %d agents alive; wrote %s\n",
-                       s.convergenceTick ? "converged" : "ended", s.ticks, 100.0 * s.final.coverageRate,
-                       s.alive, s.agents, options_.outDir.c_str());
+            app::tellf("monitor: %s; wrote %s\n", endOfRunLine(s).c_str(), options_.outDir.c_str());
         }
         if (const std::optional<std::string> lag = hostLagWarning(s)) {
             spdlog::warn("monitor: {}", *lag);

@@ -14,6 +14,7 @@ void RobotTracks::resumeFrom(const record::Frame& frame, long long nowNs) {
         t.alive = r.alive;
         t.converged = r.converged;
         t.lastHeardNs = nowNs;
+        t.heardSinceResume = !r.alive;
     }
 }
 
@@ -37,6 +38,7 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
     t.seq = beacon.seq;
     t.lastHeardNs = nowNs;
     t.alive = true;
+    t.heardSinceResume = true;
     return news;
 }
 
@@ -57,17 +59,24 @@ std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& i
 }
 
 std::size_t RobotTracks::accountedFor() const {
-    return tracks_.size() +
+    const auto known = [](const auto& entry) { return entry.second.heardSinceResume || !entry.second.alive; };
+    return static_cast<std::size_t>(std::count_if(tracks_.begin(), tracks_.end(), known)) +
            static_cast<std::size_t>(std::count_if(failed_.begin(), failed_.end(),
                                                   [&](std::uint32_t id) { return !tracks_.count(id); }));
 }
 
-std::vector<std::uint32_t> RobotTracks::silent(long long nowNs, long long silenceNs) {
-    std::vector<std::uint32_t> lost;
+bool RobotTracks::rehearing() const {
+    return std::any_of(tracks_.begin(), tracks_.end(), [](const auto& entry) {
+        return entry.second.alive && !entry.second.heardSinceResume;
+    });
+}
+
+std::vector<Silenced> RobotTracks::silent(long long nowNs, long long silenceNs, long long rediscoveryNs) {
+    std::vector<Silenced> lost;
     for (auto& [id, t] : tracks_) {
-        if (t.alive && nowNs - t.lastHeardNs > silenceNs) {
+        if (t.alive && nowNs - t.lastHeardNs > (t.heardSinceResume ? silenceNs : rediscoveryNs)) {
             t.alive = false;
-            lost.push_back(id);
+            lost.push_back({id, !t.heardSinceResume});
         }
     }
     return lost;

@@ -103,6 +103,22 @@ std::optional<std::string> hostLagWarning(const record::RunSummary& summary) {
     return std::string(line);
 }
 
+std::string endOfRunLine(const record::RunSummary& summary) {
+    char when[96];
+    if (!summary.convergenceTick) {
+        std::snprintf(when, sizeof when, "ended at tick %d", summary.ticks);
+    } else if (*summary.convergenceTick < summary.ticks) {
+        std::snprintf(when, sizeof when, "converged at tick %d, ran to tick %d", *summary.convergenceTick,
+                      summary.ticks);
+    } else {
+        std::snprintf(when, sizeof when, "converged at tick %d", *summary.convergenceTick);
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "%s; coverage %.2f %%, %d of %d agents alive", when,
+                  100.0 * summary.final.coverageRate, summary.alive, summary.agents);
+    return line;
+}
+
 std::optional<double> steadyStateBeaconsPerTick(const std::map<std::uint32_t, msg::Telemetry>& atSteadyState,
                                                 const std::map<std::uint32_t, msg::Telemetry>& last) {
     double perTick = 0.0;

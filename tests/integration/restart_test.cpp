@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "swarm/config/scenario.hpp"
+#include "swarm/launch/process_plan.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
 #include "test_processes.hpp"
@@ -72,6 +73,79 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
     EXPECT_EQ(occurrences(events, " join agent="), 12u) << events;  // nobody joined twice
     EXPECT_FALSE(fs::exists(run / "monitor.state"));
     EXPECT_TRUE(processesWith({"--domain 78"}).empty());
+}
+
+/// While it lives, the kernel drops the UDP datagrams sent to one participant's unicast ports on loopback
+/// (metatraffic and user data: discovery cannot complete with it, nothing reaches it); the rules go with it.
+class DeafParticipant {
+  public:
+    DeafParticipant(int domain, int participantId) {
+        // Fast DDS's well-known ports: 7400 + 250 domain, + 10 (metatraffic) or + 11 (user) + 2 id.
+        const int base = 7400 + 250 * domain + 2 * participantId;
+        for (const int port : {base + 10, base + 11}) {
+            rules_.push_back("INPUT -i lo -p udp --dport " + std::to_string(port) + " -j DROP");
+        }
+        for (const std::string& rule : rules_) {
+            inserted_ += std::system(("iptables -I " + rule + " 2>/dev/null").c_str()) == 0;
+        }
+    }
+    ~DeafParticipant() { hearAgain(); }
+    bool deaf() const { return inserted_ == rules_.size(); }
+    void hearAgain() {
+        for (; inserted_ > 0; --inserted_) {
+            std::system(("iptables -D " + rules_[inserted_ - 1] + " 2>/dev/null").c_str());
+        }
+    }
+
+  private:
+    std::vector<std::string> rules_;
+    std::size_t inserted_ = 0;
+};
+
+TEST(ProcessDeath, ARestartedMonitorThatTakesSecondsToHearTheSwarmAgainNeitherLosesNorJudgesIt) {
+    // Seen on a loaded host: 1 s after a restart every robot was logged lost, four were heard again, and
+    // the run was judged converged with 4 alive (exit 0). Here the restarted monitor (participant id 14 of
+    // a 12-agent run, over UDP) hears nothing for its first 3 s, every robot alive and beaconing meanwhile.
+    const fs::path dir = scratch("monitor-restart-deaf");
+    const int domain = 90;
+    DeafParticipant restarted(domain, swarm::launch::ParticipantIds{12}.restartedMonitor(1));
+    if (!restarted.deaf()) {
+        GTEST_SKIP() << "iptables could not drop loopback datagrams here (needs root and iptables)";
+    }
+    std::string log;
+    const pid_t pid = startCircleRun(dir, 12, domain, "udp", log);
+    ASSERT_GT(pid, 0) << log;
+    const fs::path run = dir / "run";
+    const auto recorded = std::chrono::steady_clock::now() + 60s;
+    while (occurrences(readAll(run / "metrics.csv"), "\n") < 31 &&
+           std::chrono::steady_clock::now() < recorded) {
+        std::this_thread::sleep_for(50ms);
+    }
+    const pid_t first = theProcessWith({"swarm-monitor", "--domain 90"});
+    ASSERT_GT(first, 0);
+    kill(first, SIGKILL);
+    pid_t next = -1;
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    while (next <= 0 && std::chrono::steady_clock::now() < until) {
+        next = theProcessWith({"swarm-monitor", "--domain 90", "--resume"});
+        std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_GT(next, 0) << readAll(dir / "swarm.log");
+    std::this_thread::sleep_for(3s);
+    restarted.hearAgain();
+
+    EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
+    const std::string events = readAll(run / "events.log");
+    const auto restartedAt = events.find("monitor restarted");
+    ASSERT_NE(restartedAt, std::string::npos) << events;
+    const std::string afterRestart = events.substr(restartedAt);
+    EXPECT_EQ(occurrences(afterRestart, "lost agent="), 0u) << "no robot was lost: " << events;
+    EXPECT_EQ(occurrences(afterRestart, "rejoin"), 0u) << events;
+    const std::string summary = readAll(run / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 12) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), 0.3632, 0.01) << summary;
+    EXPECT_TRUE(processesWith({"--domain 90"}).empty());
 }
 
 TEST(ProcessDeath, AMonitorThatDiesAfterTheWorldHasEndedIsRestartedAndWritesTheSummaryFromItsRecord) {

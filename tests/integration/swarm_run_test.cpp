@@ -20,10 +20,13 @@
 #include <thread>
 
 #include "swarm/config/scenario.hpp"
+#include "swarm/dds/node.hpp"
+#include "swarm/dds/topics.hpp"
 #include "swarm/launch/supervisor.hpp"
 #include "swarm/netlab/netns_lab.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm/sim/simulation.hpp"
+#include "swarm_msgsPubSubTypes.h"
 #include "test_processes.hpp"
 
 namespace fs = std::filesystem;
@@ -230,6 +233,62 @@ TEST(SwarmRun, AWorldWhoseSwarmDoesNotAssembleGivesUpAtTheJoinTimeoutAndNamesWho
     EXPECT_EQ(children[0].status, 1) << "the world's exit status";
     EXPECT_EQ(run.monitorStatus(), 3) << "the monitor writes no run directory for a run that never started";
     EXPECT_FALSE(fs::exists(dir / "run" / "summary.json"));
+}
+
+/// A participant that asks to join as robot `id` and is never heard: no beacon, no report of its own.
+class SilentJoiner {
+  public:
+    SilentJoiner(int domain, std::uint32_t id) {
+        swarm::dds::NetworkOptions network;
+        network.domain = domain;
+        network.qosFile = kSource + "/common/dds/swarm_qos.xml";
+        auto created = swarm::dds::Node::create(network, "silent");
+        EXPECT_TRUE(created) << created.error();
+        node_ = std::move(created).value();
+        auto made = node_->writerOn<swarm::msg::JoinRequestPubSubType>(
+            node_->publisher(), swarm::dds::kJoinRequestTopic, swarm::dds::kStateWriterProfile);
+        EXPECT_TRUE(made) << made.error();
+        swarm::msg::JoinRequest request;
+        request.token("silent");
+        request.requested_id(static_cast<std::int32_t>(id));
+        request.start_neighbours(-1);
+        made.value()->write(&request);
+    }
+
+  private:
+    std::unique_ptr<swarm::dds::Node> node_;
+};
+
+TEST(SwarmRun, ARunWhoseRobotsCannotHearTheirStartNeighboursDoesNotStart) {
+    // Three robots starting within 4 cells of each other (d_max 20); robot 2 joins but is never heard.
+    // Before the world waited for its robots to hear each other, this run started, and robots 0 and 1
+    // decided their first ticks without a neighbour they should have felt (a secured run's handshakes
+    // came late: CI of 2026-12-22, converged at tick 39 having moved 25 cells instead of 59).
+    const fs::path dir = scratch("deaf-start");
+    const fs::path scenario = dir / "close.textproto";
+    std::ofstream(scenario) << "name: \"close\"\nmap: \"" << kSource
+                            << "/maps/circle.pgm\"\nagents: 3\nplacement { kind: CONCENTRATED radius: 4 }\n";
+    HandStartedRun run(dir, 89);
+    run.startWorldWith({"--agents", "3", "--join-timeout", "6"}, scenario.string());
+    run.startAgent(0);
+    run.startAgent(1);
+    const SilentJoiner silent(89, 2);
+    std::string log;
+    ASSERT_TRUE(
+        waitForLine(dir / "world.log",
+                    std::regex("all 3 agents joined, but within the join timeout of 6 s these robots did "
+                               "not hear every robot that starts within their d_max .*: 0 \\(hears 1 of "
+                               "2\\), 1 \\(hears 1 of 2\\), 2 \\(start not known yet\\)"),
+                    30s, log))
+        << log;
+    const auto& children = run.processes().children();
+    const auto started = std::chrono::steady_clock::now();
+    while (children[0].running && std::chrono::steady_clock::now() - started < 10s) {
+        run.processes().reap();
+        std::this_thread::sleep_for(50ms);
+    }
+    EXPECT_EQ(children[0].status, 1) << "the world's exit status";
+    EXPECT_EQ(readAll(dir / "world.log").find("tick 0 in"), std::string::npos) << readAll(dir / "world.log");
 }
 
 TEST(SwarmRun, ARunWhoseSwarmCannotAssembleEndsAtTheJoinTimeoutAndLeavesNothingBehind) {

@@ -6,6 +6,7 @@
 #include "swarm/agent/beacon_intake.hpp"
 #include "swarm/agent/join_step.hpp"
 #include "swarm/agent/reports.hpp"
+#include "swarm/agent/start_hearing.hpp"
 #include "swarm/agent/start_position.hpp"
 #include "swarm/agent/tick_schedule.hpp"
 #include "swarm/core/controllers.hpp"
@@ -107,6 +108,52 @@ TEST(BeaconIntake, ARestartedNeighbourIsANewParticipantWhoseNumberingStartsAgain
     EXPECT_EQ(h.intake.take(beaconFrom(1, 40, 55, 5), participant(1), 5, {50, 50}, h.rng), Heard::Offered);
     h.roster.assign(1, participant(4));  // the world gave robot 1 to its new process
     EXPECT_EQ(h.intake.take(beaconFrom(1, 1, 55, 6), participant(4), 6, {50, 50}, h.rng), Heard::Offered);
+}
+
+TEST(BeaconIntake, ScreeningBeforeTickZeroChecksAndCountsAsTakingDoesButOffersNothing) {
+    using swarm::agent::Heard;
+    Hearing h;
+    EXPECT_EQ(h.intake.screen(beaconFrom(0, 1, 50, 0), participant(9), 0), Heard::Own);
+    EXPECT_EQ(h.intake.screen(beaconFrom(1, 1, 55, 0), participant(1), 0), Heard::Believed);
+    EXPECT_EQ(h.intake.screen(beaconFrom(2, 1, 55, 0), participant(1), 0), Heard::Refused);
+    EXPECT_EQ(h.refusals.of(swarm::dds::SampleFault::Impersonation), 1u);
+    std::vector<swarm::core::Perceived> perceived;
+    h.perception.perceive({50, 50}, 0, h.rng, perceived);
+    EXPECT_TRUE(perceived.empty());
+    EXPECT_EQ(h.intake.take(beaconFrom(1, 1, 55, 0), participant(1), 0, {50, 50}, h.rng), Heard::Offered)
+        << "screened, the beacon is still new to the intake";
+}
+
+TEST(StartHearing, CountsTheRobotsThatStartWithinDMaxHeardAndKeepsTheNewestBeaconOfEach) {
+    // Robot 0 at (50, 50) with d_max 20: robots 1 (15 away) and 3 (20 away) start within it, 2 does not.
+    const std::vector<Vec2> starts{{50, 50}, {65, 50}, {80, 50}, {50, 70}};
+    swarm::agent::StartHearing hearing(0, starts[0], starts, 20.0);
+    EXPECT_EQ(hearing.neighbours(), 2u);
+    EXPECT_EQ(hearing.neighboursHeard(), 0u);
+    hearing.heard(beaconFrom(1, 1, 65, 0), participant(1));
+    hearing.heard(beaconFrom(1, 2, 65, 0), participant(1));
+    hearing.heard(beaconFrom(2, 1, 80, 0), participant(2));
+    EXPECT_EQ(hearing.neighboursHeard(), 1u) << "robot 1 twice, and 2 is no start neighbour";
+    hearing.heard(beaconFrom(3, 1, 50, 0), participant(3));
+    EXPECT_EQ(hearing.neighboursHeard(), 2u);
+    const auto kept = hearing.takeKept();
+    ASSERT_EQ(kept.size(), 3u) << "every robot heard goes to the first tick, start neighbour or not";
+    EXPECT_EQ(kept[0].beacon.agent_id(), 1u);
+    EXPECT_EQ(kept[0].beacon.seq(), 2u) << "the newest";
+    EXPECT_EQ(kept[0].sender, participant(1));
+    EXPECT_TRUE(hearing.takeKept().empty());
+    EXPECT_EQ(hearing.neighboursHeard(), 2u) << "handing the beacons on forgets nothing heard";
+}
+
+TEST(JoinStep, ItsRequestSaysHowManyOfItsStartNeighboursItHears) {
+    swarm::agent::JoinStep join("host:1:2", 4u, 0);
+    const swarm::msg::JoinRequest first = join.request();
+    EXPECT_EQ(first.start_neighbours(), -1) << "its start is not known before it has joined";
+    const swarm::msg::JoinRequest later = join.request(5, 3);
+    EXPECT_EQ(later.token(), "host:1:2");
+    EXPECT_EQ(later.requested_id(), 4);
+    EXPECT_EQ(later.start_neighbours(), 5);
+    EXPECT_EQ(later.start_neighbours_heard(), 3u);
 }
 
 TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "swarm/core/controllers.hpp"
@@ -78,6 +79,14 @@ TEST(Robot, MovesByWhatTheDelayedActuatorDidAndTellsTheController) {
     EXPECT_EQ(controller.reported[1], Vec2(0.1, 0));
     EXPECT_EQ(controller.seenPositions.back(), Vec2(10, 10));  // decided before it moved
     EXPECT_EQ(controller.seenNeighbours, 2u);
+}
+
+TEST(Robot, APositionThatIsNoNumberOrOffTheMapIsAFaultThatSaysWhere) {
+    const AreaGrid map(40, 30, 1);
+    EXPECT_EQ(positionFault(3, {39.9, 0}, map), std::nullopt);
+    EXPECT_EQ(positionFault(3, {std::nan(""), 2}, map), "robot 3 stands at (nan, 2): not a position");
+    EXPECT_EQ(positionFault(3, {40, 2}, map), "robot 3 stands at (40, 2), off the 40 x 30 map");
+    EXPECT_EQ(positionFault(3, {1, -0.5}, map), "robot 3 stands at (1, -0.5), off the 40 x 30 map");
 }
 
 TEST(Controllers, TheDefaultSpecIsDvfAndBuildsADvfController) {

@@ -51,6 +51,31 @@ TEST_F(JoinBookTest, AJoinForNoRobotInParticularIsRefusedWhenEveryRobotOfTheRunI
         << "while the run takes as many as join, there is no count to keep to";
 }
 
+TEST_F(JoinBookTest, ARobotsHolderTellsHowManyOfItsStartNeighboursItHearsAndNobodyElseCan) {
+    grantedId(book.ask(-1, "a", participant(1), presence));
+    grantedId(book.ask(-1, "b", participant(2), presence));
+    EXPECT_EQ(book.hearingAllCount(), 0u);
+    EXPECT_EQ(book.notHearingAll(), "0 (start not known yet), 1 (start not known yet)");
+    EXPECT_TRUE(book.update("a", participant(1), {3, 3}));
+    EXPECT_TRUE(book.update("b", participant(2), {4, 1}));
+    EXPECT_FALSE(book.update("b", participant(3), {4, 4})) << "a replayed token is a join, not a report";
+    EXPECT_FALSE(book.update("c", participant(3), {0, 0})) << "nobody's robot";
+    EXPECT_EQ(book.hearingAllCount(), 1u);
+    EXPECT_EQ(book.notHearingAll(), "1 (hears 1 of 4)");
+    EXPECT_TRUE(book.update("b", participant(2), {4, 4}));
+    EXPECT_EQ(book.hearingAllCount(), 2u);
+    EXPECT_EQ(book.notHearingAll(), "");
+}
+
+TEST_F(JoinBookTest, ARobotTakenOverByANewProcessHearsNothingUntilThatOneSays) {
+    grantedId(book.ask(0, "a", participant(1), presence));
+    book.update("a", participant(1), {2, 2});
+    presence.left(participant(1));
+    EXPECT_EQ(grantedId(book.ask(0, "a2", participant(2), presence)), 0u);
+    EXPECT_EQ(book.hearingAllCount(), 0u);
+    EXPECT_FALSE(book.update("a", participant(1), {2, 2})) << "the process that held it has gone";
+}
+
 TEST_F(JoinBookTest, OnlyTheParticipantThatJoinedAsARobotSpeaksForIt) {
     grantedId(book.ask(-1, "a", participant(1), presence));
     EXPECT_EQ(book.speaksFor(0, participant(1)), std::nullopt);

@@ -22,6 +22,15 @@ HeardBeacon beacon(std::uint32_t id, Vec2 pos, std::uint64_t seq, long long stam
     return b;
 }
 
+/// The ids of the robots silent() gave up.
+std::vector<std::uint32_t> ids(const std::vector<Silenced>& lost) {
+    std::vector<std::uint32_t> out;
+    for (const Silenced& s : lost) {
+        out.push_back(s.id);
+    }
+    return out;
+}
+
 TEST(RobotTracks, ARobotJoinsMovesAndItsDistanceIsItsMovesOrTheChordOverAGap) {
     RobotTracks tracks;
     EXPECT_EQ(tracks.hear(beacon(4, {10, 10}, 1, 100), 0), RobotTracks::News::Joined);
@@ -41,8 +50,9 @@ TEST(RobotTracks, SilentRobotsAreLostOnceAndComeBackAsRejoined) {
     RobotTracks tracks;
     tracks.hear(beacon(1, {1, 1}, 1, 10), 0);
     tracks.hear(beacon(2, {2, 2}, 1, 10), kSecond);
-    EXPECT_EQ(tracks.silent(kSecond + kSecond / 2, kSecond), std::vector<std::uint32_t>{1});
-    EXPECT_TRUE(tracks.silent(kSecond + kSecond / 2, kSecond).empty()) << "reported once";
+    EXPECT_EQ(ids(tracks.silent(kSecond + kSecond / 2, kSecond, 10 * kSecond)),
+              std::vector<std::uint32_t>{1});
+    EXPECT_TRUE(tracks.silent(kSecond + kSecond / 2, kSecond, 10 * kSecond).empty()) << "reported once";
     EXPECT_EQ(tracks.snapshot(0, 0).positions.size(), 1u) << "a lost robot is not placed";
     EXPECT_EQ(tracks.hear(beacon(1, {1, 1}, 2, 20), 2 * kSecond), RobotTracks::News::Rejoined);
     EXPECT_EQ(tracks.alivePositions().size(), 2u);
@@ -64,7 +74,7 @@ TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComes
     RobotTracks tracks;
     tracks.hear(beacon(4, {2, 2}, 1, 10), 0);
     tracks.hear(beacon(5, {3, 3}, 1, 10), 0);
-    EXPECT_EQ(tracks.silent(2 * kSecond, kSecond), (std::vector<std::uint32_t>{4, 5}));
+    EXPECT_EQ(ids(tracks.silent(2 * kSecond, kSecond, 10 * kSecond)), (std::vector<std::uint32_t>{4, 5}));
     tracks.hear(beacon(4, {2, 2}, 2, 20), 2 * kSecond);
     EXPECT_EQ(tracks.fail({4, 5}), std::vector<std::uint32_t>{4}) << "5 was already lost to silence";
     EXPECT_EQ(tracks.hear(beacon(4, {2.5, 2}, 3, 30), 2 * kSecond), RobotTracks::News::FromFailed)
@@ -92,7 +102,7 @@ TEST(RobotTracks, ARobotFailedBeforeTheMonitorHeardItIsLostAtOnceAndNotWaitedFor
 TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
     RobotTracks tracks;
     tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, false, false}}}, 5 * kSecond);
-    EXPECT_EQ(tracks.accountedFor(), 2u);
+    EXPECT_EQ(tracks.accountedFor(), 1u) << "robot 1 was lost before; robot 0 is to be heard again";
     const SwarmSnapshot s = tracks.snapshot(50, 12.0);
     EXPECT_EQ(s.positions.size(), 1u);
     EXPECT_EQ(s.converged, 1);
@@ -100,6 +110,33 @@ TEST(RobotTracks, ARestartedMonitorStartsFromTheRecordsLastFrame) {
     // Its first beacon after the gap adds the chord from the frame's position.
     EXPECT_EQ(tracks.hear(beacon(0, {1, 4}, 9, 1), 5 * kSecond), RobotTracks::News::Moved);
     EXPECT_DOUBLE_EQ(tracks.snapshot(51, 12.0).totalDistance, 15.0);
+    EXPECT_EQ(tracks.accountedFor(), 2u);
+}
+
+TEST(RobotTracks, ARestartedMonitorWaitsToHearEachRobotAgainBeforeItCountsItAndGivesItUpOnlyLate) {
+    // Seen in CI: 1 s after a restart all 12 robots were logged lost, four were heard again, and the run
+    // was judged converged with 4 alive (exit 0). A new participant needs seconds to discover a swarm.
+    RobotTracks tracks;
+    tracks.resumeFrom({50, {{0, {1, 1}, true, true}, {1, {2, 2}, true, true}, {2, {3, 3}, true, true}}},
+                      5 * kSecond);
+    EXPECT_EQ(tracks.accountedFor(), 0u) << "nobody heard since the restart: judging must wait";
+    EXPECT_TRUE(tracks.rehearing());
+    EXPECT_TRUE(tracks.silent(7 * kSecond, kSecond, 10 * kSecond).empty()) << "no lost burst after 1 s";
+    tracks.hear(beacon(0, {1, 1}, 9, 1), 7 * kSecond);
+    tracks.hear(beacon(1, {2, 2}, 9, 1), 8 * kSecond);
+    EXPECT_EQ(tracks.accountedFor(), 2u);
+    const std::vector<Silenced> lost = tracks.silent(9 * kSecond + kSecond / 2, kSecond, 10 * kSecond);
+    ASSERT_EQ(lost.size(), 2u);
+    EXPECT_EQ(lost[0].id, 0u);
+    EXPECT_FALSE(lost[0].sinceRestart) << "heard again, then silent for 1 s: lost as any robot";
+    EXPECT_EQ(lost[1].id, 1u);
+    EXPECT_TRUE(tracks.silent(15 * kSecond, kSecond, 10 * kSecond).empty());
+    const std::vector<Silenced> late = tracks.silent(15 * kSecond + 1, kSecond, 10 * kSecond);
+    ASSERT_EQ(late.size(), 1u);
+    EXPECT_EQ(late[0].id, 2u);
+    EXPECT_TRUE(late[0].sinceRestart) << "never heard in the 10 s since the restart";
+    EXPECT_EQ(tracks.accountedFor(), 3u) << "given up: no longer waited for";
+    EXPECT_FALSE(tracks.rehearing());
 }
 
 TEST(ConvergenceJudge, TheFirstTickOfTheLastConvergedStretchAfterTheLastChangeCounts) {
@@ -206,6 +243,21 @@ TEST(RunSummary, SteadyStateBeaconsAreEachAgentsReceivedBetweenItsFirstSettledAn
     EXPECT_DOUBLE_EQ(*steadyStateBeaconsPerTick(atSteadyState, last), 10.0);
     last.erase(0);
     EXPECT_FALSE(steadyStateBeaconsPerTick(atSteadyState, last));
+}
+
+TEST(RunSummary, TheLastLineSaysWhenTheRunConvergedAndHowFarItRanAfter) {
+    record::RunSummary s;
+    s.agents = 12;
+    s.alive = 11;
+    s.ticks = 250;
+    s.final.coverageRate = 0.3631;
+    EXPECT_EQ(endOfRunLine(s), "ended at tick 250; coverage 36.31 %, 11 of 12 agents alive");
+    s.convergenceTick = 80;
+    EXPECT_EQ(endOfRunLine(s),
+              "converged at tick 80, ran to tick 250; coverage 36.31 %, 11 of 12 agents alive")
+        << "once said \"converged at tick 250\" where summary.json said 80";
+    s.ticks = 80;
+    EXPECT_EQ(endOfRunLine(s), "converged at tick 80; coverage 36.31 %, 11 of 12 agents alive");
 }
 
 TEST(RunSummary, SkippedTicksAreSaidAsAShareOfTheAgentsTicks) {

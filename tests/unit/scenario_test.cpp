@@ -145,6 +145,39 @@ TEST(Scenario, EveryBadValueIsReportedAtOnce) {
     EXPECT_TRUE(contains(spec.error(), "r_cov = -2")) << spec.error();
 }
 
+TEST(Scenario, ValuesBeyondTheirRangeOrNotFiniteAreRefusedWhereTheyStand) {
+    // Each ran before: radius 2147483648 for over 20 s on both cores, radius inf to a coverage of 0.00 %.
+    const std::string head = "map: \"../maps/circle.pgm\"\nagents: 5\n";
+    const auto huge = parse(head + "placement { kind: CONCENTRATED radius: 2147483648 }\n");
+    ASSERT_FALSE(huge);
+    EXPECT_TRUE(contains(huge.error(), kPath + ":3:32: placement.radius = 2147483648 is not allowed: the "
+                                               "concentration radius must be in (0, 1000] cells"))
+        << huge.error();
+    for (const char* bad : {"inf", "-inf", "nan"}) {
+        const auto refused = parse(head + "placement { kind: CONCENTRATED radius: " + bad + " }\n");
+        EXPECT_FALSE(refused) << bad;
+    }
+    const auto infinite = parse(head + "dvf { lambda: inf epsilon: nan }\nlink { range_cells: 1e300 }\n");
+    ASSERT_FALSE(infinite);
+    EXPECT_TRUE(contains(infinite.error(),
+                         ":3:7: dvf.lambda = inf is not allowed: the density constant lambda "
+                         "(Eq. 12) must be in (1, 1000000]"))
+        << infinite.error();
+    EXPECT_TRUE(contains(infinite.error(), ":3:19: dvf.epsilon = nan is not allowed")) << infinite.error();
+    EXPECT_TRUE(contains(infinite.error(), ":4:8: link.range_cells = 1e+300 is not allowed"))
+        << infinite.error();
+    const auto counts =
+        parse(head + "dynamics { steps_per_event: 4000000000 }\nfailure { tick: 3 count: 9 }\n");
+    ASSERT_FALSE(counts);
+    EXPECT_TRUE(contains(counts.error(),
+                         "dynamics.steps_per_event = 4000000000 is not allowed: the spreading "
+                         "steps per event must be in 0..1000"))
+        << counts.error();
+    EXPECT_TRUE(
+        contains(counts.error(), "failure.count = 9 is not allowed: the robots failed must be in 0..5"))
+        << counts.error();
+}
+
 TEST(Scenario, ExplicitPlacementNeedsOnePositionPerAgentInsideTheGrid) {
     const auto count = parse(
         "map: \"../maps/circle.pgm\"\nagents: 2\nplacement { kind: EXPLICIT position { x: 50 y: 50 } }\n");

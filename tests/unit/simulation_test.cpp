@@ -102,6 +102,25 @@ TEST(Simulation, RobotsSpreadFromAConcentratedStart) {
     EXPECT_GT(run.summary.final.coverageRate, before.coverageRate);
 }
 
+TEST(Simulation, ADiscReachingFarPastTheMapStartsEveryRobotOnTheMapAndTheRunEndsWithoutAFault) {
+    // A disc of 1000 cells around the circle map's corner: most of it is beyond the map, and 1000 tries can
+    // all miss the area. Such a robot once started where its last try fell, hundreds of cells off the map.
+    config::Overrides small;
+    small.agents = 40;
+    small.maxTicks = 5;
+    config::ScenarioSpec spec = load("circle", small);
+    spec.placement.kind = config::Placement::Kind::Concentrated;
+    spec.placement.radiusCells = 1000;
+    spec.placement.centre = core::Vec2(0.5, 0.5);
+    const sim::Simulation start(spec);
+    for (const core::Robot& r : start.robots()) {
+        EXPECT_EQ(core::positionFault(r.id(), r.position(), spec.map), std::nullopt);
+    }
+    const auto run = sim::runScenario(spec, {});
+    EXPECT_EQ(run.fault, std::nullopt);
+    EXPECT_EQ(run.summary.ticks, 5);
+}
+
 TEST(Simulation, LoneRobotThatNeverMovesConvergesAfterQTicks) {
     config::ScenarioSpec spec = load("circle");
     spec.agents = 1;

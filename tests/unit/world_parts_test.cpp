@@ -57,19 +57,22 @@ TEST(WorldTimeline, FailuresFireAtTheirTicksAndAResumedWorldReplaysThemToTheSame
     EXPECT_EQ(resumed.appliedTick(), 130);
 }
 
-TEST(AssemblyRule, ARunStartsWhenAllHaveJoinedAndGivesUpAtTheTimeoutWithoutThem) {
+TEST(AssemblyRule, ARunStartsWhenAllHaveJoinedAndHearTheirStartNeighboursAndGivesUpAtTheTimeoutWithout) {
     const AssemblyRule rule{12, 20.0, std::nullopt};
-    EXPECT_EQ(rule.decide(11, 19 * kSecond, 0, 0), Assembly::Wait);
-    EXPECT_EQ(rule.decide(12, 19 * kSecond, 0, 0), Assembly::Start);
-    EXPECT_EQ(rule.decide(11, 21 * kSecond, 0, 0), Assembly::GiveUp);
-    EXPECT_EQ(rule.decide(12, 21 * kSecond, 0, 0), Assembly::Start) << "all here: late is not missing";
+    EXPECT_EQ(rule.decide(11, 11, 19 * kSecond, 0, 0), Assembly::Wait);
+    EXPECT_EQ(rule.decide(12, 12, 19 * kSecond, 0, 0), Assembly::Start);
+    EXPECT_EQ(rule.decide(12, 11, 19 * kSecond, 0, 0), Assembly::Wait) << "one robot would decide deaf";
+    EXPECT_EQ(rule.decide(11, 11, 21 * kSecond, 0, 0), Assembly::GiveUp);
+    EXPECT_EQ(rule.decide(12, 11, 21 * kSecond, 0, 0), Assembly::GiveUp);
+    EXPECT_EQ(rule.decide(12, 12, 21 * kSecond, 0, 0), Assembly::Start) << "all here: late is not missing";
 }
 
 TEST(AssemblyRule, ASettlingRunStartsOnceNobodyHasJoinedForTheSettleTime) {
     const AssemblyRule rule{0, 20.0, 3.0};
-    EXPECT_EQ(rule.decide(0, 100 * kSecond, 0, 0), Assembly::Wait) << "nobody yet, and no timeout";
-    EXPECT_EQ(rule.decide(5, 12 * kSecond, 0, 10 * kSecond), Assembly::Wait);
-    EXPECT_EQ(rule.decide(5, 14 * kSecond, 0, 10 * kSecond), Assembly::Start);
+    EXPECT_EQ(rule.decide(0, 0, 100 * kSecond, 0, 0), Assembly::Wait) << "nobody yet, and no timeout";
+    EXPECT_EQ(rule.decide(5, 0, 12 * kSecond, 0, 10 * kSecond), Assembly::Wait);
+    EXPECT_EQ(rule.decide(5, 0, 14 * kSecond, 0, 10 * kSecond), Assembly::Start)
+        << "its robots' starts are not known before it starts";
 }
 
 TEST(RefusalPublisher, RefusalsGoOutWhenTheyChangeAtMostOnceASecond) {

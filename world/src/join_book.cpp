@@ -1,5 +1,7 @@
 #include "swarm/world/join_book.hpp"
 
+#include <algorithm>
+
 namespace swarm::world {
 
 JoinBook::JoinBook(const std::vector<Grant>& granted) {
@@ -21,6 +23,16 @@ JoinBook::Answer JoinBook::ask(std::int32_t requestedId, const std::string& toke
         return Held{id, held->second.participant};
     }
     return grant(id, token, from);
+}
+
+bool JoinBook::update(const std::string& token, const dds::SenderKey& from,
+                      const StartHearingReport& report) {
+    const auto known = idsByToken_.find(token);
+    if (known == idsByToken_.end() || holders_.at(known->second).participant != from) {
+        return false;
+    }
+    hearing_[known->second] = report;
+    return true;
 }
 
 std::vector<Grant> JoinBook::grantFreed(const dds::Presence& presence) {
@@ -58,6 +70,7 @@ Grant JoinBook::grant(std::uint32_t id, const std::string& token, const dds::Sen
     }
     Grant g{token, id, from};
     holders_[id] = g;
+    hearing_[id] = {};  // a new process: what the last one heard is not what this one hears
     idsByToken_[token] = id;
     return g;
 }
@@ -95,15 +108,42 @@ double defaultJoinTimeoutSeconds(int agents) {
     return 20.0 + 0.1 * agents;
 }
 
-std::string listIds(const std::vector<std::uint32_t>& ids, std::size_t limit) {
+std::string listOf(const std::vector<std::string>& items, std::size_t limit) {
     std::string text;
-    for (std::size_t i = 0; i < ids.size() && i < limit; ++i) {
-        text += (i > 0 ? ", " : "") + std::to_string(ids[i]);
+    for (std::size_t i = 0; i < items.size() && i < limit; ++i) {
+        text += (i > 0 ? ", " : "") + items[i];
     }
-    if (ids.size() > limit) {
-        text += " and " + std::to_string(ids.size() - limit) + " more";
+    if (items.size() > limit) {
+        text += " and " + std::to_string(items.size() - limit) + " more";
     }
     return text;
+}
+
+std::string listIds(const std::vector<std::uint32_t>& ids, std::size_t limit) {
+    std::vector<std::string> items;
+    items.reserve(ids.size());
+    for (const std::uint32_t id : ids) {
+        items.push_back(std::to_string(id));
+    }
+    return listOf(items, limit);
+}
+
+std::size_t JoinBook::hearingAllCount() const {
+    return static_cast<std::size_t>(
+        std::count_if(hearing_.begin(), hearing_.end(), [](const auto& h) { return h.second.hearsAll(); }));
+}
+
+std::string JoinBook::notHearingAll(std::size_t limit) const {
+    std::vector<std::string> items;
+    for (const auto& [id, report] : hearing_) {
+        if (!report.hearsAll()) {
+            items.push_back(std::to_string(id) + (report.neighbours < 0
+                                                      ? std::string(" (start not known yet)")
+                                                      : " (hears " + std::to_string(report.heard) + " of " +
+                                                            std::to_string(report.neighbours) + ")"));
+        }
+    }
+    return listOf(items, limit);
 }
 
 }  // namespace swarm::world

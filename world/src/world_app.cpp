@@ -47,6 +47,10 @@ bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, cons
     }
     dds::takeAll<msg::JoinRequest>(requests, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
         const dds::SenderKey from = dds::senderOf(info);
+        const StartHearingReport hearing{j.start_neighbours(), j.start_neighbours_heard()};
+        if (book.update(j.token(), from, hearing)) {
+            return;  // a robot we know telling how many of its start neighbours it hears
+        }
         if (idLimit && j.requested_id() >= *idLimit) {
             if (refusals.count(dds::SampleFault::UnknownId, from)) {
                 spdlog::warn("world: refused a join as robot {} of a run of {} from participant {} (counted)",
@@ -76,6 +80,7 @@ bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, cons
             return;
         }
         granted.push_back(std::get<Grant>(answer));
+        book.update(j.token(), from, hearing);
     });
     for (const Grant& g : granted) {
         msg::Assignment a;
@@ -361,20 +366,8 @@ class Session {
                 control_.rejected_at_world(refusals_.byFault());
                 controlWriter_->write(&control_);
             }
-            if (control_.state() == msg::RunState::WAITING) {
-                const Assembly next =
-                    assembly_.decide(static_cast<int>(joins_.joinedCount()), now, bootNs_, lastJoinNs_);
-                if (next == Assembly::GiveUp) {
-                    spdlog::error(
-                        "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: "
-                        "{}",
-                        joins_.joinedCount(), spec_.agents, assembly_.joinTimeoutSeconds,
-                        listIds(joins_.missing(spec_.agents)));
-                    return app::kExitFailure;
-                }
-                if (next == Assembly::Start) {
-                    startRun(now);
-                }
+            if (control_.state() == msg::RunState::WAITING && assemble(now) == Assembly::GiveUp) {
+                return app::kExitFailure;
             }
             if (control_.state() == msg::RunState::RUNNING && !runTick(now)) {
                 return app::kExitOk;  // tick max_ticks has run, as the simulator runs it: the run is over
@@ -382,6 +375,33 @@ class Session {
             app::sleepUntil(now + kPollNs);
         }
         return app::kExitOk;
+    }
+
+    /// While the run waits: starts it once it has assembled, or says why it gives up.
+    Assembly assemble(long long now) {
+        const int joined = static_cast<int>(joins_.joinedCount());
+        const Assembly next =
+            assembly_.decide(joined, static_cast<int>(joins_.hearingAllCount()), now, bootNs_, lastJoinNs_);
+        if (next == Assembly::Start) {
+            startRun(now);
+        } else if (next == Assembly::GiveUp && joined < spec_.agents) {
+            spdlog::error(
+                "world: only {} of {} agents joined within the join timeout of {:.0f} s; not joined: {}",
+                joined, spec_.agents, assembly_.joinTimeoutSeconds, listIds(joins_.missing(spec_.agents)));
+        } else if (next == Assembly::GiveUp) {
+            spdlog::error(
+                "world: all {} agents joined, but within the join timeout of {:.0f} s these robots did not "
+                "hear "
+                "every robot that starts within their d_max (discovery between them had not completed): {}",
+                joined, assembly_.joinTimeoutSeconds, joins_.notHearingAll());
+        } else if (!settles() && joined == spec_.agents && !allJoinedSaid_) {
+            allJoinedSaid_ = true;
+            spdlog::info(
+                "world: all {} agents joined; tick 0 once each robot hears the robots that start within "
+                "its d_max",
+                joined);
+        }
+        return next;
     }
 
     /// Tick 0 a start delay from now (agents beacon meanwhile; discovery settles slower the more
@@ -466,6 +486,7 @@ class Session {
     std::optional<WorldTimeline> timeline_;  ///< over spec_, once loaded
     msg::RunControl control_;
     long long lastJoinNs_ = 0;
+    bool allJoinedSaid_ = false;  ///< "all joined" logged, while the robots were still to hear each other
     dds::Refusals refusals_;  ///< join requests for ids the run does not have, or held by another participant
     RefusalPublisher refusalPublisher_;
 

@@ -36,13 +36,14 @@ std::vector<std::uint32_t> WorldTimeline::failedIds() const {
     return failed;
 }
 
-Assembly AssemblyRule::decide(int joined, long long nowNs, long long bootNs, long long lastJoinNs) const {
+Assembly AssemblyRule::decide(int joined, int hearingAll, long long nowNs, long long bootNs,
+                              long long lastJoinNs) const {
     if (settleSeconds) {
         return joined > 0 && nowNs - lastJoinNs > static_cast<long long>(*settleSeconds * 1e9)
                    ? Assembly::Start
                    : Assembly::Wait;
     }
-    if (joined >= expected) {
+    if (joined >= expected && hearingAll >= expected) {
         return Assembly::Start;
     }
     return nowNs - bootNs > static_cast<long long>(joinTimeoutSeconds * 1e9) ? Assembly::GiveUp

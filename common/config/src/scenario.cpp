@@ -5,10 +5,11 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <sstream>
 
 #include "scenario.pb.h"
 #include "swarm/core/file.hpp"
@@ -41,6 +42,57 @@ class CollectErrors : public pb::io::ErrorCollector {
     std::string text_;
 };
 
+/// A number as the messages show it: whole numbers in full (2147483648, not 2.14748e+09).
+std::string show(double v) {
+    char text[64];
+    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 1e15) {
+        std::snprintf(text, sizeof text, "%.0f", v);
+    } else {
+        std::snprintf(text, sizeof text, "%g", v);
+    }
+    return text;
+}
+
+/// The values a numeric field may take: finite, from `lo` to `hi`, an end left out when open. Every field's
+/// range is in scenario.proto's comments and in docs/simulator.md ("What a scenario may say").
+struct Range {
+    double lo;
+    double hi;
+    bool loOpen = false;
+    bool hiOpen = false;
+
+    bool holds(double v) const {
+        return std::isfinite(v) && (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
+    }
+    std::string text() const {
+        std::string t(loOpen ? "(" : "[");
+        t.append(show(lo)).append(", ").append(show(hi)).append(hiOpen ? ")" : "]");
+        return t;
+    }
+};
+
+/// [lo, hi]
+constexpr Range closed(double lo, double hi) {
+    return {lo, hi, false, false};
+}
+/// (lo, hi]
+constexpr Range aboveUpTo(double lo, double hi) {
+    return {lo, hi, true, false};
+}
+/// [lo, hi)
+constexpr Range fromBelow(double lo, double hi) {
+    return {lo, hi, false, true};
+}
+/// (lo, hi)
+constexpr Range between(double lo, double hi) {
+    return {lo, hi, true, true};
+}
+
+// Bounds shared by many fields: no grid here is wider than this many cells, no weight larger.
+constexpr double kMaxCells = 1000;
+constexpr double kMaxWeight = 1e6;
+constexpr double kMaxMs = 60000;
+
 /// Checks values and writes "FILE:LINE:COLUMN: field = value is not allowed: rule" for each bad one,
 /// pointing at the field in the file (or at the file when the field is missing).
 class Checker {
@@ -56,6 +108,22 @@ class Checker {
         }
         errors_ += where(tree, message, field) + ": " + shownName + " = " + value +
                    " is not allowed: " + rule + "\n";
+    }
+    /// `value` of `field` must lie in `range`: "<what> must be in (0, 1000] cells".
+    void range(double value, const Range& range, const pb::TextFormat::ParseInfoTree* tree,
+               const pb::Message& message, const std::string& field, const std::string& shownName,
+               const std::string& what, const std::string& unit = "") {
+        check(range.holds(value), tree, message, field, shownName, show(value),
+              what + " must be in " + range.text() + (unit.empty() ? "" : " " + unit));
+    }
+    /// A whole number of `field` must lie in lo..hi: "<what> must be in 1..10000 ticks".
+    void count(std::uint64_t value, std::uint64_t lo, std::uint64_t hi,
+               const pb::TextFormat::ParseInfoTree* tree, const pb::Message& message,
+               const std::string& field, const std::string& shownName, const std::string& what,
+               const std::string& unit = "") {
+        check(value >= lo && value <= hi, tree, message, field, shownName, std::to_string(value),
+              what + " must be in " + std::to_string(lo) + ".." + std::to_string(hi) +
+                  (unit.empty() ? "" : " " + unit));
     }
     void fail(const std::string& text) { errors_ += path_ + ": " + text + "\n"; }
     bool ok() const { return errors_.empty(); }
@@ -79,16 +147,10 @@ class Checker {
     std::string errors_;
 };
 
-std::string show(double v) {
-    std::ostringstream out;
-    out << v;
-    return out.str();
-}
-
 std::string show(const core::Vec2& p) {
-    std::ostringstream out;
-    out << '(' << p.x() << ", " << p.y() << ')';
-    return out.str();
+    std::string t("(");
+    t.append(show(p.x())).append(", ").append(show(p.y())).append(")");
+    return t;
 }
 
 const pb::TextFormat::ParseInfoTree* nested(const pb::TextFormat::ParseInfoTree& tree,
@@ -106,16 +168,14 @@ core::Vec2 toVec(const proto::Point& p) {
 
 void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
              core::DvfParams& out) {
-    check.check(in.a() > 0 && in.a() < 1, tree, in, "a", "dvf.a", show(in.a()),
-                "the force constant a must be in (0, 1) (Eq. 8)");
-    check.check(in.d_alpha_step() >= 0, tree, in, "d_alpha_step", "dvf.d_alpha_step", show(in.d_alpha_step()),
-                "the d_alpha growth step must be >= 0 cells per tick");
-    check.check(in.epsilon() > 0, tree, in, "epsilon", "dvf.epsilon", show(in.epsilon()),
-                "the convergence threshold must be > 0 cells");
-    check.check(in.history_moves() >= 1 && in.history_moves() <= 10000, tree, in, "history_moves",
-                "dvf.history_moves", std::to_string(in.history_moves()), "q must be in 1..10000 moves");
-    check.check(in.lambda() > 1, tree, in, "lambda", "dvf.lambda", show(in.lambda()),
-                "the density constant lambda must be > 1 (Eq. 12)");
+    check.range(in.a(), between(0, 1), tree, in, "a", "dvf.a", "the force constant a (Eq. 8)");
+    check.range(in.d_alpha_step(), closed(0, kMaxCells), tree, in, "d_alpha_step", "dvf.d_alpha_step",
+                "the d_alpha growth step", "cells per tick");
+    check.range(in.epsilon(), aboveUpTo(0, kMaxCells), tree, in, "epsilon", "dvf.epsilon",
+                "the convergence threshold", "cells");
+    check.count(in.history_moves(), 1, 10000, tree, in, "history_moves", "dvf.history_moves", "q", "moves");
+    check.range(in.lambda(), aboveUpTo(1, kMaxWeight), tree, in, "lambda", "dvf.lambda",
+                "the density constant lambda (Eq. 12)");
     out.forceBase = in.a();
     out.dAlphaStepCells = in.d_alpha_step();
     out.epsilonCells = in.epsilon();
@@ -129,7 +189,8 @@ void readDvf(const proto::Dvf& in, const pb::TextFormat::ParseInfoTree* tree, Ch
 double readRobotValue(const proto::Robot& robot, const pb::TextFormat::ParseInfoTree* robotTree,
                       const std::string& robotField, const proto::Dvf& dvf,
                       const pb::TextFormat::ParseInfoTree* dvfTree, const std::string& dvfField,
-                      Checker& check, bool (*allowed)(double), const std::string& rule) {
+                      Checker& check, const Range& allowed, const std::string& what,
+                      const std::string& unit) {
     const pb::Reflection& robotFields = *robot.GetReflection();
     const pb::Reflection& dvfFields = *dvf.GetReflection();
     const pb::FieldDescriptor* inRobot = robot.GetDescriptor()->FindFieldByName(robotField);
@@ -143,21 +204,19 @@ double readRobotValue(const proto::Robot& robot, const pb::TextFormat::ParseInfo
             "robot." + robotField + " = " + show(fromRobot) + " says otherwise; set it in robot { } only");
     }
     if (setInRobot || !dvfFields.HasField(dvf, inDvf)) {
-        check.check(allowed(fromRobot), robotTree, robot, robotField, "robot." + robotField, show(fromRobot),
-                    rule);
+        check.range(fromRobot, allowed, robotTree, robot, robotField, "robot." + robotField, what, unit);
         return fromRobot;
     }
-    check.check(allowed(fromDvf), dvfTree, dvf, dvfField, "dvf." + dvfField, show(fromDvf), rule);
+    check.range(fromDvf, allowed, dvfTree, dvf, dvfField, "dvf." + dvfField, what, unit);
     return fromDvf;
 }
 
 core::SettleParams readSettle(const proto::Settle& in, const pb::TextFormat::ParseInfoTree* tree,
                               Checker& check, const std::string& prefix) {
-    check.check(in.epsilon() > 0, tree, in, "epsilon", prefix + ".settle.epsilon", show(in.epsilon()),
-                "the convergence threshold must be > 0 cells");
-    check.check(in.history_moves() >= 1 && in.history_moves() <= 10000, tree, in, "history_moves",
-                prefix + ".settle.history_moves", std::to_string(in.history_moves()),
-                "q must be in 1..10000 moves");
+    check.range(in.epsilon(), aboveUpTo(0, kMaxCells), tree, in, "epsilon", prefix + ".settle.epsilon",
+                "the convergence threshold", "cells");
+    check.count(in.history_moves(), 1, 10000, tree, in, "history_moves", prefix + ".settle.history_moves",
+                "q", "moves");
     return {in.epsilon(), static_cast<int>(in.history_moves()), in.hold_when_converged()};
 }
 
@@ -165,12 +224,12 @@ core::SettleParams readSettle(const proto::Settle& in, const pb::TextFormat::Par
 template <typename Message>
 core::VirtualForceParams readVirtualForce(const Message& in, const pb::TextFormat::ParseInfoTree* tree,
                                           Checker& check, const std::string& prefix) {
-    check.check(in.threshold() > 0 && in.threshold() <= 1000, tree, in, "threshold", prefix + ".threshold",
-                show(in.threshold()), "the spacing threshold must be in (0, 1000] cells");
-    check.check(in.attraction() >= 0, tree, in, "attraction", prefix + ".attraction", show(in.attraction()),
-                "the attraction weight must be >= 0");
-    check.check(in.repulsion() >= 0, tree, in, "repulsion", prefix + ".repulsion", show(in.repulsion()),
-                "the repulsion weight must be >= 0");
+    check.range(in.threshold(), aboveUpTo(0, kMaxCells), tree, in, "threshold", prefix + ".threshold",
+                "the spacing threshold", "cells");
+    check.range(in.attraction(), closed(0, kMaxWeight), tree, in, "attraction", prefix + ".attraction",
+                "the attraction weight");
+    check.range(in.repulsion(), closed(0, kMaxWeight), tree, in, "repulsion", prefix + ".repulsion",
+                "the repulsion weight");
     core::VirtualForceParams out;
     out.thresholdCells = in.threshold();
     out.attraction = in.attraction();
@@ -192,21 +251,18 @@ core::ControllerSpec readController(const proto::Controller& in, const proto::Dv
             return readVirtualForce(in.vfa(), caseTree("vfa"), check, "vfa");
         case proto::Controller::kOavfa: {
             core::VirtualForceParams oavfa = readVirtualForce(in.oavfa(), caseTree("oavfa"), check, "oavfa");
-            check.check(in.oavfa().obstacle_repulsion() > 0, caseTree("oavfa"), in.oavfa(),
-                        "obstacle_repulsion", "oavfa.obstacle_repulsion",
-                        show(in.oavfa().obstacle_repulsion()),
-                        "OAVFA's obstacle repulsion must be > 0 (0 is VFA: choose vfa)");
+            check.range(in.oavfa().obstacle_repulsion(), aboveUpTo(0, kMaxWeight), caseTree("oavfa"),
+                        in.oavfa(), "obstacle_repulsion", "oavfa.obstacle_repulsion",
+                        "OAVFA's obstacle repulsion (0 is VFA: choose vfa)");
             oavfa.obstacleRepulsion = in.oavfa().obstacle_repulsion();
             return oavfa;
         }
         case proto::Controller::kKmeansDcc: {
             const proto::KMeansDcc& k = in.kmeans_dcc();
             const auto* kTree = caseTree("kmeans_dcc");
-            check.check(k.window_ticks() >= 1 && k.window_ticks() <= 1000, kTree, k, "window_ticks",
-                        "kmeans_dcc.window_ticks", std::to_string(k.window_ticks()),
-                        "the sliding window must be 1..1000 ticks (1: Lloyd's CVT step)");
-            check.check(k.gain() > 0 && k.gain() <= 10, kTree, k, "gain", "kmeans_dcc.gain", show(k.gain()),
-                        "the gain must be in (0, 10]");
+            check.count(k.window_ticks(), 1, 1000, kTree, k, "window_ticks", "kmeans_dcc.window_ticks",
+                        "the sliding window (1: Lloyd's CVT step)", "ticks");
+            check.range(k.gain(), aboveUpTo(0, 10), kTree, k, "gain", "kmeans_dcc.gain", "the gain");
             core::KMeansDccParams out;
             out.windowTicks = static_cast<int>(k.window_ticks());
             out.gain = k.gain();
@@ -217,19 +273,16 @@ core::ControllerSpec readController(const proto::Controller& in, const proto::Dv
         case proto::Controller::kBaps: {
             const proto::Baps& b = in.baps();
             const auto* bTree = caseTree("baps");
-            check.check(b.deposit() > 0, bTree, b, "deposit", "baps.deposit", show(b.deposit()),
-                        "the deposit must be > 0");
-            check.check(b.evaporation() >= 0 && b.evaporation() < 1, bTree, b, "evaporation",
-                        "baps.evaporation", show(b.evaporation()),
-                        "the evaporation must be in [0, 1) per tick");
-            check.check(b.diffusion() >= 0 && b.diffusion() <= 0.25, bTree, b, "diffusion", "baps.diffusion",
-                        show(b.diffusion()),
-                        "the diffusion must be in [0, 0.25] (above, the field oscillates)");
-            check.check(b.sense_range() >= 1 && b.sense_range() <= 100, bTree, b, "sense_range",
-                        "baps.sense_range", show(b.sense_range()),
-                        "the sensing range must be in [1, 100] cells");
-            check.check(b.stand_below() >= 0, bTree, b, "stand_below", "baps.stand_below",
-                        show(b.stand_below()), "the gradient below which a robot stands must be >= 0");
+            check.range(b.deposit(), aboveUpTo(0, kMaxWeight), bTree, b, "deposit", "baps.deposit",
+                        "the deposit", "per tick");
+            check.range(b.evaporation(), fromBelow(0, 1), bTree, b, "evaporation", "baps.evaporation",
+                        "the evaporation", "per tick");
+            check.range(b.diffusion(), closed(0, 0.25), bTree, b, "diffusion", "baps.diffusion",
+                        "the diffusion (above, the field oscillates)");
+            check.range(b.sense_range(), closed(1, 100), bTree, b, "sense_range", "baps.sense_range",
+                        "the sensing range", "cells");
+            check.range(b.stand_below(), closed(0, kMaxWeight), bTree, b, "stand_below", "baps.stand_below",
+                        "the gradient below which a robot stands", "deposits per cell");
             core::BapsParams out;
             out.field = {b.deposit(), b.evaporation(), b.diffusion()};
             out.senseCells = b.sense_range();
@@ -241,8 +294,8 @@ core::ControllerSpec readController(const proto::Controller& in, const proto::Dv
         case proto::Controller::kDisperse: {
             const proto::Disperse& d = in.disperse();
             const auto* dTree = caseTree("disperse");
-            check.check(d.spacing() > 0 && d.spacing() <= 1000, dTree, d, "spacing", "disperse.spacing",
-                        show(d.spacing()), "the spacing must be in (0, 1000] cells");
+            check.range(d.spacing(), aboveUpTo(0, kMaxCells), dTree, d, "spacing", "disperse.spacing",
+                        "the spacing", "cells");
             core::DisperseParams out;
             out.spacingCells = d.spacing();
             out.settle = readSettle(d.settle(), dTree != nullptr ? nested(*dTree, d, "settle") : nullptr,
@@ -352,12 +405,11 @@ void readRobotAndController(const proto::Scenario& scenario, const pb::TextForma
                                                        ? nested(*controllerTree, scenario.controller(), "dvf")
                                                        : nullptr;
     const auto* robotTree = nested(tree, scenario, "robot");
-    robot.speedCellsPerTick = readRobotValue(
-        scenario.robot(), robotTree, "speed", dvf, dvfTree, "speed", check,
-        [](double v) { return v > 0 && v <= 10; }, "the speed must be in (0, 10] cells per tick");
-    robot.perceptionCells = readRobotValue(
-        scenario.robot(), robotTree, "perception_range", dvf, dvfTree, "d_max", check,
-        [](double v) { return v > 0 && v <= 1000; }, "the perception range must be in (0, 1000] cells");
+    robot.speedCellsPerTick = readRobotValue(scenario.robot(), robotTree, "speed", dvf, dvfTree, "speed",
+                                             check, aboveUpTo(0, 10), "the speed", "cells per tick");
+    robot.perceptionCells =
+        readRobotValue(scenario.robot(), robotTree, "perception_range", dvf, dvfTree, "d_max", check,
+                       aboveUpTo(0, kMaxCells), "the perception range", "cells");
     controller = readController(scenario.controller(), dvf, controllerTree, dvfTree, check);
     bool replaced = false;
     if (chosenByFlag && *chosenByFlag != core::controllerName(controller)) {
@@ -380,12 +432,12 @@ void readRobotAndController(const proto::Scenario& scenario, const pb::TextForma
 
 void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
                double tickMs, core::NoiseParams& out) {
-    check.check(in.range_noise_factor() >= 0 && in.range_noise_factor() <= 1, tree, in, "range_noise_factor",
-                "noise.range_noise_factor", show(in.range_noise_factor()),
-                "the range noise factor a (sigma = a * d_max) must be in [0, 1]");
-    check.check(in.actuator_delay_ms() >= 0 && in.actuator_delay_ms() <= 60000, tree, in, "actuator_delay_ms",
-                "noise.actuator_delay_ms", show(in.actuator_delay_ms()),
-                "the actuator delay must be in [0, 60000] ms");
+    check.range(in.range_noise_factor(), closed(0, 1), tree, in, "range_noise_factor",
+                "noise.range_noise_factor", "the range noise factor a (sigma = a * d_max)");
+    check.count(in.stale_ticks(), 0, 100000, tree, in, "stale_ticks", "noise.stale_ticks",
+                "how long a lost neighbour's last position is used", "ticks");
+    check.range(in.actuator_delay_ms(), closed(0, kMaxMs), tree, in, "actuator_delay_ms",
+                "noise.actuator_delay_ms", "the actuator delay", "ms");
     out.rangeNoiseFactor = in.range_noise_factor();
     out.staleTicks = static_cast<int>(in.stale_ticks());
     out.actuatorDelayTicks = in.actuator_delay_ms() / tickMs;
@@ -394,8 +446,7 @@ void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree
 void readLink(const proto::Link& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
               const Overrides& overrides, core::LinkParams& out) {
     const auto probability = [&](double v, const char* field) {
-        check.check(v >= 0 && v <= 1, tree, in, field, std::string("link.") + field, show(v),
-                    "a probability must be in [0, 1]");
+        check.range(v, closed(0, 1), tree, in, field, std::string("link.") + field, "a probability");
     };
     out.lossProbability = overrides.lossProbability.value_or(in.loss());
     out.burstStart = in.burst_start();
@@ -408,27 +459,31 @@ void readLink(const proto::Link& in, const pb::TextFormat::ParseInfoTree* tree, 
     probability(out.lossProbability, "loss");
     probability(out.burstStart, "burst_start");
     probability(out.lossInBurst, "loss_in_burst");
-    check.check(out.burstEnd > 0 && out.burstEnd <= 1, tree, in, "burst_end", "link.burst_end",
-                show(out.burstEnd), "must be in (0, 1]: 1 / the mean burst length in beacons");
-    check.check(out.latencyMs >= 0 && out.latencyMs <= 60000, tree, in, "latency_ms", "link.latency_ms",
-                show(out.latencyMs), "the latency must be in [0, 60000] ms");
-    check.check(out.jitterMs >= 0 && out.jitterMs <= 60000, tree, in, "jitter_ms", "link.jitter_ms",
-                show(out.jitterMs), "the jitter must be in [0, 60000] ms");
-    check.check(out.rangeCells >= 0, tree, in, "range_cells", "link.range_cells", show(out.rangeCells),
-                "the radio range must be >= 0 cells (0: off)");
-    check.check(out.rangeSoftnessCells > 0, tree, in, "range_softness_cells", "link.range_softness_cells",
-                show(out.rangeSoftnessCells), "the range softness must be > 0 cells");
+    check.range(out.burstEnd, aboveUpTo(0, 1), tree, in, "burst_end", "link.burst_end",
+                "1 / the mean burst length in beacons");
+    check.range(out.latencyMs, closed(0, kMaxMs), tree, in, "latency_ms", "link.latency_ms", "the latency",
+                "ms");
+    check.range(out.jitterMs, closed(0, kMaxMs), tree, in, "jitter_ms", "link.jitter_ms", "the jitter", "ms");
+    check.range(out.rangeCells, closed(0, kMaxCells), tree, in, "range_cells", "link.range_cells",
+                "the radio range (0: off)", "cells");
+    check.range(out.rangeSoftnessCells, aboveUpTo(0, kMaxCells), tree, in, "range_softness_cells",
+                "link.range_softness_cells", "the range softness", "cells");
 }
 
 void readDynamics(const proto::Dynamics& in, const pb::TextFormat::ParseInfoTree* tree, Checker& check,
                   Dynamics& out) {
-    check.check(in.every_ticks() >= 1, tree, in, "every_ticks", "dynamics.every_ticks",
-                std::to_string(in.every_ticks()), "events must be at least 1 tick apart");
-    check.check(in.grow_probability() >= 0 && in.grow_probability() <= 1, tree, in, "grow_probability",
-                "dynamics.grow_probability", show(in.grow_probability()), "a probability must be in [0, 1]");
-    check.check(in.shrink_probability() >= 0 && in.shrink_probability() <= 1, tree, in, "shrink_probability",
-                "dynamics.shrink_probability", show(in.shrink_probability()),
-                "a probability must be in [0, 1]");
+    check.count(in.events(), 0, 100000, tree, in, "events", "dynamics.events",
+                "the number of spreading events");
+    check.count(in.first_tick(), 0, core::kMaxTicks, tree, in, "first_tick", "dynamics.first_tick",
+                "the first event's tick");
+    check.count(in.every_ticks(), 1, core::kMaxTicks, tree, in, "every_ticks", "dynamics.every_ticks",
+                "the ticks between events");
+    check.count(in.steps_per_event(), 0, 1000, tree, in, "steps_per_event", "dynamics.steps_per_event",
+                "the spreading steps per event");
+    check.range(in.grow_probability(), closed(0, 1), tree, in, "grow_probability",
+                "dynamics.grow_probability", "a probability");
+    check.range(in.shrink_probability(), closed(0, 1), tree, in, "shrink_probability",
+                "dynamics.shrink_probability", "a probability");
     out.events = static_cast<int>(in.events());
     out.firstTick = static_cast<int>(in.first_tick());
     out.everyTicks = static_cast<int>(std::max(1u, in.every_ticks()));
@@ -472,8 +527,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     spec.name = scenario.has_name() ? scenario.name() : std::filesystem::path(path).stem().string();
     spec.description = scenario.description();
     spec.tickMs = scenario.tick_ms();
-    check.check(spec.tickMs > 0 && spec.tickMs <= 60000, &tree, scenario, "tick_ms", "tick_ms",
-                show(spec.tickMs), "a tick must last (0, 60000] ms");
+    check.range(spec.tickMs, aboveUpTo(0, kMaxMs), &tree, scenario, "tick_ms", "tick_ms", "a tick's length",
+                "ms");
 
     const std::uint32_t agents =
         overrides.agents ? static_cast<std::uint32_t>(std::max(0, *overrides.agents)) : scenario.agents();
@@ -492,8 +547,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
                 scenario, "max_ticks", "max_ticks", std::to_string(spec.maxTicks),
                 "the tick limit must be in 1.." + std::to_string(core::kMaxTicks));
     spec.rCovCells = overrides.rCovCells.value_or(scenario.r_cov());
-    check.check(spec.rCovCells > 0 && spec.rCovCells <= 1000, overrides.rCovCells ? nullptr : &tree, scenario,
-                "r_cov", "r_cov", show(spec.rCovCells), "the coverage radius must be in (0, 1000] cells");
+    check.range(spec.rCovCells, aboveUpTo(0, kMaxCells), overrides.rCovCells ? nullptr : &tree, scenario,
+                "r_cov", "r_cov", "the coverage radius", "cells");
     spec.stopAtConvergence = scenario.stop_at_convergence();
 
     readRobotAndController(scenario, tree, check, overrides.controller, spec.robot, spec.controller,
@@ -508,8 +563,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
                           : placement.kind() == proto::Placement::EXPLICIT   ? Placement::Kind::Explicit
                                                                              : Placement::Kind::Random;
     spec.placement.radiusCells = placement.radius();
-    check.check(placement.radius() > 0, placementTree, placement, "radius", "placement.radius",
-                show(placement.radius()), "the concentration radius must be > 0 cells");
+    check.range(placement.radius(), aboveUpTo(0, kMaxCells), placementTree, placement, "radius",
+                "placement.radius", "the concentration radius", "cells");
     if (placement.has_centre()) {
         spec.placement.centre = toVec(placement.centre());
     }
@@ -531,6 +586,9 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
                     "each failure needs the tick at which it happens");
         check.check((f.count() > 0) != (f.agent_id_size() > 0), failureTree, f, "count", "failure.count",
                     std::to_string(f.count()), "give either count >= 1 or a list of agent_id, not both");
+        check.count(f.tick(), 0, core::kMaxTicks, failureTree, f, "tick", "failure.tick",
+                    "the failure's tick");
+        check.count(f.count(), 0, agents, failureTree, f, "count", "failure.count", "the robots failed");
         Failure failure{static_cast<int>(f.tick()), static_cast<int>(f.count()), {}};
         for (const std::uint32_t id : f.agent_id()) {
             check.check(id < agents, failureTree, f, "agent_id", "failure.agent_id", std::to_string(id),
@@ -546,6 +604,8 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         check.check(p.end_tick() > p.start_tick(), partitionTree, p, "end_tick", "partition.end_tick",
                     std::to_string(p.end_tick()),
                     "a partition must end after its start_tick (" + std::to_string(p.start_tick()) + ")");
+        check.count(p.end_tick(), 1, core::kMaxTicks, partitionTree, p, "end_tick", "partition.end_tick",
+                    "the partition's end");
         check.check(p.agent_id_size() > 0, partitionTree, p, "agent_id", "partition.agent_id", "(none)",
                     "list the agents cut off from the others");
         core::Partition partition{static_cast<int>(p.start_tick()), static_cast<int>(p.end_tick()), {}};

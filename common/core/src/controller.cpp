@@ -1,5 +1,7 @@
 #include "swarm/core/controller.hpp"
 
+#include <cstdio>
+
 namespace swarm::core {
 
 Vec2 stopAtWall(const Vec2& position, Vec2 step, const AreaGrid& map) {
@@ -9,6 +11,19 @@ Vec2 stopAtWall(const Vec2& position, Vec2 step, const AreaGrid& map) {
         }
     }
     return Vec2::Zero();
+}
+
+std::optional<std::string> positionFault(std::uint32_t id, const Vec2& position, const AreaGrid& map) {
+    char where[96];
+    std::snprintf(where, sizeof where, "robot %u stands at (%g, %g)", id, position.x(), position.y());
+    if (!position.allFinite()) {
+        return std::string(where) + ": not a position";
+    }
+    if (!map.contains(AreaGrid::cellAt(position))) {
+        return std::string(where) + ", off the " + std::to_string(map.width()) + " x " +
+               std::to_string(map.height()) + " map";
+    }
+    return std::nullopt;
 }
 
 Vec2 headingIntoArea(const Vec2& self, const AreaGrid& map) {

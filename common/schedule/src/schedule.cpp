@@ -47,6 +47,13 @@ std::vector<Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& 
                 break;
             }
         }
+        // A disc that reaches past the map's edge can leave a robot off the map after every try: it starts
+        // on the inside cell nearest to where it fell instead (a position off the map is none at all).
+        if (!spec.map.contains(core::AreaGrid::cellAt(p))) {
+            if (const auto nearest = spec.map.nearestInside(p)) {
+                p = core::AreaGrid::centre(*nearest);
+            }
+        }
         positions.push_back(p);
     }
     return positions;

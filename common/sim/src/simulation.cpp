@@ -117,6 +117,16 @@ bool Simulation::step() {
         convergedByWorker[worker] = allConverged ? 1 : 0;
     });
     const bool allConverged = std::ranges::all_of(convergedByWorker, [](std::uint8_t c) { return c == 1; });
+    for (std::size_t i = 0; i < robots_.size() && !fault_; ++i) {
+        if (alive_[i]) {
+            fault_ = core::positionFault(robots_[i].id(), robots_[i].position(), area_);
+        }
+    }
+    if (fault_) {
+        fault_ = "tick " + std::to_string(now) + ": " + *fault_;
+        finished_ = true;
+        return false;
+    }
     if (pheromone_) {
         // What the robots lay in this tick acts from the next one, after a step of diffusion and evaporation.
         for (std::size_t i = 0; i < robots_.size(); ++i) {
@@ -236,6 +246,7 @@ record::RunRecord runScenario(const config::ScenarioSpec& spec, const RunSetting
         }
     }
     recorder.afterTick(sim, true);
+    record.fault = sim.fault();
     record::RunSummary& s = record.summary;
     s.scenario = spec.name;
     s.mode = "sim";

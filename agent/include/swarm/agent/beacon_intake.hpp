@@ -16,6 +16,7 @@ namespace swarm::agent {
 enum class Heard {
     Own,       ///< our own participant's writer: not a neighbour
     Refused,   ///< not to be believed (dds::BeaconCheck): counted in the refusals
+    Believed,  ///< passed the checks (screen(): not offered to the perception)
     Repeat,    ///< the same beacon again, from the other cell of a neighbour's handover
     NotForUs,  ///< out of range or across a partition: never on our link
     Offered,   ///< on its way to the perception (crossing the link model, held for its latency)
@@ -39,6 +40,9 @@ class BeaconIntake {
     /// model draws from `rng`, our robot's stream.
     Heard take(const msg::Beacon& b, const dds::SenderKey& sender, long long tick, const core::Vec2& position,
                core::Rng& rng);
+    /// take()'s checks alone, for a beacon heard before tick 0 (StartHearing): Own, Refused (counted) or
+    /// Believed.
+    Heard screen(const msg::Beacon& b, const dds::SenderKey& sender, long long tick);
 
   private:
     struct Newest {

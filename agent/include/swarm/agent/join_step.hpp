@@ -18,8 +18,9 @@ class JoinStep {
     JoinStep(std::string token, std::optional<std::uint32_t> id, long long giveUpNs)
         : token_(std::move(token)), id_(id), giveUpNs_(giveUpNs) {}
 
-    /// The request that announces us (and asks for an id when we have none).
-    msg::JoinRequest request() const;
+    /// The request that announces us (and asks for an id when we have none), saying that `heard` of our
+    /// `startNeighbours` have been heard (-1: our start is not known yet).
+    msg::JoinRequest request(std::int32_t startNeighbours = -1, std::uint32_t heard = 0) const;
     /// The world's assignments believed since the last call: the one for our token gives our id.
     void assigned(const std::vector<msg::Assignment>& believed);
 

@@ -2,6 +2,7 @@
 /// Where a robot starts. Pure.
 
 #include <cstdint>
+#include <vector>
 
 #include "swarm/config/scenario.hpp"
 
@@ -11,5 +12,7 @@ namespace swarm::agent {
 /// simulator uses), a random inside point from the robot's own stream for an id beyond it (a robot that
 /// joined a run that takes as many as join).
 core::Vec2 startPosition(const config::ScenarioSpec& spec, std::uint32_t id);
+/// The start of every robot within the scenario's count, by id: where the world places them.
+std::vector<core::Vec2> startPositions(const config::ScenarioSpec& spec);
 
 }  // namespace swarm::agent

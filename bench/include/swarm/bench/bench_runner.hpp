@@ -41,8 +41,9 @@ std::vector<Job> jobsFor(const std::vector<config::ScenarioSpec>& specs, int rep
                          std::vector<std::vector<Outcome>>& outcomes);
 
 /// Runs every job on `threads` workers. Each job writes only its own Outcome, so results do not depend
-/// on scheduling. `progress` (when given) shows the runs done.
-void runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress = nullptr);
+/// on scheduling. `progress` (when given) shows the runs done. Fails with the first run's fault
+/// (sim::Simulation::fault): a table must not hold the figures of a run that broke.
+core::Status runJobs(std::vector<Job>& jobs, int threads, app::ProgressLine* progress = nullptr);
 
 /// Mean, std and CI of each figure over a set of runs; `converged` counts the runs that converged.
 struct Column {

@@ -21,7 +21,8 @@ struct Track {
     std::uint64_t seq = 0;
     long long stampNs = 0;  // the newest beacon's send stamp
     long long lastHeardNs = 0;
-    double distance = 0.0;  // integrated from beacons
+    double distance = 0.0;         // integrated from beacons
+    bool heardSinceResume = true;  // false from a monitor's restart until the robot's first beacon after it
 };
 
 /// One believed beacon, as the tracks take it.
@@ -33,6 +34,19 @@ struct HeardBeacon {
     std::uint64_t seq = 0;
     long long stampNs = 0;
 };
+
+/// A robot lost to silence: `sinceRestart` when a restarted monitor never heard it within the rediscovery
+/// allowance, rather than one that fell silent.
+struct Silenced {
+    std::uint32_t id = 0;
+    bool sinceRestart = false;
+};
+
+/// How long a restarted monitor waits to hear again a robot that was alive in its record before it gives
+/// it up: 10 s plus 0.1 s per robot (a new participant discovered 100 agents in 6 to 8 s on 2 cores).
+constexpr long long rediscoveryAllowanceNs(int agents) {
+    return 10'000'000'000LL + 100'000'000LL * agents;
+}
 
 /// The alive robots' state at one sample, and the distance every robot has gone.
 struct SwarmSnapshot {
@@ -52,9 +66,10 @@ class RobotTracks {
         FromFailed,  ///< a beacon of a robot the scenario failed, sent before it learned so: ignored
     };
 
-    /// A restarted monitor starts from the robots of its record's last frame, heard `nowNs` (so that one
-    /// still silent is reported lost after the usual silence). A robot's first beacon after the gap adds
-    /// the straight chord from there to its distance.
+    /// A restarted monitor starts from the robots of its record's last frame at `nowNs`. One alive there is
+    /// not accounted for until it has been heard again (a new participant discovers a swarm in seconds, not
+    /// in the 1 s after which a robot heard before counts as lost), or silent() gives it up. Its first beacon
+    /// after the gap adds the straight chord from there to its distance.
     void resumeFrom(const record::Frame& frame, long long nowNs);
 
     /// Takes a beacon heard at `nowNs`. The distance adds the beacon's own last move, or over a sequence
@@ -64,8 +79,9 @@ class RobotTracks {
     /// Marks these robots lost for good (the scenario failed them: none comes back, so a beacon still in
     /// flight is not a rejoin); returns those newly failed that were not lost already, heard or not.
     std::vector<std::uint32_t> fail(const std::vector<std::uint32_t>& ids);
-    /// Robots not heard for `silenceNs`, lost now.
-    std::vector<std::uint32_t> silent(long long nowNs, long long silenceNs);
+    /// Robots not heard for `silenceNs`, and those alive at a restart and not heard for `rediscoveryNs`
+    /// since, lost now.
+    std::vector<Silenced> silent(long long nowNs, long long silenceNs, long long rediscoveryNs);
 
     /// How many of the other alive robots are within `rangeCells` of robot `id` (0 when unknown): the
     /// neighbours it should hear.
@@ -74,8 +90,12 @@ class RobotTracks {
     /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
     SwarmSnapshot snapshot(int tick, double distanceBefore) const;
 
-    /// Robots heard, and those the scenario failed before they were: every robot there is to wait for.
+    /// Robots heard (since the restart, for a restarted monitor), lost, or failed by the scenario before they
+    /// were heard: every robot there is to wait for.
     std::size_t accountedFor() const;
+    /// Whether a robot alive at this monitor's restart has been neither heard again nor given up yet: until
+    /// then the swarm's convergence cannot be judged either way.
+    bool rehearing() const;
     /// Where each alive robot is, for final_positions.csv.
     std::vector<record::RobotPosition> alivePositions() const;
 

@@ -47,6 +47,10 @@ std::optional<double> steadyStateBeaconsPerTick(const std::map<std::uint32_t, ms
 /// 3,600 skipped moved 12 % less). Nothing when none was skipped or the run is not distributed.
 std::optional<std::string> hostLagWarning(const record::RunSummary& summary);
 
+/// The monitor's last words on a run: when it converged (and, for a run that went on after converging, how
+/// far it ran) or that it ended unconverged, its coverage and who was alive.
+std::string endOfRunLine(const record::RunSummary& summary);
+
 /// The beacon loss the agents have measured so far (sequence gaps over heard + lost).
 double measuredLoss(const std::map<std::uint32_t, msg::Telemetry>& telemetry);
 

@@ -22,6 +22,14 @@ struct Grant {
     dds::SenderKey participant{};
 };
 
+/// What a robot's agent last said, in its join request, of the robots that start within its d_max: the run
+/// starts once every robot hears all of its own (docs/dds.md, Assembly).
+struct StartHearingReport {
+    std::int32_t neighbours = -1;  ///< -1: the agent does not know its start yet
+    std::uint32_t heard = 0;
+    bool hearsAll() const { return neighbours >= 0 && heard >= static_cast<std::uint32_t>(neighbours); }
+};
+
 /// A join that claims an id another participant holds and is still on the domain with.
 struct Held {
     std::uint32_t id = 0;
@@ -54,6 +62,9 @@ class JoinBook {
     /// (grantFreed() answers it later).
     Answer ask(std::int32_t requestedId, const std::string& token, const dds::SenderKey& from,
                const dds::Presence& presence, std::optional<std::uint32_t> robots = std::nullopt);
+    /// A request again from the process and participant that hold a robot (it tells how many of its start
+    /// neighbours it hears): recorded, true. False for any other request, which ask() answers.
+    bool update(const std::string& token, const dds::SenderKey& from, const StartHearingReport& report);
     /// The waiting requests whose id's holder has left the domain since, granted now, in the order they
     /// came (later ones for the same id wait on).
     std::vector<Grant> grantFreed(const dds::Presence& presence);
@@ -68,6 +79,10 @@ class JoinBook {
     std::vector<std::uint32_t> missing(int expected) const;
     /// Every join in force: one per id.
     std::vector<Grant> granted() const;
+    /// How many of the robots joined hear all of their start neighbours.
+    std::size_t hearingAllCount() const;
+    /// "3 (hears 1 of 4), 7 (start not known yet)" for the joined robots that do not (at most `limit`).
+    std::string notHearingAll(std::size_t limit = 20) const;
 
   private:
     struct Request {
@@ -78,8 +93,9 @@ class JoinBook {
     std::uint32_t idFor(std::int32_t requestedId, const std::string& token);
     Grant grant(std::uint32_t id, const std::string& token, const dds::SenderKey& from);
 
-    std::map<std::uint32_t, Grant> holders_;           ///< id -> the join in force
-    std::map<std::string, std::uint32_t> idsByToken_;  ///< token -> id, for the joins in force
+    std::map<std::uint32_t, Grant> holders_;               ///< id -> the join in force
+    std::map<std::uint32_t, StartHearingReport> hearing_;  ///< id -> what its holder last said
+    std::map<std::string, std::uint32_t> idsByToken_;      ///< token -> id, for the joins in force
     std::deque<Request> waiting_;
     std::uint32_t nextFreeId_ = 0;
 };
@@ -88,6 +104,8 @@ class JoinBook {
 /// participants there are (docs/dds.md, Scale), so 20 s plus 0.1 s per agent.
 double defaultJoinTimeoutSeconds(int agents);
 
+/// "a, b, c" (at most `limit` items, then "and N more").
+std::string listOf(const std::vector<std::string>& items, std::size_t limit = 20);
 /// "3, 17, 42" (at most `limit` ids, then "and N more").
 std::string listIds(const std::vector<std::uint32_t>& ids, std::size_t limit = 20);
 

@@ -53,17 +53,21 @@ class WorldTimeline {
 /// What a waiting run does next.
 enum class Assembly {
     Wait,    ///< not every robot is here yet
-    Start,   ///< every expected robot joined (or, settling, none joined for the settle time)
-    GiveUp,  ///< the join timeout passed with robots missing: a smaller run is not the one asked for
+    Start,   ///< every expected robot joined and hears the robots that start within its d_max (or,
+             ///< settling, none joined for the settle time)
+    GiveUp,  ///< the join timeout passed with robots missing or deaf to a start neighbour: a smaller run,
+             ///< or one whose first ticks decide on neighbours not yet heard, is not the one asked for
 };
 
 struct AssemblyRule {
     int expected = 0;                     ///< robots asked for (ignored when settling)
     double joinTimeoutSeconds = 0;        ///< from the world's start
     std::optional<double> settleSeconds;  ///< as many as join: start once none has joined for this long
-    /// Decides at `nowNs` with `joined` robots in, the last join at `lastJoinNs`, the world up since
-    /// `bootNs`.
-    Assembly decide(int joined, long long nowNs, long long bootNs, long long lastJoinNs) const;
+    /// Decides at `nowNs` with `joined` robots in, `hearingAll` of them hearing all their start neighbours
+    /// (a settling run cannot know them before it starts), the last join at `lastJoinNs`, the world up
+    /// since `bootNs`.
+    Assembly decide(int joined, int hearingAll, long long nowNs, long long bootNs,
+                    long long lastJoinNs) const;
 };
 
 /// The world's refusals reach the record through the run control: at most once a second, and only when

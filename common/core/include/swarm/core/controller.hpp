@@ -8,7 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
+#include <string>
 
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/boundary.hpp"
@@ -53,6 +55,9 @@ Vec2 headingIntoArea(const Vec2& self, const AreaGrid& map);
 /// A robot cannot drive through the area's edge or into an obstacle (a wall stops it): `step` from
 /// `position` halved until it ends inside, up to four times, else zero: the robot stands.
 Vec2 stopAtWall(const Vec2& position, Vec2 step, const AreaGrid& map);
+/// What is wrong with robot `id` standing at `position` on `map`: not a number, or off the map. No controller
+/// should ever get there; a run that does stops with this message rather than measure it (issue 28).
+std::optional<std::string> positionFault(std::uint32_t id, const Vec2& position, const AreaGrid& map);
 
 class Controller {
   public:

@@ -150,6 +150,8 @@ struct RunRecord {
     std::vector<std::string> events;  ///< events.log lines (distributed runs); none: no file
     std::vector<Frame> frames;        ///< every robot at each sampled tick; none: no positions.bin
     std::vector<AreaVersion> areas;   ///< the area at the start and after each change; none: no areas/
+    /// Why a simulated run stopped before its end (sim::Simulation::fault): such a record is not written.
+    std::optional<std::string> fault;
 };
 
 /// Writes DIR/summary.json, DIR/final_positions.csv (id,x,y) and DIR/metrics.csv (one row per tick),

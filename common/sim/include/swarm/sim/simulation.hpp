@@ -29,8 +29,10 @@ class Simulation {
     explicit Simulation(const config::ScenarioSpec& spec, int threads = 1);
 
     /// Advances one tick; false once the run is over (converged with stop_at_convergence, tick
-    /// limit reached, or no robot left).
+    /// limit reached, no robot left, or a fault).
     bool step();
+    /// Why the run stopped before its end: a robot moved to no position at all (core::positionFault).
+    const std::optional<std::string>& fault() const { return fault_; }
     bool finished() const { return finished_; }
     int tick() const { return tick_; }
     /// The tick since which every alive robot has been converged, counted only after the last
@@ -80,6 +82,7 @@ class Simulation {
     int tick_ = 0;
     bool finished_ = false;
     std::optional<int> convergenceTick_;
+    std::optional<std::string> fault_;
 };
 
 /// How runScenario runs and what it records.
