@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes what swarm-dvf reads from files and from the network, with libFuzzer (clang-14 and Debian's
 # libclang-rt-14-dev, installed by scripts/setup.sh) under AddressSanitizer and UndefinedBehaviorSanitizer:
-#   scenario    scenario text (config::parseScenario)
+#   scenario    scenario text (config::parseScenario), and a few ticks of what it accepts (sim::Simulation)
 #   pgm         map files (core::parsePgm)
 #   area_tiles  area tiles as CDR bytes off the network, assembled (dds::AreaAssembler)
 #   run_record  the files of a run directory (record::parseRunFiles, what swarm replay reads)
@@ -53,10 +53,12 @@ for target in "${targets[@]}"; do
   findings="$build/findings/$target"
   mkdir -p "$scratch" "$findings"
   out="$build/$target.log"
+  dictionary=()
+  [ -f "$root/tests/fuzz/$target.dict" ] && dictionary=(-dict="$root/tests/fuzz/$target.dict")
   set +e
   # New inputs go to the scratch corpus (the first directory); the repository's is only read.
   "$build/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$findings/" "$scratch" "$corpus" >"$out" 2>&1
+    -print_final_stats=1 -artifact_prefix="$findings/" "${dictionary[@]}" "$scratch" "$corpus" >"$out" 2>&1
   status=$?
   set -e
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out" | tail -1)

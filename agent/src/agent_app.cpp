@@ -355,7 +355,8 @@ class AgentRun {
         robot_->move(
             robot_->decide(perceived_, spec_.map, *boundary_,
                            areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
-                           *rng_, pheromone_ ? &pheromone_->field() : nullptr));
+                           *rng_, pheromone_ ? &pheromone_->field() : nullptr),
+            spec_.map);
         if (const auto fault = core::positionFault(self_, robot_->position(), spec_.map)) {
             return stopWith(app::kExitFailure, "agent " + std::to_string(self_) + ": tick " +
                                                    std::to_string(tick) + ": " + *fault + "; it stops");

@@ -158,7 +158,7 @@ TEST(JoinStep, ItsRequestSaysHowManyOfItsStartNeighboursItHears) {
 
 TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
     swarm::core::Robot robot(5, {10, 20}, swarm::core::RobotParams{}, swarm::core::DvfParams{}.make({}), 0.0);
-    robot.move({0.1, -0.2});
+    robot.move({0.1, -0.2}, swarm::core::AreaGrid(100, 100, 1));
     const auto beacon = swarm::agent::beaconOf(5, robot, 12, 99, 1234);
     EXPECT_EQ(beacon.agent_id(), 5u);
     EXPECT_EQ(beacon.tick(), 12u);

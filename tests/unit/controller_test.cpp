@@ -68,9 +68,9 @@ TEST(Robot, MovesByWhatTheDelayedActuatorDidAndTellsTheController) {
     Scripted& controller = *owned;
     Robot robot(0, {10, 10}, RobotParams{20.0, 1.0}, std::move(owned), 1.0);  // one whole tick late
     const std::vector<Perceived> neighbours = {{1, {12, 10}}, {2, {10, 13}}};
-    robot.move(robot.decide(neighbours, w.grid, w.boundary, false, w.rng));
+    robot.move(robot.decide(neighbours, w.grid, w.boundary, false, w.rng), w.grid);
     EXPECT_EQ(robot.position(), Vec2(10, 10));  // stands still before its first command took effect
-    robot.move(robot.decide(neighbours, w.grid, w.boundary, false, w.rng));
+    robot.move(robot.decide(neighbours, w.grid, w.boundary, false, w.rng), w.grid);
     EXPECT_EQ(robot.position(), Vec2(10.1, 10));
     EXPECT_EQ(robot.lastMove(), Vec2(0.1, 0));
     EXPECT_DOUBLE_EQ(robot.distanceMoved(), 0.1);
@@ -79,6 +79,19 @@ TEST(Robot, MovesByWhatTheDelayedActuatorDidAndTellsTheController) {
     EXPECT_EQ(controller.reported[1], Vec2(0.1, 0));
     EXPECT_EQ(controller.seenPositions.back(), Vec2(10, 10));  // decided before it moved
     EXPECT_EQ(controller.seenNeighbours, 2u);
+}
+
+TEST(Robot, CannotDriveOffTheMapAndKeepsItsHeadingUpToTheEdge) {
+    World w;  // 40 x 40 cells
+    Robot robot(0, {39, 20}, RobotParams{20.0, 5.0}, std::make_unique<Scripted>(std::vector<Vec2>{{4, 2}}),
+                0.0);
+    robot.move(robot.decide({}, w.grid, w.boundary, false, w.rng), w.grid);
+    EXPECT_LT(robot.position().x(), 40.0);
+    EXPECT_NEAR(robot.position().x(), 40.0, 1e-9);
+    EXPECT_NEAR(robot.position().y(), 20.5, 1e-9) << "a quarter of the way: the same heading";
+    EXPECT_EQ(positionFault(0, robot.position(), w.grid), std::nullopt);
+    EXPECT_EQ(stopAtMapEdge({10, 10}, {3, -4}, w.grid), Vec2(3, -4)) << "a step that stays on is its own";
+    EXPECT_EQ(stopAtMapEdge({0, 10}, {-1, 0}, w.grid), Vec2::Zero());
 }
 
 TEST(Robot, APositionThatIsNoNumberOrOffTheMapIsAFaultThatSaysWhere) {

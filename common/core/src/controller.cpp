@@ -1,5 +1,7 @@
 #include "swarm/core/controller.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace swarm::core {
@@ -11,6 +13,26 @@ Vec2 stopAtWall(const Vec2& position, Vec2 step, const AreaGrid& map) {
         }
     }
     return Vec2::Zero();
+}
+
+Vec2 stopAtMapEdge(const Vec2& position, const Vec2& step, const AreaGrid& map) {
+    const auto onMap = [&](const Vec2& p) { return map.contains(AreaGrid::cellAt(p)); };
+    if (onMap(position + step)) {
+        return step;
+    }
+    double share = 1.0;
+    const double edges[2] = {static_cast<double>(map.width()), static_cast<double>(map.height())};
+    for (int axis = 0; axis < 2; ++axis) {
+        const double end = position[axis] + step[axis];
+        const double last = std::nextafter(edges[axis], 0.0);  // the map's last point along this axis
+        if (end < 0.0) {
+            share = std::min(share, -position[axis] / step[axis]);
+        } else if (end > last) {
+            share = std::min(share, (last - position[axis]) / step[axis]);
+        }
+    }
+    const Vec2 shortened = std::max(0.0, share) * step;
+    return onMap(position + shortened) ? shortened : Vec2::Zero();
 }
 
 std::optional<std::string> positionFault(std::uint32_t id, const Vec2& position, const AreaGrid& map) {
@@ -55,8 +77,8 @@ Vec2 Robot::decide(std::span<const Perceived> neighbours, const AreaGrid& map, c
     return length > top * (1.0 + 1e-12) ? Vec2(command * (top / length)) : command;
 }
 
-void Robot::move(const Vec2& command) {
-    lastMove_ = actuator_.execute(command);
+void Robot::move(const Vec2& command, const AreaGrid& map) {
+    lastMove_ = stopAtMapEdge(position_, actuator_.execute(command), map);
     position_ += lastMove_;
     distance_ += lastMove_.norm();
     controller_->moved(lastMove_);

@@ -110,7 +110,8 @@ bool Simulation::step() {
             if (alive_[i]) {
                 observe(i, now, perceived);
                 robots_[i].move(robots_[i].decide(perceived, area_, boundary_, surroundingsChanged_[i],
-                                                  robotRngs_[i], pheromone()));
+                                                  robotRngs_[i], pheromone()),
+                                area_);
                 allConverged = allConverged && robots_[i].converged();
             }
         }

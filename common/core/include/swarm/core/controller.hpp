@@ -55,6 +55,8 @@ Vec2 headingIntoArea(const Vec2& self, const AreaGrid& map);
 /// A robot cannot drive through the area's edge or into an obstacle (a wall stops it): `step` from
 /// `position` halved until it ends inside, up to four times, else zero: the robot stands.
 Vec2 stopAtWall(const Vec2& position, Vec2 step, const AreaGrid& map);
+/// `step` from `position` (on the map), shortened along its direction to end on `map`; itself when it does.
+Vec2 stopAtMapEdge(const Vec2& position, const Vec2& step, const AreaGrid& map);
 /// What is wrong with robot `id` standing at `position` on `map`: not a number, or off the map. No controller
 /// should ever get there; a run that does stops with this message rather than measure it (issue 28).
 std::optional<std::string> positionFault(std::uint32_t id, const Vec2& position, const AreaGrid& map);
@@ -85,8 +87,10 @@ class Robot {
     /// The controller's command for this tick, clamped to the top speed.
     Vec2 decide(std::span<const Perceived> neighbours, const AreaGrid& map, const BoundaryField& boundary,
                 bool surroundingsChanged, Rng& rng, const PheromoneField* pheromone = nullptr);
-    /// Executes a command through the actuator's delay: the robot moves by what the actuator did this tick.
-    void move(const Vec2& command);
+    /// Executes a command through the actuator's delay: the robot moves by what the actuator did this tick,
+    /// cut short at the edge of `map` (nothing lies beyond it; DVF, which does not stop at the area's edge,
+    /// drove a fast robot off a small map: found by bench/fuzz.sh).
+    void move(const Vec2& command, const AreaGrid& map);
 
     std::uint32_t id() const { return id_; }
     const Vec2& position() const { return position_; }
