@@ -24,6 +24,8 @@ x-swarm-service: &swarm-service
     SWARM_JOIN_SETTLE: ${SWARM_JOIN_SETTLE:-5}
     SWARM_JOIN_TIMEOUT: ${SWARM_JOIN_TIMEOUT:-180}
     SWARM_DOMAIN: ${SWARM_DOMAIN:-0}
+    # The same run id for every container: only this run's world is believed (docs/dds.md, "Run identity").
+    SWARM_RUN_ID: ${SWARM_RUN_ID:-}
     SWARM_SEED: ${SWARM_SEED:-}
     SWARM_MAX_TICKS: ${SWARM_MAX_TICKS:-}
     SWARM_MAX_SECONDS: ${SWARM_MAX_SECONDS:-3600}

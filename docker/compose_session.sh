@@ -36,4 +36,5 @@ world_logs() { dc logs --no-color world; }
 monitor_container() { dc ps -a -q monitor; }
 agent_containers() { dc ps -q agent; }
 # Starts the swarm with $1 agent containers (the world counts who joins, unless SWARM_AGENTS is set).
-swarm_up() { dc up -d --scale agent="$1"; }
+# Every swarm it starts is told a run id of its own (docs/dds.md, "Run identity").
+swarm_up() { SWARM_RUN_ID="${SWARM_RUN_ID:-$project-$(date +%s)}" dc up -d --scale agent="$1"; }

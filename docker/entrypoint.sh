@@ -76,10 +76,21 @@ own_address() {
   echo "$ip"
 }
 
+# SWARM_RUN_ID, the same in every container of the swarm: only that run's world is believed (docs/dds.md,
+# "Run identity"); unset, the first participant to speak for the world is.
+run_id_args() {
+  [ -n "${SWARM_RUN_ID:-}" ] || return 0
+  case "$SWARM_RUN_ID" in
+    *[!A-Za-z0-9._:-]*) fail "SWARM_RUN_ID=$SWARM_RUN_ID: a run id is 1 to 100 letters, digits and . _ : -" ;;
+  esac
+  echo "--run-id $SWARM_RUN_ID"
+}
+
 network_args() {
   ip="$(own_address)"
   number SWARM_DOMAIN "${SWARM_DOMAIN:-0}"
-  echo "--transport udp --interface $ip --domain ${SWARM_DOMAIN:-0} --max-seconds ${SWARM_MAX_SECONDS:-3600}"
+  run_id="$(run_id_args)"
+  echo "--transport udp --interface $ip --domain ${SWARM_DOMAIN:-0} --max-seconds ${SWARM_MAX_SECONDS:-3600} $run_id"
 }
 
 # The kernel impairment flags from SWARM_KERNEL_LOSS / _DELAY / _JITTER (e.g. 20%, 100ms, 10ms).

@@ -58,7 +58,7 @@ stack_leave() {
 
 # Deploys the stack with $1 agent replicas (and the world waiting for exactly that many).
 swarm_up() {
-  SWARM_AGENTS="$1" docker stack deploy --resolve-image never -c "$root/docker/stack.yml" "$stack" \
+  SWARM_AGENTS="$1" SWARM_RUN_ID="${SWARM_RUN_ID:-$stack-$(date +%s)}" docker stack deploy --resolve-image never -c "$root/docker/stack.yml" "$stack" \
     >"$scratch/deploy.log" 2>&1 || { cat "$scratch/deploy.log"; return 1; }
 }
 

@@ -2,8 +2,6 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include "swarm/app/command_line.hpp"
@@ -27,16 +25,6 @@ int main(int argc, char** argv) {
     int maxTicks = 0;
     auto* ticksOpt =
         cli.add_option("--max-ticks", maxTicks, "Tick limit")->check(CLI::Range(1, swarm::core::kMaxTicks));
-    // The run id is written into state files as one word.
-    cli.add_option("--run-id", options.runId, "Name of the run (letters, digits and ._:-)")
-        ->check([](const std::string& id) {
-            const bool plain =
-                !id.empty() && id.size() <= 100 && std::all_of(id.begin(), id.end(), [](char c) {
-                    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' ||
-                           c == '-';
-                });
-            return plain ? std::string() : "a run id is 1 to 100 letters, digits and . _ : -";
-        });
     cli.add_option("--join-timeout", options.joinTimeoutSeconds,
                    "Seconds to wait for every agent before giving up (default 20 + 0.1 per agent)")
         ->check(swarm::app::numberFromTo(1, 3600));

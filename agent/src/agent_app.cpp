@@ -120,7 +120,8 @@ class AgentRun {
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
-        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), refusals_, "agent");
+        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), refusals_, "agent",
+                       dds::runIdentity(options_.network));
         stateArrives_.emplace(std::vector<fdds::DataReader*>{controlReader_, tileReader_, assignmentReader_});
         return std::nullopt;
     }

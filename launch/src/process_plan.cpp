@@ -81,6 +81,9 @@ std::vector<std::string> ProcessPlan::withCommonFlags(std::vector<std::string> a
     if (placement_.keysDir) {
         common.insert(common.end(), {"--security-dir", *placement_.keysDir});
     }
+    if (network.runId) {
+        common.insert(common.end(), {"--run-id", *network.runId});
+    }
     argv.insert(argv.begin() + 1, common.begin(), common.end());
     return argv;
 }

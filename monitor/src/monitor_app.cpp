@@ -149,7 +149,8 @@ class Session {
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
-        state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor");
+        state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor",
+                       dds::runIdentity(options_.network));
         return std::nullopt;
     }
 

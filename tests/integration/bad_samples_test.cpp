@@ -34,9 +34,9 @@ std::string rejectedGroup(const std::string& summary, const std::string& group) 
 /// A participant of its own on the run's domain, writing every kind of bad beacon on every cell's topic.
 class Intruder {
   public:
-    Intruder() {
+    explicit Intruder(int domain = kDomain) {
         swarm::dds::NetworkOptions network;
-        network.domain = kDomain;
+        network.domain = domain;
         network.qosFile = kSource + "/common/dds/swarm_qos.xml";
         auto created = swarm::dds::Node::create(network, "intruder");
         EXPECT_TRUE(created) << created.error();
@@ -97,6 +97,26 @@ class Intruder {
         telemetry.distance(1.0);
         telemetry.beacons_lost(1'000'000'000ULL);
         telemetryWriter_->write(&telemetry);
+    }
+
+    /// What a participant that speaks before the world would have it say: the run RUNNING with no scenario,
+    /// and an area with nothing inside.
+    void speakAsTheWorld() {
+        msg::RunControl running;
+        running.run_id("intruder-run");
+        running.state(msg::RunState::RUNNING);
+        running.tick_ns(100'000'000);
+        running.start_ns(wallNs());
+        controlWriter_->write(&running);
+        for (msg::AreaTile& tile : swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 0), 0)) {
+            tileWriter_->write(&tile);
+        }
+    }
+    void stopTheRun() {
+        msg::RunControl stop;
+        stop.run_id("intruder-run");
+        stop.state(msg::RunState::STOPPED);
+        controlWriter_->write(&stop);
     }
 
     /// One round of lies on every topic: a NaN position, a far-away robot, a teleporting one, a robot the
@@ -184,6 +204,35 @@ TEST(BadSamples, FromAnotherParticipantAreRefusedCountedAndChangeNothing) {
     EXPECT_EQ(jsonNumber(atMonitor, "bad_tile"), 0)
         << "foreign tiles are refused before their shape is looked at";
     EXPECT_TRUE(processesWith({"--domain 76"}).empty());
+}
+
+TEST(BadSamples, AParticipantThatSpeaksBeforeTheWorldStartsIsNotTakenForIt) {
+    // Without the run's identity, whoever spoke first was the world: an early RUNNING with no scenario made
+    // the monitor fail (exit 1, no summary), an early STOPPED ended agents, an early empty area was refused
+    // yet its sender taken for the world, and the real world then refused as foreign (issue 28, item 3).
+    const int domain = 91;
+    const fs::path dir = scratch("speaks-first");
+    Intruder intruder(domain);
+    intruder.speakAsTheWorld();
+    intruder.stopTheRun();
+    std::this_thread::sleep_for(1s);
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", std::to_string(kAgents), "--domain", std::to_string(domain),
+                    "--max-ticks", "150", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                   dir / "swarm.log");
+    for (int round = 0; round < 100 && processesWith({"--domain " + std::to_string(domain)}).size() > 0;
+         ++round) {
+        (round % 2 == 0 ? intruder.speakAsTheWorld() : intruder.stopTheRun());
+        std::this_thread::sleep_for(200ms);
+    }
+    ASSERT_EQ(waitFor(pid, 120s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), kAgents) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), 0.3632, 0.01) << summary;
+    EXPECT_GT(jsonNumber(rejectedGroup(summary, "at_monitor"), "foreign_state"), 0) << summary;
+    EXPECT_GT(jsonNumber(rejectedGroup(summary, "by_agents"), "foreign_state"), 0) << summary;
+    EXPECT_TRUE(processesWith({"--domain " + std::to_string(domain)}).empty());
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <set>
 
 namespace swarm::dds {
 namespace {
@@ -129,6 +131,34 @@ TEST(WorldSource, OnceTheWorldHasLeftTheDomainTheNextToSpeakIsTheWorld) {
     SenderKey third = kStranger;
     third[0] ^= 0xFF;
     EXPECT_FALSE(world.believe(third, presence)) << "while the new world is there";
+}
+
+TEST(WorldSource, ToldTheRunOnlyItsWorldsParticipantsAreBelievedFromTheFirstSampleOn) {
+    WorldSource world("run-d7-1");
+    const Presence none;
+    EXPECT_FALSE(world.believe(kStranger, none)) << "speaking first makes no world";
+    EXPECT_TRUE(world.believe(worldPrefix("run-d7-1", 0), none));
+    EXPECT_FALSE(world.believe(worldPrefix("run-d7-2", 0), none)) << "another run's world on the domain";
+    EXPECT_TRUE(world.believe(worldPrefix("run-d7-1", 1), none)) << "its restart: no lease to wait out";
+    EXPECT_EQ(world.successions(), 1);
+    EXPECT_FALSE(world.believe(worldPrefix("run-d7-1", kWorldIncarnations), none));
+}
+
+TEST(WorldSource, EachIncarnationOfARunsWorldHasAPrefixOfItsOwnThatFastDdsTakesForAProcessOfItsOwn) {
+    std::set<std::array<std::uint8_t, 8>> processes;
+    for (const char* run : {"run-d7-1", "run-d7-2", "a"}) {
+        for (int k = 0; k < kWorldIncarnations; ++k) {
+            const SenderKey prefix = worldPrefix(run, k);
+            EXPECT_EQ(prefix[0], 0x01);
+            EXPECT_EQ(prefix[1], 0x0f) << "eProsima's vendor id";
+            EXPECT_EQ(prefix, worldPrefix(run, k)) << "the same in every process";
+            std::array<std::uint8_t, 8> process{};
+            std::copy(prefix.begin(), prefix.begin() + 8, process.begin());
+            processes.insert(process);
+        }
+    }
+    EXPECT_EQ(processes.size(), 3u * kWorldIncarnations)
+        << "Fast DDS delivers in-process between prefixes whose first 8 bytes match (Guid.h)";
 }
 
 TEST(SenderKey, ReadsBackTheHexItIsWrittenAsAndNothingElse) {

@@ -221,6 +221,12 @@ class Session {
             spdlog::warn("world: {}; a new run starts", resumable.error());
         }
         resumed_ = resumable ? resumable.value() : std::nullopt;
+        if (resumed_ && options_.network.runId && resumed_->runId != *options_.network.runId) {
+            spdlog::warn("world: {} holds run {}, not run {}; a new run starts", options_.statePath,
+                         resumed_->runId, *options_.network.runId);
+            resumed_.reset();
+        }
+        incarnation_ = resumed_ ? resumed_->incarnation + 1 : 0;
         joins_ = resumed_ ? JoinBook(resumed_->joins) : JoinBook();
         timeline_.emplace(spec_);
         control_ = initialControl();
@@ -235,9 +241,8 @@ class Session {
         if (resumed_) {
             control.run_id(resumed_->runId);
         } else {
-            control.run_id(options_.runId.empty() ? "run-d" + std::to_string(options_.network.domain) + "-" +
-                                                        std::to_string(bootNs_ / 1'000'000)
-                                                  : options_.runId);
+            control.run_id(options_.network.runId.value_or("run-d" + std::to_string(options_.network.domain) +
+                                                           "-" + std::to_string(bootNs_ / 1'000'000)));
         }
         control.scenario_text(scenarioText_);
         control.agents(static_cast<std::uint32_t>(spec_.agents));
@@ -252,9 +257,21 @@ class Session {
         return control;
     }
 
-    /// The participant, its writers and readers, and the pheromone field of a BAPS run.
+    /// The participant, its writers and readers, and the pheromone field of a BAPS run. Told its run, the
+    /// world speaks through the participant its incarnation has (dds::worldPrefix), which every process of
+    /// the run believes and no other.
     Stop connect() {
-        auto created = dds::Node::create(options_.network, "world");
+        dds::NetworkOptions network = options_.network;
+        if (const auto identity = dds::runIdentity(network); identity && identity->worldByParticipant) {
+            if (incarnation_ >= dds::kWorldIncarnations) {
+                return stopWith(app::kExitFailure, "world: run " + identity->runId + " has had " +
+                                                       std::to_string(incarnation_) +
+                                                       " worlds already; its processes know no more than " +
+                                                       std::to_string(dds::kWorldIncarnations));
+            }
+            network.guidPrefix = dds::worldPrefix(identity->runId, incarnation_);
+        }
+        auto created = dds::Node::create(network, "world");
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }
@@ -343,7 +360,7 @@ class Session {
                                  spec_.seed,          spec_.agents,
                                  control_.start_ns(), dds::wallClockNs(),
                                  control_.tick_ns(),  spec_.maxTicks,
-                                 joins_.granted()};
+                                 joins_.granted(),    incarnation_};
         if (auto saved = saveWorldState(durable, options_.statePath); !saved) {
             spdlog::warn("world: {} (a restarted world could not resume this run)", saved.error());
         }
@@ -486,7 +503,9 @@ class Session {
     std::optional<WorldTimeline> timeline_;  ///< over spec_, once loaded
     msg::RunControl control_;
     long long lastJoinNs_ = 0;
-    bool allJoinedSaid_ = false;  ///< "all joined" logged, while the robots were still to hear each other
+    bool allJoinedSaid_ = false;
+    int incarnation_ = 0;  ///< 0: the run's first world; k: its k-th restart (world.state counts them)  ///<
+                           ///< "all joined" logged, while the robots were still to hear each other
     dds::Refusals refusals_;  ///< join requests for ids the run does not have, or held by another participant
     RefusalPublisher refusalPublisher_;
 

@@ -40,7 +40,8 @@ core::Status saveWorldState(const WorldState& s, const std::string& path) {
     std::ostringstream out;
     out << kFormat << "\nrun_id " << s.runId << "\nscenario_digest " << s.scenarioDigest << "\nseed "
         << s.seed << "\nagents " << s.agents << "\nstart_ns " << s.startNs << "\nsaved_ns " << s.savedNs
-        << "\ntick_ns " << s.tickNs << "\nmax_ticks " << s.maxTicks << "\n";
+        << "\ntick_ns " << s.tickNs << "\nmax_ticks " << s.maxTicks << "\nincarnation " << s.incarnation
+        << "\n";
     for (const Grant& g : s.joins) {
         if (plainToken(g.token)) {
             out << "joined " << g.id << " " << g.token << " " << dds::hexOf(g.participant) << "\n";
@@ -60,6 +61,7 @@ core::Result<std::optional<WorldState>> loadWorldState(const std::string& path) 
         {"saved_ns", core::into(s.savedNs)},
         {"tick_ns", core::into(s.tickNs)},
         {"max_ticks", core::into(s.maxTicks)},
+        {"incarnation", core::into(s.incarnation)},
         {"joined",
          [&s](std::istream& in) {
              Grant g;
@@ -78,7 +80,7 @@ core::Result<std::optional<WorldState>> loadWorldState(const std::string& path) 
     if (!present || !present.value()) {
         return present ? core::Result<std::optional<WorldState>>(std::nullopt) : core::Error{present.error()};
     }
-    if (s.runId.empty() || s.agents < 0 || s.tickNs <= 0 || s.maxTicks < 0) {
+    if (s.runId.empty() || s.agents < 0 || s.tickNs <= 0 || s.maxTicks < 0 || s.incarnation < 0) {
         return core::Error{path + ": names no run_id, or a count, tick or limit out of range"};
     }
     return std::optional<WorldState>(std::move(s));

@@ -129,6 +129,13 @@ core::Status loadProfiles(const std::string& file) {
 
 }  // namespace
 
+std::optional<RunIdentity> runIdentity(const NetworkOptions& network) {
+    if (!network.runId) {
+        return std::nullopt;
+    }
+    return RunIdentity{*network.runId, !network.securityDir.has_value()};
+}
+
 core::Status validate(const NetworkOptions& options) {
     if (options.domain < 0 || options.domain > kMaxDomainId) {
         return core::Error{"DDS domain " + std::to_string(options.domain) + " is not allowed: use 0.." +
@@ -201,6 +208,9 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
     }
     if (options.participantId) {
         qos.wire_protocol().participant_id = *options.participantId;
+    }
+    if (options.guidPrefix) {
+        std::copy(options.guidPrefix->begin(), options.guidPrefix->end(), qos.wire_protocol().prefix.value);
     }
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     // A dead process's participant is dropped after the lease; the monitor detects dead agents faster

@@ -1,5 +1,6 @@
 #include "swarm/dds/sample_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarm::dds {
@@ -137,7 +138,43 @@ bool Presence::hasLeft(const SenderKey& participant) const {
     return left_.count(participant) > 0;
 }
 
+SenderKey worldPrefix(const std::string& runId, int incarnation) {
+    SenderKey prefix{};
+    prefix[0] = 0x01;  // eProsima's vendor id, as Fast DDS starts every prefix
+    prefix[1] = 0x0f;
+    std::uint64_t hash = 14695981039346656037ULL;  // FNV-1a
+    const auto mix = [&hash](unsigned char byte) {
+        hash ^= byte;
+        hash *= 1099511628211ULL;
+    };
+    for (const char c : runId) {
+        mix(static_cast<unsigned char>(c));
+    }
+    for (std::size_t i = 2; i < prefix.size(); ++i) {
+        mix(static_cast<unsigned char>(incarnation));
+        mix(static_cast<unsigned char>(i));
+        prefix[i] = static_cast<std::uint8_t>(hash >> 56);
+    }
+    return prefix;
+}
+
+WorldSource::WorldSource(const std::string& runId) {
+    for (int k = 0; k < kWorldIncarnations; ++k) {
+        worlds_.push_back(worldPrefix(runId, k));
+    }
+}
+
 bool WorldSource::believe(const SenderKey& sender, const Presence& presence) {
+    if (!worlds_.empty()) {
+        if (std::find(worlds_.begin(), worlds_.end(), sender) == worlds_.end()) {
+            return false;
+        }
+        if (world_ && *world_ != sender) {
+            ++successions_;  // a later incarnation: the world restarted
+        }
+        world_ = sender;
+        return true;
+    }
     if (world_ && *world_ != sender && presence.hasLeft(*world_) && !presence.hasLeft(sender)) {
         world_ = sender;
         ++successions_;

@@ -14,7 +14,7 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
         if (!fromWorld(info, "run control")) {
             return;
         }
-        if (control && c.run_id() != control->run_id()) {
+        if ((runId_ && c.run_id() != *runId_) || (control && c.run_id() != control->run_id())) {
             refuse(SampleFault::ForeignState, senderOf(info), "run control of another run");
             return;
         }

@@ -17,7 +17,6 @@ struct WorldOptions {
     dds::NetworkOptions network;
     std::string scenarioPath;
     config::Overrides overrides;
-    std::string runId;  ///< default: derived from the domain and the start time
     /// Give up (exit 1, run STOPPED) when not every agent has joined after this long; default
     /// defaultJoinTimeoutSeconds(agents).
     std::optional<double> joinTimeoutSeconds;

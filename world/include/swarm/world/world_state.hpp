@@ -24,6 +24,7 @@ struct WorldState {
     long long tickNs = 0;
     int maxTicks = 0;
     std::vector<Grant> joins;  ///< every join in force
+    int incarnation = 0;       ///< which world of the run wrote it: 0 the first, k its k-th restart
 
     /// Whether a world started with `digest`, `seed` and `agents` at `nowNs` resumes this run: the same
     /// scenario and seed (and count, when `agents` is known), and a run that could still be going: its clock

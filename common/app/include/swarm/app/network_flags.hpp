@@ -3,6 +3,8 @@
 /// swarm-agent, swarm-monitor and `swarm run` so that they read the same way everywhere.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <optional>
 #include <string>
 #include <utility>
@@ -51,6 +53,18 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
                    "DDS Security: the run's keys (swarm run --secure or swarm keys makes them); "
                    "authenticate by this process's name")
         ->check(CLI::ExistingDirectory);
+    // The run id is written into state files as one word.
+    cli.add_option("--run-id", network.runId,
+                   "The run this process belongs to (letters, digits and ._:-): only its world is believed "
+                   "(swarm run gives every process its run's)")
+        ->check([](const std::string& id) {
+            const bool plain =
+                !id.empty() && id.size() <= 100 && std::all_of(id.begin(), id.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' ||
+                           c == '-';
+                });
+            return plain ? std::string() : "a run id is 1 to 100 letters, digits and . _ : -";
+        });
     cli.add_option("--security-identity", network.securityIdentity,
                    "DDS Security: authenticate as this identity of --security-dir instead (world, monitor, "
                    "agent, agent-N)")

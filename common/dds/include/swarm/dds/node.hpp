@@ -51,7 +51,16 @@ struct NetworkOptions {
     std::optional<std::string> securityDir;
     /// The identity in securityDir to authenticate as (a container swarm's agents share "agent").
     std::optional<std::string> securityIdentity;
+    /// The run this process belongs to (`--run-id`): the world's run control must carry it, and without DDS
+    /// Security the world is known by its participant (dds::worldPrefix). None: the first to speak for the
+    /// world is believed (dds::WorldSource).
+    std::optional<std::string> runId;
+    /// The participant's GUID prefix; none: Fast DDS makes one. The world sets it to its run's worldPrefix.
+    std::optional<SenderKey> guidPrefix;
 };
+
+/// What `network` tells a process of its run, for its StateIntake.
+std::optional<RunIdentity> runIdentity(const NetworkOptions& network);
 
 /// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
 inline constexpr int kParticipantIdsPerDomain = 120;

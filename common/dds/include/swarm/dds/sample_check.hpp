@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace swarm::dds {
 
@@ -123,14 +124,42 @@ class Presence {
     std::set<SenderKey> left_;
 };
 
-/// The run's world: the participant whose run control, area tiles and assignments are believed. The
-/// first of those samples a process takes names it (the world is the first participant of a run and
-/// publishes them durably, so that sample is the world's unless another participant spoke before the world
-/// existed: only DDS Security closes that gap); every later one must come from the same participant, until
-/// that participant has left the domain: then the first to speak after it is the world (a restarted world,
-/// which waits a lease before it speaks; docs/dds.md, "When a process dies").
+/// What a process is told of its run at start (`--run-id`): the run's id and, unless the run is secured (its
+/// certificates tell the world instead), that the world is known by its participant (worldPrefix).
+struct RunIdentity {
+    std::string runId;
+    bool worldByParticipant = true;
+};
+
+/// How many times a run's world may be started (the first and its restarts) and still be known by its
+/// participant (worldPrefix).
+inline constexpr int kWorldIncarnations = 16;
+
+/// The GUID prefix the world of run `runId` takes in its `incarnation` (0: the first, k: its k-th restart),
+/// derived from the run id alone, so that every process told the run id at start knows the world's
+/// participant before it hears from it (docs/dds.md, "Run identity"). eProsima's vendor id first; the rest
+/// from FNV-1a of the run id and the incarnation, so that no two processes share the eight bytes by which
+/// Fast DDS tells a process (Guid.h, is_on_same_process_as). Not under DDS Security, whose authentication
+/// derives every participant's prefix from its certificate.
+SenderKey worldPrefix(const std::string& runId, int incarnation);
+
+/// The run's world: the participant whose run control, area tiles and assignments are believed.
+///
+/// Told the run's id (`swarm run`, the container swarm: every process is given it at start), only a
+/// participant that is one of that run's worlds (worldPrefix of an incarnation) is, from the very first
+/// sample: a participant that speaks before the world starts, or a second run on the same domain, is refused.
+///
+/// Without it (processes started by hand), the first of those samples a process takes names it (the world
+/// is the first participant of a run and publishes them durably, so that sample is the world's unless
+/// another participant spoke before the world existed); every later one must come from the same participant,
+/// until that participant has left the domain: then the first to speak after it is the world (a restarted
+/// world, which waits a lease before it speaks; docs/dds.md, "When a process dies").
 class WorldSource {
   public:
+    WorldSource() = default;
+    /// The world of run `runId`: one of its incarnations' participants.
+    explicit WorldSource(const std::string& runId);
+
     /// True when `sender` is the run's world (naming it when none is known yet, or when the one known has
     /// left).
     bool believe(const SenderKey& sender, const Presence& presence);
@@ -138,6 +167,7 @@ class WorldSource {
     int successions() const { return successions_; }
 
   private:
+    std::vector<SenderKey> worlds_;  ///< told the run: every participant its world may be
     std::optional<SenderKey> world_;
     int successions_ = 0;
 };

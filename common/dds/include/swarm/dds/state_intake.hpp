@@ -17,16 +17,19 @@
 namespace swarm::dds {
 
 /// Reads the world's three state topics. Every refusal is counted in the given Refusals and the first of
-/// each sender and fault logged, as `who`. Run control of another run id than the first is refused too.
+/// each sender and fault logged, as `who`. Run control of another run id than `identity`'s (when the
+/// process was told its run) or than the first believed is refused too.
 class StateIntake {
   public:
     StateIntake(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
                 eprosima::fastdds::dds::DataReader* assignments, const Presence& presence, Refusals& refusals,
-                std::string who)
+                std::string who, const std::optional<RunIdentity>& identity = std::nullopt)
         : controlReader_(control),
           tileReader_(tiles),
           assignmentReader_(assignments),
           presence_(presence),
+          world_(identity && identity->worldByParticipant ? WorldSource(identity->runId) : WorldSource()),
+          runId_(identity ? std::optional<std::string>(identity->runId) : std::nullopt),
           refusals_(refusals),
           who_(std::move(who)) {}
 
@@ -51,6 +54,7 @@ class StateIntake {
     eprosima::fastdds::dds::DataReader* assignmentReader_;
     const Presence& presence_;
     WorldSource world_;
+    std::optional<std::string> runId_;  ///< the run this process was told it belongs to
     Refusals& refusals_;
     std::string who_;
 };
