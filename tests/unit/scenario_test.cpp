@@ -176,6 +176,18 @@ TEST(Scenario, ValuesBeyondTheirRangeOrNotFiniteAreRefusedWhereTheyStand) {
     EXPECT_TRUE(
         contains(counts.error(), "failure.count = 9 is not allowed: the robots failed must be in 0..5"))
         << counts.error();
+    // Found by bench/fuzz.sh: each in range, together a delay of 1e299 ticks.
+    const auto delay = parse(head + "tick_ms: 1001e-300\nnoise { actuator_delay_ms: 100 }\n");
+    ASSERT_FALSE(delay);
+    EXPECT_TRUE(contains(delay.error(),
+                         "tick_ms = 1.001e-297 is not allowed: a tick's length must be in [1, 60000] ms"))
+        << delay.error();
+    const auto slow = parse(head + "tick_ms: 10\nnoise { actuator_delay_ms: 1500 }\n");
+    ASSERT_FALSE(slow);
+    EXPECT_TRUE(contains(slow.error(),
+                         "noise.actuator_delay_ms = 1500 is not allowed: the actuator delay must be at "
+                         "most 100 ticks (1000 ms at tick_ms 10)"))
+        << slow.error();
 }
 
 TEST(Scenario, ExplicitPlacementNeedsOnePositionPerAgentInsideTheGrid) {

@@ -47,6 +47,17 @@ double bruteForceNearestSquared(const std::vector<Vec2>& positions, std::size_t 
     return best;
 }
 
+TEST(SpatialIndex, ABucketFarSmallerThanTheGridGrowsAndQueriesStillFindWhatIsThere) {
+    // A perception range of 1e-300 cells once asked for 1e302 buckets a side (bench/fuzz.sh).
+    const std::vector<Vec2> positions{{10, 10}, {10, 10.5}, {90, 90}};
+    SpatialIndex index(Vec2::Zero(), 100, 100, 1e-300);
+    index.rebuild(positions);
+    std::vector<std::uint32_t> found;
+    index.forEachWithin({10, 10}, 1.0, [&](std::uint32_t i, const Vec2&) { found.push_back(i); });
+    std::sort(found.begin(), found.end());
+    EXPECT_EQ(found, (std::vector<std::uint32_t>{0, 1}));
+}
+
 TEST(SpatialIndex, NearestOtherEqualsTheBruteForceMinimumBitForBit) {
     Rng rng(12, 0);
     std::vector<Vec2> positions;

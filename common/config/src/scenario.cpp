@@ -92,6 +92,7 @@ constexpr Range between(double lo, double hi) {
 constexpr double kMaxCells = 1000;
 constexpr double kMaxWeight = 1e6;
 constexpr double kMaxMs = 60000;
+constexpr double kMaxActuatorDelayTicks = 100;
 
 /// Checks values and writes "FILE:LINE:COLUMN: field = value is not allowed: rule" for each bad one,
 /// pointing at the field in the file (or at the file when the field is missing).
@@ -438,6 +439,12 @@ void readNoise(const proto::Noise& in, const pb::TextFormat::ParseInfoTree* tree
                 "how long a lost neighbour's last position is used", "ticks");
     check.range(in.actuator_delay_ms(), closed(0, kMaxMs), tree, in, "actuator_delay_ms",
                 "noise.actuator_delay_ms", "the actuator delay", "ms");
+    // The actuator keeps a command per tick of its delay: found by bench/fuzz.sh, a tick of 1e-297 ms made
+    // a 100 ms delay 1e299 ticks.
+    check.check(in.actuator_delay_ms() <= kMaxActuatorDelayTicks * tickMs, tree, in, "actuator_delay_ms",
+                "noise.actuator_delay_ms", show(in.actuator_delay_ms()),
+                "the actuator delay must be at most " + show(kMaxActuatorDelayTicks) + " ticks (" +
+                    show(kMaxActuatorDelayTicks * tickMs) + " ms at tick_ms " + show(tickMs) + ")");
     out.rangeNoiseFactor = in.range_noise_factor();
     out.staleTicks = static_cast<int>(in.stale_ticks());
     out.actuatorDelayTicks = in.actuator_delay_ms() / tickMs;
@@ -527,7 +534,7 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     spec.name = scenario.has_name() ? scenario.name() : std::filesystem::path(path).stem().string();
     spec.description = scenario.description();
     spec.tickMs = scenario.tick_ms();
-    check.range(spec.tickMs, aboveUpTo(0, kMaxMs), &tree, scenario, "tick_ms", "tick_ms", "a tick's length",
+    check.range(spec.tickMs, closed(1, kMaxMs), &tree, scenario, "tick_ms", "tick_ms", "a tick's length",
                 "ms");
 
     const std::uint32_t agents =

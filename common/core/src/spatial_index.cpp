@@ -15,10 +15,12 @@ constexpr double kMostBucketsPerSide = 4096;
 
 SpatialIndex::SpatialIndex(const Vec2& origin, double width, double height, double bucketSize)
     : origin_(origin),
-      bucketSize_(bucketSize),
-      inverseBucket_(1.0 / bucketSize),
-      cols_(std::max(1, static_cast<int>(std::ceil(width / bucketSize)))),
-      rows_(std::max(1, static_cast<int>(std::ceil(height / bucketSize)))),
+      // A bucket far smaller than the grid would make more buckets than there is memory (a perception range
+      // of 1e-300 cells, found by bench/fuzz.sh): the bucket grows to keep within kMostBucketsPerSide.
+      bucketSize_(std::max(bucketSize, std::max(width, height) / kMostBucketsPerSide)),
+      inverseBucket_(1.0 / bucketSize_),
+      cols_(std::max(1, static_cast<int>(std::ceil(width / bucketSize_)))),
+      rows_(std::max(1, static_cast<int>(std::ceil(height / bucketSize_)))),
       start_(static_cast<std::size_t>(cols_) * rows_ + 1, 0) {}
 
 SpatialIndex SpatialIndex::over(std::span<const Vec2> positions) {
