@@ -14,7 +14,8 @@ namespace swarm::core {
 class SpatialIndex {
   public:
     /// Buckets of `bucketSize` cells (or larger, to keep within 4096 a side) covering [origin, origin +
-    /// (width, height)); positions beyond the edge fall into the nearest edge bucket, so they are still found.
+    /// (width, height)); positions beyond the edge fall into the nearest edge bucket, so they are still
+    /// found.
     SpatialIndex(const Vec2& origin, double width, double height, double bucketSize);
 
     /// An index over `positions` (rebuilt), its buckets spanning their bounding box with about one position
