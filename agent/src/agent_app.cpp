@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "swarm/agent/beacon_intake.hpp"
 #include "swarm/agent/beacon_links.hpp"
@@ -36,6 +37,8 @@ namespace {
 // How long a wait for the world's state may last before the stop flag is looked at again.
 constexpr long long kStateWaitNs = 100'000'000;
 constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
+// How much longer a secured agent waits to hear a start neighbour for each robot of the run.
+constexpr double kHandshakeSecondsPerAgent = 0.25;
 
 std::string processToken() {
     char host[256] = {};
@@ -68,8 +71,9 @@ using app::stopWith;
 /// that can end it returns the exit code (or kNotJoined) to end with.
 class AgentRun {
   public:
-    AgentRun(const AgentOptions& options, long long deadlineNs, int notJoined)
-        : options_(options), deadlineNs_(deadlineNs), notJoined_(notJoined) {}
+    /// `attempt`: 1 for the process's first participant, k for its k-th (it joined again k - 1 times).
+    AgentRun(const AgentOptions& options, long long deadlineNs, int notJoined, int attempt)
+        : options_(options), deadlineNs_(deadlineNs), notJoined_(notJoined), attempt_(attempt) {}
 
     int run() {
         for (const auto step :
@@ -229,21 +233,26 @@ class AgentRun {
     }
 
     /// With --rejoin-after, whether to join again as a new participant because a start neighbour that joined
-    /// has not been heard: a lost handshake (StartHearing::deafTo).
+    /// has not been heard: a lost handshake (StartHearing::deafTo). The patience grows with the swarm (each
+    /// secured participant authenticates with every other) and doubles with each attempt: at 50 secured
+    /// agents a fixed 8 s made most of them join again, and again, 457 times in one run.
     bool deafToAStartNeighbour() const {
         if (!options_.rejoinAfterSeconds || control_->state() != msg::RunState::WAITING) {
             return false;
         }
+        const double patienceSeconds =
+            (*options_.rejoinAfterSeconds + kHandshakeSecondsPerAgent * spec_.agents) *
+            std::pow(2.0, attempt_ - 1);
         const std::vector<std::uint32_t> deaf =
             hearing_->deafTo(joinedAtNs_, dds::wallClockNs(), listeningSinceNs_,
-                             static_cast<long long>(*options_.rejoinAfterSeconds * 1e9));
+                             static_cast<long long>(patienceSeconds * 1e9));
         if (deaf.empty()) {
             return false;
         }
         spdlog::warn(
             "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
             "been heard",
-            self_, deaf.front(), *options_.rejoinAfterSeconds);
+            self_, deaf.front(), patienceSeconds);
         return true;
     }
 
@@ -413,6 +422,7 @@ class AgentRun {
     const AgentOptions& options_;
     long long deadlineNs_;
     int notJoined_;
+    int attempt_;
     std::unique_ptr<dds::Node> node_;
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Publisher* eventPublisher_ = nullptr;
@@ -472,7 +482,7 @@ int AgentApp::run() {
     }
     const long long deadlineNs = dds::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
     for (int attempt = 1;; ++attempt) {
-        const int status = runOnce(deadlineNs);
+        const int status = runOnce(deadlineNs, attempt);
         if (status != kNotJoined) {
             return status;
         }
@@ -481,8 +491,8 @@ int AgentApp::run() {
     }
 }
 
-int AgentApp::runOnce(long long deadlineNs) {
-    return AgentRun(options_, deadlineNs, kNotJoined).run();
+int AgentApp::runOnce(long long deadlineNs, int attempt) {
+    return AgentRun(options_, deadlineNs, kNotJoined, attempt).run();
 }
 
 }  // namespace swarm::agent

@@ -36,7 +36,7 @@ class AgentApp {
   private:
     static constexpr int kNotJoined = -1;  // runOnce: no state from the world within rejoinAfterSeconds
     /// One participant's life: join, wait for the state, run; kNotJoined when the state did not come.
-    int runOnce(long long deadlineNs);
+    int runOnce(long long deadlineNs, int attempt);
 
     AgentOptions options_;
 };
