@@ -89,6 +89,9 @@ class AgentRun {
         return status;
     }
 
+    /// The robot the world gave this participant, once it has.
+    std::optional<std::uint32_t> robotId() const { return joining_ ? joining_->id() : std::nullopt; }
+
   private:
     bool timeLeft() const { return !app::stopRequested() && dds::wallClockNs() < deadlineNs_; }
     void pollState() {
@@ -492,7 +495,15 @@ int AgentApp::run() {
 }
 
 int AgentApp::runOnce(long long deadlineNs, int attempt) {
-    return AgentRun(options_, deadlineNs, kNotJoined, attempt).run();
+    AgentRun run(options_, deadlineNs, kNotJoined, attempt);
+    const int status = run.run();
+    if (status == kNotJoined && !options_.id && run.robotId()) {
+        // Joining again, it asks for the robot it had: a join for any robot while every one is held is
+        // refused, and the robot would wait for a process that never came back (seen in the secured
+        // container swarm, whose agents start without --id).
+        options_.id = run.robotId();
+    }
+    return status;
 }
 
 }  // namespace swarm::agent
