@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
 
 #include "swarm/agent/beacon_intake.hpp"
 #include "swarm/agent/beacon_links.hpp"
@@ -37,8 +36,6 @@ namespace {
 // How long a wait for the world's state may last before the stop flag is looked at again.
 constexpr long long kStateWaitNs = 100'000'000;
 constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
-// How much longer a secured agent waits to hear a start neighbour for each robot of the run.
-constexpr double kHandshakeSecondsPerAgent = 0.25;
 
 std::string processToken() {
     char host[256] = {};
@@ -73,7 +70,12 @@ class AgentRun {
   public:
     /// `attempt`: 1 for the process's first participant, k for its k-th (it joined again k - 1 times).
     AgentRun(const AgentOptions& options, long long deadlineNs, int notJoined, int attempt)
-        : options_(options), deadlineNs_(deadlineNs), notJoined_(notJoined), attempt_(attempt) {}
+        : options_(options),
+          deadlineNs_(deadlineNs),
+          notJoined_(notJoined),
+          patience_(options.rejoinAfterSeconds
+                        ? std::optional<RejoinPatience>(RejoinPatience{*options.rejoinAfterSeconds, attempt})
+                        : std::nullopt) {}
 
     int run() {
         for (const auto step :
@@ -136,16 +138,13 @@ class AgentRun {
     /// Announces itself (asking for an id when it has none) and waits for the world's answer, the run
     /// control and the whole map.
     Stop join() {
-        const long long giveUpNs =
-            options_.rejoinAfterSeconds
-                ? dds::wallClockNs() + static_cast<long long>(*options_.rejoinAfterSeconds * 1e9)
-                : deadlineNs_;
-        joining_.emplace(processToken(), options_.id, giveUpNs);
+        joining_.emplace(processToken(), options_.id, dds::wallClockNs(), patience_);
         msg::JoinRequest request = joining_->request();
         joinWriter_->write(&request);
         for (;;) {
             pollState();
-            const JoinStep::State joined = joining_->state(control_, area_.complete(), dds::wallClockNs());
+            const JoinStep::State joined =
+                joining_->state(control_, area_.complete(), dds::wallClockNs(), node_->presence().count());
             if (joined == JoinStep::State::Ready) {
                 return std::nullopt;
             }
@@ -236,26 +235,21 @@ class AgentRun {
     }
 
     /// With --rejoin-after, whether to join again as a new participant because a start neighbour that joined
-    /// has not been heard: a lost handshake (StartHearing::deafTo). The patience grows with the swarm (each
-    /// secured participant authenticates with every other) and doubles with each attempt: at 50 secured
-    /// agents a fixed 8 s made most of them join again, and again, 457 times in one run.
+    /// has not been heard: a lost handshake (StartHearing::deafTo).
     bool deafToAStartNeighbour() const {
-        if (!options_.rejoinAfterSeconds || control_->state() != msg::RunState::WAITING) {
+        if (!patience_ || control_->state() != msg::RunState::WAITING) {
             return false;
         }
-        const double patienceSeconds =
-            (*options_.rejoinAfterSeconds + kHandshakeSecondsPerAgent * spec_.agents) *
-            std::pow(2.0, attempt_ - 1);
+        const long long patienceNs = patience_->ns(spec_.agents);
         const std::vector<std::uint32_t> deaf =
-            hearing_->deafTo(joinedAtNs_, dds::wallClockNs(), listeningSinceNs_,
-                             static_cast<long long>(patienceSeconds * 1e9));
+            hearing_->deafTo(joinedAtNs_, dds::wallClockNs(), listeningSinceNs_, patienceNs);
         if (deaf.empty()) {
             return false;
         }
         spdlog::warn(
             "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
             "been heard",
-            self_, deaf.front(), patienceSeconds);
+            self_, deaf.front(), app::nsToMs(patienceNs) / 1000.0);
         return true;
     }
 
@@ -293,10 +287,8 @@ class AgentRun {
         for (const KeptBeacon& k : hearing_->takeKept()) {
             intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
         }
-        const long long rejoinTicks =
-            static_cast<long long>(options_.rejoinAfterSeconds.value_or(0) * 1e9) / control_->tick_ns();
         lastTelemetryTick_ = 0;
-        giveUpTick_ = tick + rejoinTicks;
+        giveUpTick_ = patience_ ? tick + patience_->ns(spec_.agents) / control_->tick_ns() : 0;
         while (timeLeft()) {
             app::sleepUntil(clock.tickStartNs(tick));
             if (!timeLeft()) {
@@ -412,7 +404,7 @@ class AgentRun {
         }
         // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
         // all.
-        if (options_.rejoinAfterSeconds && !monitorHeard_) {
+        if (patience_ && !monitorHeard_) {
             monitorHeard_ = dds::matchedReaders(telemetryWriter_) > 0;
             if (!monitorHeard_ && tick >= giveUpTick_) {
                 spdlog::warn("agent {}: the monitor has not matched its telemetry", self_);
@@ -425,7 +417,8 @@ class AgentRun {
     const AgentOptions& options_;
     long long deadlineNs_;
     int notJoined_;
-    int attempt_;
+    std::optional<RejoinPatience>
+        patience_;  ///< with --rejoin-after: when to join again as a new participant
     std::unique_ptr<dds::Node> node_;
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Publisher* eventPublisher_ = nullptr;

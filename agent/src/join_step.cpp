@@ -1,6 +1,15 @@
 #include "swarm/agent/join_step.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace swarm::agent {
+
+long long RejoinPatience::ns(std::size_t peers) const {
+    const double seconds =
+        (baseSeconds + kSecondsPerAgent * static_cast<double>(peers)) * std::pow(2.0, attempt - 1);
+    return static_cast<long long>(seconds * 1e9);
+}
 
 msg::JoinRequest JoinStep::request(std::int32_t startNeighbours, std::uint32_t heard) const {
     msg::JoinRequest join;
@@ -20,14 +29,15 @@ void JoinStep::assigned(const std::vector<msg::Assignment>& believed) {
 }
 
 JoinStep::State JoinStep::state(const std::optional<msg::RunControl>& control, bool mapComplete,
-                                long long nowNs) const {
+                                long long nowNs, std::size_t discovered) const {
     if (control && control->state() == msg::RunState::STOPPED) {
         return State::RunOver;
     }
     if (control && mapComplete && id_) {
         return State::Ready;
     }
-    return nowNs > giveUpNs_ ? State::GiveUp : State::Waiting;
+    const std::size_t peers = control ? std::max<std::size_t>(control->agents(), discovered) : discovered;
+    return patience_ && nowNs - sinceNs_ > patience_->ns(peers) ? State::GiveUp : State::Waiting;
 }
 
 }  // namespace swarm::agent

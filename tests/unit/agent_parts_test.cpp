@@ -146,7 +146,7 @@ TEST(StartHearing, CountsTheRobotsThatStartWithinDMaxHeardAndKeepsTheNewestBeaco
 }
 
 TEST(JoinStep, ItsRequestSaysHowManyOfItsStartNeighboursItHears) {
-    swarm::agent::JoinStep join("host:1:2", 4u, 0);
+    swarm::agent::JoinStep join("host:1:2", 4u, 0, std::nullopt);
     const swarm::msg::JoinRequest first = join.request();
     EXPECT_EQ(first.start_neighbours(), -1) << "its start is not known before it has joined";
     const swarm::msg::JoinRequest later = join.request(5, 3);
@@ -208,7 +208,7 @@ TEST(StartPosition, RobotsOfTheRunStartWhereTheWorldPlacesThemOthersInsideTheAre
 
 TEST(JoinStep, WaitsForTheRunTheWholeMapAndItsIdThenIsReady) {
     using State = swarm::agent::JoinStep::State;
-    swarm::agent::JoinStep joining("host:42:1", std::nullopt, 1000);
+    swarm::agent::JoinStep joining("host:42:1", std::nullopt, 0, std::nullopt);
     EXPECT_EQ(joining.request().token(), "host:42:1");
     EXPECT_EQ(joining.request().requested_id(), -1);  // none: the world gives one
     std::optional<swarm::msg::RunControl> control;
@@ -230,12 +230,39 @@ TEST(JoinStep, WaitsForTheRunTheWholeMapAndItsIdThenIsReady) {
     EXPECT_EQ(joining.state(control, true, 10), State::Ready);
 }
 
-TEST(JoinStep, AStoppedRunEndsTheWaitAndSilenceGivesUp) {
+TEST(JoinStep, AStoppedRunEndsTheWaitAndSilenceGivesUpOnlyWithAPatience) {
     using State = swarm::agent::JoinStep::State;
-    swarm::agent::JoinStep joining("t", 4u, 1000);
+    const long long second = 1'000'000'000;
+    swarm::agent::JoinStep joining("t", 4u, 5 * second, swarm::agent::RejoinPatience{8.0, 1});
     EXPECT_EQ(joining.request().requested_id(), 4);
-    EXPECT_EQ(joining.state(std::nullopt, false, 1001), State::GiveUp);
+    EXPECT_EQ(joining.state(std::nullopt, false, 13 * second), State::Waiting);
+    EXPECT_EQ(joining.state(std::nullopt, false, 13 * second + 1), State::GiveUp);
     swarm::msg::RunControl stopped;
     stopped.state(swarm::msg::RunState::STOPPED);
     EXPECT_EQ(joining.state(stopped, true, 10), State::RunOver);
+    swarm::agent::JoinStep waitsForever("t", 4u, 0, std::nullopt);
+    EXPECT_EQ(waitsForever.state(std::nullopt, false, 1000 * second), State::Waiting);
+}
+
+TEST(JoinStep, ARunWhoseSizeIsKnownIsGivenLongerForItsHandshakes) {
+    using State = swarm::agent::JoinStep::State;
+    const long long second = 1'000'000'000;
+    swarm::agent::JoinStep joining("t", 4u, 0, swarm::agent::RejoinPatience{8.0, 1});
+    swarm::msg::RunControl waiting;
+    waiting.state(swarm::msg::RunState::WAITING);
+    waiting.agents(100);
+    EXPECT_EQ(joining.state(waiting, false, 30 * second), State::Waiting) << "8 s + 0.25 s x 100 robots";
+    EXPECT_EQ(joining.state(waiting, false, 33 * second + 1), State::GiveUp);
+    swarm::agent::JoinStep unknownRun("t", 4u, 0, swarm::agent::RejoinPatience{8.0, 1});
+    EXPECT_EQ(unknownRun.state(std::nullopt, false, 20 * second, 48), State::Waiting)
+        << "before the run is known, the participants discovered say how many handshakes are ahead";
+    EXPECT_EQ(unknownRun.state(std::nullopt, false, 20 * second + 1, 48), State::GiveUp);
+}
+
+TEST(RejoinPatience, GrowsWithTheRunsRobotsAndDoublesWithEachAttempt) {
+    const long long second = 1'000'000'000;
+    EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 1}.ns(0)), 8 * second);
+    EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 1}.ns(40)), 18 * second);
+    EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 2}.ns(40)), 36 * second);
+    EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 3}.ns(0)), 32 * second);
 }

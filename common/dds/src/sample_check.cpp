@@ -138,6 +138,11 @@ bool Presence::hasLeft(const SenderKey& participant) const {
     return left_.count(participant) > 0;
 }
 
+std::size_t Presence::count() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return here_.size();
+}
+
 SenderKey worldPrefix(const std::string& runId, int incarnation) {
     SenderKey prefix{};
     prefix[0] = 0x01;  // eProsima's vendor id, as Fast DDS starts every prefix

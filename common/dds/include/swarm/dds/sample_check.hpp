@@ -117,6 +117,8 @@ class Presence {
     bool isHere(const SenderKey& participant) const;
     /// Left, and not discovered again since.
     bool hasLeft(const SenderKey& participant) const;
+    /// How many are here now.
+    std::size_t count() const;
 
   private:
     mutable std::mutex mutex_;
