@@ -40,6 +40,9 @@ constexpr long long kPollNs = 20'000'000;
 
 /// Whether the run `control` describes is over at `nowNs`: the world stopped it, or its clock has passed
 /// max_ticks (the world stops then).
+/// How long after the run's last tick a monitor waits for the world's STOPPED before it ends by its clock.
+constexpr long long kStopGraceNs = 5'000'000'000;
+
 bool runIsOver(const msg::RunControl& control, long long nowNs) {
     if (control.state() == msg::RunState::STOPPED) {
         return true;
@@ -188,6 +191,15 @@ class Session {
             // Also before tick 0: a world that gave up on a swarm that did not assemble ends the run.
             event(tick, "world stopped the run");
             ended_ = true;
+        } else if (running && runIsOver(*control_, now - kStopGraceNs)) {
+            // Its last tick is long past and no STOPPED came: a restarted monitor that cannot hear the world
+            // waited for it until swarm run killed it.
+            ticksMissingAtEnd_ = static_cast<int>(
+                std::max(0LL, static_cast<long long>(control_->max_ticks()) - std::max(0LL, sampledTick_)));
+            event(tick, "run over by the clock, the world's stop not heard ticks_missing_at_end=" +
+                            std::to_string(ticksMissingAtEnd_));
+            worldsEndUnheard_ = true;
+            ended_ = true;
         }
         return std::nullopt;
     }
@@ -231,6 +243,7 @@ class Session {
         journal_.emplace(std::move(opened).value());
         if (!run_.series.empty() && !run_.frames.empty()) {
             sampledTick_ = run_.series.back().tick;
+            resumedAtTick_ = sampledTick_;
             distanceBeforeRestart_ = run_.series.back().totalDistance;
             tracks_.resumeFrom(run_.frames.back(), now);
             mapVersionSeen_ = static_cast<std::uint32_t>(run_.areas.empty() ? 0 : run_.areas.back().version);
@@ -472,6 +485,13 @@ class Session {
         return std::nullopt;
     }
 
+    /// The robots that this monitor's last samples hold where they stood before its restart: those it has not
+    /// heard again, if it sampled ticks since (a monitor started after the run's end samples none: its
+    /// summary is its predecessor's last sample, said to be, ticks_missing).
+    std::vector<std::uint32_t> staleAtTheEnd() const {
+        return sampledTick_ > resumedAtTick_ ? tracks_.unheardSinceResume() : std::vector<std::uint32_t>{};
+    }
+
     /// summary.json, final_positions.csv and the pictures; the checkpoint files go (the summary holds it
     /// all now).
     int finish() {
@@ -481,7 +501,7 @@ class Session {
         }
         run_.summary =
             summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, telemetryAtSteadyState_,
-                          figures_, options_, agesMs_, ticksMissingAtEnd_});
+                          figures_, options_, agesMs_, ticksMissingAtEnd_, staleAtTheEnd()});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
@@ -506,6 +526,18 @@ class Session {
         }
         if (const std::optional<std::string> lag = hostLagWarning(s)) {
             spdlog::warn("monitor: {}", *lag);
+        }
+        if (worldsEndUnheard_) {
+            return *stopWith(app::kExitFailure, "the world's stop was not heard " +
+                                                    std::to_string(kStopGraceNs / 1'000'000'000) +
+                                                    " s after the run's last tick; the record ends at tick " +
+                                                    std::to_string(std::max(0LL, sampledTick_)));
+        }
+        if (!s.continuity->unheardSinceRestart.empty()) {
+            // Figures that hold robots at where they stood before the restart are not the run's: say so
+            // in the exit status too, not only in the summary.
+            return *stopWith(app::kExitFailure,
+                             "the run ended before this monitor heard every robot again: " + endOfRunLine(s));
         }
         return app::kExitOk;
     }
@@ -560,8 +592,10 @@ class Session {
     std::unique_ptr<web::DashboardServer> dashboard_;
     double distanceBeforeRestart_ = 0.0;  ///< the record's total distance when this monitor took over
     long long sampledTick_ = -1;
+    long long resumedAtTick_ = -1;  ///< the record's last sampled tick when this monitor took it over
     bool ended_ = false;
-    int ticksMissingAtEnd_ = 0;  ///< a monitor started after the run's end has none of its last ticks
+    bool worldsEndUnheard_ = false;  ///< ended by its clock, the world's STOPPED never heard
+    int ticksMissingAtEnd_ = 0;      ///< a monitor started after the run's end has none of its last ticks
 };
 
 }  // namespace

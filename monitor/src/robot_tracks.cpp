@@ -66,9 +66,17 @@ std::size_t RobotTracks::accountedFor() const {
 }
 
 bool RobotTracks::rehearing() const {
-    return std::any_of(tracks_.begin(), tracks_.end(), [](const auto& entry) {
-        return entry.second.alive && !entry.second.heardSinceResume;
-    });
+    return !unheardSinceResume().empty();
+}
+
+std::vector<std::uint32_t> RobotTracks::unheardSinceResume() const {
+    std::vector<std::uint32_t> unheard;
+    for (const auto& [id, t] : tracks_) {
+        if (t.alive && !t.heardSinceResume) {
+            unheard.push_back(id);
+        }
+    }
+    return unheard;
 }
 
 std::vector<Silenced> RobotTracks::silent(long long nowNs, long long silenceNs, long long rediscoveryNs) {

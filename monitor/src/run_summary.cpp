@@ -84,7 +84,8 @@ record::RunSummary summarizeRun(const SummaryInputs& in) {
     s.partitions = record::partitionEffects(in.series, in.spec.partitions);
     s.network = networkSummary(in);
     s.continuity = record::RecordContinuity{in.figures.restarts, in.figures.worldRestarts,
-                                            record::ticksMissing(in.series) + in.ticksMissingAtEnd};
+                                            record::ticksMissing(in.series) + in.ticksMissingAtEnd,
+                                            in.unheardSinceRestart};
     return s;
 }
 
@@ -116,7 +117,15 @@ std::string endOfRunLine(const record::RunSummary& summary) {
     char line[256];
     std::snprintf(line, sizeof line, "%s; coverage %.2f %%, %d of %d agents alive", when,
                   100.0 * summary.final.coverageRate, summary.alive, summary.agents);
-    return line;
+    std::string said = line;
+    if (summary.continuity && !summary.continuity->unheardSinceRestart.empty()) {
+        said += "; not heard since the monitor restarted, so known only from before it: robot";
+        said += summary.continuity->unheardSinceRestart.size() > 1 ? "s" : "";
+        for (std::size_t k = 0; k < summary.continuity->unheardSinceRestart.size(); ++k) {
+            said += (k > 0 ? ", " : " ") + std::to_string(summary.continuity->unheardSinceRestart[k]);
+        }
+    }
+    return said;
 }
 
 std::optional<double> steadyStateBeaconsPerTick(const std::map<std::uint32_t, msg::Telemetry>& atSteadyState,

@@ -148,6 +148,77 @@ TEST(ProcessDeath, ARestartedMonitorThatTakesSecondsToHearTheSwarmAgainNeitherLo
     EXPECT_TRUE(processesWith({"--domain 90"}).empty());
 }
 
+TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotPassedOffAsDone) {
+    // Robots 3 and 7 stop (SIGSTOP) as the monitor of a 60-tick run is killed at about tick 20; the run ends
+    // 4 s later, before the restarted monitor may give them up (10 s + 0.1 s per robot). Before, it wrote a
+    // summary with all 12 alive, two of them where they stood before the restart, and exited 0.
+    const fs::path dir = scratch("monitor-restart-run-ends");
+    std::string log;
+    const pid_t pid = startCircleRun(dir, 12, 92, "udp", log, 60);
+    ASSERT_GT(pid, 0) << log;
+    const fs::path run = dir / "run";
+    const auto recorded = std::chrono::steady_clock::now() + 60s;
+    while (occurrences(readAll(run / "metrics.csv"), "\n") < 21 &&
+           std::chrono::steady_clock::now() < recorded) {
+        std::this_thread::sleep_for(50ms);
+    }
+    const pid_t stopped[] = {theProcessWith({"swarm-agent", "--domain 92", "--id 3 "}),
+                             theProcessWith({"swarm-agent", "--domain 92", "--id 7 "})};
+    const pid_t first = theProcessWith({"swarm-monitor", "--domain 92"});
+    ASSERT_GT(first, 0);
+    for (const pid_t agent : stopped) {
+        ASSERT_GT(agent, 0);
+        kill(agent, SIGSTOP);
+    }
+    kill(first, SIGKILL);
+    const bool worldEnded =
+        waitForLine(run / "logs" / "world.log", std::regex("world: run .* stopped"), 60s, log).has_value();
+    for (const pid_t agent : stopped) {
+        kill(agent, SIGCONT);
+    }
+    ASSERT_TRUE(worldEnded) << log;
+
+    EXPECT_EQ(waitFor(pid, 60s), 1) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(run / "summary.json");
+    EXPECT_NE(summary.find("\"unheard_since_restart\": [3, 7]"), std::string::npos) << summary;
+    EXPECT_NE(readAll(dir / "swarm.log").find("known only from before it: robots 3, 7"), std::string::npos)
+        << readAll(dir / "swarm.log");
+    EXPECT_TRUE(processesWith({"--domain 92"}).empty());
+}
+
+TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysSo) {
+    // Deaf from its restart at about tick 20 of 60: it never hears the world's STOPPED. It used to wait for
+    // it until swarm run killed it ("the monitor had not finished 10 s after the world ended").
+    const fs::path dir = scratch("monitor-restart-deaf-to-the-end");
+    const int domain = 93;
+    DeafParticipant restarted(domain, swarm::launch::ParticipantIds{12}.restartedMonitor(1));
+    if (!restarted.deaf()) {
+        GTEST_SKIP() << "iptables could not drop loopback datagrams here (needs root and iptables)";
+    }
+    std::string log;
+    const pid_t pid = startCircleRun(dir, 12, domain, "udp", log, 60);
+    ASSERT_GT(pid, 0) << log;
+    const fs::path run = dir / "run";
+    const auto recorded = std::chrono::steady_clock::now() + 60s;
+    while (occurrences(readAll(run / "metrics.csv"), "\n") < 21 &&
+           std::chrono::steady_clock::now() < recorded) {
+        std::this_thread::sleep_for(50ms);
+    }
+    const pid_t first = theProcessWith({"swarm-monitor", "--domain 93"});
+    ASSERT_GT(first, 0);
+    kill(first, SIGKILL);
+
+    EXPECT_EQ(waitFor(pid, 60s), 1) << readAll(dir / "swarm.log");
+    const std::string swarmLog = readAll(dir / "swarm.log");
+    EXPECT_NE(swarmLog.find("the world's stop was not heard"), std::string::npos) << swarmLog;
+    EXPECT_EQ(swarmLog.find("the monitor had not finished"), std::string::npos) << swarmLog;
+    const std::string events = readAll(run / "events.log");
+    EXPECT_NE(events.find("run over by the clock"), std::string::npos) << events;
+    const std::string summary = readAll(run / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "ticks_missing"), 60 - jsonNumber(summary, "ticks")) << summary;
+    EXPECT_TRUE(processesWith({"--domain 93"}).empty());
+}
+
 TEST(ProcessDeath, AMonitorThatDiesAfterTheWorldHasEndedIsRestartedAndWritesTheSummaryFromItsRecord) {
     const fs::path dir = scratch("monitor-after-world");
     std::string log;

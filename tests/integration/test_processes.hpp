@@ -177,11 +177,12 @@ inline std::optional<std::smatch> waitForLine(const fs::path& file, const std::r
 /// the world announces tick 0. Returns its pid, or -1 with the world's log in `worldLog` when tick 0 was
 /// not announced within 60 s.
 inline pid_t startCircleRun(const fs::path& dir, int agents, int domain, const std::string& transport,
-                            std::string& worldLog) {
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", std::to_string(agents), "--domain",
-                                  std::to_string(domain), "--transport", transport, "--max-ticks", "150",
-                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
-                                 dir / "swarm.log");
+                            std::string& worldLog, int maxTicks = 150) {
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", std::to_string(agents), "--domain", std::to_string(domain),
+                    "--transport", transport, "--max-ticks", std::to_string(maxTicks), "--out",
+                    (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                   dir / "swarm.log");
     if (!waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), std::chrono::seconds(60),
                      worldLog)) {
         kill(pid, SIGTERM);

@@ -125,6 +125,8 @@ TEST(RobotTracks, ARestartedMonitorWaitsToHearEachRobotAgainBeforeItCountsItAndG
     tracks.hear(beacon(0, {1, 1}, 9, 1), 7 * kSecond);
     tracks.hear(beacon(1, {2, 2}, 9, 1), 8 * kSecond);
     EXPECT_EQ(tracks.accountedFor(), 2u);
+    EXPECT_EQ(tracks.unheardSinceResume(), std::vector<std::uint32_t>{2u})
+        << "what a summary now would not know";
     const std::vector<Silenced> lost = tracks.silent(9 * kSecond + kSecond / 2, kSecond, 10 * kSecond);
     ASSERT_EQ(lost.size(), 2u);
     EXPECT_EQ(lost[0].id, 0u);
@@ -258,6 +260,20 @@ TEST(RunSummary, TheLastLineSaysWhenTheRunConvergedAndHowFarItRanAfter) {
         << "once said \"converged at tick 250\" where summary.json said 80";
     s.ticks = 80;
     EXPECT_EQ(endOfRunLine(s), "converged at tick 80; coverage 36.31 %, 11 of 12 agents alive");
+}
+
+TEST(RunSummary, ARunThatEndedBeforeARestartedMonitorHeardEveryRobotAgainSaysWhich) {
+    record::RunSummary s;
+    s.agents = 12;
+    s.alive = 12;
+    s.ticks = 250;
+    s.final.coverageRate = 0.3631;
+    s.continuity = record::RecordContinuity{1, 0, 12, {3, 7}};
+    EXPECT_EQ(endOfRunLine(s),
+              "ended at tick 250; coverage 36.31 %, 12 of 12 agents alive; not heard since the monitor "
+              "restarted, so known only from before it: robots 3, 7");
+    const std::string json = record::summaryJson(s);
+    EXPECT_NE(json.find("\"unheard_since_restart\": [3, 7]"), std::string::npos) << json;
 }
 
 TEST(RunSummary, SkippedTicksAreSaidAsAShareOfTheAgentsTicks) {

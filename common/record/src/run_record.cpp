@@ -371,7 +371,11 @@ std::string summaryJson(const RunSummary& s) {
     if (s.continuity) {
         out << ",\n  \"record\": {\"monitor_restarts\": " << s.continuity->monitorRestarts
             << ", \"world_restarts\": " << s.continuity->worldRestarts
-            << ", \"ticks_missing\": " << s.continuity->ticksMissing << "}";
+            << ", \"ticks_missing\": " << s.continuity->ticksMissing << ", \"unheard_since_restart\": [";
+        for (std::size_t k = 0; k < s.continuity->unheardSinceRestart.size(); ++k) {
+            out << (k > 0 ? ", " : "") << s.continuity->unheardSinceRestart[k];
+        }
+        out << "]}";
     }
     out << "\n}\n";
     return out.str();

@@ -96,6 +96,8 @@ class RobotTracks {
     /// Whether a robot alive at this monitor's restart has been neither heard again nor given up yet: until
     /// then the swarm's convergence cannot be judged either way.
     bool rehearing() const;
+    /// The robots rehearing() waits for, in id order.
+    std::vector<std::uint32_t> unheardSinceResume() const;
     /// Where each alive robot is, for final_positions.csv.
     std::vector<record::RobotPosition> alivePositions() const;
 

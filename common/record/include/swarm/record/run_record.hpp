@@ -112,6 +112,9 @@ struct RecordContinuity {
     int monitorRestarts = 0;  ///< monitors started after the first, each continuing the record
     int worldRestarts = 0;    ///< worlds that resumed the run after the one before had left
     int ticksMissing = 0;     ///< ticks between the first and the last sample that have none
+    /// Robots alive when a monitor restarted that it had not heard again when the run ended: what the
+    /// summary says of them (position, coverage) is from before the restart.
+    std::vector<std::uint32_t> unheardSinceRestart;
 };
 
 /// Ticks between the series' first and last sample that have no sample (the series ascends).
