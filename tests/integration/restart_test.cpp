@@ -149,12 +149,12 @@ TEST(ProcessDeath, ARestartedMonitorThatTakesSecondsToHearTheSwarmAgainNeitherLo
 }
 
 TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotPassedOffAsDone) {
-    // Robots 3 and 7 stop (SIGSTOP) as the monitor of a 60-tick run is killed at about tick 20; the run ends
-    // 4 s later, before the restarted monitor may give them up (10 s + 0.1 s per robot). Before, it wrote a
-    // summary with all 12 alive, two of them where they stood before the restart, and exited 0.
+    // Robots 3 and 7 stop (SIGSTOP) as the monitor of a 100-tick run is killed at about tick 20; the run ends
+    // at most 8 s later, before the restarted monitor may give them up (10 s + 0.1 s per robot). Before, it
+    // wrote a summary with all 12 alive, two of them where they stood before the restart, and exited 0.
     const fs::path dir = scratch("monitor-restart-run-ends");
     std::string log;
-    const pid_t pid = startCircleRun(dir, 12, 92, "udp", log, 60);
+    const pid_t pid = startCircleRun(dir, 12, 92, "udp", log, 100);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
     const auto recorded = std::chrono::steady_clock::now() + 60s;
@@ -187,7 +187,7 @@ TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotP
 }
 
 TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysSo) {
-    // Deaf from its restart at about tick 20 of 60: it never hears the world's STOPPED. It used to wait for
+    // Deaf from its restart at about tick 20 of 100: it never hears the world's STOPPED. It used to wait for
     // it until swarm run killed it ("the monitor had not finished 10 s after the world ended").
     const fs::path dir = scratch("monitor-restart-deaf-to-the-end");
     const int domain = 93;
@@ -196,7 +196,7 @@ TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysS
         GTEST_SKIP() << "iptables could not drop loopback datagrams here (needs root and iptables)";
     }
     std::string log;
-    const pid_t pid = startCircleRun(dir, 12, domain, "udp", log, 60);
+    const pid_t pid = startCircleRun(dir, 12, domain, "udp", log, 100);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
     const auto recorded = std::chrono::steady_clock::now() + 60s;
@@ -215,7 +215,7 @@ TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysS
     const std::string events = readAll(run / "events.log");
     EXPECT_NE(events.find("run over by the clock"), std::string::npos) << events;
     const std::string summary = readAll(run / "summary.json");
-    EXPECT_EQ(jsonNumber(summary, "ticks_missing"), 60 - jsonNumber(summary, "ticks")) << summary;
+    EXPECT_EQ(jsonNumber(summary, "ticks_missing"), 100 - jsonNumber(summary, "ticks")) << summary;
     EXPECT_TRUE(processesWith({"--domain 93"}).empty());
 }
 
