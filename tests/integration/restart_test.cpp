@@ -77,6 +77,19 @@ TEST(ProcessDeath, AKilledMonitorIsRestartedAndContinuesTheRecordWithTheGapState
 
 /// While it lives, the kernel drops the UDP datagrams sent to one participant's unicast ports on loopback
 /// (metatraffic and user data: discovery cannot complete with it, nothing reaches it); the rules go with it.
+namespace {
+
+/// Waits, at most 60 s, until the run's metrics.csv has `lines` lines (its header and a sample a tick).
+void waitForMetricsLines(const fs::path& run, std::size_t lines) {
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    while (occurrences(readAll(run / "metrics.csv"), "\n") < lines &&
+           std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(50ms);
+    }
+}
+
+}  // namespace
+
 class DeafParticipant {
   public:
     DeafParticipant(int domain, int participantId) {
@@ -116,11 +129,7 @@ TEST(ProcessDeath, ARestartedMonitorThatTakesSecondsToHearTheSwarmAgainNeitherLo
     const pid_t pid = startCircleRun(dir, 12, domain, "udp", log);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
-    const auto recorded = std::chrono::steady_clock::now() + 60s;
-    while (occurrences(readAll(run / "metrics.csv"), "\n") < 31 &&
-           std::chrono::steady_clock::now() < recorded) {
-        std::this_thread::sleep_for(50ms);
-    }
+    waitForMetricsLines(run, 31);
     const pid_t first = theProcessWith({"swarm-monitor", "--domain 90"});
     ASSERT_GT(first, 0);
     kill(first, SIGKILL);
@@ -157,11 +166,7 @@ TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotP
     const pid_t pid = startCircleRun(dir, 12, 92, "udp", log, 100);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
-    const auto recorded = std::chrono::steady_clock::now() + 60s;
-    while (occurrences(readAll(run / "metrics.csv"), "\n") < 21 &&
-           std::chrono::steady_clock::now() < recorded) {
-        std::this_thread::sleep_for(50ms);
-    }
+    waitForMetricsLines(run, 21);
     const pid_t stopped[] = {theProcessWith({"swarm-agent", "--domain 92", "--id 3 "}),
                              theProcessWith({"swarm-agent", "--domain 92", "--id 7 "})};
     const pid_t first = theProcessWith({"swarm-monitor", "--domain 92"});
@@ -199,11 +204,7 @@ TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysS
     const pid_t pid = startCircleRun(dir, 12, domain, "udp", log, 100);
     ASSERT_GT(pid, 0) << log;
     const fs::path run = dir / "run";
-    const auto recorded = std::chrono::steady_clock::now() + 60s;
-    while (occurrences(readAll(run / "metrics.csv"), "\n") < 21 &&
-           std::chrono::steady_clock::now() < recorded) {
-        std::this_thread::sleep_for(50ms);
-    }
+    waitForMetricsLines(run, 21);
     const pid_t first = theProcessWith({"swarm-monitor", "--domain 93"});
     ASSERT_GT(first, 0);
     kill(first, SIGKILL);
