@@ -247,12 +247,18 @@ TEST(RunSummary, SteadyStateBeaconsAreEachAgentsReceivedBetweenItsFirstSettledAn
     EXPECT_FALSE(steadyStateBeaconsPerTick(atSteadyState, last));
 }
 
-TEST(RunSummary, TheLastLineSaysWhenTheRunConvergedAndHowFarItRanAfter) {
+/// A 12-robot run of 250 ticks that covered 36.31 % with `alive` robots at the end.
+record::RunSummary runOf12(int alive) {
     record::RunSummary s;
     s.agents = 12;
-    s.alive = 11;
+    s.alive = alive;
     s.ticks = 250;
     s.final.coverageRate = 0.3631;
+    return s;
+}
+
+TEST(RunSummary, TheLastLineSaysWhenTheRunConvergedAndHowFarItRanAfter) {
+    record::RunSummary s = runOf12(11);
     EXPECT_EQ(endOfRunLine(s), "ended at tick 250; coverage 36.31 %, 11 of 12 agents alive");
     s.convergenceTick = 80;
     EXPECT_EQ(endOfRunLine(s),
@@ -263,11 +269,7 @@ TEST(RunSummary, TheLastLineSaysWhenTheRunConvergedAndHowFarItRanAfter) {
 }
 
 TEST(RunSummary, ARunThatEndedBeforeARestartedMonitorHeardEveryRobotAgainSaysWhich) {
-    record::RunSummary s;
-    s.agents = 12;
-    s.alive = 12;
-    s.ticks = 250;
-    s.final.coverageRate = 0.3631;
+    record::RunSummary s = runOf12(12);
     s.continuity = record::RecordContinuity{1, 0, 12, {3, 7}};
     EXPECT_EQ(endOfRunLine(s),
               "ended at tick 250; coverage 36.31 %, 12 of 12 agents alive; not heard since the monitor "
