@@ -20,7 +20,7 @@ using swarm::app::addLinkFlags;
 
 /// Robots, seed, tick limit, link model and controller: the scenario overrides `sim` and `run` share.
 void addOverrideFlags(CLI::App& command, swarm::config::Overrides& overrides, int mostAgents,
-                      const char* agentsHelp) {
+                      const std::string& agentsHelp) {
     command.add_option("--agents", overrides.agents, agentsHelp)->check(CLI::Range(1, mostAgents));
     command.add_option("--seed", overrides.seed, "Random seed")->check(swarm::app::wholeNumber());
     command.add_option("--max-ticks", overrides.maxTicks, "Tick limit")
@@ -56,7 +56,9 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
     CLI::App* cmd =
         app.add_subcommand("run", "Run a scenario as a distributed swarm: one process per robot over DDS");
     cmd->add_option("scenario", run.scenario, "Scenario file, or a built-in name")->required();
-    addOverrideFlags(*cmd, run.overrides, swarm::launch::kMaxRunAgents, "Number of robot processes");
+    addOverrideFlags(*cmd, run.overrides, swarm::core::kMaxAgents,
+                     "Number of robots (at most " + std::to_string(swarm::launch::kMaxRunAgents) +
+                         " agent processes: see --robots-per-process)");
     cmd->add_option("--domain", run.domain, "DDS domain id (default: a free one)")
         ->check(CLI::Range(0, swarm::dds::kMaxDomainId));
     cmd->add_option("--out", run.outDir, "Run directory (default runs/NAME-TIME)");
@@ -87,6 +89,10 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
                                  "encrypted, each role's writes only (docs/security.md)");
     cmd->add_flag("--keep-keys", run.keepKeys, "Keep the run's keys (in RUN_DIR/keys) after it")
         ->needs(secure);
+    cmd->add_option("--robots-per-process", run.robotsPerProcess,
+                    "K robots in each agent process, grouped by where they start (default 1: one process "
+                    "per robot; docs/design-shared-processes.md)")
+        ->check(CLI::Range(1, 1000));
     return cmd;
 }
 

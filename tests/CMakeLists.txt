@@ -27,6 +27,7 @@ add_executable(swarm_unit_tests
   unit/perception_test.cpp
   unit/pgm_test.cpp
   unit/pheromone_tiles_test.cpp
+  unit/process_groups_test.cpp
   unit/render_test.cpp
   unit/result_test.cpp
   unit/rng_test.cpp
@@ -40,7 +41,7 @@ add_executable(swarm_unit_tests
   unit/world_parts_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::launch swarm::netlab swarm::bench swarm::dds swarm::world swarm::monitor swarm::agent
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::launch swarm::netlab swarm::bench swarm::dds swarm::world swarm::monitor swarm::agent swarm::schedule
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

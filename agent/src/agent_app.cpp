@@ -4,15 +4,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <memory>
 
-#include "swarm/agent/beacon_intake.hpp"
 #include "swarm/agent/beacon_links.hpp"
 #include "swarm/agent/body.hpp"
+#include "swarm/agent/hosted_robot.hpp"
 #include "swarm/agent/join_step.hpp"
 #include "swarm/agent/pheromone_link.hpp"
-#include "swarm/agent/reports.hpp"
-#include "swarm/agent/start_hearing.hpp"
-#include "swarm/agent/start_position.hpp"
 #include "swarm/agent/tick_schedule.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
@@ -20,7 +19,6 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/controllers.hpp"
-#include "swarm/core/perception.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
@@ -64,7 +62,7 @@ std::optional<BodyState> bodyToTakeBack(const std::string& path, const std::stri
 using app::Stop;
 using app::stopWith;
 
-/// One participant's life as one robot: join, take the robot, beacon until tick 0, then tick. Each step
+/// One participant's life with its robots: join, take the robots, beacon until tick 0, then tick. Each step
 /// that can end it returns the exit code (or kNotJoined) to end with.
 class AgentRun {
   public:
@@ -79,35 +77,48 @@ class AgentRun {
 
     int run() {
         for (const auto step :
-             {&AgentRun::connect, &AgentRun::join, &AgentRun::takeRobot, &AgentRun::awaitStart}) {
+             {&AgentRun::connect, &AgentRun::join, &AgentRun::takeRobots, &AgentRun::awaitStart}) {
             if (const Stop stop = (this->*step)()) {
                 return *stop;
             }
         }
         const int status = runTicks();
-        if (status == app::kExitOk && bodyFile_) {
-            bodyFile_->remove();  // an agent that ends, rather than dies, leaves no robot to take back
+        if (status == app::kExitOk) {
+            for (auto& r : robots_) {
+                r->release();  // an agent that ends, rather than dies, leaves no robot to take back
+            }
         }
         return status;
     }
 
-    /// The robot the world gave this participant, once it has.
-    std::optional<std::uint32_t> robotId() const { return joining_ ? joining_->id() : std::nullopt; }
+    /// The robots the world gave this participant so far.
+    std::vector<std::uint32_t> robotIds() const {
+        std::vector<std::uint32_t> ids;
+        for (const auto& r : robots_) {
+            if (r->joining().id()) {
+                ids.push_back(*r->joining().id());
+            }
+        }
+        return ids;
+    }
 
   private:
     bool timeLeft() const { return !app::stopRequested() && dds::wallClockNs() < deadlineNs_; }
     void pollState() {
         const std::vector<msg::Assignment> believed = state_->take(control_, area_, roster_);
-        joining_->assigned(believed);
+        for (auto& r : robots_) {
+            r->joining().assigned(believed);
+        }
         for (const msg::Assignment& a : believed) {
             joinedAtNs_.try_emplace(a.agent_id(), dds::wallClockNs());
         }
     }
+    bool runWaiting() const { return control_->state() == msg::RunState::WAITING; }
 
     /// The participant, its state readers and its join and telemetry writers.
     Stop connect() {
-        const std::string name =
-            options_.id ? "agent-" + std::to_string(*options_.id) : "agent-" + std::to_string(getpid());
+        const std::string name = options_.ids.empty() ? "agent-" + std::to_string(getpid())
+                                                      : "agent-" + std::to_string(options_.ids.front());
         auto created = dds::Node::create(options_.network, name);
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
@@ -115,6 +126,7 @@ class AgentRun {
         node_ = std::move(created).value();
         stateSubscriber_ = node_->subscriber();
         eventPublisher_ = node_->publisher();
+        beaconPublisher_ = node_->publisher();
         dds::EndpointBatch made;
         controlReader_ = made(node_->readerOn<msg::RunControlPubSubType>(
             stateSubscriber_, dds::kRunControlTopic, dds::kStateReaderProfile));
@@ -129,22 +141,29 @@ class AgentRun {
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
-        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), refusals_, "agent",
-                       dds::runIdentity(options_.network));
+        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), processRefusals_,
+                       "agent", dds::runIdentity(options_.network));
         stateArrives_.emplace(std::vector<fdds::DataReader*>{controlReader_, tileReader_, assignmentReader_});
         return std::nullopt;
     }
 
-    /// Announces itself (asking for an id when it has none) and waits for the world's answer, the run
-    /// control and the whole map.
+    /// Announces each robot (asking for an id where it has none) and waits for the world's answers, the run
+    /// control and the whole map. A robot's join request carries a token of its own: the world's book
+    /// holds one robot per join, and several joins may come from one participant.
     Stop join() {
-        joining_.emplace(processToken(), options_.id, dds::wallClockNs(), patience_);
-        msg::JoinRequest request = joining_->request();
-        joinWriter_->write(&request);
+        const std::string token = processToken();
+        const std::size_t count =
+            options_.ids.empty() ? static_cast<std::size_t>(options_.robots) : options_.ids.size();
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto id = options_.ids.empty() ? std::nullopt : std::optional(options_.ids[i]);
+            robots_.push_back(std::make_unique<HostedRobot>(token + ":" + std::to_string(i), id,
+                                                            dds::wallClockNs(), patience_));
+            msg::JoinRequest request = robots_.back()->joining().request();
+            joinWriter_->write(&request);
+        }
         for (;;) {
             pollState();
-            const JoinStep::State joined =
-                joining_->state(control_, area_.complete(), dds::wallClockNs(), node_->presence().count());
+            const JoinStep::State joined = joinedState();
             if (joined == JoinStep::State::Ready) {
                 return std::nullopt;
             }
@@ -159,47 +178,44 @@ class AgentRun {
         }
     }
 
-    /// The run's scenario and this robot: where its last process left it (its body file) or its start,
-    /// its controller, its beacon links and, for BAPS, the shared field.
-    Stop takeRobot() {
+    /// The process's join: over once any robot's is, given up once any robot's is, ready once all are.
+    JoinStep::State joinedState() const {
+        bool allReady = true;
+        for (const auto& r : robots_) {
+            const JoinStep::State s =
+                r->joining().state(control_, area_.complete(), dds::wallClockNs(), node_->presence().count());
+            if (s == JoinStep::State::RunOver || s == JoinStep::State::GiveUp) {
+                return s;
+            }
+            allReady = allReady && s == JoinStep::State::Ready;
+        }
+        return allReady ? JoinStep::State::Ready : JoinStep::State::Waiting;
+    }
+
+    /// The run's scenario and every robot: where its last process left it (its body file) or its start, its
+    /// controller, its beacon writer; the readers for all of them and, for BAPS, the shared field.
+    Stop takeRobots() {
         auto parsed = app::scenarioOfRun(*control_);
         if (!parsed) {
             return stopWith(app::kExitFailure, parsed.error());
         }
         spec_ = std::move(parsed).value();
         spec_.map = area_.grid();
-        self_ = *joining_->id();
-        spdlog::info("agent {}: joined run {} ({} agents, tick {} ms)", self_, control_->run_id(),
-                     spec_.agents, app::nsToMs(control_->tick_ns()));
-        const std::optional<BodyState> body =
-            options_.bodyPath.empty() ? std::nullopt
-                                      : bodyToTakeBack(options_.bodyPath, control_->run_id(), self_);
-        if (!options_.bodyPath.empty()) {
-            auto opened = BodyFile::open(options_.bodyPath);
-            if (!opened) {
-                return stopWith(app::kExitFailure, opened.error());
-            }
-            bodyFile_.emplace(std::move(opened).value());
-        }
         boundary_.emplace(spec_.map);
-        robot_.emplace(self_, body ? Vec2(body->x, body->y) : startPosition(spec_, self_), spec_.robot,
-                       core::makeController(spec_.controller, spec_.robot), spec_.noise.actuatorDelayTicks,
-                       body ? Vec2(body->vx, body->vy) : Vec2::Zero());
-        distanceBefore_ = body ? body->distance : 0.0;  // moved by this robot's earlier process
-        seq_ = body ? body->seq : 0;
-        rng_.emplace(spec_.seed, self_);
         area_.takeChanges();
-        perception_.emplace(self_, spec_.robot, spec_.noise, spec_.link, spec_.partitions, spec_.tickMs);
-        intake_.emplace(
-            self_,
-            dds::BeaconCheck::forRun(spec_.map.width(), spec_.map.height(), spec_.robot.speedCellsPerTick,
-                                     static_cast<std::uint32_t>(spec_.agents)),
-            *perception_, roster_, refusals_, counters_);
-        hearing_.emplace(self_, robot_->position(), startPositions(spec_), spec_.robot.perceptionCells);
-        listeningSinceNs_ = dds::wallClockNs();
-        beacons_.emplace(*node_, spec_.robot.perceptionCells);
-        if (auto followed = beacons_->moveTo(robot_->position(), dds::wallClockNs()); !followed) {
-            return stopWith(app::kExitFailure, followed.error());
+        for (auto& r : robots_) {
+            if (const Stop stop = takeRobot(*r)) {
+                return stop;
+            }
+        }
+        spdlog::info("agent {}: joined run {} ({} agents, tick {} ms){}", robots_.front()->id(),
+                     control_->run_id(), spec_.agents, app::nsToMs(control_->tick_ns()),
+                     robots_.size() > 1
+                         ? fmt::format(" with {} robots: {}", robots_.size(), fmt::join(robotIds(), ", "))
+                         : "");
+        readers_.emplace(*node_, spec_.robot.perceptionCells);
+        if (const Stop stop = followRobots()) {
+            return stop;
         }
         if (core::sharedPheromone(spec_.controller)) {
             auto opened = PheromoneLink::open(*node_, stateSubscriber_, eventPublisher_, spec_.map);
@@ -211,59 +227,103 @@ class AgentRun {
         return std::nullopt;
     }
 
-    void publishBeacon(long long tick) {
-        msg::Beacon beacon = beaconOf(self_, *robot_, tick, ++seq_, dds::wallClockNs());
-        beacons_->write(beacon, beacon.stamp_ns());
+    Stop takeRobot(HostedRobot& r) {
+        const std::uint32_t self = *r.joining().id();
+        const std::string bodyPath = options_.bodyDir.empty() ? "" : bodyPathOf(options_.bodyDir, self);
+        const std::optional<BodyState> body =
+            bodyPath.empty() ? std::nullopt : bodyToTakeBack(bodyPath, control_->run_id(), self);
+        std::optional<BodyFile> bodyFile;
+        if (!bodyPath.empty()) {
+            auto opened = BodyFile::open(bodyPath);
+            if (!opened) {
+                return stopWith(app::kExitFailure, opened.error());
+            }
+            bodyFile.emplace(std::move(opened).value());
+        }
+        if (auto taken = r.take(spec_, body, std::move(bodyFile), roster_, *node_, beaconPublisher_,
+                                dds::wallClockNs());
+            !taken) {
+            return stopWith(app::kExitFailure, taken.error());
+        }
+        return std::nullopt;
     }
 
-    /// Takes the beacons heard before tick 0 (kept for the first tick) and, while the run waits, tells the
-    /// world each time one more of the robots that start within d_max has been heard: the world starts the
-    /// clock once every robot hears all of its own (docs/dds.md, Assembly).
-    void hearStartNeighbours() {
-        beacons_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-            if (intake_->screen(b, dds::senderOf(info), 0) == Heard::Believed) {
-                hearing_->heard(b, dds::senderOf(info));
-            }
+    /// The beacon readers for where the robots stand now.
+    Stop followRobots() {
+        std::vector<Vec2> positions;
+        for (const auto& r : robots_) {
+            positions.push_back(r->position());
+        }
+        if (auto followed = readers_->follow(positions); !followed) {
+            return stopWith(app::kExitFailure, followed.error());
+        }
+        return std::nullopt;
+    }
+
+    /// Every beacon the readers hold, taken once for all the process's robots.
+    const std::vector<KeptBeacon>& takeBeacons() {
+        taken_.clear();
+        readers_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            taken_.push_back({b, dds::senderOf(info)});
         });
-        if (control_->state() == msg::RunState::WAITING &&
-            reportedHeard_ != static_cast<std::int64_t>(hearing_->neighboursHeard())) {
-            reportedHeard_ = hearing_->neighboursHeard();
-            msg::JoinRequest report = joining_->request(static_cast<std::int32_t>(hearing_->neighbours()),
-                                                        hearing_->neighboursHeard());
-            joinWriter_->write(&report);
+        return taken_;
+    }
+
+    /// Takes the beacons heard before tick 0 (each robot keeps them for its first tick) and, while the run
+    /// waits, tells the world each time one of its robots hears one more of the robots that start within its
+    /// d_max: the world starts the clock once every robot hears all of its own (docs/dds.md, Assembly).
+    void hearStartNeighbours() {
+        const std::vector<KeptBeacon>& taken = takeBeacons();
+        for (auto& r : robots_) {
+            if (r->hearBeforeStart(taken) && runWaiting()) {
+                msg::JoinRequest report = r->joining().request(
+                    static_cast<std::int32_t>(r->startNeighbours()), r->startNeighboursHeard());
+                joinWriter_->write(&report);
+            }
         }
     }
 
-    /// With --rejoin-after, whether to join again as a new participant because a start neighbour that joined
-    /// has not been heard: a lost handshake (StartHearing::deafTo).
+    /// With --rejoin-after, whether to join again as a new participant because a start neighbour of one of
+    /// its robots joined but has not been heard: a lost handshake (StartHearing::deafTo).
     bool deafToAStartNeighbour() const {
-        if (!patience_ || control_->state() != msg::RunState::WAITING) {
+        if (!patience_ || !runWaiting()) {
             return false;
         }
         const long long patienceNs = patience_->ns(spec_.agents);
-        const std::vector<std::uint32_t> deaf =
-            hearing_->deafTo(joinedAtNs_, dds::wallClockNs(), listeningSinceNs_, patienceNs);
-        if (deaf.empty()) {
-            return false;
+        for (const auto& r : robots_) {
+            const std::vector<std::uint32_t> deaf =
+                r->hearing().deafTo(joinedAtNs_, dds::wallClockNs(), r->listeningSinceNs(), patienceNs);
+            if (!deaf.empty()) {
+                spdlog::warn(
+                    "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
+                    "been heard",
+                    r->id(), deaf.front(), app::nsToMs(patienceNs) / 1000.0);
+                return true;
+            }
         }
-        spdlog::warn(
-            "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
-            "been heard",
-            self_, deaf.front(), app::nsToMs(patienceNs) / 1000.0);
-        return true;
+        return false;
     }
 
-    /// Until tick 0 begins, beacons where it stands, twice a second: neighbours and the monitor discover
-    /// and match it while the swarm is still assembling (not during the first ticks), and nobody takes it
-    /// for dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone saturated two
-    /// cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
+    void beaconAll(long long tick) {
+        const long long nowNs = dds::wallClockNs();
+        for (auto& r : robots_) {
+            if (!r->failed()) {
+                r->beacon(tick, nowNs);
+            }
+        }
+    }
+
+    /// Until tick 0 begins, beacons where the robots stand, twice a second: neighbours and the monitor
+    /// discover and match them while the swarm is still assembling (not during the first ticks), and nobody
+    /// takes them for dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone
+    /// saturated two cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
     Stop awaitStart() {
         const auto beforeStart = [&] {
-            return control_->state() == msg::RunState::WAITING ||
+            return runWaiting() ||
                    (control_->state() == msg::RunState::RUNNING && dds::wallClockNs() < control_->start_ns());
         };
         while (timeLeft() && beforeStart()) {
-            publishBeacon(0);
+            beaconAll(0);
             hearStartNeighbours();
             if (deafToAStartNeighbour()) {
                 return notJoined_;
@@ -280,14 +340,13 @@ class AgentRun {
         return std::nullopt;
     }
 
-    /// Tick after tick on the run's clock until the run stops, the scenario fails this robot or time is up.
+    /// Tick after tick on the run's clock until the run stops, the scenario fails every robot or time is up.
     int runTicks() {
         const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
         long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
-        for (const KeptBeacon& k : hearing_->takeKept()) {
-            intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+        for (auto& r : robots_) {
+            r->takeKept(tick);
         }
-        lastTelemetryTick_ = 0;
         giveUpTick_ = patience_ ? tick + patience_->ns(spec_.agents) / control_->tick_ns() : 0;
         while (timeLeft()) {
             app::sleepUntil(clock.tickStartNs(tick));
@@ -298,7 +357,7 @@ class AgentRun {
             if (control_->state() == msg::RunState::STOPPED) {
                 break;
             }
-            if (failedByScenario(tick)) {
+            if (allFailedByScenario(tick)) {
                 waitForTheEnd();
                 break;
             }
@@ -306,19 +365,27 @@ class AgentRun {
                 return *stop;
             }
             const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs()));
-            counters_.overruns += next.skipped;
+            for (auto& r : robots_) {
+                r->counters().overruns += next.skipped;
+            }
             tick = next.tick;
         }
         return app::kExitOk;
     }
 
-    bool failedByScenario(long long tick) const {
+    /// Marks the robots the scenario has failed by now; true when none is left to run.
+    bool allFailedByScenario(long long tick) {
         const auto& failed = control_->failed_agents();
-        if (std::find(failed.begin(), failed.end(), self_) == failed.end()) {
-            return false;
+        bool anyLeft = false;
+        for (auto& r : robots_) {
+            if (!r->failed() && std::find(failed.begin(), failed.end(), r->id()) != failed.end()) {
+                spdlog::info("agent {}: failed by the scenario at tick {}; silent until the run ends",
+                             r->id(), tick);
+                r->fail();
+            }
+            anyLeft = anyLeft || !r->failed();
         }
-        spdlog::info("agent {}: failed by the scenario at tick {}; silent until the run ends", self_, tick);
-        return true;
+        return !anyLeft;
     }
 
     /// Silent, but the participant stays: when a participant left in the middle of a run, Fast DDS 2.9.1
@@ -330,84 +397,67 @@ class AgentRun {
         }
     }
 
-    /// One tick: the map's changes, hear, decide and move, then beacon, body, telemetry.
+    /// One tick: the map's changes; every robot hears the beacons taken once and decides and moves; then
+    /// each beacons (so that no robot decides on a sibling's beacon of this tick, as in swarm sim); then
+    /// bodies, readers and telemetry.
     Stop step(long long tick) {
-        // Any map change updates our copy; only one within d_max releases a converged robot.
-        const auto changes = area_.takeChanges();
-        const bool areaChangedNearby = std::any_of(changes.begin(), changes.end(), [&](const auto& rect) {
-            return dds::distanceToRect(robot_->position(), rect) <= spec_.robot.perceptionCells;
-        });
+        const std::vector<dds::AreaAssembler::Rect> changes = area_.takeChanges();
         if (!changes.empty()) {
             spec_.map = area_.grid();
             boundary_.emplace(spec_.map);
         }
-        // Hear: every beacon taken goes to the perception, which applies the partition and the scenario's
-        // link model (drawn from our own stream, as in swarm sim) and holds it for its latency.
+        const std::vector<KeptBeacon>& taken = takeBeacons();
         const long long nowNs = dds::wallClockNs();
-        beacons_->takeAll([&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-            intake_->take(b, dds::senderOf(info), tick, robot_->position(), *rng_);
-        });
-        perception_->perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
-        for (const core::Beacon& b : delivered_) {
-            counters_.delivered(b, tick, nowNs);
-        }
-        // Decide and move, through the actuator's delay; a BAPS robot reads the field as the world last
-        // stepped it (through the tick before, when the world keeps time) and lays its deposit where it
-        // moved.
+        // A BAPS robot reads the field as the world last stepped it (through the tick before, when the world
+        // keeps time) and lays its deposit where it moved.
         if (pheromone_) {
             pheromone_->take(*state_);
         }
-        robot_->move(
-            robot_->decide(perceived_, spec_.map, *boundary_,
-                           areaChangedNearby || core::anyHeals(spec_.partitions, static_cast<int>(tick)),
-                           *rng_, pheromone_ ? &pheromone_->field() : nullptr),
-            spec_.map);
-        if (const auto fault = core::positionFault(self_, robot_->position(), spec_.map)) {
-            return stopWith(app::kExitFailure, "agent " + std::to_string(self_) + ": tick " +
-                                                   std::to_string(tick) + ": " + *fault + "; it stops");
+        const RobotWorld world{spec_, *boundary_};
+        for (auto& r : robots_) {
+            if (r->failed()) {
+                continue;
+            }
+            r->hear(taken, tick, nowNs);
+            if (auto moved =
+                    r->decideAndMove(tick, world, changes, pheromone_ ? &pheromone_->field() : nullptr);
+                !moved) {
+                return stopWith(app::kExitFailure, moved.error());
+            }
+            if (pheromone_) {
+                pheromone_->deposit(r->id(), tick, r->position());
+            }
         }
-        if (pheromone_) {
-            pheromone_->deposit(self_, tick, robot_->position());
-        }
-        publishBeacon(tick);
+        beaconAll(tick);
         return report(tick);
     }
 
-    /// The body file, the beacon links for the new position, telemetry every kTelemetryEveryTicks, and
-    /// whether the monitor ever heard it.
+    /// Each robot's body and writer, the readers for where they stand now, telemetry every
+    /// kTelemetryEveryTicks, and whether the monitor ever heard the process.
     Stop report(long long tick) {
-        const double distance = distanceBefore_ + robot_->distanceMoved();
-        if (bodyFile_) {
-            const BodyState now{control_->run_id(),
-                                tick,
-                                robot_->position().x(),
-                                robot_->position().y(),
-                                robot_->lastMove().x(),
-                                robot_->lastMove().y(),
-                                seq_,
-                                distance,
-                                options_.network.participantId.value_or(-1)};
-            if (auto kept = bodyFile_->write(now); !kept) {
+        const long long nowNs = dds::wallClockNs();
+        const int participantId = options_.network.participantId.value_or(-1);
+        for (auto& r : robots_) {
+            if (r->failed()) {
+                continue;
+            }
+            if (auto kept = r->keep(tick, control_->run_id(), participantId, nowNs); !kept) {
                 return stopWith(app::kExitFailure, kept.error());
             }
+            // The process's own refusals (state samples) go out once, with its first robot's.
+            if (auto t = r->telemetry(tick, r == robots_.front() ? &processRefusals_ : nullptr)) {
+                telemetryWriter_->write(&*t);
+            }
         }
-        if (auto followed = beacons_->moveTo(robot_->position(), dds::wallClockNs()); !followed) {
-            return stopWith(app::kExitFailure, followed.error());
+        if (const Stop stop = followRobots()) {
+            return stop;
         }
-        if (tick - lastTelemetryTick_ >= kTelemetryEveryTicks) {
-            lastTelemetryTick_ = tick;
-            msg::Telemetry t =
-                telemetryOf({self_, tick, distance, perception_->heldCount(),
-                             perception_->freshInRange(robot_->position(), static_cast<int>(tick))},
-                            counters_, refusals_);
-            telemetryWriter_->write(&t);
-        }
-        // The monitor is the telemetry's only reader: never matched by then, it cannot hear this robot at
+        // The monitor is the telemetry's only reader: never matched by then, it cannot hear these robots at
         // all.
         if (patience_ && !monitorHeard_) {
             monitorHeard_ = dds::matchedReaders(telemetryWriter_) > 0;
             if (!monitorHeard_ && tick >= giveUpTick_) {
-                spdlog::warn("agent {}: the monitor has not matched its telemetry", self_);
+                spdlog::warn("agent {}: the monitor has not matched its telemetry", robots_.front()->id());
                 return notJoined_;
             }
         }
@@ -422,6 +472,7 @@ class AgentRun {
     std::unique_ptr<dds::Node> node_;
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Publisher* eventPublisher_ = nullptr;
+    fdds::Publisher* beaconPublisher_ = nullptr;
     fdds::DataReader* controlReader_ = nullptr;
     fdds::DataReader* tileReader_ = nullptr;
     fdds::DataReader* assignmentReader_ = nullptr;
@@ -429,47 +480,48 @@ class AgentRun {
     fdds::DataWriter* telemetryWriter_ = nullptr;
     std::optional<dds::DataWait> stateArrives_;
 
-    std::optional<JoinStep> joining_;
     std::optional<msg::RunControl> control_;
     dds::Roster roster_;  ///< who the world let in, and as which robot
     dds::AreaAssembler area_;
-    dds::Refusals refusals_;  ///< every sample refused, reported in telemetry
+    dds::Refusals processRefusals_;  ///< state samples refused, reported in the first robot's telemetry
     std::optional<dds::StateIntake> state_;
 
     config::ScenarioSpec spec_;
-    std::uint32_t self_ = 0;
-    std::optional<BodyFile> bodyFile_;
     std::optional<core::BoundaryField> boundary_;
-    std::optional<core::Robot> robot_;
-    double distanceBefore_ = 0.0;
-    std::uint64_t seq_ = 0;
-    std::optional<core::Rng> rng_;
-    std::optional<BeaconLinks> beacons_;
+    std::vector<std::unique_ptr<HostedRobot>> robots_;  ///< in the order of options_.ids
+    std::optional<BeaconReaders> readers_;
+    std::vector<KeptBeacon> taken_;  ///< the beacons of this tick, taken once for every robot
     std::optional<PheromoneLink> pheromone_;
 
-    BeaconCounters counters_;
-    std::optional<core::Perception> perception_;
-    std::optional<BeaconIntake> intake_;
-    std::optional<StartHearing> hearing_;
-    std::int64_t reportedHeard_ = -1;                ///< start neighbours heard as last told to the world
     std::map<std::uint32_t, long long> joinedAtNs_;  ///< robots the world let in, and when we learned it
-    long long listeningSinceNs_ = 0;                 ///< when our robot began to beacon and listen
-    std::vector<core::Perceived> perceived_;
-    std::vector<core::Beacon> delivered_;
-    long long lastTelemetryTick_ = 0;
     long long giveUpTick_ = 0;   ///< the tick by which the monitor must have matched our telemetry
     bool monitorHeard_ = false;  ///< the monitor has matched our telemetry once (it may leave at the end)
 };
 
-}  // namespace
-
-int AgentApp::run() {
-    if (!options_.bodyPath.empty()) {
-        // Unreadable bodies are reported, and replaced, once the run is known (runOnce).
-        const auto predecessor = BodyFile::load(options_.bodyPath);
+/// The participant id to run as: the spare when the last process of any of `ids` died with the primary one.
+std::optional<int> participantIdFor(const AgentOptions& options) {
+    for (const std::uint32_t id : options.ids) {
+        // Unreadable bodies are reported, and replaced, once the run is known (takeRobot).
+        const auto predecessor = BodyFile::load(bodyPathOf(options.bodyDir, id));
         const std::optional<int> chosen =
             participantIdAfter(predecessor ? predecessor.value() : std::nullopt,
-                               options_.network.participantId, options_.spareParticipantId);
+                               options.network.participantId, options.spareParticipantId);
+        if (chosen != options.network.participantId) {
+            return chosen;
+        }
+    }
+    return options.network.participantId;
+}
+
+}  // namespace
+
+std::string bodyPathOf(const std::string& bodyDir, std::uint32_t id) {
+    return (std::filesystem::path(bodyDir) / ("agent-" + std::to_string(id) + ".body")).string();
+}
+
+int AgentApp::run() {
+    if (!options_.bodyDir.empty()) {
+        const std::optional<int> chosen = participantIdFor(options_);
         if (chosen != options_.network.participantId) {
             spdlog::info("agent: its last process died as participant id {}; this one takes the spare id {}",
                          *options_.network.participantId, *chosen);
@@ -490,11 +542,14 @@ int AgentApp::run() {
 int AgentApp::runOnce(long long deadlineNs, int attempt) {
     AgentRun run(options_, deadlineNs, kNotJoined, attempt);
     const int status = run.run();
-    if (status == kNotJoined && !options_.id && run.robotId()) {
-        // Joining again, it asks for the robot it had: a join for any robot while every one is held is
+    if (status == kNotJoined && options_.ids.empty()) {
+        // Joining again, it asks for the robots it had: a join for any robot while every one is held is
         // refused, and the robot would wait for a process that never came back (seen in the secured
         // container swarm, whose agents start without --id).
-        options_.id = run.robotId();
+        const std::vector<std::uint32_t> had = run.robotIds();
+        if (had.size() == static_cast<std::size_t>(options_.robots)) {
+            options_.ids = had;
+        }
     }
     return status;
 }

@@ -1,6 +1,7 @@
 #include "swarm/agent/beacon_links.hpp"
 
 #include <algorithm>
+#include <set>
 
 #include "swarm/dds/topics.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -12,7 +13,7 @@ namespace {
 constexpr long long kHandoverNs = 1'000'000'000;
 }  // namespace
 
-core::Status BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
+core::Status BeaconWriter::moveTo(const core::Vec2& pos, long long nowNs) {
     const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
     if (writer_ != nullptr && cell == cell_) {
         return {};
@@ -36,9 +37,42 @@ core::Status BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
         writer_ = made.value();
     }
     leftAtNs_ = nowNs;
-    const std::vector<std::string> wanted = dds::neighbourhoodBeaconTopics(cell_.first, cell_.second);
+    return {};
+}
+
+void BeaconWriter::write(msg::Beacon& beacon, long long nowNs) {
+    writer_->write(&beacon);
+    if (leaving_ == nullptr) {
+        return;
+    }
+    leaving_->write(&beacon);
+    if (nowNs - leftAtNs_ >= kHandoverNs && matchedBeyondOurselves(writer_)) {
+        node_.remove(publisher_, leaving_);
+        leaving_ = nullptr;
+    }
+}
+
+std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> positions, double cellSize) {
+    std::set<std::pair<int, int>> cells;
+    for (const core::Vec2& p : positions) {
+        cells.insert(dds::beaconCell(p.x(), p.y(), cellSize));
+    }
+    std::set<std::string> topics;
+    for (const auto& [x, y] : cells) {
+        for (std::string& name : dds::neighbourhoodBeaconTopics(x, y)) {
+            topics.insert(std::move(name));
+        }
+    }
+    return {topics.begin(), topics.end()};
+}
+
+core::Status BeaconReaders::follow(std::span<const core::Vec2> positions) {
+    std::vector<std::string> wanted = beaconTopicsToRead(positions, cellSize_);
+    if (wanted == topics_) {
+        return {};
+    }
     for (auto it = readers_.begin(); it != readers_.end();) {
-        if (std::find(wanted.begin(), wanted.end(), it->first) == wanted.end()) {
+        if (!std::binary_search(wanted.begin(), wanted.end(), it->first)) {
             node_.remove(subscriber_, it->second);
             it = readers_.erase(it);
         } else {
@@ -54,19 +88,8 @@ core::Status BeaconLinks::moveTo(const core::Vec2& pos, long long nowNs) {
             readers_[name] = made.value();
         }
     }
+    topics_ = std::move(wanted);
     return {};
-}
-
-void BeaconLinks::write(msg::Beacon& beacon, long long nowNs) {
-    writer_->write(&beacon);
-    if (leaving_ == nullptr) {
-        return;
-    }
-    leaving_->write(&beacon);
-    if (nowNs - leftAtNs_ >= kHandoverNs && matchedBeyondOurselves(writer_)) {
-        node_.remove(publisher_, leaving_);
-        leaving_ = nullptr;
-    }
 }
 
 }  // namespace swarm::agent

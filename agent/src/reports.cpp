@@ -19,7 +19,7 @@ msg::Beacon beaconOf(std::uint32_t self, const core::Robot& robot, long long tic
 }
 
 msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& counters,
-                           const dds::Refusals& refusals) {
+                           const std::array<std::uint64_t, dds::kSampleFaultKinds>& refused) {
     msg::Telemetry t;
     t.agent_id(robot.self);
     t.tick(static_cast<std::uint32_t>(robot.tick));
@@ -31,7 +31,7 @@ msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& count
     t.loop_overruns(counters.overruns);
     t.beacon_age_sum_ms(counters.ageSumMs);
     t.beacon_ages(counters.received);
-    t.samples_rejected(refusals.byFault());
+    t.samples_rejected(refused);
     return t;
 }
 

@@ -6,6 +6,8 @@
 #include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/netlab/kernel_impairment.hpp"
+#include "swarm/schedule/process_groups.hpp"
+#include "swarm/schedule/schedule.hpp"
 #include "swarm/world/join_book.hpp"
 
 namespace swarm::launch {
@@ -13,12 +15,23 @@ namespace swarm::launch {
 namespace fs = std::filesystem;
 
 core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::ScenarioSpec& spec) {
-    if (spec.agents > kMaxRunAgents) {
+    const int processes = agentProcessCount(spec.agents, options.robotsPerProcess);
+    if (processes > kMaxRunAgents) {
+        return core::Error{"agents: " + std::to_string(spec.agents) + " robots " +
+                           (options.robotsPerProcess > 1
+                                ? "in groups of " + std::to_string(options.robotsPerProcess) + " need "
+                                : "need ") +
+                           std::to_string(processes) + " agent processes, more than the " +
+                           std::to_string(kMaxRunAgents) +
+                           " swarm run starts on one host (--agents N to run fewer, --robots-per-process K "
+                           "to put K robots in each process; swarm sim simulates up to " +
+                           std::to_string(core::kMaxAgents) + " robots)"};
+    }
+    if (options.robotsPerProcess > 1 && options.netns) {
+        // One namespace per process would put K robots on one host: not what a netns run's loss between
+        // hosts is for.
         return core::Error{
-            "agents: " + std::to_string(spec.agents) + " is more than the " + std::to_string(kMaxRunAgents) +
-            " agent processes swarm run starts on one host (--agents N to run fewer; swarm sim "
-            "simulates up to " +
-            std::to_string(core::kMaxAgents) + " robots)"};
+            "--robots-per-process does not go with --netns: each robot there is a host of its own"};
     }
     if (options.netns && options.transport == dds::Transport::Shm) {
         return core::Error{"--netns needs --transport udp: shared memory would bypass the kernel's network"};
@@ -48,7 +61,7 @@ core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::Sc
     }
     // Secured runs are UDP with simple discovery (docs/security.md), whatever the swarm's size.
     const NetworkChoice choice =
-        chooseNetwork(spec.agents, options.secure ? std::optional(dds::Transport::Udp) : options.transport,
+        chooseNetwork(processes, options.secure ? std::optional(dds::Transport::Udp) : options.transport,
                       options.discoveryServer, options.netns);
     if (options.secure && choice.discoveryServer) {
         // The server would need a certificate of its own and fast-discovery-server a profile to load it.
@@ -61,8 +74,25 @@ int ParticipantIds::domainsSpanned() const {
     return (count() + dds::kParticipantIdsPerDomain - 1) / dds::kParticipantIdsPerDomain;
 }
 
+std::vector<std::vector<std::uint32_t>> robotsByProcess(const config::ScenarioSpec& spec,
+                                                        int robotsPerProcess) {
+    if (robotsPerProcess <= 1) {
+        std::vector<std::vector<std::uint32_t>> alone;
+        for (int i = 0; i < spec.agents; ++i) {
+            alone.push_back({static_cast<std::uint32_t>(i)});
+        }
+        return alone;
+    }
+    core::Rng worldRng(spec.seed, schedule::kWorldStream);
+    return schedule::groupsByStart(schedule::initialPositions(spec, worldRng), robotsPerProcess);
+}
+
 ProcessPlan::ProcessPlan(const RunOptions& options, const config::ScenarioSpec& spec, RunPlacement placement)
-    : options_(options), spec_(spec), placement_(std::move(placement)), ids_{spec.agents} {}
+    : options_(options),
+      spec_(spec),
+      placement_(std::move(placement)),
+      groups_(robotsByProcess(spec, options.robotsPerProcess)),
+      ids_{static_cast<int>(groups_.size())} {}
 
 std::string ProcessPlan::logPath(const std::string& process) const {
     return (fs::path(placement_.runDir) / "logs" / (process + ".log")).string();
@@ -149,15 +179,22 @@ ProcessSpec ProcessPlan::monitor(int restarts) const {
 
 ProcessSpec ProcessPlan::agent(int i) const {
     const std::string name = "agent-" + std::to_string(i);
+    std::string robots;
+    for (const std::uint32_t id : robotsOf(i)) {
+        robots += (robots.empty() ? "" : ",") + std::to_string(id);
+    }
     std::vector<std::string> argv = {placement_.binDir + "/swarm-agent",
                                      "--id",
-                                     std::to_string(i),
+                                     robots,
                                      "--participant-id",
                                      std::to_string(ParticipantIds::agent(i)),
                                      "--spare-participant-id",
                                      std::to_string(ids_.spareAgent(i)),
-                                     "--body",
-                                     (fs::path(placement_.runDir) / "logs" / (name + ".body")).string()};
+                                     "--body-dir",
+                                     (fs::path(placement_.runDir) / "logs").string()};
+    if (placement_.keysDir) {
+        argv.insert(argv.end(), {"--security-identity", name});  // the process's, whatever robots it runs
+    }
     if (options_.secure) {
         argv.insert(argv.end(), {"--rejoin-after", std::to_string(kSecureRejoinAfterSeconds)});
     }

@@ -1,7 +1,8 @@
-// `swarm run`: a distributed run on this host. World, monitor and one agent per robot as separate
-// processes talking Fast DDS on the run's own domain; this process only starts, watches and stops them.
-// What starts is decided by ProcessPlan and what happens when a process ends by RunWatch (both pure and
-// unit-tested); here they are wired to the supervisor, the domain lock, the keys and the network lab.
+// `swarm run`: a distributed run on this host. World, monitor and the agents (one process per robot, or K
+// robots to a process) as separate processes talking Fast DDS on the run's own domain; this process only
+// starts, watches and stops them. What starts is decided by ProcessPlan and what happens when a process ends
+// by RunWatch (both pure and unit-tested); here they are wired to the supervisor, the domain lock, the keys
+// and the network lab.
 #include "swarm/launch/run_swarm.hpp"
 
 #include <netinet/in.h>
@@ -107,7 +108,7 @@ core::Status leaseDomains(const RunOptions& options, const ParticipantIds& ids, 
 }
 
 /// RUN_DIR/logs, a secured run's keys in RUN_DIR/keys, and the three programs beside this one.
-core::Status prepareRun(const RunOptions& options, const config::ScenarioSpec& spec, const RunPlacement& at) {
+core::Status prepareRun(const RunOptions& options, const ParticipantIds& ids, const RunPlacement& at) {
     std::error_code ec;
     fs::create_directories(fs::path(at.runDir) / "logs", ec);
     if (ec) {
@@ -115,8 +116,8 @@ core::Status prepareRun(const RunOptions& options, const config::ScenarioSpec& s
     }
     if (at.keysDir) {
         std::vector<std::string> identities = {"world", "monitor"};
-        for (int i = 0; i < spec.agents; ++i) {
-            identities.push_back("agent-" + std::to_string(i));
+        for (int i = 0; i < ids.agents; ++i) {
+            identities.push_back("agent-" + std::to_string(i));  // one per process: ProcessPlan::agent
         }
         if (auto made = makeSecurityKit(*at.keysDir, at.network.domain, identities); !made) {
             return made;
@@ -137,8 +138,7 @@ core::Status prepareRun(const RunOptions& options, const config::ScenarioSpec& s
 
 /// With --netns: the lab (made before any process starts, removed after the last has ended; namespaces
 /// left by a run that was SIGKILLed go first) and each process's host in it.
-core::Status placeInLab(const config::ScenarioSpec& spec, const ParticipantIds& ids, netlab::NetnsLab& lab,
-                        RunPlacement& at) {
+core::Status placeInLab(const ParticipantIds& ids, netlab::NetnsLab& lab, RunPlacement& at) {
     netlab::NetnsLab::removeStale();
     const auto capacity = netlab::NetnsLab::ensureNeighbourCapacity(ids.count() + 1);  // + the bridge's
     if (!capacity) {
@@ -148,23 +148,29 @@ core::Status placeInLab(const config::ScenarioSpec& spec, const ParticipantIds& 
         app::tell("swarm run: " + capacity.value());
     }
     at.kernel.netemInKernel = netlab::NetnsLab::kernelHasNetem();
-    if (auto made = netlab::NetnsLab::create(lab, {"world", "monitor"}, spec.agents, at.kernel); !made) {
+    if (auto made = netlab::NetnsLab::create(lab, {"world", "monitor"}, ids.agents, at.kernel); !made) {
         return made;
     }
     constexpr int kWorldHost = 0;
     constexpr int kMonitorHost = 1;
     at.worldHost = {lab.infrastructurePath(kWorldHost), lab.infrastructureAddress(kWorldHost)};
     at.monitorHost = {lab.infrastructurePath(kMonitorHost), lab.infrastructureAddress(kMonitorHost)};
-    for (int i = 0; i < spec.agents; ++i) {
+    for (int i = 0; i < ids.agents; ++i) {
         at.agentHosts.push_back({lab.agentPath(i), lab.agentAddress(i)});
     }
     return {};
 }
 
 void announce(const config::ScenarioSpec& spec, const RunOptions& options, const RunPlacement& at) {
-    app::tell("swarm run: " + spec.name + ": " + std::to_string(spec.agents) +
-              " agent processes + world + monitor on DDS domain " + std::to_string(at.network.domain) + " (" +
-              at.choice.describe() + "), run directory " + at.runDir);
+    const int processes = agentProcessCount(spec.agents, options.robotsPerProcess);
+    const std::string agents = options.robotsPerProcess > 1
+                                   ? std::to_string(spec.agents) + " robots in " + std::to_string(processes) +
+                                         " agent processes (" + std::to_string(options.robotsPerProcess) +
+                                         " to a process, grouped by where they start)"
+                                   : std::to_string(spec.agents) + " agent processes";
+    app::tell("swarm run: " + spec.name + ": " + agents + " + world + monitor on DDS domain " +
+              std::to_string(at.network.domain) + " (" + at.choice.describe() + "), run directory " +
+              at.runDir);
     if (options.netns) {
         char line[512];
         std::snprintf(line, sizeof line,
@@ -398,7 +404,7 @@ int runSwarm(const RunOptions& options) {
             return app::kExitBadInput;
         }
     }
-    const ParticipantIds ids{spec.agents};
+    const ParticipantIds ids{agentProcessCount(spec.agents, options.robotsPerProcess)};
     DomainLease domains;
     if (auto leased = leaseDomains(options, ids, domains); !leased) {
         app::complain(leased.error());
@@ -421,13 +427,13 @@ int runSwarm(const RunOptions& options) {
     if (options.secure) {
         at.keysDir = (fs::path(at.runDir) / "keys").string();
     }
-    if (auto prepared = prepareRun(options, spec, at); !prepared) {
+    if (auto prepared = prepareRun(options, ids, at); !prepared) {
         app::complain(prepared.error());
         return app::kExitFailure;
     }
     netlab::NetnsLab lab;  // outlives the supervisor below
     if (options.netns) {
-        if (auto placed = placeInLab(spec, ids, lab, at); !placed) {
+        if (auto placed = placeInLab(ids, lab, at); !placed) {
             app::complain(placed.error());
             return app::kExitFailure;
         }

@@ -499,9 +499,9 @@ class Session {
             spdlog::warn("monitor: stopped before the run started; no summary written");
             return app::kExitNothingRecorded;
         }
-        run_.summary =
-            summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, telemetryAtSteadyState_,
-                          figures_, options_, agesMs_, ticksMissingAtEnd_, staleAtTheEnd()});
+        run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_,
+                                     telemetryAtSteadyState_, figures_, options_, agesMs_, ticksMissingAtEnd_,
+                                     staleAtTheEnd(), roster_.speakers()});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));

@@ -26,6 +26,7 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     net.discovery = in.options.network.discoveryServers.empty() ? "simple" : "server";
     net.ddsChosenBy = in.options.ddsChosenBy;
     net.security = in.options.network.securityDir ? "dds-security" : "none";
+    net.agentProcesses = in.agentProcesses;
     double ageSumMs = 0.0;
     std::uint64_t ages = 0;
     for (const auto& [id, t] : in.telemetry) {

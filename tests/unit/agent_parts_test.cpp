@@ -173,7 +173,9 @@ TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
     counters.overruns = 2;
     swarm::dds::Refusals refusals;
     refusals.count(swarm::dds::SampleFault::OffMap, participant(7));
-    const auto t = swarm::agent::telemetryOf({5, 30, 12.5, 4, 3}, counters, refusals);
+    swarm::dds::Refusals stateRefusals;  // the process's own, added to its first robot's
+    stateRefusals.count(swarm::dds::SampleFault::OffMap, participant(8));
+    const auto t = swarm::agent::telemetryOf({5, 30, 12.5, 4, 3}, counters, refusals.plus(stateRefusals));
     EXPECT_EQ(t.agent_id(), 5u);
     EXPECT_EQ(t.tick(), 30u);
     EXPECT_DOUBLE_EQ(t.distance(), 12.5);
@@ -182,7 +184,7 @@ TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
     EXPECT_EQ(t.beacons_received(), 1u);
     EXPECT_EQ(t.loop_overruns(), 2u);
     EXPECT_DOUBLE_EQ(t.beacon_age_sum_ms(), 40.0);
-    EXPECT_EQ(t.samples_rejected()[static_cast<int>(swarm::dds::SampleFault::OffMap)], 1u);
+    EXPECT_EQ(t.samples_rejected()[static_cast<int>(swarm::dds::SampleFault::OffMap)], 2u);
 }
 
 TEST(TickSchedule, TheFirstTickIsTheNextToStartAndLateTicksAreSkippedAndCounted) {

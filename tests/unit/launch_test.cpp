@@ -6,8 +6,10 @@
 #include <set>
 
 #include "swarm/app/exit_code.hpp"
+#include "swarm/config/scenario.hpp"
 #include "swarm/launch/process_plan.hpp"
 #include "swarm/launch/run_watch.hpp"
+#include "test_support.hpp"
 
 namespace swarm::launch {
 namespace {
@@ -50,13 +52,43 @@ TEST(ProcessPlan, AnAgentGetsItsIdItsParticipantIdsItsBodyFileAndTheRunsNetwork)
     const ProcessPlan plan(options, twelveAgents(), onThisHost());
     const ProcessSpec agent = plan.agent(3);
     EXPECT_EQ(agent.name, "agent-3");
-    EXPECT_EQ(agent.argv, (Args{"/opt/bin/swarm-agent", "--interface", "127.0.0.1", "--domain", "7",
-                                "--transport", "shm", "--qos", "/q/swarm_qos.xml", "--max-seconds",
-                                "630.000000", "--id", "3", "--participant-id", "5", "--spare-participant-id",
-                                "23", "--body", "/runs/r/logs/agent-3.body"}));
+    EXPECT_EQ(agent.argv,
+              (Args{"/opt/bin/swarm-agent", "--interface", "127.0.0.1", "--domain", "7", "--transport", "shm",
+                    "--qos", "/q/swarm_qos.xml", "--max-seconds", "630.000000", "--id", "3",
+                    "--participant-id", "5", "--spare-participant-id", "23", "--body-dir", "/runs/r/logs"}));
     EXPECT_EQ(agent.logFile, "/runs/r/logs/agent-3.log");
     EXPECT_EQ(agent.netnsPath, "");
     EXPECT_EQ(agent.niceness, kAgentNiceness) << "below the world and the monitor, which serve every agent";
+}
+
+TEST(ProcessPlan, RobotsSharingProcessesAreEachInOneProcessAndAProcessIsAParticipantWithItsIdentity) {
+    auto loaded = config::loadScenario(test::sourcePath("scenarios/circle.textproto"));
+    ASSERT_TRUE(loaded) << loaded.error();
+    config::ScenarioSpec spec = loaded.value();
+    spec.agents = 30;
+    RunOptions options;
+    options.robotsPerProcess = 4;
+    RunPlacement at = onThisHost();
+    at.keysDir = "/runs/r/keys";
+    const ProcessPlan plan(options, spec, at);
+
+    ASSERT_EQ(plan.ids().agents, 8) << "30 robots, 4 to a process: 7 of 4 and one of 2";
+    std::multiset<std::uint32_t> everyRobot;
+    for (int p = 0; p < plan.ids().agents; ++p) {
+        const ProcessSpec agent = plan.agent(p);
+        EXPECT_EQ(agent.name, "agent-" + std::to_string(p));
+        EXPECT_EQ(valueOf(agent.argv, "--participant-id"), std::to_string(ParticipantIds::agent(p)));
+        EXPECT_EQ(valueOf(agent.argv, "--security-identity"), agent.name);
+        std::string expected;
+        for (const std::uint32_t id : plan.robotsOf(p)) {
+            everyRobot.insert(id);
+            expected += (expected.empty() ? "" : ",") + std::to_string(id);
+        }
+        EXPECT_EQ(valueOf(agent.argv, "--id"), expected);
+    }
+    EXPECT_EQ(everyRobot.size(), 30u);
+    EXPECT_EQ(std::set<std::uint32_t>(everyRobot.begin(), everyRobot.end()).size(), 30u) << "each robot once";
+    EXPECT_EQ(plan.robotsOf(7).size(), 2u);
 }
 
 TEST(ProcessPlan, TheWorldRunsTheScenarioWithItsStateAndARestartedOneTakesAFreshParticipantId) {
@@ -209,7 +241,22 @@ TEST(CheckRun, FlagsThatDoNotGoTogetherAreRefusedWithTheReason) {
 
     config::ScenarioSpec many = spec;
     many.agents = kMaxRunAgents + 1;
-    EXPECT_NE(checkRun(RunOptions{}, many).error().find("agents: 1001 is more than the 1000"),
+    EXPECT_NE(checkRun(RunOptions{}, many)
+                  .error()
+                  .find("agents: 1001 robots need 1001 agent processes, more "
+                        "than the 1000"),
+              std::string::npos);
+    RunOptions shared;
+    shared.robotsPerProcess = 2;
+    EXPECT_TRUE(checkRun(shared, many)) << "1001 robots in 501 processes";
+    many.agents = 2001;
+    EXPECT_NE(checkRun(shared, many).error().find("in groups of 2 need 1001 agent processes"),
+              std::string::npos);
+    RunOptions sharedLab;
+    sharedLab.robotsPerProcess = 2;
+    sharedLab.netns = true;
+    sharedLab.transport = dds::Transport::Udp;
+    EXPECT_NE(checkRun(sharedLab, spec).error().find("--robots-per-process does not go with --netns"),
               std::string::npos);
 }
 

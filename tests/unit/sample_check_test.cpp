@@ -110,6 +110,17 @@ TEST(Roster, AdmitsTelemetryAsItAdmitsBeacons) {
     EXPECT_EQ(roster.admit(10, kStranger, 10), SampleFault::UnknownId);
 }
 
+TEST(Roster, CountsTheParticipantsThatSpeakForRobotsOnceEachHoweverManyRobotsTheyHold) {
+    Roster roster;
+    roster.assign(1, kRobot);
+    roster.assign(2, kRobot);  // two robots of one process
+    EXPECT_EQ(roster.speakers(), 1u);
+    EXPECT_FALSE(roster.admit(5, kStranger, 10));
+    EXPECT_EQ(roster.speakers(), 2u);
+    roster.assign(5, kRobot);
+    EXPECT_EQ(roster.speakers(), 1u) << "the world gave robot 5 to the first process";
+}
+
 TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {
     WorldSource world;
     const Presence none;

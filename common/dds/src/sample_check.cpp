@@ -111,9 +111,27 @@ std::optional<SampleFault> Roster::admit(std::uint32_t agentId, const SenderKey&
     return first->second == sender ? std::nullopt : std::optional(SampleFault::Impersonation);
 }
 
+std::size_t Roster::speakers() const {
+    std::set<SenderKey> speaking;
+    for (const auto& held : {assigned_, firstSpeakers_}) {
+        for (const auto& [id, participant] : held) {
+            speaking.insert(participant);
+        }
+    }
+    return speaking.size();
+}
+
 bool Refusals::count(SampleFault fault, const SenderKey& sender) {
     ++counts_[static_cast<int>(fault)];
     return reported_.emplace(sender, static_cast<int>(fault)).second;
+}
+
+std::array<std::uint64_t, kSampleFaultKinds> Refusals::plus(const Refusals& other) const {
+    std::array<std::uint64_t, kSampleFaultKinds> sum = counts_;
+    for (std::size_t i = 0; i < sum.size(); ++i) {
+        sum[i] += other.counts_[i];
+    }
+    return sum;
 }
 
 void Presence::arrived(const SenderKey& participant) {

@@ -322,6 +322,7 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"discovery\": \"" << n.discovery << "\",\n"
             << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
             << "    \"security\": \"" << n.security << "\",\n"
+            << "    \"agent_processes\": " << n.agentProcesses << ",\n"
             << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
             << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
             << "    \"agent_loss_rate\": " << files::number(n.agentLossRate) << ",\n"

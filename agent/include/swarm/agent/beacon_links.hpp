@@ -1,9 +1,11 @@
 #pragma once
-/// DDS wiring of the agent's beacons (docs/dds.md, "Beacons by cell").
+/// DDS wiring of the agent's beacons (docs/dds.md, "Traffic that scales with neighbours").
 
 #include <map>
+#include <span>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/result.hpp"
@@ -12,22 +14,54 @@
 
 namespace swarm::agent {
 
-/// The agent's beacon endpoints: a writer on the topic of the cell it stands in, readers on the topics
-/// of that cell and the eight around it. Moving to another cell replaces only what changed.
+/// One robot's beacon writer: on the topic of the cell it stands in. Moving to another cell replaces it.
 ///
 /// The writer of the cell just left stays, carrying the same beacons, until the new writer has been
-/// matched by a reader other than our own (the monitor reads every cell) and kHandoverNs have passed:
-/// the monitor and the neighbours learn of the new writer through discovery, which took more than a
+/// matched by a reader other than our process's own (the monitor reads every cell) and kHandoverNs have
+/// passed: the monitor and the neighbours learn of the new writer through discovery, which took more than a
 /// second under load, and meanwhile they took a robot that had only moved for a silent one (docs/dds.md).
-class BeaconLinks {
+class BeaconWriter {
   public:
-    BeaconLinks(dds::Node& node, double cellSize)
-        : node_(node), cellSize_(cellSize), publisher_(node.publisher()), subscriber_(node.subscriber()) {}
+    BeaconWriter(dds::Node& node, eprosima::fastdds::dds::Publisher* publisher, double cellSize)
+        : node_(node), publisher_(publisher), cellSize_(cellSize) {}
 
-    /// Follows the robot to `pos`; fails with the message of an endpoint that could not be made.
+    /// Follows the robot to `pos`; fails with the message of a writer that could not be made.
     core::Status moveTo(const core::Vec2& pos, long long nowNs);
     /// Writes `beacon` on the current cell's topic, and on the cell's just left until the handover is done.
     void write(msg::Beacon& beacon, long long nowNs);
+
+  private:
+    /// Our process's reader of the cell always matches our writer; anything more is someone else.
+    static bool matchedBeyondOurselves(eprosima::fastdds::dds::DataWriter* writer) {
+        return dds::matchedReaders(writer) >= 2;
+    }
+
+    dds::Node& node_;
+    eprosima::fastdds::dds::Publisher* publisher_;
+    double cellSize_;
+    std::pair<int, int> cell_{0, 0};
+    eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+    std::pair<int, int> leavingCell_{0, 0};
+    // The writer of the cell just left, until the handover is done.
+    eprosima::fastdds::dds::DataWriter* leaving_ = nullptr;
+    long long leftAtNs_ = 0;
+};
+
+/// The beacon topics a process reads for robots standing at `positions`: each robot's cell and the eight
+/// around it, once however many of its robots need a topic, in a fixed order.
+std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> positions, double cellSize);
+
+/// A process's beacon readers: one per topic any of its robots needs (beaconTopicsToRead). A beacon reaches
+/// the process once, whichever of its robots it is for; each robot's intake keeps what its perception can
+/// use.
+class BeaconReaders {
+  public:
+    BeaconReaders(dds::Node& node, double cellSize)
+        : node_(node), cellSize_(cellSize), subscriber_(node.subscriber()) {}
+
+    /// Reads what robots at `positions` need, and no more; fails with the message of a reader that could not
+    /// be made.
+    core::Status follow(std::span<const core::Vec2> positions);
 
     template <typename Visit>
     void takeAll(Visit&& visit) {
@@ -37,21 +71,10 @@ class BeaconLinks {
     }
 
   private:
-    /// Our own reader of our own cell always matches our writer; anything more is someone else.
-    static bool matchedBeyondOurselves(eprosima::fastdds::dds::DataWriter* writer) {
-        return dds::matchedReaders(writer) >= 2;
-    }
-
     dds::Node& node_;
     double cellSize_;
-    eprosima::fastdds::dds::Publisher* publisher_;
     eprosima::fastdds::dds::Subscriber* subscriber_;
-    std::pair<int, int> cell_{0, 0};
-    eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-    std::pair<int, int> leavingCell_{0, 0};
-    // The writer of the cell just left, until the handover is done.
-    eprosima::fastdds::dds::DataWriter* leaving_ = nullptr;
-    long long leftAtNs_ = 0;
+    std::vector<std::string> topics_;  ///< what readers_ holds, as beaconTopicsToRead gave it
     std::map<std::string, eprosima::fastdds::dds::DataReader*> readers_;
 };
 

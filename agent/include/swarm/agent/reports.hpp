@@ -2,6 +2,7 @@
 /// What an agent says of its robot: the beacon each tick (its neighbours' and the monitor's), the telemetry
 /// once a second (the monitor's). Pure.
 
+#include <array>
 #include <cstdint>
 
 #include "swarm/agent/beacon_counters.hpp"
@@ -27,8 +28,8 @@ struct RobotReport {
     std::size_t freshInRange = 0;    ///< of them, within range with the newest beacon possible
 };
 
-/// The telemetry of `robot`, with the beacon counters and the refusals so far.
+/// The telemetry of `robot`, with the beacon counters and the samples refused so far, by fault.
 msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& counters,
-                           const dds::Refusals& refusals);
+                           const std::array<std::uint64_t, dds::kSampleFaultKinds>& refused);
 
 }  // namespace swarm::agent

@@ -3,6 +3,7 @@
 /// participant ids of every process, and the command line of each (world, monitor, agents, discovery
 /// server, delayer). Pure: it reads no file and starts nothing, so every argv is unit-tested.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,12 +33,12 @@ inline constexpr const char* kDiscoveryServerBinary = "/usr/bin/fast-discovery-s
 /// here is the caller's to ask (netlab::NetnsLab::unavailableReason).
 core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::ScenarioSpec& spec);
 
-/// Every process gets an explicit participant id: world 0, monitor 1, agent i: i + 2, after them one for
-/// each restart of the monitor and of the world, then a spare for each agent. A restarted process does
+/// Every process gets an explicit participant id: world 0, monitor 1, agent process i: i + 2, after them one
+/// for each restart of the monitor and of the world, then a spare for each agent. A restarted process does
 /// not take the ports of the dead one, which the others still know until its lease ends; ids past
 /// dds::kParticipantIdsPerDomain use the next domain's ports, so a run holds as many domains as it spans.
 struct ParticipantIds {
-    int agents = 0;
+    int agents = 0;  ///< agent processes
 
     static int world() { return 0; }
     static int monitor() { return 1; }
@@ -79,7 +80,7 @@ struct RunPlacement {
     record::KernelImpairment kernel;             ///< with netemInKernel as found (netns runs)
     Host worldHost;
     Host monitorHost;
-    std::vector<Host> agentHosts;  ///< one per agent, or empty: every agent on this host
+    std::vector<Host> agentHosts;  ///< one per agent process, or empty: every agent on this host
 };
 
 class ProcessPlan {
@@ -90,7 +91,11 @@ class ProcessPlan {
     ProcessSpec world(int restarts = 0) const;
     /// The monitor (its progress lines on the launcher's output); restarted, it continues the record.
     ProcessSpec monitor(int restarts = 0) const;
+    /// Agent process `i` (of ids().agents), with the robots robotsOf(i).
     ProcessSpec agent(int i) const;
+    const std::vector<std::uint32_t>& robotsOf(int i) const {
+        return groups_.at(static_cast<std::size_t>(i));
+    }
     /// A Fast DDS Discovery Server on the world's host at `port`, for the whole run.
     ProcessSpec discoveryServer(int port) const;
     /// swarm-netdelay serving the agents' namespaces, when the run delays packets in the kernel.
@@ -107,7 +112,13 @@ class ProcessPlan {
     RunOptions options_;
     config::ScenarioSpec spec_;
     RunPlacement placement_;
+    std::vector<std::vector<std::uint32_t>> groups_;  ///< the robots of each agent process
     ParticipantIds ids_;
 };
+
+/// The robots of each agent process: robot i alone in process i, or with --robots-per-process K, groups of
+/// K robots that start near each other (schedule::groupsByStart).
+std::vector<std::vector<std::uint32_t>> robotsByProcess(const config::ScenarioSpec& spec,
+                                                        int robotsPerProcess);
 
 }  // namespace swarm::launch

@@ -11,7 +11,8 @@
 
 namespace swarm::launch {
 
-/// Most agent processes one `swarm run` starts (flag or scenario file); `swarm sim` takes more robots.
+/// Most agent processes one `swarm run` starts; with robots sharing processes (--robots-per-process) the
+/// run's robots may be as many as `swarm sim` takes.
 inline constexpr int kMaxRunAgents = 1000;
 
 struct RunOptions {
@@ -32,9 +33,16 @@ struct RunOptions {
     std::optional<int> webPort;  ///< the monitor serves the live dashboard on 127.0.0.1:webPort
     bool secure = false;         ///< DDS Security with keys made for the run (docs/security.md)
     bool keepKeys = false;       ///< leave RUN_DIR/keys after the run
+    /// Robots in each agent process (docs/design-shared-processes.md); 1: one process per robot.
+    int robotsPerProcess = 1;
 };
-/// `swarm run`: world, monitor and one agent process per robot, started, watched and stopped; returns the
-/// exit code (app::ExitCode).
+
+/// The agent processes a run of `robots` robots starts, `robotsPerProcess` robots to each.
+inline int agentProcessCount(int robots, int robotsPerProcess) {
+    return (robots + robotsPerProcess - 1) / robotsPerProcess;
+}
+/// `swarm run`: world, monitor and the agent processes (one per robot, or per --robots-per-process), started,
+/// watched and stopped; returns the exit code (app::ExitCode).
 int runSwarm(const RunOptions& options);
 
 }  // namespace swarm::launch

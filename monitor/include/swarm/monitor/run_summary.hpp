@@ -28,6 +28,7 @@ struct SummaryInputs {
     const std::vector<double>& beaconAgesMs;  ///< of the beacons this monitor received
     int ticksMissingAtEnd = 0;                ///< after the record's last sample, for a monitor started late
     std::vector<std::uint32_t> unheardSinceRestart;  ///< RobotTracks::unheardSinceResume at the end
+    std::size_t agentProcesses = 0;                  ///< dds::Roster::speakers at the end
 };
 
 record::RunSummary summarizeRun(const SummaryInputs& in);

@@ -52,6 +52,9 @@ class Roster {
     /// (0..`agents`-1), not assigned yet, and `sender` is the first to speak for it (which this call
     /// records). nullopt: it may.
     std::optional<SampleFault> admit(std::uint32_t agentId, const SenderKey& sender, std::uint32_t agents);
+    /// The participants that speak for robots (assigned or admitted): the agent processes, when several
+    /// robots share one.
+    std::size_t speakers() const;
 
   private:
     std::map<std::uint32_t, SenderKey> assigned_;
@@ -66,6 +69,8 @@ class Refusals {
     bool count(SampleFault fault, const SenderKey& sender);
     std::uint64_t of(SampleFault fault) const { return counts_[static_cast<int>(fault)]; }
     const std::array<std::uint64_t, kSampleFaultKinds>& byFault() const { return counts_; }
+    /// These counts and `other`'s, fault by fault.
+    std::array<std::uint64_t, kSampleFaultKinds> plus(const Refusals& other) const;
 
   private:
     std::set<std::pair<SenderKey, int>> reported_;

@@ -61,6 +61,7 @@ struct NetworkSummary {
     std::string discovery;                      ///< "simple" or "server"
     std::string ddsChosenBy;                    ///< "auto" (by the swarm's size) or "flags"
     std::string security = "none";              ///< "dds-security" (swarm run --secure) or "none"
+    std::size_t agentProcesses = 0;             ///< the participants that spoke for the robots
     std::uint64_t beaconsReceivedByAgents = 0;  ///< from agent telemetry
     std::uint64_t beaconsLostByAgents = 0;      ///< sequence gaps seen by agents
     double agentLossRate = 0.0;                 ///< lost / (received + lost)

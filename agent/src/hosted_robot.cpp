@@ -1,0 +1,124 @@
+#include "swarm/agent/hosted_robot.hpp"
+
+#include <algorithm>
+
+#include "swarm/agent/reports.hpp"
+#include "swarm/agent/start_position.hpp"
+#include "swarm/core/controllers.hpp"
+#include "swarm/core/link_model.hpp"
+
+namespace swarm::agent {
+
+using core::Vec2;
+
+core::Status HostedRobot::take(const config::ScenarioSpec& spec, const std::optional<BodyState>& body,
+                               std::optional<BodyFile> bodyFile, dds::Roster& roster, dds::Node& node,
+                               eprosima::fastdds::dds::Publisher* publisher, long long nowNs) {
+    const std::uint32_t self = id();
+    if (bodyFile) {
+        bodyFile_.emplace(std::move(*bodyFile));
+    }
+    robot_.emplace(self, body ? Vec2(body->x, body->y) : startPosition(spec, self), spec.robot,
+                   core::makeController(spec.controller, spec.robot), spec.noise.actuatorDelayTicks,
+                   body ? Vec2(body->vx, body->vy) : Vec2::Zero());
+    distanceBefore_ = body ? body->distance : 0.0;
+    seq_ = body ? body->seq : 0;
+    rng_.emplace(spec.seed, self);
+    perception_.emplace(self, spec.robot, spec.noise, spec.link, spec.partitions, spec.tickMs);
+    intake_.emplace(
+        self,
+        dds::BeaconCheck::forRun(spec.map.width(), spec.map.height(), spec.robot.speedCellsPerTick,
+                                 static_cast<std::uint32_t>(spec.agents)),
+        *perception_, roster, refusals_, counters_);
+    hearing_.emplace(self, robot_->position(), startPositions(spec), spec.robot.perceptionCells);
+    listeningSinceNs_ = nowNs;
+    writer_.emplace(node, publisher, spec.robot.perceptionCells);
+    return writer_->moveTo(robot_->position(), nowNs);
+}
+
+bool HostedRobot::hearBeforeStart(std::span<const KeptBeacon> taken) {
+    for (const KeptBeacon& k : taken) {
+        if (intake_->screen(k.beacon, k.sender, 0) == Heard::Believed) {
+            hearing_->heard(k.beacon, k.sender);
+        }
+    }
+    if (reportedHeard_ == static_cast<std::int64_t>(hearing_->neighboursHeard())) {
+        return false;
+    }
+    reportedHeard_ = hearing_->neighboursHeard();
+    return true;
+}
+
+void HostedRobot::takeKept(long long tick) {
+    for (const KeptBeacon& k : hearing_->takeKept()) {
+        intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+    }
+}
+
+void HostedRobot::hear(std::span<const KeptBeacon> taken, long long tick, long long nowNs) {
+    for (const KeptBeacon& k : taken) {
+        intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+    }
+    perception_->perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
+    for (const core::Beacon& b : delivered_) {
+        counters_.delivered(b, tick, nowNs);
+    }
+}
+
+core::Status HostedRobot::decideAndMove(long long tick, const RobotWorld& world,
+                                        std::span<const dds::AreaAssembler::Rect> areaChanges,
+                                        const core::PheromoneField* field) {
+    // Any map change updates the process's copy; only one within d_max releases a converged robot.
+    const bool areaChangedNearby = std::any_of(areaChanges.begin(), areaChanges.end(), [&](const auto& rect) {
+        return dds::distanceToRect(robot_->position(), rect) <= world.spec.robot.perceptionCells;
+    });
+    const bool released = areaChangedNearby || core::anyHeals(world.spec.partitions, static_cast<int>(tick));
+    robot_->move(robot_->decide(perceived_, world.spec.map, world.boundary, released, *rng_, field),
+                 world.spec.map);
+    if (const auto fault = core::positionFault(id(), robot_->position(), world.spec.map)) {
+        return core::Error{"agent " + std::to_string(id()) + ": tick " + std::to_string(tick) + ": " +
+                           *fault + "; it stops"};
+    }
+    return {};
+}
+
+void HostedRobot::beacon(long long tick, long long nowNs) {
+    msg::Beacon b = beaconOf(id(), *robot_, tick, ++seq_, nowNs);
+    writer_->write(b, b.stamp_ns());
+}
+
+core::Status HostedRobot::keep(long long tick, const std::string& runId, int participantId, long long nowNs) {
+    if (bodyFile_) {
+        const BodyState now{runId,
+                            tick,
+                            robot_->position().x(),
+                            robot_->position().y(),
+                            robot_->lastMove().x(),
+                            robot_->lastMove().y(),
+                            seq_,
+                            distance(),
+                            participantId};
+        if (auto kept = bodyFile_->write(now); !kept) {
+            return kept;
+        }
+    }
+    return writer_->moveTo(robot_->position(), nowNs);
+}
+
+std::optional<msg::Telemetry> HostedRobot::telemetry(long long tick, const dds::Refusals* processRefusals) {
+    if (tick - lastTelemetryTick_ < kTelemetryEveryTicks) {
+        return std::nullopt;
+    }
+    lastTelemetryTick_ = tick;
+    return telemetryOf({id(), tick, distance(), perception_->heldCount(),
+                        perception_->freshInRange(robot_->position(), static_cast<int>(tick))},
+                       counters_, processRefusals ? refusals_.plus(*processRefusals) : refusals_.byFault());
+}
+
+void HostedRobot::release() {
+    if (bodyFile_) {
+        bodyFile_->remove();
+    }
+}
+
+}  // namespace swarm::agent
