@@ -15,9 +15,12 @@
 # world and the monitor included, over the beacons the agents' perception took) and the UDP datagrams the
 # host received per such beacon (nstat UdpInDatagrams; '-' with shared memory); beside them, the same
 # machine's floor for the pattern with plain UDP, measured in the same invocation (swarm-fanout-floor).
+# With --robots-per-process K, N counts robots, K to an agent process (docs/design-shared-processes.md):
+# the table says the processes apart, PSS is per process, and beside the runs' coverage it prints what
+# `swarm sim` gives on the same scenario, seed and ticks.
 #
 #   bench/distributed_scale.sh [--runs R] [--ticks T] [--density fixed|constant] [--transport shm|udp]
-#                              [--discovery-server] [--secure] N ...
+#                              [--discovery-server] [--secure] [--robots-per-process K] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -34,9 +37,11 @@ while [ $# -gt 0 ]; do
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
     --secure) flags+=(--secure); shift ;;
+    --robots-per-process) [[ "$2" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: --robots-per-process takes a number" >&2; exit 2; }
+      flags+=(--robots-per-process "$2"); shift 2 ;;
     --density) density="$2"; shift 2
       [[ "$density" =~ ^(fixed|constant)$ ]] || { echo "distributed_scale.sh: --density is fixed or constant" >&2; exit 2; } ;;
-    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
     -*) echo "distributed_scale.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
     *) [[ "$1" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: $1 is not a number of agents" >&2; exit 2; }
        sizes+=("$1"); shift ;;
@@ -72,6 +77,8 @@ echo "command: bench/distributed_scale.sh --runs $runs --ticks $ticks --density 
 echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)"
 for n in "${sizes[@]}"; do
   scenario=$(scenario_for "$n")
+  "$swarm" sim "$scenario" --agents "$n" --max-ticks "$ticks" --out "$work/sim-n$n" >"$work/sim-n$n.log" 2>&1 ||
+    { echo "swarm sim failed on $scenario (log: $work/sim-n$n.log)" >&2; exit 1; }
   for r in $(seq 1 "$runs"); do
     out="$work/n$n-r$r"
     read -r busy0 total0 < <(cpu_busy)
@@ -106,7 +113,7 @@ for n in "${sizes[@]}"; do
     read -r busy1 total1 < <(cpu_busy)
     drops1=$(rcvbuf_errors)
     [ "${steady[4]}" != - ] || steady[5]="- - -"
-    echo "$n $r $status $busy0 $total0 $busy1 $total1 ${pss:--} $((drops1 - drops0)) $out ${steady[*]}" >>"$work/runs.txt"
+    echo "$n $r $status $busy0 $total0 $busy1 $total1 ${pss:--} $((drops1 - drops0)) $out ${steady[*]} $work/sim-n$n" >>"$work/runs.txt"
     echo "  N=$n run $r: exit $status ($(head -1 "$out.log" | sed 's/.* on DDS domain [0-9]* (\(.*\)), run directory.*/\1/'))" >&2
   done
 done
@@ -123,9 +130,13 @@ python3 - "$work/runs.txt" <<'PY'
 import json, statistics, sys
 
 def load(line):
-    n, r, status, b0, t0, b1, t1, pss, drops, out, s_tick0, s_b0, s_t0, s_udp0, s_tick1, s_b1, s_t1, s_udp1 = line.split()
+    n, r, status, b0, t0, b1, t1, pss, drops, out, s_tick0, s_b0, s_t0, s_udp0, s_tick1, s_b1, s_t1, s_udp1, sim = line.split()
     row = {"n": int(n), "status": int(status), "cpu": 100.0 * (float(b1) - float(b0)) / max(1.0, float(t1) - float(t0)),
            "pss": None if pss == "-" else float(pss), "drops": int(drops)}
+    try:
+        row["sim_coverage"] = 100.0 * json.load(open(sim + "/summary.json"))["coverage_rate"]
+    except Exception:
+        pass
     try:
         s = json.load(open(out + "/summary.json"))
     except Exception:
@@ -143,7 +154,8 @@ def load(line):
     ticks, alive = s.get("ticks") or 0, s.get("alive") or 0
     row.update(joined=net.get("all_joined_seconds"), delivered=net.get("in_range_delivery"),
                p99=net.get("beacon_age_p99_ms"),
-               stretch=1.0 + net.get("loop_overruns", 0) / max(1, ticks * alive), alive=alive)
+               stretch=1.0 + net.get("loop_overruns", 0) / max(1, ticks * alive), alive=alive,
+               processes=net.get("agent_processes"), coverage=100.0 * s.get("coverage_rate", 0.0))
     try:
         row["lost"] = sum(" lost agent=" in event for event in open(out + "/events.log"))
     except OSError:
@@ -156,7 +168,8 @@ cols = [("join_s", "joined", "%.1f", max), ("delivered", "delivered", "%.4f", mi
         ("tick_stretch", "stretch", "%.3f", max), ("alive", "alive", "%d", min), ("lost", "lost", "%d", max),
         ("cpu_%", "cpu", "%.1f", max), ("pss_MB", "pss", "%.1f", max),
         ("rcvbuf_drops", "drops", "%d", max), ("us_per_beacon", "us_per_beacon", "%.1f", max),
-        ("datagrams_per_beacon", "datagrams_per_beacon", "%.2f", max)]
+        ("datagrams_per_beacon", "datagrams_per_beacon", "%.2f", max), ("processes", "processes", "%d", min),
+        ("coverage_%", "coverage", "%.2f", min), ("sim_coverage_%", "sim_coverage", "%.2f", min)]
 print("%5s %8s  " % ("N", "joined") + "  ".join("%21s" % ("%s med/worst" % c[0]) for c in cols))
 for n in sorted({r["n"] for r in rows}):
     mine = [r for r in rows if r["n"] == n]
@@ -171,6 +184,7 @@ for n in sorted({r["n"] for r in rows}):
         cells.append("%21s" % (med + " / " + bad))
     print("%5d %4d of %-2d " % (n, full, len(mine)) + "  ".join(cells))
 PY
+echo "processes: agent processes that spoke for the robots; coverage_%: the runs'; sim_coverage_%: swarm sim on the same scenario, seed and ticks"
 echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to the end; datagrams_per_beacon: UDP datagrams received on the host per such beacon"
 echo "$floor_lines"
 echo "runs kept in $work"
