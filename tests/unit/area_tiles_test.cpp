@@ -71,7 +71,11 @@ TEST(AreaTiles, TilesThatDoNotFitTheMapAreRefusedAndChangeNothing) {
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.map_width(200); })) << "the run's map keeps its size";
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.origin_col(90); })) << "past the map's edge";
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.origin_row(4'294'967'295u); })) << "no wrap-around";
-    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.levels().pop_back(); }));
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.levels().pop_back(); })) << "half a run";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) {
+        t.levels().insert(t.levels().end(), {1, 0});
+    })) << "one cell too many";
+    EXPECT_TRUE(refused([](msg::AreaTile& t) { t.levels()[0] = 0; })) << "a run of no cells";
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_id(1000); }));
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_size(0); }));
     EXPECT_TRUE(refused([](msg::AreaTile& t) { t.tile_size(64); }))
@@ -79,6 +83,17 @@ TEST(AreaTiles, TilesThatDoNotFitTheMapAreRefusedAndChangeNothing) {
     EXPECT_EQ(assembler.grid(), map);
     EXPECT_EQ(assembler.version(), 0u);
     EXPECT_EQ(assembler.apply(good), swarm::dds::TileOutcome::Applied);
+}
+
+TEST(AreaTiles, LevelsTravelRunLengthCodedAndCodeBackExactly) {
+    std::vector<std::uint8_t> levels(1024, 0);  // a 32 x 32 tile outside the area but for a strip
+    std::fill(levels.begin() + 300, levels.begin() + 340, std::uint8_t{3});
+    levels[1023] = 1;
+    const std::vector<std::uint8_t> runs = swarm::dds::runLengthEncode(levels);
+    EXPECT_EQ(runs, (std::vector<std::uint8_t>{255, 0, 45, 0, 40, 3, 255, 0, 255, 0, 173, 0, 1, 1}));
+    EXPECT_EQ(swarm::dds::runLengthDecode(runs, 1024), levels);
+    EXPECT_FALSE(swarm::dds::runLengthDecode(runs, 1023)) << "codes one cell more than asked";
+    EXPECT_EQ(swarm::dds::runLengthDecode({}, 0), std::vector<std::uint8_t>{});
 }
 
 TEST(AreaTiles, DistanceToARectangleOfCells) {

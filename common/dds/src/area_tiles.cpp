@@ -7,6 +7,39 @@
 
 namespace swarm::dds {
 
+std::vector<std::uint8_t> runLengthEncode(std::span<const std::uint8_t> levels) {
+    std::vector<std::uint8_t> runs;
+    for (std::size_t i = 0; i < levels.size();) {
+        std::size_t run = 1;
+        while (i + run < levels.size() && levels[i + run] == levels[i] && run < 255) {
+            ++run;
+        }
+        runs.push_back(static_cast<std::uint8_t>(run));
+        runs.push_back(levels[i]);
+        i += run;
+    }
+    return runs;
+}
+
+std::optional<std::vector<std::uint8_t>> runLengthDecode(std::span<const std::uint8_t> runs,
+                                                         std::size_t cells) {
+    if (runs.size() % 2 != 0) {
+        return std::nullopt;
+    }
+    std::vector<std::uint8_t> levels;
+    levels.reserve(cells);
+    for (std::size_t i = 0; i < runs.size(); i += 2) {
+        if (runs[i] == 0 || levels.size() + runs[i] > cells) {
+            return std::nullopt;
+        }
+        levels.insert(levels.end(), runs[i], runs[i + 1]);
+    }
+    if (levels.size() != cells) {
+        return std::nullopt;
+    }
+    return levels;
+}
+
 std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
                                     const std::vector<core::Cell>* changed) {
     const int tileCols = (grid.width() + kTileCells - 1) / kTileCells;
@@ -47,7 +80,7 @@ std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t ve
                     levels.push_back(grid.level({r, c}));
                 }
             }
-            tile.levels(std::move(levels));
+            tile.levels(runLengthEncode(levels));
             tiles.push_back(std::move(tile));
         }
     }
@@ -61,9 +94,10 @@ TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
     const bool fits = width >= 1 && height >= 1 && width <= core::kMaxMapSide &&
                       height <= core::kMaxMapSide && size == kTileCells && tile.cols() <= size &&
                       tile.rows() <= size && std::uint64_t{tile.origin_col()} + tile.cols() <= width &&
-                      std::uint64_t{tile.origin_row()} + tile.rows() <= height &&
-                      tile.levels().size() == std::uint64_t{tile.cols()} * tile.rows();
-    if (!fits) {
+                      std::uint64_t{tile.origin_row()} + tile.rows() <= height;
+    const auto levels =
+        fits ? runLengthDecode(tile.levels(), std::size_t{tile.cols()} * tile.rows()) : std::nullopt;
+    if (!levels) {
         return TileOutcome::Malformed;
     }
     if (tileVersions_.empty()) {
@@ -89,7 +123,7 @@ TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
     for (int r = row0; r < row0 + static_cast<int>(tile.rows()); ++r) {
         for (int c = col0; c < col0 + static_cast<int>(tile.cols()); ++c) {
             if (grid_.contains({r, c})) {
-                grid_.setLevel({r, c}, tile.levels()[k]);
+                grid_.setLevel({r, c}, (*levels)[k]);
             }
             ++k;
         }

@@ -2,7 +2,9 @@
 /// The area map as DDS tiles: the world cuts its grid into square tiles and republishes only the
 /// tiles a change touched; readers (agents, monitor) assemble their own copy.
 
+#include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
@@ -12,6 +14,15 @@ namespace swarm::dds {
 
 inline constexpr int kTileCells = 32;
 
+/// A tile's cells as (run 1..255, level) pairs, row-major: most tiles of a map are one level, or a few runs,
+/// and a 1,000-robot map's 361 tiles sent whole to 100 processes at once overflowed the world's and the
+/// agents' sockets (docs/dds.md, "Robots sharing a process").
+std::vector<std::uint8_t> runLengthEncode(std::span<const std::uint8_t> levels);
+/// The `cells` levels `runs` codes; nullopt when it does not code exactly that many (an odd length, a zero
+/// run).
+std::optional<std::vector<std::uint8_t>> runLengthDecode(std::span<const std::uint8_t> runs,
+                                                         std::size_t cells);
+
 /// Tiles of `grid` for `version`: all of them, or only those containing a cell of `changed`.
 std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t version,
                                     const std::vector<core::Cell>* changed = nullptr);
@@ -20,8 +31,8 @@ std::vector<msg::AreaTile> cutTiles(const core::AreaGrid& grid, std::uint32_t ve
 enum class TileOutcome {
     Applied,    ///< the grid now holds it
     Stale,      ///< not newer than the version held: ignored
-    Malformed,  ///< not cut as the world cuts (kTileCells a side), or does not fit a map (at most
-                ///< core::kMaxMapSide a side, the size its first tile gave): ignored
+    Malformed,  ///< not cut as the world cuts (kTileCells a side, levels run-length coded), or does not fit a
+                ///< map (at most core::kMaxMapSide a side, the size its first tile gave): ignored
 };
 
 /// Rebuilds a grid from tiles arriving in any order, keeping the newest version of each tile.
