@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <fstream>
+#include <regex>
+
 #include "swarm/core/pgm.hpp"
 #include "test_processes.hpp"
 
@@ -28,6 +31,38 @@ TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=100"), std::string::npos);
     EXPECT_TRUE(processesWith({"--domain 86"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+}
+
+// Robots sharing processes at the density of the hundred-agent run (a disc of about 283 cells a robot):
+// 400 robots, ten to a process, grouped by where they start (docs/design-shared-processes.md).
+TEST(SwarmScale, FourHundredRobotsInFortyProcessesAtConstantDensityJoinAndHearTheirNeighbours) {
+    const fs::path dir = scratch("scale-shared-400");
+    constexpr int kSide =
+        384;  // 2 * sqrt(283 * 400 / pi) + 4, as bench/distributed_scale.sh --density constant
+    swarm::core::AreaGrid disc(kSide, kSide);
+    for (int r = 0; r < kSide; ++r) {
+        for (int c = 0; c < kSide; ++c) {
+            const double dx = c + 0.5 - kSide / 2.0;
+            const double dy = r + 0.5 - kSide / 2.0;
+            disc.setLevel({r, c}, dx * dx + dy * dy <= (kSide / 2.0 - 2) * (kSide / 2.0 - 2) ? 1 : 0);
+        }
+    }
+    ASSERT_TRUE(swarm::core::savePgm(disc, (dir / "disc.pgm").string()));
+    const std::string scenario =
+        std::regex_replace(readAll(kSource + "/bench/scale.textproto"), std::regex("map: \"[^\"]*\""),
+                           "map: \"" + (dir / "disc.pgm").string() + "\"");
+    std::ofstream(dir / "scale.textproto") << scenario;
+    const pid_t pid = spawnSwarm({"run", (dir / "scale.textproto").string(), "--agents", "400",
+                                  "--robots-per-process", "10", "--domain", "96", "--max-ticks", "150",
+                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "240"},
+                                 dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 300s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 400) << summary;
+    EXPECT_EQ(jsonNumber(summary, "agent_processes"), 40) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "all_joined_seconds"))) << summary;
+    EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.99) << summary;
+    EXPECT_TRUE(processesWith({"--domain 96"}).empty());
 }
 
 // The simulator's largest case (docs/simulator.md): 100,000 robots on a 4096 x 4096 map, with every record

@@ -681,3 +681,60 @@ TEST(SwarmRun, EachBaselineControllerRunsAsProcessesAndMeasuresWhatTheSimulatorD
         EXPECT_TRUE(processesWith({"--domain 88"}).empty());
     }
 }
+
+TEST(SwarmRunSharedProcesses, RobotsSharingProcessesCoverTheCircleAsTheSimulatorDoes) {
+    const fs::path dir = scratch("shared-processes");
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", "24", "--robots-per-process", "4", "--max-ticks", "300",
+                    "--domain", "94", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
+                   dir / "swarm.log");
+    ASSERT_EQ(waitFor(pid, 180s), 0) << readAll(dir / "swarm.log");
+    EXPECT_NE(readAll(dir / "swarm.log").find("24 robots in 6 agent processes"), std::string::npos)
+        << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 24) << summary;
+    EXPECT_EQ(jsonNumber(summary, "agent_processes"), 6) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    // Robots that share a process decide as their own processes would: within 3 points of swarm sim.
+    swarm::config::Overrides same;
+    same.agents = 24;
+    same.maxTicks = 300;
+    const auto spec = swarm::config::loadScenario(kSource + "/scenarios/circle.textproto", same);
+    ASSERT_TRUE(spec) << spec.error();
+    const double simulated = swarm::sim::runScenario(spec.value(), {}).summary.final.coverageRate;
+    EXPECT_NEAR(jsonNumber(summary, "coverage_rate"), simulated, 0.03) << summary;
+    EXPECT_TRUE(processesWith({"--domain 94"}).empty());
+}
+
+TEST(SwarmRunSharedProcesses, AKilledProcessLosesAllItsRobotsAndTheRunGoesOn) {
+    const fs::path dir = scratch("shared-processes-kill");
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", "24", "--robots-per-process", "4", "--max-ticks", "300",
+                    "--domain", "95", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
+                   dir / "swarm.log");
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, log)) << log;
+    std::this_thread::sleep_for(3s);
+    const pid_t victim = theProcessWith({"swarm-agent", "--domain 95", "--participant-id 3 "});
+    ASSERT_GT(victim, 0);
+    std::string cmdline = readAll(fs::path("/proc") / std::to_string(victim) / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    std::smatch ids;
+    ASSERT_TRUE(std::regex_search(cmdline, ids, std::regex("--id ([0-9,]+) "))) << cmdline;
+    kill(victim, SIGKILL);
+    std::vector<std::string> robots;
+    std::stringstream list(ids[1].str());
+    for (std::string id; std::getline(list, id, ',');) {
+        robots.push_back(id);
+    }
+    ASSERT_EQ(robots.size(), 4u) << cmdline;
+    for (const std::string& robot : robots) {
+        EXPECT_TRUE(
+            waitForLine(dir / "run" / "events.log", std::regex(" lost agent=" + robot + " "), 10s, log)
+                .has_value())
+            << "robot " << robot << ": " << log;
+    }
+    EXPECT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    EXPECT_EQ(jsonNumber(readAll(dir / "run" / "summary.json"), "alive"), 20);
+    EXPECT_TRUE(processesWith({"--domain 95"}).empty());
+}
