@@ -57,7 +57,8 @@ expect 2 "subcommand" --
 expect 2 "maps: the map file is a directory" -- sim "$work/dirmap.textproto"
 expect 2 "fifo.pgm: the map file is not a regular file" -- sim circle --map "$work/fifo.pgm"
 expect 2 ": the scenario file is a directory" -- sim "$work"
-expect 2 "agents: 5000 is more than the 1000 agent processes" -- run "$work/many.textproto"
+expect 2 "agents: 5000 robots need 5000 agent processes, more than the 1000" -- run "$work/many.textproto"
+expect 2 "--robots-per-process: Value 0 not in range" -- run circle --robots-per-process 0
 expect 2 "20x: not a probability" -- sim circle --loss 20x
 expect 2 "150%: a probability must be in 0..100%" -- sim circle --loss 150%
 expect 2 "-5ms: a duration must be >= 0" -- sim circle --latency -5ms
