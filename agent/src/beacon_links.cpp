@@ -52,11 +52,18 @@ void BeaconWriter::write(msg::Beacon& beacon, long long nowNs) {
     }
 }
 
-std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> positions, double cellSize) {
+namespace {
+std::set<std::pair<int, int>> cellsOf(std::span<const core::Vec2> positions, double cellSize) {
     std::set<std::pair<int, int>> cells;
     for (const core::Vec2& p : positions) {
         cells.insert(dds::beaconCell(p.x(), p.y(), cellSize));
     }
+    return cells;
+}
+}  // namespace
+
+std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> positions, double cellSize) {
+    const std::set<std::pair<int, int>> cells = cellsOf(positions, cellSize);
     std::set<std::string> topics;
     for (const auto& [x, y] : cells) {
         for (std::string& name : dds::neighbourhoodBeaconTopics(x, y)) {
@@ -67,10 +74,12 @@ std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> position
 }
 
 core::Status BeaconReaders::follow(std::span<const core::Vec2> positions) {
-    std::vector<std::string> wanted = beaconTopicsToRead(positions, cellSize_);
-    if (wanted == topics_) {
+    // Called every tick: no topic names are made unless a robot has changed cell.
+    std::set<std::pair<int, int>> cells = cellsOf(positions, cellSize_);
+    if (cells == cells_) {
         return {};
     }
+    const std::vector<std::string> wanted = beaconTopicsToRead(positions, cellSize_);
     for (auto it = readers_.begin(); it != readers_.end();) {
         if (!std::binary_search(wanted.begin(), wanted.end(), it->first)) {
             node_.remove(subscriber_, it->second);
@@ -88,7 +97,7 @@ core::Status BeaconReaders::follow(std::span<const core::Vec2> positions) {
             readers_[name] = made.value();
         }
     }
-    topics_ = std::move(wanted);
+    cells_ = std::move(cells);
     return {};
 }
 

@@ -12,6 +12,23 @@
 
 using namespace swarm_test;
 
+namespace {
+
+/// A disc `side` cells across, two cells inside the map's edge, saved as a PGM at `path`.
+bool savedDisc(int side, const fs::path& path) {
+    swarm::core::AreaGrid disc(side, side);
+    for (int r = 0; r < side; ++r) {
+        for (int c = 0; c < side; ++c) {
+            const double dx = c + 0.5 - side / 2.0;
+            const double dy = r + 0.5 - side / 2.0;
+            disc.setLevel({r, c}, dx * dx + dy * dy <= (side / 2.0 - 2) * (side / 2.0 - 2) ? 1 : 0);
+        }
+    }
+    return static_cast<bool>(swarm::core::savePgm(disc, path.string()));
+}
+
+}  // namespace
+
 TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     const fs::path dir = scratch("scale-100");
     const auto shmBefore = sharedMemoryFiles();
@@ -39,15 +56,7 @@ TEST(SwarmScale, FourHundredRobotsInFortyProcessesAtConstantDensityJoinAndHearTh
     const fs::path dir = scratch("scale-shared-400");
     constexpr int kSide =
         384;  // 2 * sqrt(283 * 400 / pi) + 4, as bench/distributed_scale.sh --density constant
-    swarm::core::AreaGrid disc(kSide, kSide);
-    for (int r = 0; r < kSide; ++r) {
-        for (int c = 0; c < kSide; ++c) {
-            const double dx = c + 0.5 - kSide / 2.0;
-            const double dy = r + 0.5 - kSide / 2.0;
-            disc.setLevel({r, c}, dx * dx + dy * dy <= (kSide / 2.0 - 2) * (kSide / 2.0 - 2) ? 1 : 0);
-        }
-    }
-    ASSERT_TRUE(swarm::core::savePgm(disc, (dir / "disc.pgm").string()));
+    ASSERT_TRUE(savedDisc(kSide, dir / "disc.pgm"));
     const std::string scenario =
         std::regex_replace(readAll(kSource + "/bench/scale.textproto"), std::regex("map: \"[^\"]*\""),
                            "map: \"" + (dir / "disc.pgm").string() + "\"");
@@ -70,15 +79,7 @@ TEST(SwarmScale, FourHundredRobotsInFortyProcessesAtConstantDensityJoinAndHearTh
 TEST(SimulatorScale, AHundredThousandRobotsRecordAndDrawWithinFourGigabytes) {
     const fs::path dir = scratch("sim-100k");
     constexpr int kSide = 4096;
-    swarm::core::AreaGrid disc(kSide, kSide);
-    for (int r = 0; r < kSide; ++r) {
-        for (int c = 0; c < kSide; ++c) {
-            const double dx = c + 0.5 - kSide / 2.0;
-            const double dy = r + 0.5 - kSide / 2.0;
-            disc.setLevel({r, c}, dx * dx + dy * dy <= (kSide / 2.0 - 2) * (kSide / 2.0 - 2) ? 1 : 0);
-        }
-    }
-    ASSERT_TRUE(swarm::core::savePgm(disc, (dir / "disc.pgm").string()));
+    ASSERT_TRUE(savedDisc(kSide, dir / "disc.pgm"));
     const pid_t pid = spawnSwarm({"sim", "circle", "--map", (dir / "disc.pgm").string(), "--agents", "100000",
                                   "--max-ticks", "20", "--out", (dir / "run").string()},
                                  dir / "sim.log");

@@ -682,12 +682,22 @@ TEST(SwarmRun, EachBaselineControllerRunsAsProcessesAndMeasuresWhatTheSimulatorD
     }
 }
 
+namespace {
+
+/// `swarm run circle` with 24 robots, 4 to a process, for 300 ticks on `domain`, its run directory in
+/// dir/run.
+pid_t spawnTwentyFourRobotsInSixProcesses(const fs::path& dir, int domain) {
+    return spawnSwarm(
+        {"run", "circle", "--agents", "24", "--robots-per-process", "4", "--max-ticks", "300", "--domain",
+         std::to_string(domain), "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
+        dir / "swarm.log");
+}
+
+}  // namespace
+
 TEST(SwarmRunSharedProcesses, RobotsSharingProcessesCoverTheCircleAsTheSimulatorDoes) {
     const fs::path dir = scratch("shared-processes");
-    const pid_t pid =
-        spawnSwarm({"run", "circle", "--agents", "24", "--robots-per-process", "4", "--max-ticks", "300",
-                    "--domain", "94", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
-                   dir / "swarm.log");
+    const pid_t pid = spawnTwentyFourRobotsInSixProcesses(dir, 94);
     ASSERT_EQ(waitFor(pid, 180s), 0) << readAll(dir / "swarm.log");
     EXPECT_NE(readAll(dir / "swarm.log").find("24 robots in 6 agent processes"), std::string::npos)
         << readAll(dir / "swarm.log");
@@ -708,10 +718,7 @@ TEST(SwarmRunSharedProcesses, RobotsSharingProcessesCoverTheCircleAsTheSimulator
 
 TEST(SwarmRunSharedProcesses, AKilledProcessLosesAllItsRobotsAndTheRunGoesOn) {
     const fs::path dir = scratch("shared-processes-kill");
-    const pid_t pid =
-        spawnSwarm({"run", "circle", "--agents", "24", "--robots-per-process", "4", "--max-ticks", "300",
-                    "--domain", "95", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "150"},
-                   dir / "swarm.log");
+    const pid_t pid = spawnTwentyFourRobotsInSixProcesses(dir, 95);
     std::string log;
     ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, log)) << log;
     std::this_thread::sleep_for(3s);

@@ -2,6 +2,7 @@
 /// DDS wiring of the agent's beacons (docs/dds.md, "Traffic that scales with neighbours").
 
 #include <map>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
@@ -74,7 +75,7 @@ class BeaconReaders {
     dds::Node& node_;
     double cellSize_;
     eprosima::fastdds::dds::Subscriber* subscriber_;
-    std::vector<std::string> topics_;  ///< what readers_ holds, as beaconTopicsToRead gave it
+    std::set<std::pair<int, int>> cells_;  ///< the robots' cells that readers_ was made for
     std::map<std::string, eprosima::fastdds::dds::DataReader*> readers_;
 };
 
