@@ -24,7 +24,8 @@
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-swarm="${SWARM_BUILD_DIR:-$root/build}/bin/swarm"
+build="${SWARM_BUILD_DIR:-$root/build}"
+swarm="$build/bin/swarm"
 runs=3
 ticks=200
 density=fixed
@@ -49,6 +50,9 @@ while [ $# -gt 0 ]; do
 done
 [ ${#sizes[@]} -gt 0 ] || sizes=(50 100 200)
 [ -x "$swarm" ] || { echo "build first: scripts/test or ./swarm" >&2; exit 1; }
+# The floor's program is a bench target, which ./swarm does not build: built here, before any run is timed.
+floor="$build/bin/swarm-fanout-floor"
+[ -x "$floor" ] || cmake --build "$build" --target swarm-fanout-floor >/dev/null 2>&1 || true
 command -v nstat >/dev/null || { echo "distributed_scale.sh needs nstat (Debian package iproute2)" >&2; exit 1; }
 work="$(mktemp -d /tmp/swarm-scale.XXXXXX)"
 
@@ -120,11 +124,10 @@ done
 # The floor: one sender to 18 receivers (about the agents a beacon reaches in bench/scale.textproto's
 # 3 x 3 cells at 100 agents), every datagram waking its receiver (100 Hz); and 18 a round at 10 Hz (the
 # neighbours that beacon in one phase of a tick) taken with one wake-up and a 5 ms wait.
-floor="$(dirname "$swarm")/swarm-fanout-floor"
 if [ -x "$floor" ]; then
   floor_lines=$("$floor" 100 18 5; "$floor" 10 18 5 18 5)
 else
-  floor_lines="(no $floor: built with SWARM_BUILD_BENCH=OFF)"
+  floor_lines="(no $floor: it could not be built; SWARM_BUILD_BENCH=OFF?)"
 fi
 python3 - "$work/runs.txt" <<'PY'
 import json, statistics, sys
