@@ -138,6 +138,8 @@ class AgentRun {
             eventPublisher_, dds::kJoinRequestTopic, dds::kStateWriterProfile));
         telemetryWriter_ = made(node_->writerOn<msg::TelemetryPubSubType>(
             eventPublisher_, dds::kTelemetryTopic, dds::kEventWriterProfile));
+        allBeaconsWriter_ = made(node_->writerOn<msg::BeaconPubSubType>(
+            beaconPublisher_, dds::kAllBeaconsTopic, dds::kBeaconWriterProfile));
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
@@ -308,7 +310,8 @@ class AgentRun {
         const long long nowNs = dds::wallClockNs();
         for (auto& r : robots_) {
             if (!r->failed()) {
-                r->beacon(tick, nowNs);
+                msg::Beacon b = r->beacon(tick, nowNs);
+                allBeaconsWriter_->write(&b);
             }
         }
     }
@@ -478,6 +481,7 @@ class AgentRun {
     fdds::DataReader* assignmentReader_ = nullptr;
     fdds::DataWriter* joinWriter_ = nullptr;
     fdds::DataWriter* telemetryWriter_ = nullptr;
+    fdds::DataWriter* allBeaconsWriter_ = nullptr;  ///< every robot's beacon, for the monitor
     std::optional<dds::DataWait> stateArrives_;
 
     std::optional<msg::RunControl> control_;

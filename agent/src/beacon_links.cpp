@@ -9,7 +9,7 @@
 namespace swarm::agent {
 
 namespace {
-// How long the writer of a cell just left stays after the new one has been matched (discovery under load).
+// How long no reader may have matched a new cell's writer before the writer of the cell just left goes.
 constexpr long long kHandoverNs = 1'000'000'000;
 }  // namespace
 
@@ -36,7 +36,8 @@ core::Status BeaconWriter::moveTo(const core::Vec2& pos, long long nowNs) {
         cell_ = cell;
         writer_ = made.value();
     }
-    leftAtNs_ = nowNs;
+    matched_ = dds::matchedReaders(writer_);
+    lastMatchedNs_ = nowNs;
     return {};
 }
 
@@ -46,7 +47,11 @@ void BeaconWriter::write(msg::Beacon& beacon, long long nowNs) {
         return;
     }
     leaving_->write(&beacon);
-    if (nowNs - leftAtNs_ >= kHandoverNs && matchedBeyondOurselves(writer_)) {
+    if (const int matched = dds::matchedReaders(writer_); matched != matched_) {
+        matched_ = matched;
+        lastMatchedNs_ = nowNs;
+    }
+    if (nowNs - lastMatchedNs_ >= kHandoverNs) {
         node_.remove(publisher_, leaving_);
         leaving_ = nullptr;
     }

@@ -82,9 +82,10 @@ core::Status HostedRobot::decideAndMove(long long tick, const RobotWorld& world,
     return {};
 }
 
-void HostedRobot::beacon(long long tick, long long nowNs) {
+msg::Beacon HostedRobot::beacon(long long tick, long long nowNs) {
     msg::Beacon b = beaconOf(id(), *robot_, tick, ++seq_, nowNs);
     writer_->write(b, b.stamp_ns());
+    return b;
 }
 
 core::Status HostedRobot::keep(long long tick, const std::string& runId, int participantId, long long nowNs) {

@@ -26,10 +26,17 @@
          deadline and no liveliness: the monitor notices a robot that stops sending by its own clock
          (--lost-after-ms), and the writer's deadline timer and liveliness messages cost the host 18 % of
          its CPU per beacon at 100 agents (docs/dds.md, Scale). Resource limits are explicit: the default of
-         10 instances would silently drop all but 10 neighbours. -->
+         10 instances would silently drop all but 10 neighbours, and a process's writer of all beacons
+         carries one instance per robot it hosts (at most 1000). -->
     <data_writer profile_name="swarm.beacon.writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+          <allocated_samples>1</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -37,7 +44,7 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
     </data_writer>
-    <!-- Beacon readers (an agent's of its 3 x 3 cells, the monitor's of every cell) keep the last 4 per
+    <!-- Beacon readers (an agent's of its 3 x 3 cells, the monitor's of all beacons) keep the last 4 per
          robot, so that two beacons arriving between two takes are both counted (only the newest is used);
          a sequence gap is then a real loss. -->
     <data_reader profile_name="swarm.beacon.reader">

@@ -149,6 +149,8 @@ class Session {
             stateSubscriber_, dds::kTelemetryTopic, dds::kEventReaderProfile));
         auto* assignments = made(node_->readerOn<msg::AssignmentPubSubType>(
             stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile));
+        beaconReader_ = made(node_->readerOn<msg::BeaconPubSubType>(beaconSubscriber_, dds::kAllBeaconsTopic,
+                                                                    dds::kBeaconReaderProfile));
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
@@ -174,12 +176,15 @@ class Session {
             event(tick, "map version=" + std::to_string(mapVersionSeen_) +
                             " area_cells=" + std::to_string(area_.grid().insideCount()));
         }
-        if (beaconReaders_.empty() && spec_ && area_.complete()) {
-            if (const Stop stop = makeBeaconReaders()) {
-                return stop;
-            }
+        if (!beaconCheck_ && spec_ && area_.complete()) {
+            const core::AreaGrid& grid = area_.grid();
+            beaconCheck_ =
+                dds::BeaconCheck::forRun(grid.width(), grid.height(), spec_->robot.speedCellsPerTick,
+                                         static_cast<std::uint32_t>(spec_->agents));
         }
-        takeBeacons(now, tick, std::max(0LL, running ? clock.tickAt(now) : 0));
+        if (beaconCheck_) {
+            takeBeacons(now, tick, std::max(0LL, running ? clock.tickAt(now) : 0));
+        }
         takeTelemetry(now, running);
         checkLiveness(now, tick);
         if (running && area_.complete() && sampleTick > sampledTick_) {
@@ -288,55 +293,33 @@ class Session {
         return std::nullopt;
     }
 
-    /// One beacon reader per map cell (and the ring of cells around the map), once the map size is known.
-    Stop makeBeaconReaders() {
-        const core::AreaGrid& grid = area_.grid();
-        beaconCheck_ = dds::BeaconCheck::forRun(grid.width(), grid.height(), spec_->robot.speedCellsPerTick,
-                                                static_cast<std::uint32_t>(spec_->agents));
-        const auto [maxX, maxY] = dds::beaconCell(grid.width(), grid.height(), spec_->robot.perceptionCells);
-        for (int cy = -1; cy <= maxY; ++cy) {
-            for (int cx = -1; cx <= maxX; ++cx) {
-                auto made = node_->readerOn<msg::BeaconPubSubType>(
-                    beaconSubscriber_, dds::beaconTopic(cx, cy), dds::kBeaconReaderProfile);
-                if (!made) {
-                    return stopWith(app::kExitFailure, made.error());
-                }
-                beaconReaders_.push_back(made.value());
-            }
-        }
-        return std::nullopt;
-    }
-
     /// Every new beacon, checked (a refusal counted and logged once per sender and fault), into the tracks.
     void takeBeacons(long long now, long long tick, long long runTick) {
-        for (fdds::DataReader* beaconReader : beaconReaders_) {
-            dds::takeAll<msg::Beacon>(beaconReader, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
-                const dds::SenderKey sender = dds::senderOf(info);
-                if (const auto fault = beaconCheck_->check(
-                        {b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()}, sender, roster_, runTick)) {
-                    if (refusals_.count(*fault, sender)) {
-                        spdlog::warn(
-                            "monitor: refused a beacon for robot {} from participant {}: {} (counted)",
-                            b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
-                    }
-                    return;
+        dds::takeAll<msg::Beacon>(beaconReader_, [&](const msg::Beacon& b, const fdds::SampleInfo& info) {
+            const dds::SenderKey sender = dds::senderOf(info);
+            if (const auto fault = beaconCheck_->check({b.agent_id(), b.x(), b.y(), b.vx(), b.vy(), b.tick()},
+                                                       sender, roster_, runTick)) {
+                if (refusals_.count(*fault, sender)) {
+                    spdlog::warn("monitor: refused a beacon for robot {} from participant {}: {} (counted)",
+                                 b.agent_id(), dds::hexOf(sender), dds::faultName(*fault));
                 }
-                const HeardBeacon heard{b.agent_id(),  {b.x(), b.y()}, {b.vx(), b.vy()},
-                                        b.converged(), b.seq(),        b.stamp_ns()};
-                const RobotTracks::News news = tracks_.hear(heard, now);
-                if (news == RobotTracks::News::Duplicate || news == RobotTracks::News::FromFailed) {
-                    return;
-                }
-                ++figures_.beaconsAtMonitor;
-                agesMs_.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
-                if (news == RobotTracks::News::Joined) {
-                    event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
-                          tick > 0);
-                } else if (news == RobotTracks::News::Rejoined) {
-                    event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
-                }
-            });
-        }
+                return;
+            }
+            const HeardBeacon heard{b.agent_id(),  {b.x(), b.y()}, {b.vx(), b.vy()},
+                                    b.converged(), b.seq(),        b.stamp_ns()};
+            const RobotTracks::News news = tracks_.hear(heard, now);
+            if (news == RobotTracks::News::Duplicate || news == RobotTracks::News::FromFailed) {
+                return;
+            }
+            ++figures_.beaconsAtMonitor;
+            agesMs_.push_back(app::nsToMs(info.reception_timestamp.to_ns() - b.stamp_ns()));
+            if (news == RobotTracks::News::Joined) {
+                event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
+                      tick > 0);
+            } else if (news == RobotTracks::News::Rejoined) {
+                event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
+            }
+        });
     }
 
     /// The agents' telemetry, checked, kept; and the delivery ground truth: whom the monitor sees within
@@ -565,11 +548,11 @@ class Session {
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Subscriber* beaconSubscriber_ = nullptr;
     fdds::DataReader* telemetryReader_ = nullptr;
-    std::vector<fdds::DataReader*> beaconReaders_;
-    dds::Refusals refusals_;  ///< every sample refused here, for summary.json
-    dds::Roster roster_;      ///< who the world let in, and as which robot
+    fdds::DataReader* beaconReader_ = nullptr;  ///< all beacons; taken once the map is known
+    dds::Refusals refusals_;                    ///< every sample refused here, for summary.json
+    dds::Roster roster_;                        ///< who the world let in, and as which robot
     std::optional<dds::StateIntake> state_;
-    std::optional<dds::BeaconCheck> beaconCheck_;  ///< made with the beacon readers, once the map is known
+    std::optional<dds::BeaconCheck> beaconCheck_;  ///< made once the map is known
 
     std::optional<msg::RunControl> control_;
     std::optional<msg::RunControl> controlSaved_;

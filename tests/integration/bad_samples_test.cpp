@@ -31,7 +31,8 @@ std::string rejectedGroup(const std::string& summary, const std::string& group) 
     return std::regex_search(summary, m, pattern) ? m.str() : std::string();
 }
 
-/// A participant of its own on the run's domain, writing every kind of bad beacon on every cell's topic.
+/// A participant of its own on the run's domain, writing every kind of bad beacon on every cell's topic
+/// (the agents read them) and on the topic of all beacons (the monitor reads it).
 class Intruder {
   public:
     explicit Intruder(int domain = kDomain) {
@@ -50,6 +51,8 @@ class Intruder {
                     publisher, swarm::dds::beaconTopic(cx, cy), swarm::dds::kBeaconWriterProfile)));
             }
         }
+        writers_.push_back(made(node_->writerOn<msg::BeaconPubSubType>(
+            publisher, swarm::dds::kAllBeaconsTopic, swarm::dds::kBeaconWriterProfile)));
         controlWriter_ = made(node_->writerOn<msg::RunControlPubSubType>(
             publisher, swarm::dds::kRunControlTopic, swarm::dds::kStateWriterProfile));
         tileWriter_ = made(node_->writerOn<msg::AreaTilePubSubType>(publisher, swarm::dds::kAreaTileTopic,

@@ -330,7 +330,6 @@ TEST(ProcessDeath, AnAgentStartedAgainWithItsIdTakesItsRobotBackFromItsLastBeaco
     ASSERT_TRUE(fields) << body;
     // Its arguments name a spare participant id, which it takes because its predecessor died with the first.
     const pid_t again = spawnProgram(argv, dir / "agent-5-again.log");
-    const ChildGuard reapAgain(again);
     // It takes its robot back once it has joined: well within the 13 s the whole test takes alone, but once
     // not within 30 s in a full suite on a slow hour of a 2-core machine, so the deadline leaves room.
     ASSERT_TRUE(waitForLine(dir / "agent-5-again.log",

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <regex>
 
 #include "swarm/dds/node.hpp"
@@ -30,7 +31,8 @@ mode_t modeOf(const fs::path& path) {
     return ::stat(path.c_str(), &st) == 0 ? (st.st_mode & 0777) : 0;
 }
 
-/// A participant on the run's domain that listens to the telemetry and beacons and, once a second, tells
+/// A participant on the run's domain that listens to the telemetry and beacons (the topic of all beacons and
+/// every cell's) and, once a second, tells
 /// the swarm to stop. `securityDir` empty: no certificate at all.
 class Outsider {
   public:
@@ -52,6 +54,8 @@ class Outsider {
         swarm::dds::EndpointBatch made;
         telemetry_ = made(node_->readerOn<msg::TelemetryPubSubType>(subscriber, swarm::dds::kTelemetryTopic,
                                                                     swarm::dds::kEventReaderProfile));
+        beacons_.push_back(made(node_->readerOn<msg::BeaconPubSubType>(
+            subscriber, swarm::dds::kAllBeaconsTopic, swarm::dds::kBeaconReaderProfile)));
         for (int cy = -1; cy <= 5; ++cy) {
             for (int cx = -1; cx <= 5; ++cx) {
                 beacons_.push_back(made(node_->readerOn<msg::BeaconPubSubType>(
@@ -62,7 +66,10 @@ class Outsider {
             node_->publisher(), swarm::dds::kRunControlTopic, swarm::dds::kStateWriterProfile));
     }
     /// Whether it has the readers (listens) and the writer (stops) its permissions, if any, allow.
-    bool listens() const { return node_ && telemetry_ && !beacons_.empty() && beacons_.front(); }
+    bool listens() const {
+        return node_ && telemetry_ &&
+               std::any_of(beacons_.begin(), beacons_.end(), [](auto* r) { return r; });
+    }
     bool stops() const { return node_ && control_; }
 
     /// For `seconds`: a STOPPED each second, and every sample heard counted.

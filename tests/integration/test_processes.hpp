@@ -2,6 +2,7 @@
 // What the integration tests need around real processes: spawning `swarm`, waiting with a deadline,
 // reading logs and summaries, and looking for leftovers (processes, /dev/shm files) on the whole host.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -100,6 +101,31 @@ inline std::set<std::string> sharedMemoryFiles() {
     return files;
 }
 
+/// Every child spawnProgram started that no waitFor has reaped: killed and reaped when its test ends (a
+/// failed ASSERT returns early), so that no process of a test outlives it and holds its DDS domain for the
+/// next test.
+class ChildReaper : public ::testing::EmptyTestEventListener {
+  public:
+    static std::set<pid_t>& children() {
+        static std::set<pid_t> pids;
+        return pids;
+    }
+    void OnTestEnd(const ::testing::TestInfo&) override {
+        for (const pid_t pid : children()) {
+            int status = 0;
+            if (waitpid(pid, &status, WNOHANG) == 0) {
+                kill(pid, SIGKILL);
+                waitpid(pid, &status, 0);
+            }
+        }
+        children().clear();
+    }
+};
+inline const bool kChildReaperInstalled = [] {
+    ::testing::UnitTest::GetInstance()->listeners().Append(new ChildReaper);  // the listeners own it
+    return true;
+}();
+
 /// Starts `argv` with its output in `log`, returns its pid.
 inline pid_t spawnProgram(std::vector<std::string> argv, const fs::path& log) {
     const pid_t pid = fork();
@@ -114,6 +140,7 @@ inline pid_t spawnProgram(std::vector<std::string> argv, const fs::path& log) {
         execv(raw[0], raw.data());
         _exit(127);
     }
+    ChildReaper::children().insert(pid);
     return pid;
 }
 
@@ -130,33 +157,16 @@ inline int waitFor(pid_t pid, std::chrono::seconds limit) {
     int status = 0;
     while (std::chrono::steady_clock::now() < until) {
         if (waitpid(pid, &status, WNOHANG) == pid) {
+            ChildReaper::children().erase(pid);
             return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         }
         std::this_thread::sleep_for(50ms);
     }
     kill(pid, SIGKILL);
     waitpid(pid, &status, 0);
+    ChildReaper::children().erase(pid);
     return -1;
 }
-
-/// A child the test started by hand, killed and reaped if the test ends before it did (a failed ASSERT), so
-/// that no process of the test outlives it.
-class ChildGuard {
-  public:
-    explicit ChildGuard(pid_t pid) : pid_(pid) {}
-    ~ChildGuard() {
-        int status = 0;
-        if (pid_ > 0 && waitpid(pid_, &status, WNOHANG) == 0) {
-            kill(pid_, SIGKILL);
-            waitpid(pid_, &status, 0);
-        }
-    }
-    ChildGuard(const ChildGuard&) = delete;
-    ChildGuard& operator=(const ChildGuard&) = delete;
-
-  private:
-    pid_t pid_;
-};
 
 /// Polls `file` until `pattern` appears or `limit` passes; returns the first match.
 inline std::optional<std::smatch> waitForLine(const fs::path& file, const std::regex& pattern,

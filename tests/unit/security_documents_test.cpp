@@ -36,6 +36,20 @@ TEST(SecurityDocuments, OnlyTheWorldMayPublishRunControlAndTheMonitorPublishesNo
     EXPECT_NE(agent.find("<subject_name>CN=agent-3,O=swarm-dvf</subject_name>"), std::string::npos);
 }
 
+TEST(SecurityDocuments, AgentsReadTheCellsAndOnlyTheMonitorReadsEveryBeacon) {
+    const auto subscribed = [](const std::string& xml) {
+        const auto begin = xml.find("<subscribe>");
+        return xml.substr(begin, xml.find("</subscribe>") - begin);
+    };
+    const std::string agent = subscribed(permissionsXml("agent-3", Role::Agent, 7));
+    const std::string monitor = subscribed(permissionsXml("monitor", Role::Monitor, 7));
+    EXPECT_NE(agent.find("<topic>swarm/beacon/cell_*</topic>"), std::string::npos) << agent;
+    EXPECT_EQ(agent.find(kAllBeaconsTopic), std::string::npos) << agent;
+    EXPECT_NE(monitor.find(std::string("<topic>") + kAllBeaconsTopic + "</topic>"), std::string::npos)
+        << monitor;
+    EXPECT_EQ(monitor.find("cell_"), std::string::npos) << monitor;
+}
+
 TEST(SecurityDocuments, TheGovernanceAdmitsNoUnauthenticatedParticipantAndEncryptsEveryTopic) {
     const std::string g = governanceXml(7);
     EXPECT_NE(g.find("<allow_unauthenticated_participants>false</allow_unauthenticated_participants>"),

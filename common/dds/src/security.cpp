@@ -34,8 +34,10 @@ std::string topicList(const std::vector<std::string>& topics) {
     return out + "</topics>";
 }
 
-// Every cell's beacon topic (topics.hpp: swarm/beacon/cell_X_Y).
-constexpr const char* kAllBeaconTopics = "swarm/beacon/*";
+// Every beacon topic: each cell's (topics.hpp: swarm/beacon/cell_X_Y) and the one of all beacons.
+constexpr const char* kEveryBeaconTopic = "swarm/beacon/*";
+// The cells' beacon topics only: what an agent reads.
+constexpr const char* kCellBeaconTopics = "swarm/beacon/cell_*";
 
 }  // namespace
 
@@ -115,11 +117,11 @@ std::string permissionsXml(const std::string& identity, Role role, int domain) {
             break;
         case Role::Monitor:
             subscribe = {kRunControlTopic, kAreaTileTopic, kAssignmentTopic, kTelemetryTopic,
-                         kAllBeaconTopics};
+                         kAllBeaconsTopic};
             break;
         case Role::Agent:
-            publish = {kAllBeaconTopics, kTelemetryTopic, kJoinRequestTopic};
-            subscribe = {kAllBeaconTopics, kRunControlTopic, kAreaTileTopic, kAssignmentTopic};
+            publish = {kEveryBeaconTopic, kTelemetryTopic, kJoinRequestTopic};
+            subscribe = {kCellBeaconTopics, kRunControlTopic, kAreaTileTopic, kAssignmentTopic};
             break;
     }
     std::ostringstream x;

@@ -17,10 +17,10 @@ namespace swarm::agent {
 
 /// One robot's beacon writer: on the topic of the cell it stands in. Moving to another cell replaces it.
 ///
-/// The writer of the cell just left stays, carrying the same beacons, until the new writer has been
-/// matched by a reader other than our process's own (the monitor reads every cell) and kHandoverNs have
-/// passed: the monitor and the neighbours learn of the new writer through discovery, which took more than a
-/// second under load, and meanwhile they took a robot that had only moved for a silent one (docs/dds.md).
+/// The writer of the cell just left stays, carrying the same beacons, until discovery of the new writer
+/// has gone quiet: no reader has matched it for kHandoverNs. The neighbours learn of the new writer through
+/// discovery, which took more than a second under load, and meanwhile they would not hear a robot that had
+/// only moved (docs/dds.md). (The monitor reads every beacon on kAllBeaconsTopic, whatever the cell.)
 class BeaconWriter {
   public:
     BeaconWriter(dds::Node& node, eprosima::fastdds::dds::Publisher* publisher, double cellSize)
@@ -32,11 +32,6 @@ class BeaconWriter {
     void write(msg::Beacon& beacon, long long nowNs);
 
   private:
-    /// Our process's reader of the cell always matches our writer; anything more is someone else.
-    static bool matchedBeyondOurselves(eprosima::fastdds::dds::DataWriter* writer) {
-        return dds::matchedReaders(writer) >= 2;
-    }
-
     dds::Node& node_;
     eprosima::fastdds::dds::Publisher* publisher_;
     double cellSize_;
@@ -45,7 +40,8 @@ class BeaconWriter {
     std::pair<int, int> leavingCell_{0, 0};
     // The writer of the cell just left, until the handover is done.
     eprosima::fastdds::dds::DataWriter* leaving_ = nullptr;
-    long long leftAtNs_ = 0;
+    int matched_ = 0;              ///< readers the current writer had matched at the last write
+    long long lastMatchedNs_ = 0;  ///< when that count last changed (or the robot changed cell)
 };
 
 /// The beacon topics a process reads for robots standing at `positions`: each robot's cell and the eight

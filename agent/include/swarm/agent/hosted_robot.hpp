@@ -74,8 +74,9 @@ class HostedRobot {
     core::Status decideAndMove(long long tick, const RobotWorld& world,
                                std::span<const dds::AreaAssembler::Rect> areaChanges,
                                const core::PheromoneField* field);
-    /// Its beacon of `tick` (0: while the swarm assembles).
-    void beacon(long long tick, long long nowNs);
+    /// Its beacon of `tick` (0: while the swarm assembles), written on its cell's topic; returned for the
+    /// process to write on the topic of all beacons.
+    msg::Beacon beacon(long long tick, long long nowNs);
     /// Its body record; its writer follows it to its cell. Fails with the message of a file or writer error.
     core::Status keep(long long tick, const std::string& runId, int participantId, long long nowNs);
     /// Its telemetry of `tick`, every kTelemetryEveryTicks, with `processRefusals` (samples the process

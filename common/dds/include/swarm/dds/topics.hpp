@@ -15,9 +15,13 @@ inline constexpr const char* kJoinRequestTopic = "swarm/join_request";
 inline constexpr const char* kAssignmentTopic = "swarm/assignment";
 inline constexpr const char* kPheromoneDepositTopic = "swarm/pheromone_deposit";  ///< BAPS runs only
 inline constexpr const char* kPheromoneTileTopic = "swarm/pheromone_tile";        ///< BAPS runs only
+/// Every robot's beacon, also written here by its process: the monitor (and any tool that watches the whole
+/// swarm) reads one topic with one reader, not one per cell. Beside the cell topics, never instead.
+inline constexpr const char* kAllBeaconsTopic = "swarm/beacon/all";
 
 inline constexpr const char* kBeaconWriterProfile = "swarm.beacon.writer";
-inline constexpr const char* kBeaconReaderProfile = "swarm.beacon.reader";  ///< agents' and the monitor's
+inline constexpr const char* kBeaconReaderProfile =
+    "swarm.beacon.reader";  ///< agents' (cells) and the monitor's (all)
 inline constexpr const char* kStateWriterProfile = "swarm.state.writer";
 inline constexpr const char* kStateReaderProfile = "swarm.state.reader";
 inline constexpr const char* kEventWriterProfile = "swarm.event.writer";
