@@ -195,7 +195,7 @@ class AgentRun {
     }
 
     /// The run's scenario and every robot: where its last process left it (its body file) or its start, its
-    /// controller, its beacon writer; the readers for all of them and, for BAPS, the shared field.
+    /// controller; the beacon writers and readers for all of them and, for BAPS, the shared field.
     Stop takeRobots() {
         auto parsed = app::scenarioOfRun(*control_);
         if (!parsed) {
@@ -215,6 +215,7 @@ class AgentRun {
                      robots_.size() > 1
                          ? fmt::format(" with {} robots: {}", robots_.size(), fmt::join(robotIds(), ", "))
                          : "");
+        writers_.emplace(*node_, beaconPublisher_, spec_.robot.perceptionCells, robots_.size());
         readers_.emplace(*node_, spec_.robot.perceptionCells);
         if (const Stop stop = followRobots()) {
             return stop;
@@ -242,19 +243,19 @@ class AgentRun {
             }
             bodyFile.emplace(std::move(opened).value());
         }
-        if (auto taken = r.take(spec_, body, std::move(bodyFile), roster_, *node_, beaconPublisher_,
-                                dds::wallClockNs());
-            !taken) {
-            return stopWith(app::kExitFailure, taken.error());
-        }
+        r.take(spec_, body, std::move(bodyFile), roster_, dds::wallClockNs());
         return std::nullopt;
     }
 
-    /// The beacon readers for where the robots stand now.
+    /// The beacon writers and readers for where the robots stand now.
     Stop followRobots() {
         std::vector<Vec2> positions;
-        for (const auto& r : robots_) {
-            positions.push_back(r->position());
+        for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
+            positions.push_back(robots_[slot]->position());
+            writers_->place(slot, positions.back());
+        }
+        if (auto written = writers_->update(dds::wallClockNs()); !written) {
+            return stopWith(app::kExitFailure, written.error());
         }
         if (auto followed = readers_->follow(positions); !followed) {
             return stopWith(app::kExitFailure, followed.error());
@@ -308,9 +309,10 @@ class AgentRun {
 
     void beaconAll(long long tick) {
         const long long nowNs = dds::wallClockNs();
-        for (auto& r : robots_) {
-            if (!r->failed()) {
-                msg::Beacon b = r->beacon(tick, nowNs);
+        for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
+            if (!robots_[slot]->failed()) {
+                msg::Beacon b = robots_[slot]->beacon(tick, nowNs);
+                writers_->write(slot, b);
                 allBeaconsWriter_->write(&b);
             }
         }
@@ -435,16 +437,15 @@ class AgentRun {
         return report(tick);
     }
 
-    /// Each robot's body and writer, the readers for where they stand now, telemetry every
+    /// Each robot's body, the writers and readers for where they stand now, telemetry every
     /// kTelemetryEveryTicks, and whether the monitor ever heard the process.
     Stop report(long long tick) {
-        const long long nowNs = dds::wallClockNs();
         const int participantId = options_.network.participantId.value_or(-1);
         for (auto& r : robots_) {
             if (r->failed()) {
                 continue;
             }
-            if (auto kept = r->keep(tick, control_->run_id(), participantId, nowNs); !kept) {
+            if (auto kept = r->keep(tick, control_->run_id(), participantId); !kept) {
                 return stopWith(app::kExitFailure, kept.error());
             }
             // The process's own refusals (state samples) go out once, with its first robot's.
@@ -493,6 +494,7 @@ class AgentRun {
     config::ScenarioSpec spec_;
     std::optional<core::BoundaryField> boundary_;
     std::vector<std::unique_ptr<HostedRobot>> robots_;  ///< in the order of options_.ids
+    std::optional<BeaconWriters> writers_;
     std::optional<BeaconReaders> readers_;
     std::vector<KeptBeacon> taken_;  ///< the beacons of this tick, taken once for every robot
     std::optional<PheromoneLink> pheromone_;

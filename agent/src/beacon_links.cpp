@@ -2,64 +2,114 @@
 
 #include <algorithm>
 #include <set>
+#include <utility>
 
-#include "swarm/dds/topics.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::agent {
 
-namespace {
-// How long no reader may have matched a new cell's writer before the writer of the cell just left goes.
-constexpr long long kHandoverNs = 1'000'000'000;
-}  // namespace
-
-core::Status BeaconWriter::moveTo(const core::Vec2& pos, long long nowNs) {
-    const auto cell = dds::beaconCell(pos.x(), pos.y(), cellSize_);
-    if (writer_ != nullptr && cell == cell_) {
-        return {};
+void WritingCells::place(std::size_t slot, Cell cell) {
+    Robot& r = robots_[slot];
+    if (r.cell == cell) {
+        return;
     }
-    if (leaving_ != nullptr && cell == leavingCell_) {
-        // Back into the cell just left (a robot on a cell border): its writer is matched already.
-        std::swap(writer_, leaving_);
-        std::swap(cell_, leavingCell_);
-    } else {
+    if (r.leaving == cell) {
+        std::swap(r.cell, r.leaving);  // back into the cell just left (a robot on a cell border)
+        return;
+    }
+    r.leaving = r.cell;  // none on its first placement
+    r.cell = cell;
+}
+
+void WritingCells::observe(Cell cell, int matched, long long nowNs) {
+    const auto [it, made] = writers_.try_emplace(cell, Writer{matched, nowNs});
+    if (!made && it->second.matched != matched) {
+        it->second = {matched, nowNs};
+    }
+}
+
+void WritingCells::settle(long long nowNs) {
+    for (Robot& r : robots_) {
+        if (!r.leaving) {
+            continue;
+        }
+        const auto it = writers_.find(*r.cell);
+        if (it != writers_.end() && nowNs - it->second.lastChangeNs >= kHandoverNs) {
+            r.leaving.reset();
+        }
+    }
+}
+
+std::vector<Cell> WritingCells::cellsOf(std::size_t slot) const {
+    std::vector<Cell> out;
+    for (const auto& c : {robots_[slot].cell, robots_[slot].leaving}) {
+        if (c) {
+            out.push_back(*c);
+        }
+    }
+    return out;
+}
+
+std::set<Cell> WritingCells::cells() const {
+    std::set<Cell> out;
+    for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
+        for (const Cell& c : cellsOf(slot)) {
+            out.insert(c);
+        }
+    }
+    return out;
+}
+
+core::Status BeaconWriters::update(long long nowNs) {
+    if (auto made = makeMissing(nowNs); !made) {
+        return made;
+    }
+    for (const auto& [cell, writer] : writers_) {
+        cells_.observe(cell, dds::matchedReaders(writer), nowNs);
+    }
+    cells_.settle(nowNs);
+    removeUnused();
+    return {};
+}
+
+core::Status BeaconWriters::makeMissing(long long nowNs) {
+    for (const Cell& cell : cells_.cells()) {
+        if (writers_.count(cell) != 0) {
+            continue;
+        }
         auto made = node_.writerOn<msg::BeaconPubSubType>(
             publisher_, dds::beaconTopic(cell.first, cell.second), dds::kBeaconWriterProfile);
         if (!made) {
             return core::Error{made.error()};
         }
-        if (leaving_ != nullptr) {
-            node_.remove(publisher_, leaving_);
-        }
-        leaving_ = writer_;
-        leavingCell_ = cell_;
-        cell_ = cell;
-        writer_ = made.value();
+        writers_[cell] = made.value();
+        cells_.observe(cell, dds::matchedReaders(made.value()), nowNs);
     }
-    matched_ = dds::matchedReaders(writer_);
-    lastMatchedNs_ = nowNs;
     return {};
 }
 
-void BeaconWriter::write(msg::Beacon& beacon, long long nowNs) {
-    writer_->write(&beacon);
-    if (leaving_ == nullptr) {
-        return;
+void BeaconWriters::removeUnused() {
+    const std::set<Cell> used = cells_.cells();
+    for (auto it = writers_.begin(); it != writers_.end();) {
+        if (used.count(it->first) == 0) {
+            node_.remove(publisher_, it->second);
+            cells_.forget(it->first);
+            it = writers_.erase(it);
+        } else {
+            ++it;
+        }
     }
-    leaving_->write(&beacon);
-    if (const int matched = dds::matchedReaders(writer_); matched != matched_) {
-        matched_ = matched;
-        lastMatchedNs_ = nowNs;
-    }
-    if (nowNs - lastMatchedNs_ >= kHandoverNs) {
-        node_.remove(publisher_, leaving_);
-        leaving_ = nullptr;
+}
+
+void BeaconWriters::write(std::size_t slot, msg::Beacon& beacon) {
+    for (const Cell& cell : cells_.cellsOf(slot)) {
+        writers_.at(cell)->write(&beacon);
     }
 }
 
 namespace {
-std::set<std::pair<int, int>> cellsOf(std::span<const core::Vec2> positions, double cellSize) {
-    std::set<std::pair<int, int>> cells;
+std::set<Cell> cellsOf(std::span<const core::Vec2> positions, double cellSize) {
+    std::set<Cell> cells;
     for (const core::Vec2& p : positions) {
         cells.insert(dds::beaconCell(p.x(), p.y(), cellSize));
     }
@@ -68,7 +118,7 @@ std::set<std::pair<int, int>> cellsOf(std::span<const core::Vec2> positions, dou
 }  // namespace
 
 std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> positions, double cellSize) {
-    const std::set<std::pair<int, int>> cells = cellsOf(positions, cellSize);
+    const std::set<Cell> cells = cellsOf(positions, cellSize);
     std::set<std::string> topics;
     for (const auto& [x, y] : cells) {
         for (std::string& name : dds::neighbourhoodBeaconTopics(x, y)) {
@@ -80,7 +130,7 @@ std::vector<std::string> beaconTopicsToRead(std::span<const core::Vec2> position
 
 core::Status BeaconReaders::follow(std::span<const core::Vec2> positions) {
     // Called every tick: no topic names are made unless a robot has changed cell.
-    std::set<std::pair<int, int>> cells = cellsOf(positions, cellSize_);
+    std::set<Cell> cells = cellsOf(positions, cellSize_);
     if (cells == cells_) {
         return {};
     }

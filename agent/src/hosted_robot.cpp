@@ -11,9 +11,8 @@ namespace swarm::agent {
 
 using core::Vec2;
 
-core::Status HostedRobot::take(const config::ScenarioSpec& spec, const std::optional<BodyState>& body,
-                               std::optional<BodyFile> bodyFile, dds::Roster& roster, dds::Node& node,
-                               eprosima::fastdds::dds::Publisher* publisher, long long nowNs) {
+void HostedRobot::take(const config::ScenarioSpec& spec, const std::optional<BodyState>& body,
+                       std::optional<BodyFile> bodyFile, dds::Roster& roster, long long nowNs) {
     const std::uint32_t self = id();
     if (bodyFile) {
         bodyFile_.emplace(std::move(*bodyFile));
@@ -32,8 +31,6 @@ core::Status HostedRobot::take(const config::ScenarioSpec& spec, const std::opti
         *perception_, roster, refusals_, counters_);
     hearing_.emplace(self, robot_->position(), startPositions(spec), spec.robot.perceptionCells);
     listeningSinceNs_ = nowNs;
-    writer_.emplace(node, publisher, spec.robot.perceptionCells);
-    return writer_->moveTo(robot_->position(), nowNs);
 }
 
 bool HostedRobot::hearBeforeStart(std::span<const KeptBeacon> taken) {
@@ -83,12 +80,10 @@ core::Status HostedRobot::decideAndMove(long long tick, const RobotWorld& world,
 }
 
 msg::Beacon HostedRobot::beacon(long long tick, long long nowNs) {
-    msg::Beacon b = beaconOf(id(), *robot_, tick, ++seq_, nowNs);
-    writer_->write(b, b.stamp_ns());
-    return b;
+    return beaconOf(id(), *robot_, tick, ++seq_, nowNs);
 }
 
-core::Status HostedRobot::keep(long long tick, const std::string& runId, int participantId, long long nowNs) {
+core::Status HostedRobot::keep(long long tick, const std::string& runId, int participantId) {
     if (bodyFile_) {
         const BodyState now{runId,
                             tick,
@@ -99,11 +94,9 @@ core::Status HostedRobot::keep(long long tick, const std::string& runId, int par
                             seq_,
                             distance(),
                             participantId};
-        if (auto kept = bodyFile_->write(now); !kept) {
-            return kept;
-        }
+        return bodyFile_->write(now);
     }
-    return writer_->moveTo(robot_->position(), nowNs);
+    return {};
 }
 
 std::optional<msg::Telemetry> HostedRobot::telemetry(long long tick, const dds::Refusals* processRefusals) {

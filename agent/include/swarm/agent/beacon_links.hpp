@@ -2,6 +2,7 @@
 /// DDS wiring of the agent's beacons (docs/dds.md, "Traffic that scales with neighbours").
 
 #include <map>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -11,37 +12,80 @@
 #include "swarm/core/area_grid.hpp"
 #include "swarm/core/result.hpp"
 #include "swarm/dds/node.hpp"
+#include "swarm/dds/topics.hpp"
 #include "swarm_msgs.h"
 
 namespace swarm::agent {
 
-/// One robot's beacon writer: on the topic of the cell it stands in. Moving to another cell replaces it.
-///
-/// The writer of the cell just left stays, carrying the same beacons, until discovery of the new writer
-/// has gone quiet: no reader has matched it for kHandoverNs. The neighbours learn of the new writer through
-/// discovery, which took more than a second under load, and meanwhile they would not hear a robot that had
-/// only moved (docs/dds.md). (The monitor reads every beacon on kAllBeaconsTopic, whatever the cell.)
-class BeaconWriter {
-  public:
-    BeaconWriter(dds::Node& node, eprosima::fastdds::dds::Publisher* publisher, double cellSize)
-        : node_(node), publisher_(publisher), cellSize_(cellSize) {}
+using Cell = std::pair<int, int>;
 
-    /// Follows the robot to `pos`; fails with the message of a writer that could not be made.
-    core::Status moveTo(const core::Vec2& pos, long long nowNs);
-    /// Writes `beacon` on the current cell's topic, and on the cell's just left until the handover is done.
-    void write(msg::Beacon& beacon, long long nowNs);
+/// Which cells' beacon topics a process writes on for its robots, and when a robot that changed cell may
+/// stop writing on the cell it left. Pure: fed the robots' cells, the writers' matched counts and the clock.
+///
+/// A robot writes on the topic of the cell it stands in, and on the cell's it just left until discovery of
+/// the new cell's writer has gone quiet: its matched readers unchanged for kHandoverNs. The neighbours learn
+/// of a new writer through discovery, which took more than a second under load, and meanwhile they would not
+/// hear a robot that had only moved (docs/dds.md). A writer the process already had in that cell, for
+/// another of its robots, has long been discovered: the handover ends at once. (The monitor reads every
+/// beacon on kAllBeaconsTopic, whatever the cell.)
+class WritingCells {
+  public:
+    static constexpr long long kHandoverNs = 1'000'000'000;
+
+    explicit WritingCells(std::size_t robots) : robots_(robots) {}
+
+    /// Robot `slot` stands in `cell`.
+    void place(std::size_t slot, Cell cell);
+    /// The writer of `cell` is matched by `matched` readers at `nowNs` (its first report: just made).
+    void observe(Cell cell, int matched, long long nowNs);
+    /// Ends the handovers whose new cell's writer has been quiet for kHandoverNs by `nowNs`.
+    void settle(long long nowNs);
+    /// The cells robot `slot` writes on: its own first, then the one it left while the handover lasts.
+    std::vector<Cell> cellsOf(std::size_t slot) const;
+    /// Every cell some robot writes on.
+    std::set<Cell> cells() const;
+    /// Forgets what was observed of cells no robot writes on any more (their writers are gone).
+    void forget(Cell cell) { writers_.erase(cell); }
 
   private:
+    struct Robot {
+        std::optional<Cell> cell;
+        std::optional<Cell> leaving;  ///< the cell just left, until the handover is done
+    };
+    struct Writer {
+        int matched = 0;
+        long long lastChangeNs = 0;  ///< when `matched` last changed, or the writer was made
+    };
+    std::vector<Robot> robots_;
+    std::map<Cell, Writer> writers_;
+};
+
+/// A process's beacon writers: one per cell its robots write on (WritingCells), shared by them.
+class BeaconWriters {
+  public:
+    BeaconWriters(dds::Node& node, eprosima::fastdds::dds::Publisher* publisher, double cellSize,
+                  std::size_t robots)
+        : node_(node), publisher_(publisher), cellSize_(cellSize), cells_(robots) {}
+
+    /// Robot `slot` stands at `pos`.
+    void place(std::size_t slot, const core::Vec2& pos) {
+        cells_.place(slot, dds::beaconCell(pos.x(), pos.y(), cellSize_));
+    }
+    /// Makes the writers the robots need now, ends the handovers that are done and removes the writers no
+    /// robot needs; fails with the message of a writer that could not be made.
+    core::Status update(long long nowNs);
+    /// Writes robot `slot`'s beacon on each of its cells' topics.
+    void write(std::size_t slot, msg::Beacon& beacon);
+
+  private:
+    core::Status makeMissing(long long nowNs);
+    void removeUnused();
+
     dds::Node& node_;
     eprosima::fastdds::dds::Publisher* publisher_;
     double cellSize_;
-    std::pair<int, int> cell_{0, 0};
-    eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-    std::pair<int, int> leavingCell_{0, 0};
-    // The writer of the cell just left, until the handover is done.
-    eprosima::fastdds::dds::DataWriter* leaving_ = nullptr;
-    int matched_ = 0;              ///< readers the current writer had matched at the last write
-    long long lastMatchedNs_ = 0;  ///< when that count last changed (or the robot changed cell)
+    WritingCells cells_;
+    std::map<Cell, eprosima::fastdds::dds::DataWriter*> writers_;
 };
 
 /// The beacon topics a process reads for robots standing at `positions`: each robot's cell and the eight
@@ -71,7 +115,7 @@ class BeaconReaders {
     dds::Node& node_;
     double cellSize_;
     eprosima::fastdds::dds::Subscriber* subscriber_;
-    std::set<std::pair<int, int>> cells_;  ///< the robots' cells that readers_ was made for
+    std::set<Cell> cells_;  ///< the robots' cells that readers_ was made for
     std::map<std::string, eprosima::fastdds::dds::DataReader*> readers_;
 };
 

@@ -1,7 +1,8 @@
 #pragma once
 /// One robot of an agent process (docs/design-shared-processes.md): its join, its body, its controller, its
 /// perception, its counters and its beacon writer. The process holds one or more of them behind one
-/// participant and gives each the beacons its readers took; everything a robot decides is its own.
+/// participant, gives each the beacons its readers took and writes their beacons; everything a robot decides
+/// is its own.
 
 #include <cstdint>
 #include <optional>
@@ -11,7 +12,6 @@
 
 #include "swarm/agent/beacon_counters.hpp"
 #include "swarm/agent/beacon_intake.hpp"
-#include "swarm/agent/beacon_links.hpp"
 #include "swarm/agent/body.hpp"
 #include "swarm/agent/join_step.hpp"
 #include "swarm/agent/start_hearing.hpp"
@@ -43,12 +43,10 @@ class HostedRobot {
     JoinStep& joining() { return joining_; }
     const JoinStep& joining() const { return joining_; }
 
-    /// Builds the robot the world gave us: where `body` left it, else at its start; its beacon writer on
-    /// `publisher`. `bodyFile`: where it is kept from now on (none: nowhere). Fails with the message of a
-    /// writer that could not be made.
-    core::Status take(const config::ScenarioSpec& spec, const std::optional<BodyState>& body,
-                      std::optional<BodyFile> bodyFile, dds::Roster& roster, dds::Node& node,
-                      eprosima::fastdds::dds::Publisher* publisher, long long nowNs);
+    /// Builds the robot the world gave us: where `body` left it, else at its start. `bodyFile`: where it is
+    /// kept from now on (none: nowhere).
+    void take(const config::ScenarioSpec& spec, const std::optional<BodyState>& body,
+              std::optional<BodyFile> bodyFile, dds::Roster& roster, long long nowNs);
 
     std::uint32_t id() const { return *joining_.id(); }
     const core::Vec2& position() const { return robot_->position(); }
@@ -74,11 +72,10 @@ class HostedRobot {
     core::Status decideAndMove(long long tick, const RobotWorld& world,
                                std::span<const dds::AreaAssembler::Rect> areaChanges,
                                const core::PheromoneField* field);
-    /// Its beacon of `tick` (0: while the swarm assembles), written on its cell's topic; returned for the
-    /// process to write on the topic of all beacons.
+    /// Its beacon of `tick` (0: while the swarm assembles), for the process to write.
     msg::Beacon beacon(long long tick, long long nowNs);
-    /// Its body record; its writer follows it to its cell. Fails with the message of a file or writer error.
-    core::Status keep(long long tick, const std::string& runId, int participantId, long long nowNs);
+    /// Its body record; fails with the message of a file error.
+    core::Status keep(long long tick, const std::string& runId, int participantId);
     /// Its telemetry of `tick`, every kTelemetryEveryTicks, with `processRefusals` (samples the process
     /// refused, not beacons) added to its own; nullopt on the other ticks.
     std::optional<msg::Telemetry> telemetry(long long tick, const dds::Refusals* processRefusals);
@@ -96,7 +93,6 @@ class HostedRobot {
     double distanceBefore_ = 0.0;  ///< moved by this robot's earlier processes
     std::uint64_t seq_ = 0;
     std::optional<core::Rng> rng_;
-    std::optional<BeaconWriter> writer_;
     BeaconCounters counters_;
     dds::Refusals refusals_;  ///< beacons refused, reported in its telemetry
     std::optional<core::Perception> perception_;
