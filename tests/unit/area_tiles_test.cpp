@@ -121,7 +121,7 @@ TEST(BeaconTopics, EveryTopicNameIsOneOtherDdsImplementationsAccept) {
     for (const char* fixed :
          {swarm::dds::kAreaTileTopic, swarm::dds::kRunControlTopic, swarm::dds::kTelemetryTopic,
           swarm::dds::kJoinRequestTopic, swarm::dds::kAssignmentTopic, swarm::dds::kPheromoneDepositTopic,
-          swarm::dds::kPheromoneTileTopic}) {
+          swarm::dds::kPheromoneTileTopic, swarm::dds::kAllBeaconsTopic}) {
         EXPECT_TRUE(isPortableTopicName(fixed)) << fixed;
     }
     for (int x = -1; x <= 12; ++x) {
