@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <cmath>
 #include <fstream>
 #include <regex>
 
@@ -25,6 +26,29 @@ bool savedDisc(int side, const fs::path& path) {
         }
     }
     return static_cast<bool>(swarm::core::savePgm(disc, path.string()));
+}
+
+/// `robots` robots, ten to a process, on a disc of about 283 cells a robot (the density of the hundred-agent
+/// run, drawn as bench/distributed_scale.sh --density constant draws it), 150 ticks on `domain` (and the
+/// next, if the processes need it); returns the run's summary.json.
+std::string sharedProcessesAtConstantDensity(const fs::path& dir, int robots, int domain) {
+    const int side = 2 * static_cast<int>(std::lround(std::sqrt(283.0 * robots / M_PI))) + 4;
+    if (!savedDisc(side, dir / "disc.pgm")) {
+        return "cannot save the disc map in " + dir.string();
+    }
+    const std::string scenario =
+        std::regex_replace(readAll(kSource + "/bench/scale.textproto"), std::regex("map: \"[^\"]*\""),
+                           "map: \"" + (dir / "disc.pgm").string() + "\"");
+    std::ofstream(dir / "scale.textproto") << scenario;
+    const pid_t pid =
+        spawnSwarm({"run", (dir / "scale.textproto").string(), "--agents", std::to_string(robots),
+                    "--robots-per-process", "10", "--domain", std::to_string(domain), "--max-ticks", "150",
+                    "--out", (dir / "run").string(), "--quiet", "--max-seconds", "240"},
+                   dir / "swarm.log");
+    if (waitFor(pid, 300s) != 0) {
+        return "swarm run failed: " + readAll(dir / "swarm.log");
+    }
+    return readAll(dir / "run" / "summary.json");
 }
 
 }  // namespace
@@ -50,33 +74,33 @@ TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }
 
-// Robots sharing processes at the density of the hundred-agent run (a disc of about 283 cells a robot):
-// 1,000 robots, ten to a process, grouped by where they start (docs/design-shared-processes.md). Every
-// robot joins and stays heard to the end, and its neighbours hear it. The issue's goal of 99 % delivered is
-// the benchmark's to show (bench/distributed_scale.sh --density constant --robots-per-process 10 1000;
-// 98.4 to 99.5 % in the runs measured, docs/dds.md); this test holds the line a little below it.
-TEST(SwarmScale, AThousandRobotsInAHundredProcessesAtConstantDensityJoinAndHearTheirNeighbours) {
+// Robots sharing processes (docs/design-shared-processes.md): 400 robots in 40 processes hear 99 % of
+// their neighbours in range.
+TEST(SwarmScale, FourHundredRobotsInFortyProcessesAtConstantDensityJoinAndHearTheirNeighbours) {
+    const fs::path dir = scratch("scale-shared-400");
+    const std::string summary = sharedProcessesAtConstantDensity(dir, 400, 96);
+    EXPECT_EQ(jsonNumber(summary, "alive"), 400) << summary;
+    EXPECT_EQ(jsonNumber(summary, "agent_processes"), 40) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "all_joined_seconds"))) << summary;
+    EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.99) << summary;
+    EXPECT_TRUE(processesWith({"--domain 96"}).empty());
+}
+
+// 1,000 robots in 100 processes: every robot joins and stays heard to the end, and its neighbours hear it.
+// 99 % delivered is the benchmark's to show (bench/distributed_scale.sh --density constant
+// --robots-per-process 10 1000: 99.3 to 99.5 % in the runs since c6849e5, 98.4 to 99.5 % before, when more
+// of the agents' ticks were skipped; docs/dds.md); this test holds the line a little below it.
+TEST(SwarmScale, AThousandRobotsInAHundredProcessesAtConstantDensityJoinAndStayHeard) {
     const fs::path dir = scratch("scale-shared-1000");
-    constexpr int kSide = 604;  // 2 * round(sqrt(283 * 1000 / pi)) + 4, as bench/distributed_scale.sh does
-    ASSERT_TRUE(savedDisc(kSide, dir / "disc.pgm"));
-    const std::string scenario =
-        std::regex_replace(readAll(kSource + "/bench/scale.textproto"), std::regex("map: \"[^\"]*\""),
-                           "map: \"" + (dir / "disc.pgm").string() + "\"");
-    std::ofstream(dir / "scale.textproto") << scenario;
-    // Domains 96 and 97: a hundred processes, their spare participant ids and the rest span two.
-    const pid_t pid = spawnSwarm({"run", (dir / "scale.textproto").string(), "--agents", "1000",
-                                  "--robots-per-process", "10", "--domain", "96", "--max-ticks", "150",
-                                  "--out", (dir / "run").string(), "--quiet", "--max-seconds", "240"},
-                                 dir / "swarm.log");
-    ASSERT_EQ(waitFor(pid, 300s), 0) << readAll(dir / "swarm.log");
-    const std::string summary = readAll(dir / "run" / "summary.json");
+    // Domains 98 and 99: a hundred processes, their spare participant ids and the rest span two.
+    const std::string summary = sharedProcessesAtConstantDensity(dir, 1000, 98);
     EXPECT_EQ(jsonNumber(summary, "alive"), 1000) << summary;
     EXPECT_EQ(jsonNumber(summary, "agent_processes"), 100) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "all_joined_seconds"))) << summary;
     EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.98) << summary;
     EXPECT_EQ(readAll(dir / "run" / "events.log").find(" lost agent="), std::string::npos)
         << "no robot taken for lost, not even for a moment";
-    EXPECT_TRUE(processesWith({"--domain 96"}).empty());
+    EXPECT_TRUE(processesWith({"--domain 98"}).empty());
 }
 
 // The simulator's largest case (docs/simulator.md): 100,000 robots on a 4096 x 4096 map, with every record
