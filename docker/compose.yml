@@ -21,6 +21,9 @@ x-swarm-service: &swarm-service
     # has as many as join, so `--scale agent=N` alone sizes it; it starts SWARM_JOIN_SETTLE s after the
     # last join.
     SWARM_AGENTS: ${SWARM_AGENTS:-}
+    # Robots in each agent container's one process: SWARM_AGENTS (or --scale) containers of this many
+    # robots each.
+    SWARM_ROBOTS_PER_AGENT: ${SWARM_ROBOTS_PER_AGENT:-1}
     SWARM_JOIN_SETTLE: ${SWARM_JOIN_SETTLE:-5}
     SWARM_JOIN_TIMEOUT: ${SWARM_JOIN_TIMEOUT:-180}
     SWARM_DOMAIN: ${SWARM_DOMAIN:-0}

@@ -110,6 +110,15 @@ security_args() {  # security_args IDENTITY
   echo "--security-dir /keys --security-identity $1"
 }
 
+# SWARM_ROBOTS_PER_AGENT robots in each agent container's one process (docs/design-shared-processes.md),
+# their ids from the world in the order they join: SWARM_AGENTS containers make SWARM_AGENTS times this
+# robots.
+robots_per_agent() {
+  number SWARM_ROBOTS_PER_AGENT "${SWARM_ROBOTS_PER_AGENT:-1}"
+  [ "${SWARM_ROBOTS_PER_AGENT:-1}" -ge 1 ] && [ "${SWARM_ROBOTS_PER_AGENT:-1}" -le 1000 ] ||
+    fail "SWARM_ROBOTS_PER_AGENT=$SWARM_ROBOTS_PER_AGENT: an agent container hosts 1 to 1000 robots"
+}
+
 run() {
   echo "entrypoint: $role: $*"
   exec "$@"
@@ -130,9 +139,10 @@ case "$role" in
     # Unset: as many agents as join (`--scale agent=N`), the run starting once none has for a while.
     if [ -n "${SWARM_AGENTS:-}" ]; then
       number SWARM_AGENTS "$SWARM_AGENTS"
+      robots_per_agent
       # Creating containers is slow (40 took 38 s here): wait longer than the world's 60 s default.
       number SWARM_JOIN_TIMEOUT "${SWARM_JOIN_TIMEOUT:-180}"
-      args="--agents $SWARM_AGENTS --join-timeout ${SWARM_JOIN_TIMEOUT:-180}"
+      args="--agents $((SWARM_AGENTS * ${SWARM_ROBOTS_PER_AGENT:-1})) --join-timeout ${SWARM_JOIN_TIMEOUT:-180}"
     else
       number SWARM_JOIN_SETTLE "${SWARM_JOIN_SETTLE:-5}"
       args="--join-settle ${SWARM_JOIN_SETTLE:-5}"
@@ -153,6 +163,8 @@ case "$role" in
     run swarm-monitor $net --out "$out" --web 8080 --web-address 0.0.0.0 $(kernel_args)
     ;;
   agent)
+    robots_per_agent
+    net="$net --robots ${SWARM_ROBOTS_PER_AGENT:-1}"
     kernel="$(kernel_args)"
     # Secured, a handshake Fast DDS 2.9.1 lost is made good by joining again (docs/security.md).
     [ -z "$security" ] || net="$net --rejoin-after 8"

@@ -21,6 +21,8 @@ x-swarm-service: &swarm-service
 x-swarm-environment: &swarm-environment
   SWARM_SCENARIO: ${SWARM_SCENARIO:-circle}
   SWARM_AGENTS: ${SWARM_AGENTS:-20}
+  # Robots in each agent task's one process: the run has SWARM_AGENTS x SWARM_ROBOTS_PER_AGENT robots.
+  SWARM_ROBOTS_PER_AGENT: ${SWARM_ROBOTS_PER_AGENT:-1}
   SWARM_JOIN_TIMEOUT: ${SWARM_JOIN_TIMEOUT:-300}
   SWARM_DOMAIN: ${SWARM_DOMAIN:-0}
   SWARM_RUN_ID: ${SWARM_RUN_ID:-}

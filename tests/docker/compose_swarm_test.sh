@@ -3,6 +3,7 @@
 #   1. build the base image (offline, when it is missing) and the swarm-dvf image;
 #   2. start a world, a monitor and 20 agent containers with `--scale agent=20` alone (the world counts
 #      who joins); the swarm converges (monitor's summary.json) and the dashboard answers on its port;
+#      then 3 containers of 4 robots each (SWARM_ROBOTS_PER_AGENT=4): 12 robots in 3 processes converge;
 #   3. again, sized by SWARM_AGENTS=20, with 20 % kernel loss and 100 ms kernel delay inside every agent container; 3 agent
 #      containers are killed at about tick 20: the monitor reports each of them, the other 17
 #      converge, and the loss the agents measured is the 20 % the kernel applied;
@@ -64,6 +65,10 @@ status=0
 out="$(docker run --rm --cap-add NET_ADMIN -e SWARM_KERNEL_LOSS=20x -e SWARM_AGENT_SUBNET=172.17.0.0/16 "$image" agent 2>&1)" || status=$?
 check "SWARM_KERNEL_LOSS=20x stops the agent with status 2 ($status)" test "$status" -eq 2
 check "... saying what is wrong" has "$out" "20x: not a probability"
+status=0
+out="$(docker run --rm -e SWARM_ROBOTS_PER_AGENT=0 "$image" agent 2>&1)" || status=$?
+check "SWARM_ROBOTS_PER_AGENT=0 stops the agent with status 2 ($status)" test "$status" -eq 2
+check "... saying what is allowed" has "$out" "an agent container hosts 1 to 1000 robots"
 
 # --- 2. a clean swarm, sized by --scale alone ---------------------------------------------------
 started="$(now)"
@@ -86,6 +91,17 @@ check "no loss without impairment (measured $(summary agent_loss_rate))" between
 check "every agent joined" grep -q "all_joined agents=20" "$run/events.log"
 clean_age="$(summary agent_beacon_age_mean_ms)"
 clean_ticks="$(summary convergence_tick)"
+swarm_down
+
+# --- 2b. robots sharing agent containers: 3 containers of 4 robots -------------------------------
+SWARM_ROBOTS_PER_AGENT=4 dc up -d --scale agent=3 >"$scratch/up.log" 2>&1 || { cat "$scratch/up.log"; fatal "up failed"; }
+wait_for_start 120 >/dev/null || fatal "the swarm of shared containers did not start"
+check "the world counted the 12 robots of the 3 containers" sh -c "docker logs $(dc ps -q world) 2>&1 | grep -q '12 of 12 agents joined'"
+wait_for_record 300 shared || fatal "no record of the swarm of shared containers"
+check "12 robots in 3 agent processes ($(summary agents), $(summary agent_processes))" \
+  test "$(summary agents) $(summary agent_processes)" = "12 3"
+check "the 12 robots converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
+check "all 12 alive at the end ($(summary alive))" test "$(summary alive)" = 12
 swarm_down
 
 # --- 3. kernel loss and delay inside the agents, and 3 agents killed ---------------------------
