@@ -353,8 +353,9 @@ class AgentRun {
             r->takeKept(tick);
         }
         giveUpTick_ = patience_ ? tick + patience_->ns(spec_.agents) / control_->tick_ns() : 0;
+        const long long phaseNs = tickPhaseNs(robots_.front()->id(), clock.tickNs);
         while (timeLeft()) {
-            app::sleepUntil(clock.tickStartNs(tick));
+            app::sleepUntil(clock.tickStartNs(tick) + phaseNs);
             if (!timeLeft()) {
                 break;
             }
@@ -369,7 +370,7 @@ class AgentRun {
             if (const Stop stop = step(tick)) {
                 return *stop;
             }
-            const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs()));
+            const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs() - phaseNs));
             for (auto& r : robots_) {
                 r->counters().overruns += next.skipped;
             }

@@ -2,6 +2,8 @@
 // the tick schedule and the start position. AgentApp only wires them to DDS.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "swarm/agent/beacon_counters.hpp"
 #include "swarm/agent/beacon_intake.hpp"
 #include "swarm/agent/join_step.hpp"
@@ -195,6 +197,23 @@ TEST(TickSchedule, TheFirstTickIsTheNextToStartAndLateTicksAreSkippedAndCounted)
     const auto late = swarm::agent::nextTick(7, 10);  // tick 7's work ended in tick 10
     EXPECT_EQ(late.tick, 11);
     EXPECT_EQ(late.skipped, 3u);
+}
+
+TEST(TickSchedule, ProcessesRunTheirTicksSpreadEvenlyOverTheFirstFortyPercentOfTheTick) {
+    constexpr long long kTickNs = 100'000'000;
+    std::array<int, 10> perFourMs{};
+    for (std::uint32_t first = 0; first < 100; ++first) {
+        const long long phase = swarm::agent::tickPhaseNs(first, kTickNs);
+        ASSERT_GE(phase, 0);
+        ASSERT_LT(phase, kTickNs * 4 / 10) << "a beacon of tick t goes out before the monitor samples it";
+        ++perFourMs[static_cast<std::size_t>(phase / 4'000'000)];
+    }
+    for (const int n : perFourMs) {
+        EXPECT_GE(n, 8);
+        EXPECT_LE(n, 12);
+    }
+    EXPECT_EQ(swarm::agent::tickPhaseNs(7, kTickNs), swarm::agent::tickPhaseNs(7, kTickNs))
+        << "the same each tick";
 }
 
 TEST(StartPosition, RobotsOfTheRunStartWhereTheWorldPlacesThemOthersInsideTheArea) {

@@ -2,6 +2,7 @@
 /// When the agent runs its ticks. Pure.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace swarm::agent {
@@ -10,6 +11,16 @@ namespace swarm::agent {
 /// to start, and never tick 0, which is the placement.
 inline long long firstTick(long long tickNow) {
     return std::max<long long>(1, tickNow + 1);
+}
+
+/// How far into each tick a process runs its tick: a fraction of the first 40 % of the tick, spread by its
+/// first robot's id (the golden-ratio sequence, so any run of consecutive ids covers the range evenly). All
+/// processes ticking at the tick's start queued a hundred of them on two cores, and their beacon writes took
+/// tens of milliseconds of wall time each (docs/dds.md, Robots sharing a process); spread, a beacon of tick t
+/// still goes out before the monitor samples tick t at half the tick.
+inline long long tickPhaseNs(std::uint32_t firstRobot, long long tickNs) {
+    constexpr double kGolden = 0.6180339887498949;
+    return static_cast<long long>(std::fmod(firstRobot * kGolden, 1.0) * 0.4 * static_cast<double>(tickNs));
 }
 
 struct NextTick {
