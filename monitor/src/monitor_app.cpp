@@ -167,8 +167,9 @@ class Session {
         }
         const app::RunClock clock{control_ ? control_->start_ns() : 0, control_ ? control_->tick_ns() : 1};
         const bool running = control_ && control_->state() == msg::RunState::RUNNING;
-        // Agents move and beacon at the start of each tick; half a tick later every beacon of tick t has
-        // arrived, so that is when the state after tick t is sampled (as swarm sim samples after a tick).
+        // Agents move and beacon in the first 40 % of each tick (agent::tickPhaseNs); half a tick later every
+        // beacon of tick t has arrived, so that is when the state after tick t is sampled (as swarm sim
+        // samples after a tick).
         const long long sampleTick = running ? clock.tickAt(now - clock.tickNs / 2) : -1;
         const long long tick = std::max(0LL, sampleTick);
         if (area_.version() != mapVersionSeen_) {
