@@ -1,6 +1,6 @@
 #pragma once
 /// One robot of an agent process (docs/design-shared-processes.md): its join, its body, its controller, its
-/// perception, its counters and its beacon writer. The process holds one or more of them behind one
+/// perception, its counters and its beacons' sequence. The process holds one or more of them behind one
 /// participant, gives each the beacons its readers took and writes their beacons; everything a robot decides
 /// is its own.
 
