@@ -123,8 +123,11 @@ loss="$(summary agent_loss_rate)"
 check "the agents measured the kernel's 20 % loss ($loss)" between 0.17 "$loss" 0.23
 age="$(summary agent_beacon_age_mean_ms)"
 added="$(python3 -c "import sys; print(f'{float(sys.argv[2]) - float(sys.argv[1]):.1f}')" "$clean_age" "$age" 2>/dev/null || echo null)"
-# Held 100 ms, then used at the agent's next 100 ms tick: about 100 ms older (as under `swarm run --netns`).
-check "beacons are older by about the kernel's 100 ms ($clean_age ms -> $age ms: +$added ms)" between 60 "$added" 160
+# Each process ticks at a phase of its own (agent::tickPhaseNs), and a robot uses its neighbours' beacons of the
+# tick before. Held 100 ms (one tick), a beacon still makes its receiver's tick when the receiver's phase is
+# later than its sender's, and misses it by one tick otherwise: about half of the pairs, so about 50 ms older
+# (+58 ms measured), as under `swarm run --netns`. Without the delay the two runs agree within a few ms.
+check "beacons are older by about half the kernel's 100 ms ($clean_age ms -> $age ms: +$added ms)" between 30 "$added" 160
 check "the run record names the kernel impairment" grep -q '"kernel_configured": {"loss": 0.2, "delay_ms": 100,' "$run/summary.json"
 # Stopped, each agent's swarm-netdelay says what it held.
 dc stop --timeout 10 >/dev/null 2>&1
