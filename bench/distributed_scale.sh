@@ -20,7 +20,7 @@
 # `swarm sim` gives on the same scenario, seed and ticks.
 #
 #   bench/distributed_scale.sh [--runs R] [--ticks T] [--density fixed|constant] [--transport shm|udp]
-#                              [--discovery-server] [--secure] [--robots-per-process K] N ...
+#                              [--discovery-server] [--mailboxes] [--secure] [--robots-per-process K] N ...
 #   e.g. bench/distributed_scale.sh --runs 5 100 200 300
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -37,6 +37,7 @@ while [ $# -gt 0 ]; do
     --ticks) ticks="$2"; shift 2 ;;
     --transport) flags+=(--transport "$2"); shift 2 ;;
     --discovery-server) flags+=(--discovery-server); shift ;;
+    --mailboxes) flags+=(--mailboxes); shift ;;
     --secure) flags+=(--secure); shift ;;
     --robots-per-process) [[ "$2" =~ ^[1-9][0-9]*$ ]] || { echo "distributed_scale.sh: --robots-per-process takes a number" >&2; exit 2; }
       flags+=(--robots-per-process "$2"); shift 2 ;;

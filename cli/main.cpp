@@ -69,6 +69,9 @@ CLI::App* addRun(CLI::App& app, swarm::launch::RunOptions& run) {
         ->transform(swarm::app::transportByName());
     cmd->add_flag("--discovery-server", run.discoveryServer,
                   "Start a Fast DDS Discovery Server (implies udp)");
+    cmd->add_flag("--mailboxes", run.mailboxes,
+                  "UDP, with each agent's user data in a shared-memory mailbox it empties once a tick "
+                  "(implies udp; not with --netns; docs/dds.md)");
     cmd->add_option("--max-seconds", run.maxSeconds, "Give up after this long")
         ->check(swarm::app::positiveNumber());
     cmd->add_option(

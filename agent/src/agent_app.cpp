@@ -119,7 +119,11 @@ class AgentRun {
     Stop connect() {
         const std::string name = options_.ids.empty() ? "agent-" + std::to_string(getpid())
                                                       : "agent-" + std::to_string(options_.ids.front());
-        auto created = dds::Node::create(options_.network, name);
+        dds::NetworkOptions network = options_.network;
+        if (network.mailboxes != dds::Mailboxes::None) {
+            network.mailboxes = dds::Mailboxes::PostAndOwn;  // emptied at each tick (runTicks)
+        }
+        auto created = dds::Node::create(network, name);
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }
@@ -359,6 +363,9 @@ class AgentRun {
             if (!timeLeft()) {
                 break;
             }
+            // With mailboxes, what the neighbours sent since the last tick arrives now, with no wake-up of
+            // its own.
+            node_->takeMailboxes();
             pollState();
             if (control_->state() == msg::RunState::STOPPED) {
                 break;

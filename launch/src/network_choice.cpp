@@ -4,6 +4,7 @@ namespace swarm::launch {
 
 std::string NetworkChoice::describe() const {
     std::string text = transport == dds::Transport::Udp ? "udp" : "shared memory";
+    text += mailboxes ? " with mailboxes" : "";
     text += discoveryServer ? ", discovery server" : ", simple discovery";
     if (automatic) {
         text += discoveryServer ? " (auto: " + std::to_string(kDiscoveryServerFromAgents) + "+ agents)"
@@ -13,15 +14,15 @@ std::string NetworkChoice::describe() const {
 }
 
 NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport, bool discoveryServer,
-                            bool netns) {
+                            bool netns, bool mailboxes) {
     if (netns) {
-        return {dds::Transport::Udp, discoveryServer, false};
+        return {dds::Transport::Udp, discoveryServer, false, false};
     }
     if (transport || discoveryServer) {
-        return {discoveryServer ? dds::Transport::Udp : *transport, discoveryServer, false};
+        return {discoveryServer || mailboxes ? dds::Transport::Udp : *transport, discoveryServer, false, mailboxes};
     }
     const bool large = agents >= kDiscoveryServerFromAgents;
-    return {large ? dds::Transport::Udp : dds::Transport::Shm, large, true};
+    return {large || mailboxes ? dds::Transport::Udp : dds::Transport::Shm, large, true, mailboxes};
 }
 
 }  // namespace swarm::launch

@@ -48,6 +48,13 @@ core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::Sc
         return core::Error{
             "--netns does not work with --web yet: the monitor runs in a namespace of its own"};
     }
+    if (options.mailboxes && options.netns) {
+        return core::Error{"--mailboxes does not go with --netns: shared memory would bypass the kernel's "
+                           "network between the agent hosts"};
+    }
+    if (options.mailboxes && options.transport == dds::Transport::Shm) {
+        return core::Error{"--mailboxes carry UDP's user data: leave --transport out, or give udp"};
+    }
     if (options.discoveryServer && options.transport == dds::Transport::Shm) {
         return core::Error{"--discovery-server needs --transport udp (the server is reached over UDP)"};
     }
@@ -62,7 +69,7 @@ core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::Sc
     // Secured runs are UDP with simple discovery (docs/security.md), whatever the swarm's size.
     const NetworkChoice choice =
         chooseNetwork(processes, options.secure ? std::optional(dds::Transport::Udp) : options.transport,
-                      options.discoveryServer, options.netns);
+                      options.discoveryServer, options.netns, options.mailboxes);
     if (options.secure && choice.discoveryServer) {
         // The server would need a certificate of its own and fast-discovery-server a profile to load it.
         return core::Error{"--secure runs with simple discovery only, not with --discovery-server"};
@@ -113,6 +120,9 @@ std::vector<std::string> ProcessPlan::withCommonFlags(std::vector<std::string> a
     }
     if (network.runId) {
         common.insert(common.end(), {"--run-id", *network.runId});
+    }
+    if (network.mailboxes != dds::Mailboxes::None) {
+        common.push_back("--mailboxes");
     }
     argv.insert(argv.begin() + 1, common.begin(), common.end());
     return argv;

@@ -418,6 +418,7 @@ int runSwarm(const RunOptions& options) {
     at.network = options.network;
     at.network.domain = domains.first();
     at.network.transport = choice.value().transport;
+    at.network.mailboxes = choice.value().mailboxes ? dds::Mailboxes::Post : dds::Mailboxes::None;
     at.network.qosFile = fs::absolute(at.network.qosFile).string();  // the children run in logs/
     // Every process is told the run's id: only this run's world is believed (dds::WorldSource).
     at.network.runId =

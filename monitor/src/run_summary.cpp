@@ -25,6 +25,7 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     net.transport = dds::transportName(in.options.network.transport);
     net.discovery = in.options.network.discoveryServers.empty() ? "simple" : "server";
     net.ddsChosenBy = in.options.ddsChosenBy;
+    net.mailboxes = in.options.network.mailboxes != dds::Mailboxes::None;
     net.security = in.options.network.securityDir ? "dds-security" : "none";
     net.agentProcesses = in.agentProcesses;
     double ageSumMs = 0.0;

@@ -9,15 +9,18 @@
 #include <netinet/in.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <mutex>
 #include <thread>
 
+#include "mailbox_transport.hpp"
 #include "swarm/dds/security.hpp"
 #include "swarm/dds/topics.hpp"
 
@@ -58,6 +61,17 @@ std::optional<ServerAddress> parseServer(const std::string& text) {
         return std::nullopt;
     }
     return address;
+}
+
+/// The four bytes of a dotted IPv4 address; none for anything else.
+std::optional<std::array<std::uint8_t, 4>> ipv4Address(const std::string& text) {
+    in_addr parsed{};
+    if (inet_pton(AF_INET, text.c_str(), &parsed) != 1) {
+        return std::nullopt;
+    }
+    std::array<std::uint8_t, 4> bytes{};
+    std::memcpy(bytes.data(), &parsed.s_addr, bytes.size());  // network order: the address as written
+    return bytes;
 }
 
 /// The IPv4 address of `host` (itself when it is one; else what the resolver says, e.g. a Docker service's
@@ -162,6 +176,12 @@ core::Status validate(const NetworkOptions& options) {
     if (options.transport == Transport::Udp && options.interfaces.empty()) {
         return core::Error{"the udp transport needs at least one interface address"};
     }
+    if (options.mailboxes != Mailboxes::None &&
+        (options.transport != Transport::Udp || options.interfaces.size() != 1 ||
+         !ipv4Address(options.interfaces.front()))) {
+        return core::Error{"mailboxes carry UDP's user data on one host: use them with the udp transport and "
+                           "one IPv4 interface address"};
+    }
     return {};
 }
 
@@ -194,12 +214,19 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
     qos.name(name);
     // Exactly one data transport: with the built-in shared memory + UDP pair every sample is sent twice.
     qos.transport().use_builtin_transports = false;
+    std::shared_ptr<MailboxHub> mailboxes;
     if (options.transport == Transport::Udp) {
         auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
         udp->interfaceWhiteList = options.interfaces;
         udp->sendBufferSize = kSocketBufferBytes;
         udp->receiveBufferSize = kSocketBufferBytes;
-        qos.transport().user_transports.push_back(udp);
+        if (options.mailboxes == Mailboxes::None) {
+            qos.transport().user_transports.push_back(udp);
+        } else {
+            mailboxes = std::make_shared<MailboxHub>(*ipv4Address(options.interfaces.front()),
+                                                     options.mailboxes == Mailboxes::PostAndOwn);
+            qos.transport().user_transports.push_back(mailboxTransport(udp, mailboxes));
+        }
         qos.transport().send_socket_buffer_size = kSocketBufferBytes;
         qos.transport().listen_socket_buffer_size = kSocketBufferBytes;
     } else {
@@ -245,17 +272,27 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
                                                       " and its permissions there, of this run's CA?)"
                                                 : "")};
     }
-    return std::unique_ptr<Node>(new Node(participant, std::move(listener)));
+    return std::unique_ptr<Node>(new Node(participant, std::move(listener), std::move(mailboxes)));
 }
 
-Node::Node(fdds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener)
-    : presenceListener_(std::move(listener)), participant_(participant) {}
+Node::Node(fdds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener,
+           std::shared_ptr<MailboxHub> mailboxes)
+    : presenceListener_(std::move(listener)), mailboxes_(std::move(mailboxes)), participant_(participant) {}
+
+void Node::takeMailboxes() {
+    if (mailboxes_) {
+        mailboxes_->drain();
+    }
+}
 
 const Presence& Node::presence() const {
     return presenceListener_->presence;
 }
 
 Node::~Node() {
+    if (mailboxes_) {
+        mailboxes_->stop();  // no drain of its own while the participant goes
+    }
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }

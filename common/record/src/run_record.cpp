@@ -321,6 +321,7 @@ std::string summaryJson(const RunSummary& s) {
             << "    \"transport\": \"" << n.transport << "\",\n"
             << "    \"discovery\": \"" << n.discovery << "\",\n"
             << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
+            << "    \"mailboxes\": " << (n.mailboxes ? "true" : "false") << ",\n"
             << "    \"security\": \"" << n.security << "\",\n"
             << "    \"agent_processes\": " << n.agentProcesses << ",\n"
             << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"

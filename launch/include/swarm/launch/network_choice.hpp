@@ -18,13 +18,15 @@ struct NetworkChoice {
     dds::Transport transport = dds::Transport::Shm;
     bool discoveryServer = false;
     bool automatic = false;  ///< chosen by the swarm's size, not by flags
+    bool mailboxes = false;  ///< UDP's user data to the agents through their mailboxes (docs/dds.md)
     /// One line for the user: what was chosen and why ("udp, discovery server (auto: 50+ agents)").
     std::string describe() const;
 };
 
-/// `transport` and `discoveryServer` are the user's flags (unset: not given). --netns always runs UDP
-/// with simple discovery over its bridge; --discovery-server alone implies UDP.
+/// `transport`, `discoveryServer` and `mailboxes` are the user's flags (unset: not given). --netns always runs
+/// UDP with simple discovery over its bridge; --discovery-server alone implies UDP, and so do mailboxes, which
+/// leave the choice of discovery to the swarm's size.
 NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport, bool discoveryServer,
-                            bool netns);
+                            bool netns, bool mailboxes = false);
 
 }  // namespace swarm::launch

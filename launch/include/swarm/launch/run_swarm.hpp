@@ -22,6 +22,7 @@ struct RunOptions {
     dds::NetworkOptions network;              ///< the domain and transport are set by the run
     std::optional<dds::Transport> transport;  ///< unset: chosen by the swarm's size (network_choice.hpp)
     bool discoveryServer = false;             ///< start a Fast DDS Discovery Server for the run
+    bool mailboxes = false;  ///< UDP with the agents' shared-memory mailboxes (docs/dds.md, "Mailboxes")
     std::optional<std::string> outDir;
     double maxSeconds = 600;
     std::optional<double> joinTimeoutSeconds;  ///< the world's; default 20 s + 0.1 s per agent

@@ -44,6 +44,10 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
            "Use the Discovery Server at HOST:PORT (IPv4 or a DNS name); repeat the flag for more, the "
            "i-th given being server id i")
         ->allow_extra_args(false);
+    cli.add_flag_callback(
+        "--mailboxes", [&network] { network.mailboxes = dds::Mailboxes::Post; },
+        "UDP: send to this host's agents through their shared-memory mailboxes, which each agent empties once "
+        "a tick (docs/dds.md); one --interface; not with kernel impairment, which they bypass");
     cli.add_option("--interface", network.interfaces,
                    "UDP: interface address(es) to use (default 127.0.0.1)");
     cli.add_option("--qos", network.qosFile, "Fast DDS XML QoS profiles")->check(CLI::ExistingFile);

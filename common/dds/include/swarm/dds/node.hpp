@@ -28,6 +28,13 @@ namespace swarm::dds {
 
 enum class Transport { Shm, Udp };
 
+/// UDP with mailboxes (docs/dds.md, "Mailboxes"): whether a process sends user data to the processes on its
+/// host through their shared-memory mailboxes, and whether it has its own and empties them itself
+/// (Node::takeMailboxes, an agent at each tick).
+enum class Mailboxes { None, Post, PostAndOwn };
+
+class MailboxHub;
+
 /// The transport's name on command lines and in summary.json: "shm" or "udp".
 inline const char* transportName(Transport transport) {
     return transport == Transport::Udp ? "udp" : "shm";
@@ -57,6 +64,8 @@ struct NetworkOptions {
     std::optional<std::string> runId;
     /// The participant's GUID prefix; none: Fast DDS makes one. The world sets it to its run's worldPrefix.
     std::optional<SenderKey> guidPrefix;
+    /// UDP only, with exactly one interface; never with kernel impairment, which shared memory bypasses.
+    Mailboxes mailboxes = Mailboxes::None;
 };
 
 /// What `network` tells a process of its run, for its StateIntake.
@@ -137,10 +146,14 @@ class Node {
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     /// Who discovery has found on the domain, and who has left it, since this Node began.
     const Presence& presence() const;
+    /// Hands what waits in this process's mailboxes (Mailboxes::PostAndOwn) to its readers, in this thread;
+    /// nothing without mailboxes.
+    void takeMailboxes();
 
   private:
     class PresenceListener;
-    Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener);
+    Node(eprosima::fastdds::dds::DomainParticipant* participant, std::unique_ptr<PresenceListener> listener,
+         std::shared_ptr<MailboxHub> mailboxes);
     template <typename PubSubType>
     core::Result<eprosima::fastdds::dds::Topic*> topic(const std::string& name) {
         return topic(name, eprosima::fastdds::dds::TypeSupport(new Decoding<PubSubType>()));
@@ -154,8 +167,9 @@ class Node {
                                                              eprosima::fastdds::dds::Topic* topic,
                                                              const std::string& profile);
 
-    // Declared first: the listener outlives the participant it listens to (~Node deletes the participant).
+    // Declared first: the listener and the mailboxes outlive the participant (~Node deletes the participant).
     std::unique_ptr<PresenceListener> presenceListener_;
+    std::shared_ptr<MailboxHub> mailboxes_;
     eprosima::fastdds::dds::DomainParticipant* participant_;
     std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };

@@ -60,6 +60,7 @@ struct NetworkSummary {
     std::string transport;                      ///< "shm" or "udp"
     std::string discovery;                      ///< "simple" or "server"
     std::string ddsChosenBy;                    ///< "auto" (by the swarm's size) or "flags"
+    bool mailboxes = false;                     ///< UDP's user data through the agents' mailboxes
     std::string security = "none";              ///< "dds-security" (swarm run --secure) or "none"
     std::size_t agentProcesses = 0;             ///< the participants that spoke for the robots
     std::uint64_t beaconsReceivedByAgents = 0;  ///< from agent telemetry
