@@ -4,6 +4,8 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
+
 #include <chrono>
 #include <utility>
 
@@ -190,7 +192,10 @@ void MailboxHub::inputOpened(const rtps::Locator_t& local, frtps::TransportRecei
     std::lock_guard<std::mutex> lock(threadMutex_);
     if (!thread_.joinable() && !stopping_) {
         lastDrainNs_.store(steadyNs(), std::memory_order_relaxed);
-        thread_ = std::thread([this] { drainUntilStopped(); });
+        thread_ = std::thread([this] {
+            pthread_setname_np(pthread_self(), "swarm-mailbox");  // told apart in /proc and by perf
+            drainUntilStopped();
+        });
     }
 }
 
