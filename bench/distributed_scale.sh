@@ -13,7 +13,8 @@
 # (tick 50 to the end, read off the monitor's metrics.csv as it is written) it measures the host's CPU per
 # in-range beacon an agent received (summary.json's steady_state: everything on the host, discovery, the
 # world and the monitor included, over the beacons the agents' perception took) and the UDP datagrams the
-# host received per such beacon (nstat UdpInDatagrams; '-' with shared memory); beside them, the same
+# host received per such beacon (nstat UdpInDatagrams, plus those through the agents' mailboxes with
+# --mailboxes, `swarm mailboxes`; '-' with shared memory); beside them, the same
 # machine's floor for the pattern with plain UDP, measured in the same invocation (swarm-fanout-floor).
 # With --robots-per-process K, N counts robots, K to an agent process (docs/design-shared-processes.md):
 # the table says the processes apart, PSS is per process, and beside the runs' coverage it prints what
@@ -60,6 +61,8 @@ work="$(mktemp -d /tmp/swarm-scale.XXXXXX)"
 cpu_busy() { awk '/^cpu /{print $2+$3+$4+$7+$8, $2+$3+$4+$5+$6+$7+$8}' /proc/stat; }
 rcvbuf_errors() { nstat -az UdpRcvbufErrors | awk '/UdpRcvbufErrors/{print $2}'; }
 udp_in() { nstat -az UdpInDatagrams | awk '/UdpInDatagrams/{print $2}'; }
+# Datagrams the host received: over UDP, and through the agents' mailboxes (--mailboxes), which UDP does not count.
+datagrams_in() { echo $(( $(udp_in) + $("$swarm" mailboxes | awk '/^total:/{print $4}') )); }
 # The newest tick in the monitor's metrics.csv so far (0 before its first row).
 metrics_tick() { tail -n 1 "$1/metrics.csv" 2>/dev/null | awk -F, '$1 ~ /^[0-9]+$/ {t=$1} END {print t+0}'; }
 steady_from_tick=50
@@ -100,10 +103,10 @@ for n in "${sizes[@]}"; do
       tick=$(metrics_tick "$out")
       if [ "${steady[0]}" = - ] && [ "$tick" -ge $steady_from_tick ]; then
         read -r b t < <(cpu_busy)
-        steady[0]=$tick; steady[1]=$b; steady[2]=$t; steady[3]=$(udp_in)
+        steady[0]=$tick; steady[1]=$b; steady[2]=$t; steady[3]=$(datagrams_in)
       elif [ "${steady[0]}" != - ] && [ "${steady[4]}" = - ] && [ "$tick" -ge "$ticks" ]; then
         read -r b t < <(cpu_busy)
-        steady[4]=$tick; steady[5]="$b $t $(udp_in)"
+        steady[4]=$tick; steady[5]="$b $t $(datagrams_in)"
       fi
       if [ -z "$pss" ] && grep -qs "tick 0 in" "$out/logs/world.log"; then
         sleep 3
@@ -134,7 +137,7 @@ python3 - "$work/runs.txt" <<'PY'
 import json, statistics, sys
 
 def load(line):
-    n, r, status, b0, t0, b1, t1, pss, drops, out, s_tick0, s_b0, s_t0, s_udp0, s_tick1, s_b1, s_t1, s_udp1, sim = line.split()
+    n, r, status, b0, t0, b1, t1, pss, drops, out, s_tick0, s_b0, s_t0, s_datagrams0, s_tick1, s_b1, s_t1, s_datagrams1, sim = line.split()
     row = {"n": int(n), "status": int(status), "cpu": 100.0 * (float(b1) - float(b0)) / max(1.0, float(t1) - float(t0)),
            "pss": None if pss == "-" else float(pss), "drops": int(drops)}
     try:
@@ -154,7 +157,7 @@ def load(line):
         if beacons > 0:
             row["us_per_beacon"] = 1e6 * cpu_s / beacons
             if net.get("transport") == "udp":
-                row["datagrams_per_beacon"] = (int(s_udp1) - int(s_udp0)) / beacons
+                row["datagrams_per_beacon"] = (int(s_datagrams1) - int(s_datagrams0)) / beacons
     ticks, alive = s.get("ticks") or 0, s.get("alive") or 0
     row.update(joined=net.get("all_joined_seconds"), delivered=net.get("in_range_delivery"),
                p99=net.get("beacon_age_p99_ms"),
@@ -189,6 +192,6 @@ for n in sorted({r["n"] for r in rows}):
     print("%5d %4d of %-2d " % (n, full, len(mine)) + "  ".join(cells))
 PY
 echo "processes: agent processes that spoke for the robots; coverage_%: the runs'; sim_coverage_%: swarm sim on the same scenario, seed and ticks"
-echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to the end; datagrams_per_beacon: UDP datagrams received on the host per such beacon"
+echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to the end; datagrams_per_beacon: datagrams received on the host per such beacon (UDP and mailboxes)"
 echo "$floor_lines"
 echo "runs kept in $work"

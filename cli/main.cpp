@@ -9,6 +9,7 @@
 #include "swarm/cli/commands.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/launch/impair.hpp"
+#include "swarm/launch/mailboxes.hpp"
 #include "swarm/launch/network_choice.hpp"
 #include "swarm/launch/run_swarm.hpp"
 #include "swarm/launch/security_kit.hpp"
@@ -220,6 +221,11 @@ CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
     return cmd;
 }
 
+CLI::App* addMailboxes(CLI::App& app) {
+    return app.add_subcommand("mailboxes",
+                              "List this host's agent mailboxes (swarm run --mailboxes) and what each carried");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -238,6 +244,7 @@ int main(int argc, char** argv) {
     CLI::App* replayCmd = addReplay(app, replay);
     CLI::App* keysCmd = addKeys(app, keys);
     CLI::App* impairCmd = addImpair(app, impair);
+    CLI::App* mailboxesCmd = addMailboxes(app);
     if (const auto end = swarm::app::parseCommandLine(app, argc, argv)) {
         return *end;
     }
@@ -255,6 +262,9 @@ int main(int argc, char** argv) {
     }
     if (impairCmd->parsed()) {
         return swarm::launch::runImpair(impair);
+    }
+    if (mailboxesCmd->parsed()) {
+        return swarm::launch::runMailboxes();
     }
     return runBench(bench);
 }

@@ -1,8 +1,10 @@
 # The launcher: `swarm run` (the processes of a run started, watched, restarted and stopped), the domain
-# lock, the choice of transport and discovery, a run's DDS Security keys, and `swarm impair`.
+# lock, the choice of transport and discovery, a run's DDS Security keys, `swarm impair` and
+# `swarm mailboxes`.
 add_library(swarm_launch
   src/domain_lock.cpp
   src/impair.cpp
+  src/mailboxes.cpp
   src/network_choice.cpp
   src/process_plan.cpp
   src/run_swarm.cpp

@@ -16,6 +16,8 @@
 #include <fstream>
 #include <thread>
 
+#include "swarm/dds/mailbox.hpp"
+
 namespace swarm::launch {
 
 Supervisor::~Supervisor() {
@@ -161,11 +163,26 @@ int Supervisor::removeSharedMemory(int domain) {
         }
     }
     // Port files are named after RTPS ports: 7400 + 250 * domain + offset, offset < 250.
-    for (int port = 7400 + 250 * domain; port < 7400 + 250 * (domain + 1); ++port) {
+    const int firstPort = 7400 + 250 * domain;
+    const int endPort = firstPort + 250;
+    for (int port = firstPort; port < endPort; ++port) {
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port));
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port) + "_el");
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port) + "_sl");
         doomed.insert("/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex");
+    }
+    // An agent's mailbox is named after its user-data port (dds::mailboxName), which a SIGKILLed agent leaves.
+    std::error_code listed;
+    for (const auto& entry : std::filesystem::directory_iterator(dds::kMailboxDir, listed)) {
+        const std::string file = entry.path().filename().string();
+        const auto dash = file.rfind('-');
+        if (file.rfind(dds::kMailboxPrefix, 0) != 0 || dash == std::string::npos) {
+            continue;
+        }
+        const int port = std::atoi(file.c_str() + dash + 1);
+        if (port >= firstPort && port < endPort) {
+            doomed.insert(entry.path().string());
+        }
     }
     int removed = 0;
     for (const std::string& path : doomed) {

@@ -23,7 +23,7 @@ std::string textOf(std::span<const std::byte> bytes) {
 
 /// A name of this test process's own, so that parallel test runs never share a mailbox.
 std::string testName(const std::string& what) {
-    return "/swarm-mailbox-test-" + std::to_string(getpid()) + "-" + what;
+    return "/" + std::string(swarm::dds::kMailboxPrefix) + "test-" + std::to_string(getpid()) + "-" + what;
 }
 
 TEST(Mailbox, NamesTheLocatorItReceivesOn) {
@@ -56,10 +56,25 @@ TEST(Mailbox, AFullMailboxRefusesAndCountsUntilItsOwnerEmptiesIt) {
     const std::string datagram(40, 'x');  // with its record header, one fits in 64 bytes and two do not
     EXPECT_EQ(sender.value().post(bytesOf(datagram), kFrom), MailboxSender::Posted::Yes);
     EXPECT_EQ(sender.value().post(bytesOf(datagram), kFrom), MailboxSender::Posted::Full);
-    EXPECT_EQ(box.value().refusedFull(), 1u);
+    EXPECT_EQ(box.value().counts().refusedFull, 1u);
+    EXPECT_EQ(box.value().counts().posted, 1u);
     std::vector<std::byte> scratch;
     EXPECT_EQ(box.value().takeAll(scratch).size(), 1u);
     EXPECT_EQ(sender.value().post(bytesOf(datagram), kFrom), MailboxSender::Posted::Yes);
+}
+
+TEST(Mailbox, TheHostsMailboxesAreListedWithWhatTheyCarried) {
+    auto box = Mailbox::create(testName("listed"), 4096);
+    ASSERT_TRUE(box) << box.error();
+    auto sender = MailboxSender::open(testName("listed"));
+    ASSERT_TRUE(sender) << sender.error();
+    ASSERT_EQ(sender.value().post(bytesOf("one"), kFrom), MailboxSender::Posted::Yes);
+    ASSERT_EQ(sender.value().post(bytesOf("two"), kFrom), MailboxSender::Posted::Yes);
+    const auto all = swarm::dds::mailboxesOnThisHost();
+    const auto it = std::find_if(all.begin(), all.end(), [](const auto& c) { return c.name == testName("listed"); });
+    ASSERT_NE(it, all.end());
+    EXPECT_EQ(it->posted, 2u);
+    EXPECT_EQ(it->refusedFull, 0u);
 }
 
 TEST(Mailbox, ThereIsNoneToOpenWhereNobodyMadeOneOrAfterItsOwnerWent) {

@@ -6,9 +6,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <utility>
 
 namespace swarm::dds {
@@ -43,6 +45,7 @@ struct MailboxHeader {
     pthread_mutex_t lock;
     std::uint32_t used;  // committed bytes of records; under `lock`
     std::uint64_t refusedFull;
+    std::uint64_t posted;
     std::byte* records() { return reinterpret_cast<std::byte*>(this) + sizeof(MailboxHeader); }
 };
 
@@ -80,7 +83,7 @@ void supersede(const std::string& name) {
 }  // namespace
 
 std::string mailboxName(const std::array<std::uint8_t, 4>& address, std::uint32_t port) {
-    return "/swarm-mailbox-" + std::to_string(address[0]) + "." + std::to_string(address[1]) + "." +
+    return "/" + std::string(kMailboxPrefix) + std::to_string(address[0]) + "." + std::to_string(address[1]) + "." +
            std::to_string(address[2]) + "." + std::to_string(address[3]) + "-" + std::to_string(port);
 }
 
@@ -104,6 +107,7 @@ core::Result<Mailbox> Mailbox::create(const std::string& name, std::uint32_t cap
     h->capacity = capacityBytes;
     h->used = 0;
     h->refusedFull = 0;
+    h->posted = 0;
     pthread_mutexattr_t attributes;
     pthread_mutexattr_init(&attributes);
     pthread_mutexattr_setpshared(&attributes, PTHREAD_PROCESS_SHARED);
@@ -167,11 +171,49 @@ std::vector<MailedDatagram> Mailbox::takeAll(std::vector<std::byte>& scratch) {
     return taken;
 }
 
-std::uint64_t Mailbox::refusedFull() const {
-    lock(header_);
-    const std::uint64_t refused = header_->refusedFull;
-    pthread_mutex_unlock(&header_->lock);
-    return refused;
+namespace {
+
+MailboxCounts countsOf(const std::string& name, MailboxHeader* h) {
+    lock(h);
+    MailboxCounts counts{name, h->posted, h->refusedFull};
+    pthread_mutex_unlock(&h->lock);
+    return counts;
+}
+
+}  // namespace
+
+MailboxCounts Mailbox::counts() const {
+    return countsOf(name_, header_);
+}
+
+std::vector<MailboxCounts> mailboxesOnThisHost() {
+    std::vector<MailboxCounts> found;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(kMailboxDir, ec)) {
+        const std::string file = entry.path().filename().string();
+        if (file.rfind(kMailboxPrefix, 0) != 0) {
+            continue;
+        }
+        const std::string name = "/" + file;
+        const int fd = shm_open(name.c_str(), O_RDWR, 0);
+        if (fd < 0) {
+            continue;
+        }
+        struct stat st {};
+        MailboxHeader* h = nullptr;
+        if (fstat(fd, &st) == 0 && static_cast<std::size_t>(st.st_size) >= sizeof(MailboxHeader)) {
+            h = mapShared(fd, sizeof(MailboxHeader));
+        }
+        close(fd);
+        if (h != nullptr && h->magic.load(std::memory_order_acquire) == kMagic && h->version == kVersion) {
+            found.push_back(countsOf(name, h));
+        }
+        if (h != nullptr) {
+            munmap(h, sizeof(MailboxHeader));
+        }
+    }
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    return found;
 }
 
 core::Result<MailboxSender> MailboxSender::open(const std::string& name) {
@@ -238,6 +280,7 @@ MailboxSender::Posted MailboxSender::post(std::span<const std::byte> bytes, cons
     std::memcpy(at, &record, sizeof record);
     std::memcpy(at + sizeof record, bytes.data(), bytes.size());
     header_->used += static_cast<std::uint32_t>(need);  // the commit: only now can the owner take it
+    ++header_->posted;
     pthread_mutex_unlock(&header_->lock);
     return Posted::Yes;
 }

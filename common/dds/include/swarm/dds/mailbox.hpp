@@ -26,6 +26,20 @@ struct MailboxHeader;
 /// finds its receiver's mailbox from the locator DDS would send the datagram to.
 std::string mailboxName(const std::array<std::uint8_t, 4>& address, std::uint32_t port);
 
+/// Where a host's mailboxes are (shm_open's names are files there).
+inline constexpr const char* kMailboxDir = "/dev/shm";
+inline constexpr const char* kMailboxPrefix = "swarm-mailbox-";
+
+/// What one mailbox has carried since it was made.
+struct MailboxCounts {
+    std::string name;
+    std::uint64_t posted = 0;       ///< datagrams senders put in
+    std::uint64_t refusedFull = 0;  ///< datagrams dropped because it was full (as a full socket buffer drops them)
+};
+
+/// Every mailbox on this host with its counts (`swarm mailboxes`); one that cannot be read is left out.
+std::vector<MailboxCounts> mailboxesOnThisHost();
+
 /// One datagram taken from a mailbox.
 struct MailedDatagram {
     std::span<const std::byte> bytes;
@@ -46,9 +60,7 @@ class Mailbox {
     /// Every datagram posted since the last take, in the order they were posted; `scratch` holds their bytes
     /// until the next take.
     std::vector<MailedDatagram> takeAll(std::vector<std::byte>& scratch);
-    /// Posts refused since the mailbox was made because it was full (the datagrams were dropped, as a full
-    /// socket buffer drops them).
-    std::uint64_t refusedFull() const;
+    MailboxCounts counts() const;
     const std::string& name() const { return name_; }
 
   private:
