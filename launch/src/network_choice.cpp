@@ -21,8 +21,9 @@ NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport,
     if (transport || discoveryServer) {
         return {discoveryServer || mailboxes ? dds::Transport::Udp : *transport, discoveryServer, false, mailboxes};
     }
+    // A large swarm on one host: UDP for discovery, mailboxes for the agents' user data (docs/dds.md).
     const bool large = agents >= kDiscoveryServerFromAgents;
-    return {large || mailboxes ? dds::Transport::Udp : dds::Transport::Shm, large, true, mailboxes};
+    return {large || mailboxes ? dds::Transport::Udp : dds::Transport::Shm, large, true, large || mailboxes};
 }
 
 }  // namespace swarm::launch

@@ -155,6 +155,16 @@ TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingSta
     o.discoveryServers = {"127.0.0.1:11811"};
     o.transport = swarm::dds::Transport::Shm;
     EXPECT_NE(swarm::dds::validate(o).error().find("udp"), std::string::npos);
+    o.discoveryServers.clear();
+    o.mailboxes = swarm::dds::Mailboxes::PostAndOwn;
+    EXPECT_NE(swarm::dds::validate(o).error().find("mailboxes carry UDP's user data"), std::string::npos);
+    o.transport = swarm::dds::Transport::Udp;
+    EXPECT_TRUE(swarm::dds::validate(o)) << "one IPv4 interface, 127.0.0.1";
+    for (const std::vector<std::string>& interfaces :
+         {std::vector<std::string>{"127.0.0.1", "10.0.0.2"}, std::vector<std::string>{"agent-3"}}) {
+        o.interfaces = interfaces;  // two would post every datagram twice; a name is not an address
+        EXPECT_NE(swarm::dds::validate(o).error().find("one IPv4 interface"), std::string::npos);
+    }
 }
 
 // Found by bench/fuzz.sh (area_tiles): the generated type support threw out of deserialize() on payloads

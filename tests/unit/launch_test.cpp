@@ -167,6 +167,18 @@ TEST(ProcessPlan, ASecuredRunGivesEveryProcessTheKeysAndAgentsAWayToJoinAgain) {
     EXPECT_GT(std::stod(valueOf(plan.world().argv, "--join-timeout")), 12 * kSecureAgentStaggerMs / 1000.0);
 }
 
+TEST(ProcessPlan, WithMailboxesEveryProcessPostsIntoThemAndOnlyWithout) {
+    RunPlacement at = onThisHost();
+    at.network.transport = dds::Transport::Udp;
+    const auto hasFlag = [](const Args& argv) { return std::find(argv.begin(), argv.end(), "--mailboxes") != argv.end(); };
+    EXPECT_FALSE(hasFlag(ProcessPlan(RunOptions{}, twelveAgents(), at).agent(0).argv));
+    at.network.mailboxes = dds::Mailboxes::Post;
+    const ProcessPlan plan(RunOptions{}, twelveAgents(), at);
+    for (const ProcessSpec& p : {plan.world(), plan.monitor(), plan.agent(0), plan.agent(11)}) {
+        EXPECT_TRUE(hasFlag(p.argv)) << p.name;
+    }
+}
+
 TEST(ProcessPlan, WithADiscoveryServerEveryProcessIsItsClientAndTheServerRunsOnTheWorldsHost) {
     RunOptions options;
     RunPlacement at = onThisHost();
@@ -234,6 +246,15 @@ TEST(CheckRun, FlagsThatDoNotGoTogetherAreRefusedWithTheReason) {
     labShm.netns = true;
     labShm.transport = dds::Transport::Shm;
     EXPECT_NE(checkRun(labShm, spec).error().find("would bypass the kernel"), std::string::npos);
+    RunOptions labMailboxes;
+    labMailboxes.netns = true;
+    labMailboxes.mailboxes = true;
+    EXPECT_NE(checkRun(labMailboxes, spec).error().find("--mailboxes does not go with --netns"),
+              std::string::npos);
+    RunOptions shmMailboxes;
+    shmMailboxes.mailboxes = true;
+    shmMailboxes.transport = dds::Transport::Shm;
+    EXPECT_NE(checkRun(shmMailboxes, spec).error().find("--mailboxes carry UDP's user data"), std::string::npos);
     RunOptions serverShm;
     serverShm.discoveryServer = true;
     serverShm.transport = dds::Transport::Shm;

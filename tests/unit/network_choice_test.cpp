@@ -12,11 +12,29 @@ TEST(NetworkChoice, SmallSwarmsRunOnSharedMemoryWithSimpleDiscovery) {
     EXPECT_TRUE(c.automatic);
 }
 
-TEST(NetworkChoice, LargeSwarmsRunOnUdpWithADiscoveryServer) {
+TEST(NetworkChoice, LargeSwarmsRunOnUdpWithMailboxesAndADiscoveryServer) {
     const NetworkChoice c = chooseNetwork(kDiscoveryServerFromAgents, std::nullopt, false, false);
     EXPECT_EQ(c.transport, dds::Transport::Udp);
     EXPECT_TRUE(c.discoveryServer);
-    EXPECT_EQ(c.describe(), "udp, discovery server (auto: 50+ agents)");
+    EXPECT_TRUE(c.mailboxes);
+    EXPECT_EQ(c.describe(), "udp with mailboxes, discovery server (auto: 50+ agents)");
+}
+
+TEST(NetworkChoice, MailboxesMeanUdpAndLeaveDiscoveryToTheSwarmsSize) {
+    const NetworkChoice small = chooseNetwork(12, std::nullopt, false, false, true);
+    EXPECT_EQ(small.transport, dds::Transport::Udp);
+    EXPECT_TRUE(small.mailboxes);
+    EXPECT_FALSE(small.discoveryServer);
+    EXPECT_EQ(small.describe(), "udp with mailboxes, simple discovery (auto: under 50 agents)");
+    const NetworkChoice withServer = chooseNetwork(12, std::nullopt, true, false, true);
+    EXPECT_TRUE(withServer.mailboxes);
+    EXPECT_TRUE(withServer.discoveryServer);
+}
+
+TEST(NetworkChoice, AnExplicitUdpIsPlainUdpUnlessMailboxesAreAskedFor) {
+    EXPECT_FALSE(chooseNetwork(300, dds::Transport::Udp, false, false).mailboxes);
+    EXPECT_FALSE(chooseNetwork(300, std::nullopt, true, false).mailboxes);
+    EXPECT_TRUE(chooseNetwork(300, dds::Transport::Udp, false, false, true).mailboxes);
 }
 
 TEST(NetworkChoice, FlagsWinOverTheSwarmsSize) {
@@ -37,6 +55,7 @@ TEST(NetworkChoice, NetworkNamespacesAlwaysRunUdp) {
     const NetworkChoice c = chooseNetwork(300, std::nullopt, false, true);
     EXPECT_EQ(c.transport, dds::Transport::Udp);
     EXPECT_FALSE(c.discoveryServer);
+    EXPECT_FALSE(c.mailboxes) << "shared memory would bypass the kernel between the hosts";
 }
 
 }  // namespace
