@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "swarm/config/scenario.hpp"
+#include "swarm/dds/mailbox.hpp"
 #include "swarm/dds/node.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/launch/supervisor.hpp"
@@ -494,6 +495,55 @@ TEST(SwarmRun, ConfiguredBeaconLossAndLatencyAreWhatTheAgentsMeasure) {
     EXPECT_LT(age, 330.0) << summary;
     EXPECT_NE(summary.find("\"link_configured\": {\"loss\": 0.2,"), std::string::npos) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+}
+
+TEST(SwarmRun, AgentsHearEachOtherThroughTheirMailboxesAndAKilledAgentsMailboxGoesWithTheRun) {
+    const fs::path dir = scratch("mailboxes");
+    const auto shmBefore = sharedMemoryFiles();
+    constexpr int kDomain = 97;
+    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "12", "--mailboxes", "--domain",
+                                  std::to_string(kDomain), "--out", (dir / "run").string(), "--quiet",
+                                  "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    // The run's mailboxes: those named after a port of its domain (7400 + 250 * domain + offset).
+    const auto mailboxesOfTheRun = [] {
+        std::vector<swarm::dds::MailboxCounts> mine;
+        for (const auto& m : swarm::dds::mailboxesOnThisHost()) {
+            const int port = std::stoi(m.name.substr(m.name.rfind('-') + 1));
+            if (port >= 7400 + 250 * kDomain && port < 7400 + 250 * (kDomain + 1)) {
+                mine.push_back(m);
+            }
+        }
+        return mine;
+    };
+    // Every agent has one, and its neighbours' beacons go into it.
+    std::vector<swarm::dds::MailboxCounts> seen;
+    const auto until = std::chrono::steady_clock::now() + 60s;
+    const auto allCarry = [&] {
+        return seen.size() == 12 &&
+               std::all_of(seen.begin(), seen.end(), [](const auto& m) { return m.posted > 100; });
+    };
+    while (!allCarry() && std::chrono::steady_clock::now() < until) {
+        std::this_thread::sleep_for(200ms);
+        seen = mailboxesOfTheRun();
+    }
+    ASSERT_TRUE(allCarry()) << seen.size() << " mailboxes; " << readAll(dir / "swarm.log");
+    const auto victim = processesWith({"swarm-agent", "--domain " + std::to_string(kDomain), "--id 4 "});
+    ASSERT_EQ(victim.size(), 1u);
+    kill(victim[0], SIGKILL);  // it leaves its mailbox behind, as it leaves Fast DDS's port files
+
+    EXPECT_EQ(waitFor(pid, 150s), 0) << readAll(dir / "swarm.log");
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_NE(summary.find("\"mailboxes\": true"), std::string::npos) << summary;
+    EXPECT_NE(readAll(dir / "swarm.log").find("udp with mailboxes"), std::string::npos);
+    EXPECT_EQ(jsonNumber(summary, "alive"), 11) << summary;
+    EXPECT_FALSE(std::isnan(jsonNumber(summary, "convergence_tick"))) << summary;
+    EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.99) << summary;
+    EXPECT_EQ(jsonNumber(summary, "beacons_lost_by_agents"), 0) << "no mailbox was full: " << summary;
+    EXPECT_NE(readAll(dir / "run" / "events.log").find("lost agent=4 "), std::string::npos);
+    EXPECT_TRUE(mailboxesOfTheRun().empty());
+    EXPECT_EQ(sharedMemoryFiles(), shmBefore);
+    EXPECT_TRUE(processesWith({"--domain " + std::to_string(kDomain)}).empty());
 }
 
 TEST(SwarmRun, APartitionCutsTheAgentsAsInTheSimulatorAndTheMonitorRecordsItAndTheHeal) {
