@@ -222,8 +222,8 @@ CLI::App* addImpair(CLI::App& app, swarm::launch::ImpairOptions& impair) {
 }
 
 CLI::App* addMailboxes(CLI::App& app) {
-    return app.add_subcommand("mailboxes",
-                              "List this host's agent mailboxes (swarm run --mailboxes) and what each carried");
+    return app.add_subcommand(
+        "mailboxes", "List this host's agent mailboxes (swarm run --mailboxes) and what each carried");
 }
 
 }  // namespace

@@ -13,7 +13,8 @@ int runMailboxes() {
     std::uint64_t refused = 0;
     const auto all = dds::mailboxesOnThisHost();
     for (const dds::MailboxCounts& m : all) {
-        std::cout << m.name << ": " << m.posted << " datagrams posted, " << m.refusedFull << " refused full\n";
+        std::cout << m.name << ": " << m.posted << " datagrams posted, " << m.refusedFull
+                  << " refused full\n";
         posted += m.posted;
         refused += m.refusedFull;
     }

@@ -19,7 +19,8 @@ NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport,
         return {dds::Transport::Udp, discoveryServer, false, false};
     }
     if (transport || discoveryServer) {
-        return {discoveryServer || mailboxes ? dds::Transport::Udp : *transport, discoveryServer, false, mailboxes};
+        return {discoveryServer || mailboxes ? dds::Transport::Udp : *transport, discoveryServer, false,
+                mailboxes};
     }
     // A large swarm on one host: UDP for discovery, mailboxes for the agents' user data (docs/dds.md).
     const bool large = agents >= kDiscoveryServerFromAgents;

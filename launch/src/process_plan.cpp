@@ -49,8 +49,9 @@ core::Result<NetworkChoice> checkRun(const RunOptions& options, const config::Sc
             "--netns does not work with --web yet: the monitor runs in a namespace of its own"};
     }
     if (options.mailboxes && options.netns) {
-        return core::Error{"--mailboxes does not go with --netns: shared memory would bypass the kernel's "
-                           "network between the agent hosts"};
+        return core::Error{
+            "--mailboxes does not go with --netns: shared memory would bypass the kernel's "
+            "network between the agent hosts"};
     }
     if (options.mailboxes && options.transport == dds::Transport::Shm) {
         return core::Error{"--mailboxes carry UDP's user data: leave --transport out, or give udp"};

@@ -171,7 +171,8 @@ int Supervisor::removeSharedMemory(int domain) {
         doomed.insert("/dev/shm/fastrtps_port" + std::to_string(port) + "_sl");
         doomed.insert("/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex");
     }
-    // An agent's mailbox is named after its user-data port (dds::mailboxName), which a SIGKILLed agent leaves.
+    // An agent's mailbox is named after its user-data port (dds::mailboxName), which a SIGKILLed agent
+    // leaves.
     std::error_code listed;
     for (const auto& entry : std::filesystem::directory_iterator(dds::kMailboxDir, listed)) {
         const std::string file = entry.path().filename().string();

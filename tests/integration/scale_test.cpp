@@ -63,8 +63,10 @@ TEST(SwarmScale, AHundredAgentProcessesJoinConvergeAndLeaveNothingBehind) {
                    dir / "swarm.log");
     ASSERT_EQ(waitFor(pid, 300s), 0) << readAll(dir / "swarm.log");
     const std::string out = readAll(dir / "swarm.log");
-    EXPECT_NE(out.find("(udp, discovery server (auto: 50+ agents))"), std::string::npos) << out;
+    EXPECT_NE(out.find("(udp with mailboxes, discovery server (auto: 50+ agents))"), std::string::npos)
+        << out;
     const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_NE(summary.find("\"mailboxes\": true"), std::string::npos) << summary;
     EXPECT_EQ(jsonNumber(summary, "alive"), 100) << summary;
     EXPECT_FALSE(std::isnan(jsonNumber(summary, "all_joined_seconds"))) << summary;
     EXPECT_GE(jsonNumber(summary, "in_range_delivery"), 0.99) << summary;

@@ -501,10 +501,10 @@ TEST(SwarmRun, AgentsHearEachOtherThroughTheirMailboxesAndAKilledAgentsMailboxGo
     const fs::path dir = scratch("mailboxes");
     const auto shmBefore = sharedMemoryFiles();
     constexpr int kDomain = 97;
-    const pid_t pid = spawnSwarm({"run", "circle", "--agents", "12", "--mailboxes", "--domain",
-                                  std::to_string(kDomain), "--out", (dir / "run").string(), "--quiet",
-                                  "--max-seconds", "120"},
-                                 dir / "swarm.log");
+    const pid_t pid =
+        spawnSwarm({"run", "circle", "--agents", "12", "--mailboxes", "--domain", std::to_string(kDomain),
+                    "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                   dir / "swarm.log");
     // The run's mailboxes: those named after a port of its domain (7400 + 250 * domain + offset).
     const auto mailboxesOfTheRun = [] {
         std::vector<swarm::dds::MailboxCounts> mine;

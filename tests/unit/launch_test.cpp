@@ -170,7 +170,9 @@ TEST(ProcessPlan, ASecuredRunGivesEveryProcessTheKeysAndAgentsAWayToJoinAgain) {
 TEST(ProcessPlan, WithMailboxesEveryProcessPostsIntoThemAndOnlyWithout) {
     RunPlacement at = onThisHost();
     at.network.transport = dds::Transport::Udp;
-    const auto hasFlag = [](const Args& argv) { return std::find(argv.begin(), argv.end(), "--mailboxes") != argv.end(); };
+    const auto hasFlag = [](const Args& argv) {
+        return std::find(argv.begin(), argv.end(), "--mailboxes") != argv.end();
+    };
     EXPECT_FALSE(hasFlag(ProcessPlan(RunOptions{}, twelveAgents(), at).agent(0).argv));
     at.network.mailboxes = dds::Mailboxes::Post;
     const ProcessPlan plan(RunOptions{}, twelveAgents(), at);
@@ -254,7 +256,8 @@ TEST(CheckRun, FlagsThatDoNotGoTogetherAreRefusedWithTheReason) {
     RunOptions shmMailboxes;
     shmMailboxes.mailboxes = true;
     shmMailboxes.transport = dds::Transport::Shm;
-    EXPECT_NE(checkRun(shmMailboxes, spec).error().find("--mailboxes carry UDP's user data"), std::string::npos);
+    EXPECT_NE(checkRun(shmMailboxes, spec).error().find("--mailboxes carry UDP's user data"),
+              std::string::npos);
     RunOptions serverShm;
     serverShm.discoveryServer = true;
     serverShm.transport = dds::Transport::Shm;

@@ -71,7 +71,8 @@ TEST(Mailbox, TheHostsMailboxesAreListedWithWhatTheyCarried) {
     ASSERT_EQ(sender.value().post(bytesOf("one"), kFrom), MailboxSender::Posted::Yes);
     ASSERT_EQ(sender.value().post(bytesOf("two"), kFrom), MailboxSender::Posted::Yes);
     const auto all = swarm::dds::mailboxesOnThisHost();
-    const auto it = std::find_if(all.begin(), all.end(), [](const auto& c) { return c.name == testName("listed"); });
+    const auto it =
+        std::find_if(all.begin(), all.end(), [](const auto& c) { return c.name == testName("listed"); });
     ASSERT_NE(it, all.end());
     EXPECT_EQ(it->posted, 2u);
     EXPECT_EQ(it->refusedFull, 0u);

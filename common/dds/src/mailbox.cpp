@@ -83,8 +83,8 @@ void supersede(const std::string& name) {
 }  // namespace
 
 std::string mailboxName(const std::array<std::uint8_t, 4>& address, std::uint32_t port) {
-    return "/" + std::string(kMailboxPrefix) + std::to_string(address[0]) + "." + std::to_string(address[1]) + "." +
-           std::to_string(address[2]) + "." + std::to_string(address[3]) + "-" + std::to_string(port);
+    return "/" + std::string(kMailboxPrefix) + std::to_string(address[0]) + "." + std::to_string(address[1]) +
+           "." + std::to_string(address[2]) + "." + std::to_string(address[3]) + "-" + std::to_string(port);
 }
 
 core::Result<Mailbox> Mailbox::create(const std::string& name, std::uint32_t capacityBytes) {
@@ -122,7 +122,8 @@ Mailbox::Mailbox(std::string name, MailboxHeader* header, std::size_t mappedByte
     : name_(std::move(name)), header_(header), mappedBytes_(mappedBytes) {}
 
 Mailbox::Mailbox(Mailbox&& other) noexcept
-    : name_(std::move(other.name_)), header_(std::exchange(other.header_, nullptr)),
+    : name_(std::move(other.name_)),
+      header_(std::exchange(other.header_, nullptr)),
       mappedBytes_(other.mappedBytes_) {}
 
 Mailbox& Mailbox::operator=(Mailbox&& other) noexcept {
@@ -165,7 +166,8 @@ std::vector<MailedDatagram> Mailbox::takeAll(std::vector<std::byte>& scratch) {
         if (next > scratch.size()) {
             break;  // cannot happen: a record is committed whole
         }
-        taken.push_back({std::span<const std::byte>(scratch.data() + at + sizeof record, record.size), record.from});
+        taken.push_back(
+            {std::span<const std::byte>(scratch.data() + at + sizeof record, record.size), record.from});
         at = next;
     }
     return taken;
@@ -264,7 +266,8 @@ void MailboxSender::unmap() {
     }
 }
 
-MailboxSender::Posted MailboxSender::post(std::span<const std::byte> bytes, const std::array<std::uint8_t, 4>& from) {
+MailboxSender::Posted MailboxSender::post(std::span<const std::byte> bytes,
+                                          const std::array<std::uint8_t, 4>& from) {
     if (header_->superseded.load(std::memory_order_acquire) != 0) {
         return Posted::Superseded;
     }

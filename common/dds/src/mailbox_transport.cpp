@@ -2,9 +2,8 @@
 
 #include <fastdds/rtps/common/PortParameters.h>
 #include <fastrtps/utils/IPLocator.h>
-#include <spdlog/spdlog.h>
-
 #include <pthread.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <utility>
@@ -18,7 +17,8 @@ using eprosima::fastrtps::rtps::IPLocator;
 namespace {
 
 long long steadyNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(
+               std::chrono::steady_clock::now().time_since_epoch())
         .count();
 }
 
@@ -162,7 +162,8 @@ void MailboxHub::deliverWaiting() {
 void MailboxHub::drainUntilStopped() {
     std::unique_lock<std::mutex> lock(threadMutex_);
     while (!stopping_) {
-        const long long period = processDrains_.load(std::memory_order_relaxed) ? kSafetyNetNs : kJoinPeriodNs;
+        const long long period =
+            processDrains_.load(std::memory_order_relaxed) ? kSafetyNetNs : kJoinPeriodNs;
         const long long dueNs = lastDrainNs_.load(std::memory_order_relaxed) + period;
         const long long nowNs = steadyNs();
         if (nowNs < dueNs) {

@@ -1,10 +1,11 @@
 #pragma once
 /// UDP with mailboxes (docs/dds.md, "Mailboxes"): a Fast DDS transport that chains over UDPv4 and sends each
-/// RTPS message to a receiver on this host through that receiver's shared-memory mailbox (dds::Mailbox) when it
-/// has one, and over UDP otherwise (another host, a container of its own, a process that has none). A process
-/// that owns mailboxes (an agent) has one for each of its participant's user-data unicast locators and takes
-/// what waits there when it says (`drain()`, once per tick), so a beacon costs its sender a copy instead of a
-/// `sendto` and its receiver no wake-up of its own. Discovery traffic (the metatraffic ports) stays on UDP.
+/// RTPS message to a receiver on this host through that receiver's shared-memory mailbox (dds::Mailbox) when
+/// it has one, and over UDP otherwise (another host, a container of its own, a process that has none). A
+/// process that owns mailboxes (an agent) has one for each of its participant's user-data unicast locators
+/// and takes what waits there when it says (`drain()`, once per tick), so a beacon costs its sender a copy
+/// instead of a `sendto` and its receiver no wake-up of its own. Discovery traffic (the metatraffic ports)
+/// stays on UDP.
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
@@ -24,8 +25,8 @@
 
 namespace swarm::dds {
 
-/// A process's mailboxes and its senders' ends of other processes' mailboxes, shared by the transport Fast DDS
-/// makes and the Node that asks for the drains.
+/// A process's mailboxes and its senders' ends of other processes' mailboxes, shared by the transport Fast
+/// DDS makes and the Node that asks for the drains.
 class MailboxHub {
   public:
     /// `from`: this process's IPv4 address (the interface it uses), given with every datagram it posts.
@@ -47,8 +48,8 @@ class MailboxHub {
                      eprosima::fastdds::rtps::TransportReceiverInterface* receiver);
     void inputClosed(const eprosima::fastrtps::rtps::Locator_t& local);
     /// True when the message went into `destination`'s mailbox (or was dropped there, the mailbox full).
-    bool post(const eprosima::fastrtps::rtps::Locator_t& destination, const eprosima::fastrtps::rtps::octet* data,
-              std::uint32_t size);
+    bool post(const eprosima::fastrtps::rtps::Locator_t& destination,
+              const eprosima::fastrtps::rtps::octet* data, std::uint32_t size);
 
     /// Until the process drains for itself, the hub's thread drains this often (the join, before tick 0).
     static constexpr long long kJoinPeriodNs = 50'000'000;
@@ -90,6 +91,7 @@ class MailboxHub {
 
 /// The transport's descriptor for a participant's QoS: UDP as `udp` describes it, with `hub`'s mailboxes.
 std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> mailboxTransport(
-    std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp, std::shared_ptr<MailboxHub> hub);
+    std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> udp,
+    std::shared_ptr<MailboxHub> hub);
 
 }  // namespace swarm::dds

@@ -179,8 +179,9 @@ core::Status validate(const NetworkOptions& options) {
     if (options.mailboxes != Mailboxes::None &&
         (options.transport != Transport::Udp || options.interfaces.size() != 1 ||
          !ipv4Address(options.interfaces.front()))) {
-        return core::Error{"mailboxes carry UDP's user data on one host: use them with the udp transport and "
-                           "one IPv4 interface address"};
+        return core::Error{
+            "mailboxes carry UDP's user data on one host: use them with the udp transport and "
+            "one IPv4 interface address"};
     }
     return {};
 }

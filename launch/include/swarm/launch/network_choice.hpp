@@ -23,11 +23,11 @@ struct NetworkChoice {
     std::string describe() const;
 };
 
-/// `transport`, `discoveryServer` and `mailboxes` are the user's flags (unset: not given). Without them a small
-/// swarm runs on shared memory with simple discovery, a large one (kDiscoveryServerFromAgents) on UDP with a
-/// Discovery Server and the agents' mailboxes. --netns always runs UDP with simple discovery over its bridge
-/// and never mailboxes; --discovery-server alone implies UDP, and so does --mailboxes, which leaves the choice
-/// of discovery to the swarm's size.
+/// `transport`, `discoveryServer` and `mailboxes` are the user's flags (unset: not given). Without them a
+/// small swarm runs on shared memory with simple discovery, a large one (kDiscoveryServerFromAgents) on UDP
+/// with a Discovery Server and the agents' mailboxes. --netns always runs UDP with simple discovery over its
+/// bridge and never mailboxes; --discovery-server alone implies UDP, and so does --mailboxes, which leaves
+/// the choice of discovery to the swarm's size.
 NetworkChoice chooseNetwork(int agents, std::optional<dds::Transport> transport, bool discoveryServer,
                             bool netns, bool mailboxes = false);
 

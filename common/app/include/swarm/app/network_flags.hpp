@@ -46,7 +46,8 @@ inline void addNetworkFlags(CLI::App& cli, dds::NetworkOptions& network) {
         ->allow_extra_args(false);
     cli.add_flag_callback(
         "--mailboxes", [&network] { network.mailboxes = dds::Mailboxes::Post; },
-        "UDP: send to this host's agents through their shared-memory mailboxes, which each agent empties once "
+        "UDP: send to this host's agents through their shared-memory mailboxes, which each agent empties "
+        "once "
         "a tick (docs/dds.md); one --interface; not with kernel impairment, which they bypass");
     cli.add_option("--interface", network.interfaces,
                    "UDP: interface address(es) to use (default 127.0.0.1)");

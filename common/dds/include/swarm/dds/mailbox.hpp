@@ -1,13 +1,14 @@
 #pragma once
-/// A shared-memory mailbox of datagrams on one host: its owner takes what is waiting when it chooses (an agent:
-/// once per tick), the senders post into it without a system call and without waking the owner. POSIX shared
-/// memory only, no DDS: dds::MailboxHub carries RTPS messages through these (docs/dds.md, "Mailboxes").
+/// A shared-memory mailbox of datagrams on one host: its owner takes what is waiting when it chooses (an
+/// agent: once per tick), the senders post into it without a system call and without waking the owner. POSIX
+/// shared memory only, no DDS: dds::MailboxHub carries RTPS messages through these (docs/dds.md,
+/// "Mailboxes").
 ///
 /// The mailbox is a flat buffer behind a process-shared robust mutex: a post appends one record (size, the
 /// sender's IPv4 address, the bytes) and commits it by moving the fill mark only once it is whole, so a
-/// sender killed while it holds the lock leaves nothing half-written; the owner takes every record and empties
-/// the buffer. A new owner of the same name marks the old mailbox superseded before replacing it, so that
-/// senders still holding the old one open the new one instead of posting where nobody reads.
+/// sender killed while it holds the lock leaves nothing half-written; the owner takes every record and
+/// empties the buffer. A new owner of the same name marks the old mailbox superseded before replacing it, so
+/// that senders still holding the old one open the new one instead of posting where nobody reads.
 
 #include <array>
 #include <cstddef>
@@ -33,8 +34,9 @@ inline constexpr const char* kMailboxPrefix = "swarm-mailbox-";
 /// What one mailbox has carried since it was made.
 struct MailboxCounts {
     std::string name;
-    std::uint64_t posted = 0;       ///< datagrams senders put in
-    std::uint64_t refusedFull = 0;  ///< datagrams dropped because it was full (as a full socket buffer drops them)
+    std::uint64_t posted = 0;  ///< datagrams senders put in
+    std::uint64_t refusedFull =
+        0;  ///< datagrams dropped because it was full (as a full socket buffer drops them)
 };
 
 /// Every mailbox on this host with its counts (`swarm mailboxes`); one that cannot be read is left out.
