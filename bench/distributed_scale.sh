@@ -10,7 +10,7 @@
 # the wall clock, so a host that cannot keep up skips ticks instead of running longer), agents alive at
 # the end, `lost` events (a robot silent for a second, back or not), host CPU, PSS per agent process,
 # and the UDP datagrams the host dropped on full receive buffers (nstat UdpRcvbufErrors). In steady state
-# (tick 50 to the end, read off the monitor's metrics.csv as it is written) it measures the host's CPU per
+# (tick 50 to 5 ticks before the end, read off the monitor's metrics.csv as it is written) it measures the host's CPU per
 # in-range beacon an agent received (summary.json's steady_state: everything on the host, discovery, the
 # world and the monitor included, over the beacons the agents' perception took) and the UDP datagrams the
 # host received per such beacon (nstat UdpInDatagrams, plus those through the agents' mailboxes with
@@ -66,6 +66,9 @@ datagrams_in() { echo $(( $(udp_in) + $("$swarm" mailboxes | awk '/^total:/{prin
 # The newest tick in the monitor's metrics.csv so far (0 before its first row).
 metrics_tick() { tail -n 1 "$1/metrics.csv" 2>/dev/null | awk -F, '$1 ~ /^[0-9]+$/ {t=$1} END {print t+0}'; }
 steady_from_tick=50
+# The steady stretch ends a few ticks before the last: by the time the monitor has written the last tick, agents
+# have begun to stop, and an agent's mailbox (and what it counted) goes with it.
+steady_until_before_end=5
 
 # The scenario of N agents: the fixed map, or a disc of $cells_per_robot cells per robot.
 cells_per_robot=283
@@ -104,7 +107,7 @@ for n in "${sizes[@]}"; do
       if [ "${steady[0]}" = - ] && [ "$tick" -ge $steady_from_tick ]; then
         read -r b t < <(cpu_busy)
         steady[0]=$tick; steady[1]=$b; steady[2]=$t; steady[3]=$(datagrams_in)
-      elif [ "${steady[0]}" != - ] && [ "${steady[4]}" = - ] && [ "$tick" -ge "$ticks" ]; then
+      elif [ "${steady[0]}" != - ] && [ "${steady[4]}" = - ] && [ "$tick" -ge $((ticks - steady_until_before_end)) ]; then
         read -r b t < <(cpu_busy)
         steady[4]=$tick; steady[5]="$b $t $(datagrams_in)"
       fi
@@ -192,6 +195,6 @@ for n in sorted({r["n"] for r in rows}):
     print("%5d %4d of %-2d " % (n, full, len(mine)) + "  ".join(cells))
 PY
 echo "processes: agent processes that spoke for the robots; coverage_%: the runs'; sim_coverage_%: swarm sim on the same scenario, seed and ticks"
-echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to the end; datagrams_per_beacon: datagrams received on the host per such beacon (UDP and mailboxes)"
+echo "us_per_beacon: host CPU per in-range beacon an agent received, tick $steady_from_tick to $steady_until_before_end before the end; datagrams_per_beacon: datagrams received on the host per such beacon (UDP and mailboxes)"
 echo "$floor_lines"
 echo "runs kept in $work"
