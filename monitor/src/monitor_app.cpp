@@ -133,7 +133,8 @@ class Session {
             telemetry_ = std::move(samples).value().telemetry;
         }
         judge_ = ConvergenceJudge(figures_.convergenceTick);
-        auto created = dds::Node::create(options_.network, "monitor");
+        auto created = dds::Node::create(
+            dds::withOwnMailboxes(options_.network, dds::Mailboxes::TakenPromptly), "monitor");
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }
