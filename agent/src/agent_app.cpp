@@ -119,9 +119,11 @@ class AgentRun {
     Stop connect() {
         const std::string name = options_.ids.empty() ? "agent-" + std::to_string(getpid())
                                                       : "agent-" + std::to_string(options_.ids.front());
-        // Its mailboxes are emptied at each tick (runTicks).
-        auto created =
-            dds::Node::create(dds::withOwnMailboxes(options_.network, dds::Mailboxes::TakenEachTick), name);
+        dds::NetworkOptions network = options_.network;
+        if (network.mailboxes != dds::Mailboxes::None) {
+            network.mailboxes = dds::Mailboxes::PostAndOwn;  // emptied at each tick (runTicks)
+        }
+        auto created = dds::Node::create(network, name);
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }

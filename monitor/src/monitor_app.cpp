@@ -133,8 +133,7 @@ class Session {
             telemetry_ = std::move(samples).value().telemetry;
         }
         judge_ = ConvergenceJudge(figures_.convergenceTick);
-        auto created = dds::Node::create(
-            dds::withOwnMailboxes(options_.network, dds::Mailboxes::TakenPromptly), "monitor");
+        auto created = dds::Node::create(options_.network, "monitor");
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }

@@ -516,13 +516,12 @@ TEST(SwarmRun, AgentsHearEachOtherThroughTheirMailboxesAndAKilledAgentsMailboxGo
         }
         return mine;
     };
-    // Every agent has one, and so have the world and the monitor; the neighbours' beacons go into the agents',
-    // every robot's into the monitor's (the world's may carry little more than join requests).
+    // Every agent has one, and its neighbours' beacons go into it.
     std::vector<swarm::dds::MailboxCounts> seen;
     const auto until = std::chrono::steady_clock::now() + 60s;
     const auto allCarry = [&] {
-        return seen.size() == 12 + 2 &&
-               std::count_if(seen.begin(), seen.end(), [](const auto& m) { return m.posted > 100; }) >= 12 + 1;
+        return seen.size() == 12 &&
+               std::all_of(seen.begin(), seen.end(), [](const auto& m) { return m.posted > 100; });
     };
     while (!allCarry() && std::chrono::steady_clock::now() < until) {
         std::this_thread::sleep_for(200ms);

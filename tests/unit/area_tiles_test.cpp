@@ -156,7 +156,7 @@ TEST(NetworkOptions, BadDomainsServersAndCombinationsAreRefusedBeforeAnythingSta
     o.transport = swarm::dds::Transport::Shm;
     EXPECT_NE(swarm::dds::validate(o).error().find("udp"), std::string::npos);
     o.discoveryServers.clear();
-    o.mailboxes = swarm::dds::Mailboxes::TakenEachTick;
+    o.mailboxes = swarm::dds::Mailboxes::PostAndOwn;
     EXPECT_NE(swarm::dds::validate(o).error().find("mailboxes carry UDP's user data"), std::string::npos);
     o.transport = swarm::dds::Transport::Udp;
     EXPECT_TRUE(swarm::dds::validate(o)) << "one IPv4 interface, 127.0.0.1";

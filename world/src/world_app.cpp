@@ -271,8 +271,7 @@ class Session {
             }
             network.guidPrefix = dds::worldPrefix(identity->runId, incarnation_);
         }
-        auto created =
-            dds::Node::create(dds::withOwnMailboxes(network, dds::Mailboxes::TakenPromptly), "world");
+        auto created = dds::Node::create(network, "world");
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }

@@ -124,7 +124,7 @@ frtps::TransportInterface* MailboxTransportDescriptor::create_transport() const 
 
 }  // namespace
 
-MailboxHub::MailboxHub(std::array<std::uint8_t, 4> from, Emptied emptied) : from_(from), emptied_(emptied) {}
+MailboxHub::MailboxHub(std::array<std::uint8_t, 4> from, bool owns) : from_(from), owns_(owns) {}
 
 MailboxHub::~MailboxHub() {
     stop();
@@ -162,9 +162,8 @@ void MailboxHub::deliverWaiting() {
 void MailboxHub::drainUntilStopped() {
     std::unique_lock<std::mutex> lock(threadMutex_);
     while (!stopping_) {
-        const long long period = emptied_ == Emptied::Promptly                    ? kPromptPeriodNs
-                                 : processDrains_.load(std::memory_order_relaxed) ? kSafetyNetNs
-                                                                                  : kJoinPeriodNs;
+        const long long period =
+            processDrains_.load(std::memory_order_relaxed) ? kSafetyNetNs : kJoinPeriodNs;
         const long long dueNs = lastDrainNs_.load(std::memory_order_relaxed) + period;
         const long long nowNs = steadyNs();
         if (nowNs < dueNs) {
@@ -178,7 +177,7 @@ void MailboxHub::drainUntilStopped() {
 }
 
 void MailboxHub::inputOpened(const rtps::Locator_t& local, frtps::TransportReceiverInterface* receiver) {
-    if (emptied_ == Emptied::NoneOwned || !isUserDataUnicast(local)) {
+    if (!owns_ || !isUserDataUnicast(local)) {
         return;
     }
     const std::array<std::uint8_t, 4> address = IPLocator::isAny(local) ? from_ : ipv4Of(local);
@@ -233,17 +232,6 @@ bool MailboxHub::post(const rtps::Locator_t& destination, const rtps::octet* dat
         return false;
     }
     return true;
-}
-
-MailboxHub::Emptied mailboxEmptying(Mailboxes mailboxes) {
-    switch (mailboxes) {
-        case Mailboxes::TakenEachTick:
-            return MailboxHub::Emptied::ByTheProcess;
-        case Mailboxes::TakenPromptly:
-            return MailboxHub::Emptied::Promptly;
-        default:
-            return MailboxHub::Emptied::NoneOwned;
-    }
 }
 
 std::shared_ptr<frtps::TransportDescriptorInterface> mailboxTransport(

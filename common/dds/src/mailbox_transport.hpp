@@ -2,10 +2,9 @@
 /// UDP with mailboxes (docs/dds.md, "Mailboxes"): a Fast DDS transport that chains over UDPv4 and sends each
 /// RTPS message to a receiver on this host through that receiver's shared-memory mailbox (dds::Mailbox) when
 /// it has one, and over UDP otherwise (another host, a container of its own, a process that has none). A
-/// process that owns mailboxes has one for each of its participant's user-data unicast locators: an agent
-/// takes what waits there when it says (`drain()`, once per tick), so a beacon costs its sender a copy
-/// instead of a `sendto` and its receiver no wake-up of its own; the world and the monitor have theirs
-/// emptied every few milliseconds, one wake-up for all that came. Discovery traffic (the metatraffic ports)
+/// process that owns mailboxes (an agent) has one for each of its participant's user-data unicast locators
+/// and takes what waits there when it says (`drain()`, once per tick), so a beacon costs its sender a copy
+/// instead of a `sendto` and its receiver no wake-up of its own. Discovery traffic (the metatraffic ports)
 /// stays on UDP.
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
@@ -23,7 +22,6 @@
 #include <vector>
 
 #include "swarm/dds/mailbox.hpp"
-#include "swarm/dds/node.hpp"
 
 namespace swarm::dds {
 
@@ -31,14 +29,10 @@ namespace swarm::dds {
 /// DDS makes and the Node that asks for the drains.
 class MailboxHub {
   public:
-    /// How this process's own mailboxes are emptied, if it has any.
-    enum class Emptied {
-        NoneOwned,     ///< only post into other processes' mailboxes; receive everything over UDP
-        ByTheProcess,  ///< drain() (an agent, at each tick); the hub's thread until then and as a safety net
-        Promptly,      ///< the hub's thread, every kPromptPeriodNs (the world, the monitor)
-    };
     /// `from`: this process's IPv4 address (the interface it uses), given with every datagram it posts.
-    MailboxHub(std::array<std::uint8_t, 4> from, Emptied emptied);
+    /// `owns`: make a mailbox for each user-data unicast input channel (an agent); otherwise only post into
+    /// other processes' mailboxes (the world, the monitor), and receive everything over UDP.
+    MailboxHub(std::array<std::uint8_t, 4> from, bool owns);
     ~MailboxHub();
     MailboxHub(const MailboxHub&) = delete;
     MailboxHub& operator=(const MailboxHub&) = delete;
@@ -61,9 +55,6 @@ class MailboxHub {
     static constexpr long long kJoinPeriodNs = 50'000'000;
     /// Afterwards, it drains when nobody has for this long (a process between runs of its loop).
     static constexpr long long kSafetyNetNs = 500'000'000;
-    /// Emptied promptly: about as soon as over UDP for what it is used for (a beacon's age at the monitor),
-    /// and one wake-up for every datagram of those milliseconds instead of one each.
-    static constexpr long long kPromptPeriodNs = 10'000'000;
     /// Bytes a mailbox holds (memory is touched only as far as it fills between two drains).
     static constexpr std::uint32_t kCapacityBytes = 1u << 20;
 
@@ -81,7 +72,7 @@ class MailboxHub {
     void drainUntilStopped();
 
     const std::array<std::uint8_t, 4> from_;
-    const Emptied emptied_;
+    const bool owns_;
 
     std::mutex drainMutex_;  // one drain at a time; guards owned_ and scratch_
     std::vector<Owned> owned_;
@@ -97,9 +88,6 @@ class MailboxHub {
     bool stopping_ = false;
     std::thread thread_;  // started with the first mailbox
 };
-
-/// How a process's mailboxes are emptied, from its network options.
-MailboxHub::Emptied mailboxEmptying(Mailboxes mailboxes);
 
 /// The transport's descriptor for a participant's QoS: UDP as `udp` describes it, with `hub`'s mailboxes.
 std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> mailboxTransport(

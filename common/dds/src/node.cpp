@@ -225,7 +225,7 @@ core::Result<std::unique_ptr<Node>> Node::create(const NetworkOptions& options, 
             qos.transport().user_transports.push_back(udp);
         } else {
             mailboxes = std::make_shared<MailboxHub>(*ipv4Address(options.interfaces.front()),
-                                                     mailboxEmptying(options.mailboxes));
+                                                     options.mailboxes == Mailboxes::PostAndOwn);
             qos.transport().user_transports.push_back(mailboxTransport(udp, mailboxes));
         }
         qos.transport().send_socket_buffer_size = kSocketBufferBytes;

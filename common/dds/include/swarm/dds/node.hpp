@@ -29,9 +29,9 @@ namespace swarm::dds {
 enum class Transport { Shm, Udp };
 
 /// UDP with mailboxes (docs/dds.md, "Mailboxes"): whether a process sends user data to the processes on its
-/// host through their shared-memory mailboxes (`--mailboxes`: Post), and how it empties its own: an agent
-/// at each tick (Node::takeMailboxes), the world and the monitor every few milliseconds.
-enum class Mailboxes { None, Post, TakenEachTick, TakenPromptly };
+/// host through their shared-memory mailboxes, and whether it has its own and empties them itself
+/// (Node::takeMailboxes, an agent at each tick).
+enum class Mailboxes { None, Post, PostAndOwn };
 
 class MailboxHub;
 
@@ -67,14 +67,6 @@ struct NetworkOptions {
     /// UDP only, with exactly one interface; never with kernel impairment, which shared memory bypasses.
     Mailboxes mailboxes = Mailboxes::None;
 };
-
-/// `network` for a process that has mailboxes of its own, emptied as `taken`, when the run has mailboxes.
-inline NetworkOptions withOwnMailboxes(NetworkOptions network, Mailboxes taken) {
-    if (network.mailboxes != Mailboxes::None) {
-        network.mailboxes = taken;
-    }
-    return network;
-}
 
 /// What `network` tells a process of its run, for its StateIntake.
 std::optional<RunIdentity> runIdentity(const NetworkOptions& network);
@@ -154,8 +146,8 @@ class Node {
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     /// Who discovery has found on the domain, and who has left it, since this Node began.
     const Presence& presence() const;
-    /// Hands what waits in this process's mailboxes (Mailboxes::TakenEachTick) to its readers, in this
-    /// thread; nothing without mailboxes.
+    /// Hands what waits in this process's mailboxes (Mailboxes::PostAndOwn) to its readers, in this thread;
+    /// nothing without mailboxes.
     void takeMailboxes();
 
   private:
