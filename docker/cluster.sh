@@ -13,11 +13,11 @@
 # host's cgroup tree (each node's engine puts its containers under a cgroup parent named after the node)
 # and a tmpfs for their images. This kernel has no IPVS: stacks on the cluster use `endpoint_mode: dnsrr`.
 # SWARM_CLUSTER_NAME (default swarm-dvf-cluster) and SWARM_CLUSTER_NET (the /24's first three bytes,
-# default 10.78.0) let two clusters, or a test's, live side by side.
+# default 10.74.0) let two clusters, or a test's, live side by side.
 set -Eeuo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 name="${SWARM_CLUSTER_NAME:-swarm-dvf-cluster}"
-net="${SWARM_CLUSTER_NET:-10.78.0}"
+net="${SWARM_CLUSTER_NET:-10.74.0}"
 node_image="swarm-dvf-node:latest"
 image="swarm-dvf:${SWARM_IMAGE_TAG:-latest}"
 label="swarm-dvf.cluster=$name"

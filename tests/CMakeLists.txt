@@ -91,8 +91,10 @@ add_test(NAME docker.stack_swarm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/stac
 set_tests_properties(docker.stack_swarm PROPERTIES LABELS docker SKIP_RETURN_CODE 77 RUN_SERIAL TRUE TIMEOUT 1800
                                                    DEPENDS docker.compose_swarm)
 # A Docker Swarm cluster of three engine-in-container nodes on this machine (docker/cluster.sh): formed, the
-# image run on every node, removed; skipped where no engine answers or nodes cannot run.
-add_test(NAME docker.cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/cluster_test.sh ${PROJECT_SOURCE_DIR})
+# image run on every node, the stack run across them, removed; skipped where no engine answers or nodes
+# cannot run.
+add_test(NAME docker.cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docker/cluster_test.sh ${PROJECT_SOURCE_DIR}
+                                    $<TARGET_FILE:swarm>)
 set_tests_properties(docker.cluster PROPERTIES LABELS "docker;cluster" SKIP_RETURN_CODE 77 RUN_SERIAL TRUE
                                                TIMEOUT 1800 DEPENDS docker.compose_swarm)
 

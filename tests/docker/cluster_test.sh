@@ -7,13 +7,16 @@
 #      swarm-dvf image loaded in each; a second up is refused while it is up;
 #   4. the swarm runs the image on every node: a global service's task completes on each of the three,
 #      without a registry;
-#   5. down: no node container, network or node cgroup is left.
+#   5. docker/stack.yml with 30 agents on the cluster: spread 10 / 10 / 10 over the nodes, all joined and
+#      alive, converged, coverage within 3 points of swarm sim on the same scenario and seed;
+#   6. down: no node container, network or node cgroup is left.
 # Exits 77 (ctest: skipped) with the reason when no Docker engine answers or node containers cannot run here.
-# Usage: tests/docker/cluster_test.sh [REPOSITORY_ROOT]
+# Usage: tests/docker/cluster_test.sh REPOSITORY_ROOT SWARM_BINARY
 set -euo pipefail
 # Pipes end in `sed -n`, never `head` (see compose_swarm_test.sh).
 
 root="$(cd "${1:-$(dirname "${BASH_SOURCE[0]}")/../..}" && pwd)"
+swarm="${2:-$root/build/bin/swarm}"
 skip() {
   echo "SKIPPED: $*"
   exit 77
@@ -25,6 +28,8 @@ cluster="$root/docker/cluster.sh"
 scratch="$(mktemp -d /tmp/swarm-cluster-test-XXXXXX)"
 # shellcheck source=checks.sh
 source "$root/tests/docker/checks.sh"
+# shellcheck source=../../docker/session.sh
+source "$root/docker/session.sh"  # summary KEY (of $run/summary.json)
 cleanup() {
   "$cluster" down >/dev/null 2>&1 || true
   rm -rf "$scratch"
@@ -92,7 +97,41 @@ done
 check "a global service's task completed on each node ($done_on)" \
   test "$done_on" = "node-1 Complete node-2 Complete node-3 Complete "
 
-# --- 5. down -----------------------------------------------------------------------------------
+# --- 5. the stack across the nodes ---------------------------------------------------------------
+# docker/stack.yml deployed on the manager with 30 agents: the scheduler spreads them 10 / 10 / 10, they
+# find the two discovery servers by name over the overlay between the nodes, join and converge, and the
+# coverage is the simulator's on the same scenario and seed.
+node1="$SWARM_CLUSTER_NAME-node-1"
+docker exec -i -e SWARM_AGENTS=30 -e SWARM_SCENARIO=circle -e SWARM_MAX_SECONDS=300 "$node1" \
+  docker stack deploy --resolve-image never -c - dvf <"$root/docker/stack.yml" >"$scratch/deploy.log" 2>&1 ||
+  { cat "$scratch/deploy.log"; echo "FAILED: docker stack deploy on the cluster"; exit 1; }
+until=$(($(date +%s) + 300))
+monitor_state=""
+while [ "$(date +%s)" -lt "$until" ]; do
+  monitor_state="$("$cluster" exec 1 docker service ps dvf_monitor --format '{{.CurrentState}}' | sed -n 1p)"
+  case "$monitor_state" in Complete* | Failed* | Rejected*) break ;; esac
+  sleep 2
+done
+placement="$("$cluster" exec 1 docker service ps dvf_agent --format '{{.Node}}' | sort | uniq -c | awk '{print $2 "=" $1}' | tr '\n' ' ')"
+check "the 30 agents spread over the three nodes ($placement)" test "$placement" = "node-1=10 node-2=10 node-3=10 "
+check "the monitor ended the run ($monitor_state)" has "$monitor_state" "Complete"
+monitor="$("$cluster" exec 1 docker ps -aq --filter label=com.docker.swarm.service.name=dvf_monitor | sed -n 1p)"
+"$cluster" exec 1 sh -c "rm -rf /tmp/runs && docker cp $monitor:/runs /tmp/runs" >/dev/null 2>&1 || true
+docker cp "$node1:/tmp/runs" "$scratch/runs" >/dev/null 2>&1 || true
+run="$(dirname "$(find "$scratch/runs" -name summary.json 2>/dev/null | sed -n 1p)")"
+if [ -f "$run/summary.json" ]; then
+  check "the swarm across the nodes converged (convergence_tick $(summary convergence_tick))" \
+    test "$(summary convergence_tick)" != null
+  check "all 30 alive at the end ($(summary alive))" test "$(summary alive)" = 30
+  "$swarm" sim circle --agents 30 --seed "$(summary seed)" --out "$scratch/sim" >"$scratch/sim.log" 2>&1
+  sim_coverage="$(python3 -c "import json; print(json.load(open('$scratch/sim/summary.json'))['coverage_rate'])")"
+  check "coverage within 3 points of swarm sim's ($(summary coverage_rate) against $sim_coverage)" \
+    python3 -c "import sys; sys.exit(abs($(summary coverage_rate) - $sim_coverage) > 0.03)"
+else
+  check "the monitor's record came off node 1" false
+fi
+
+# --- 6. down -----------------------------------------------------------------------------------
 "$cluster" down >"$scratch/down.log" 2>&1
 check "down leaves no node container, network or cgroup ($(leftovers | tr '\n' ' '))" test -z "$(leftovers)"
 echo "timings: up 3 nodes $up_seconds s (images built or cached, loaded into each node)"
