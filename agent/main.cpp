@@ -11,6 +11,7 @@
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
+#include "swarm/dds/node_key.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{"swarm-agent: a DVF robot as a process (or several robots sharing one), talking DDS"};
@@ -24,6 +25,11 @@ int main(int argc, char** argv) {
     cli.add_option("--robots", options.robots, "How many robots to ask the world for, without --id")
         ->check(CLI::Range(1, 1000))
         ->excludes(idOpt);
+    cli.add_option("--node", options.node,
+                   "The node (host) this process runs on, as the record names it (default: this host's name)")
+        ->check([](const std::string& name) {
+            return swarm::dds::isNodeName(name) ? "" : "1 to 64 letters, digits, '.', '_' or '-'";
+        });
     cli.add_option("--max-seconds", options.maxSeconds, "Exit after this long whatever happens")
         ->check(swarm::app::positiveNumber());
     auto* bodyOpt = cli.add_option("--body-dir", options.bodyDir,
@@ -45,6 +51,9 @@ int main(int argc, char** argv) {
     if (std::set<std::uint32_t>(options.ids.begin(), options.ids.end()).size() != options.ids.size()) {
         spdlog::error("--id: a robot is named twice");
         return swarm::app::kExitBadInput;
+    }
+    if (options.node.empty()) {
+        options.node = swarm::app::hostName();
     }
     if (*idOpt && !*bodyOpt) {
         options.bodyDir = (std::filesystem::temp_directory_path() / "swarm-dvf-state" /

@@ -6,8 +6,11 @@
 #   docker/cluster.sh up [N]    # N nodes, 2 to 9 (default 3); builds the images it needs first
 #   docker/cluster.sh status    # each node: container, address, role and state in the swarm, image loaded
 #   docker/cluster.sh down      # removes the nodes, the network and the nodes' cgroups; also after a failed up
+#   docker/cluster.sh runs STACK DIR  # copies the records of stack STACK's monitor (its runs volume) to DIR
 #
 # On the nodes: docker/cluster.sh exec N COMMAND... runs COMMAND in node N (e.g. `exec 1 docker node ls`).
+# A stack deployed on node 1 (the manager) publishes the dashboard on node 1's address, which the host
+# reaches over the cluster's bridge: http://10.74.0.11:8080/ by default.
 # Needs root and a Docker engine. The node containers cannot be --privileged here (CAP_SYS_RESOURCE is not
 # in this sandbox's bounding set): they get every other capability, no seccomp or AppArmor profile, the
 # host's cgroup tree (each node's engine puts its containers under a cgroup parent named after the node)
@@ -23,7 +26,7 @@ image="swarm-dvf:${SWARM_IMAGE_TAG:-latest}"
 label="swarm-dvf.cluster=$name"
 
 usage() {
-  sed -n '6,9p' "$0" >&2
+  sed -n '6,10p' "$0" >&2
   exit 2
 }
 node_name() { echo "$name-node-$1"; }
@@ -144,10 +147,19 @@ status() {
   done
 }
 
+# The monitor's runs volume of stack $1 (on the manager, where stack.yml pins the monitor) copied to $2.
+runs() {
+  local volume="/var/lib/docker/volumes/${1}_runs/_data"
+  in_node 1 test -d "$volume" || { echo "cluster: node 1 has no runs volume of stack $1" >&2; return 1; }
+  mkdir -p "$2"
+  docker cp "$(node_name 1):$volume/." "$2"
+}
+
 case "${1:-}" in
   up) shift; up "$@" ;;
   down) down; echo "cluster: $name is down" ;;
   status) status ;;
   exec) [ $# -ge 3 ] || usage; shift; in_node "$@" ;;
+  runs) [ $# -eq 3 ] || usage; runs "$2" "$3" ;;
   *) usage ;;
 esac

@@ -38,6 +38,8 @@ x-swarm-service: &swarm-service
     SWARM_KERNEL_DELAY: ${SWARM_KERNEL_DELAY:-}
     SWARM_KERNEL_JITTER: ${SWARM_KERNEL_JITTER:-}
     SWARM_AGENT_SUBNET: ${SWARM_NET:-172.28}.128.0/17
+    # Every container runs on this one engine: the record names one node (not each container's host name).
+    SWARM_NODE: ${SWARM_NODE:-compose-host}
   restart: "no"
 
 services:

@@ -165,6 +165,8 @@ case "$role" in
   agent)
     robots_per_agent
     net="$net --robots ${SWARM_ROBOTS_PER_AGENT:-1}"
+    # The node (host) the record names the robots' by; the agent refuses a name that is not one word.
+    [ -z "${SWARM_NODE:-}" ] || net="$net --node $SWARM_NODE"
     kernel="$(kernel_args)"
     # Secured, a handshake Fast DDS 2.9.1 lost is made good by joining again (docs/security.md).
     [ -z "$security" ] || net="$net --rejoin-after 8"

@@ -47,7 +47,7 @@ x-discovery: &discovery
   command: discovery
   # fast-discovery-server ends on SIGINT (SIGTERM to a PID 1 without a handler does nothing).
   stop_signal: SIGINT
-  deploy:
+  deploy: &discovery-deploy
     # Servers are kept up: a server that fails comes back (at a new address, which clients that
     # resolved the old one do not learn: the other server carries them).
     restart_policy:
@@ -56,17 +56,28 @@ x-discovery: &discovery
     endpoint_mode: dnsrr
 
 services:
+  # The two servers on different nodes where there are workers (SWARM_DISCOVERY_1_ROLE=worker): a node that
+  # fails takes one of them at most. On one node both are on it.
   discovery-0:
     <<: *discovery
     environment:
       <<: *swarm-environment
       SWARM_DISCOVERY_ID: 0
+    deploy:
+      <<: *discovery-deploy
+      placement:
+        constraints: [node.role == manager]
 
   discovery-1:
     <<: *discovery
     environment:
       <<: *swarm-environment
       SWARM_DISCOVERY_ID: 1
+    deploy:
+      <<: *discovery-deploy
+      placement:
+        constraints:
+          - "node.role == ${SWARM_DISCOVERY_1_ROLE:-manager}"
 
   world:
     <<: *swarm-service
@@ -105,6 +116,8 @@ services:
     command: agent
     environment:
       <<: *swarm-environment
+      # The node the task runs on, for the record's delivery between nodes (a template Swarm mode fills in).
+      SWARM_NODE: "{{.Node.Hostname}}"
     # For SWARM_KERNEL_*: iptables and NFQUEUE in the task's own network namespace (Engine 20.10 or later).
     cap_add: [NET_ADMIN]
     deploy:

@@ -20,6 +20,7 @@
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/controllers.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/node_key.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -36,9 +37,7 @@ constexpr long long kStateWaitNs = 100'000'000;
 constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
 
 std::string processToken() {
-    char host[256] = {};
-    gethostname(host, sizeof host - 1);
-    return std::string(host) + ":" + std::to_string(getpid()) + ":" + std::to_string(dds::wallClockNs());
+    return app::hostName() + ":" + std::to_string(getpid()) + ":" + std::to_string(dds::wallClockNs());
 }
 
 /// The body of robot `self` to take back for run `runId`: the one at `path` when it is this run's. The file
@@ -316,6 +315,7 @@ class AgentRun {
         for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
             if (!robots_[slot]->failed()) {
                 msg::Beacon b = robots_[slot]->beacon(tick, nowNs);
+                b.node(nodeKey_);
                 writers_->write(slot, b);
                 allBeaconsWriter_->write(&b);
             }
@@ -458,6 +458,7 @@ class AgentRun {
             }
             // The process's own refusals (state samples) go out once, with its first robot's.
             if (auto t = r->telemetry(tick, r == robots_.front() ? &processRefusals_ : nullptr)) {
+                t->node(options_.node);
                 telemetryWriter_->write(&*t);
             }
         }
@@ -477,6 +478,7 @@ class AgentRun {
     }
 
     const AgentOptions& options_;
+    const std::uint32_t nodeKey_ = dds::nodeKey(options_.node);  ///< its beacons carry the node's key
     long long deadlineNs_;
     int notJoined_;
     std::optional<RejoinPatience>

@@ -30,8 +30,8 @@ Heard BeaconIntake::take(const msg::Beacon& b, const dds::SenderKey& sender, lon
         }
         newest->second = {sender, b.seq()};
     }
-    const core::Beacon beacon{b.agent_id(), core::Vec2(b.x(), b.y()), static_cast<int>(b.tick()), b.seq(),
-                              b.stamp_ns()};
+    const core::Beacon beacon{
+        b.agent_id(), core::Vec2(b.x(), b.y()), static_cast<int>(b.tick()), b.seq(), b.stamp_ns(), b.node()};
     if (perception_.offer(beacon, position, static_cast<int>(tick), rng) == core::Offered::NotForUs) {
         counters_.notForUs(beacon, tick);
         return Heard::NotForUs;

@@ -104,9 +104,14 @@ std::optional<msg::Telemetry> HostedRobot::telemetry(long long tick, const dds::
         return std::nullopt;
     }
     lastTelemetryTick_ = tick;
-    return telemetryOf({id(), tick, distance(), perception_->heldCount(),
-                        perception_->freshInRange(robot_->position(), static_cast<int>(tick))},
-                       counters_, processRefusals ? refusals_.plus(*processRefusals) : refusals_.byFault());
+    RobotReport report{id(), tick, distance(), perception_->heldCount(), 0, {}};
+    perception_->visitFreshInRange(robot_->position(), static_cast<int>(tick),
+                                   [&report](const core::Beacon& b) {
+                                       ++report.freshInRange;
+                                       ++report.freshInRangeByNode[b.node];
+                                   });
+    return telemetryOf(report, counters_,
+                       processRefusals ? refusals_.plus(*processRefusals) : refusals_.byFault());
 }
 
 void HostedRobot::release() {

@@ -32,6 +32,19 @@ msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& count
     t.beacon_age_sum_ms(counters.ageSumMs);
     t.beacon_ages(counters.received);
     t.samples_rejected(refused);
+    std::map<std::uint32_t, msg::NodeDelivery> byNode;
+    for (const auto& [node, fresh] : robot.freshInRangeByNode) {
+        byNode[node].in_range_fresh(fresh);
+    }
+    for (const auto& [node, from] : counters.byNode) {
+        byNode[node].beacon_age_sum_ms(from.ageSumMs);
+        byNode[node].beacon_ages(from.received);
+        byNode[node].beacons_lost(from.lost);
+    }
+    for (auto& [node, delivery] : byNode) {
+        delivery.node(node);
+        t.by_node().push_back(delivery);
+    }
     return t;
 }
 

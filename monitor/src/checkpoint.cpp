@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "swarm/core/file.hpp"
+#include "swarm/dds/node_key.hpp"
 
 namespace swarm::monitor {
 
@@ -40,6 +41,10 @@ core::Status saveCheckpoint(const Checkpoint& c, const std::string& path) {
         out << "refused " << dds::faultName(static_cast<dds::SampleFault>(k)) << " " << c.refusedAtMonitor[k]
             << "\n";
     }
+    for (const auto& [pair, count] : c.betweenNodes) {
+        out << "between_nodes " << pair.first << " " << pair.second << " " << count.expected << " "
+            << count.heard << "\n";
+    }
     return core::replaceFile(path, out.str());
 }
 
@@ -67,6 +72,18 @@ core::Result<std::optional<Checkpoint>> loadCheckpoint(const std::string& path) 
                  }
              }
              return false;
+         }},
+        {"between_nodes",
+         [&c](std::istream& in) {
+             std::string from;
+             std::string to;
+             NodeLinks::Count count;
+             in >> from >> to >> count.expected >> count.heard;
+             if (!in || !dds::isNodeName(from) || !dds::isNodeName(to) || count.heard > count.expected) {
+                 return false;
+             }
+             c.betweenNodes[{from, to}] = count;
+             return true;
          }},
     };
     const auto present = core::readStateFile(path, kFormat, "a monitor checkpoint", readers);

@@ -22,6 +22,7 @@
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/monitor/checkpoint.hpp"
+#include "swarm/monitor/node_links.hpp"
 #include "swarm/monitor/robot_tracks.hpp"
 #include "swarm/monitor/run_summary.hpp"
 #include "swarm/record/run_journal.hpp"
@@ -131,6 +132,10 @@ class Session {
             control_ = samples.value().control;
             controlSaved_ = control_;
             telemetry_ = std::move(samples).value().telemetry;
+            for (const auto& [id, t] : telemetry_) {
+                nodeLinks_.place(id, t.node());
+            }
+            nodeLinks_.resume(figures_.betweenNodes);
         }
         judge_ = ConvergenceJudge(figures_.convergenceTick);
         auto created = dds::Node::create(options_.network, "monitor");
@@ -333,7 +338,10 @@ class Session {
             }
             const dds::SenderKey sender = dds::senderOf(info);
             const auto fault =
-                std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms())
+                std::isfinite(t.distance()) && std::isfinite(t.beacon_age_sum_ms()) &&
+                        std::all_of(
+                            t.by_node().begin(), t.by_node().end(),
+                            [](const msg::NodeDelivery& d) { return std::isfinite(d.beacon_age_sum_ms()); })
                     ? roster_.admit(t.agent_id(), sender, static_cast<std::uint32_t>(spec_->agents))
                     : dds::SampleFault::NotFinite;
             if (fault) {
@@ -344,6 +352,7 @@ class Session {
                 return;
             }
             telemetry_[t.agent_id()] = t;
+            nodeLinks_.place(t.agent_id(), t.node());
             if (t.tick() >= kSteadyStateFromTick) {
                 telemetryAtSteadyState_.try_emplace(t.agent_id(), t);
             }
@@ -353,9 +362,11 @@ class Session {
             const bool settled = figures_.allJoinedSeconds &&
                                  app::nsToSeconds(now - figures_.bootNs) > *figures_.allJoinedSeconds + 5.0;
             if (running && settled) {
-                const std::uint64_t expected = tracks_.inRangeOf(t.agent_id(), spec_->robot.perceptionCells);
-                figures_.inRangeExpected += expected;
-                figures_.inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), expected);
+                const std::vector<std::uint32_t> inRange =
+                    tracks_.inRangeOf(t.agent_id(), spec_->robot.perceptionCells);
+                figures_.inRangeExpected += inRange.size();
+                figures_.inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), inRange.size());
+                nodeLinks_.count(t.agent_id(), inRange, t.by_node());
             }
         });
     }
@@ -384,8 +395,22 @@ class Session {
         }
     }
 
-    /// The sample of run tick `tick`: partition events, metrics on the latest state of every alive robot,
-    /// the convergence judged, and the record and checkpoint written.
+    /// Delivery between the nodes is judged once a second: every robot has sent one telemetry by then.
+    static constexpr long long kNodeWindowTicks = 10;
+
+    /// A pair of nodes whose delivery fell below a half over the last window is a cut between them; one
+    /// that is back at 90 % heard again (NodeLinks).
+    void reportBetweenNodes(long long tick) {
+        for (const NodeLinks::Change& c : nodeLinks_.judge()) {
+            char delivery[16];
+            std::snprintf(delivery, sizeof delivery, "%.3f", c.delivery);
+            event(tick, std::string(c.cut ? "nodes_cut" : "nodes_heard") + " from=" + c.pair.first +
+                            " to=" + c.pair.second + " delivery=" + delivery);
+        }
+    }
+
+    /// The sample of run tick `tick`: partition events, between-node events, metrics on the latest state of
+    /// every alive robot, the convergence judged, and the record and checkpoint written.
     Stop sample(long long tick) {
         for (const core::Partition& p : spec_->partitions) {
             if (sampledTick_ < p.startTick && tick >= p.startTick) {
@@ -395,6 +420,9 @@ class Session {
             if (sampledTick_ < p.endTick && tick >= p.endTick) {
                 event(p.endTick, "partition healed agents=" + std::to_string(p.group.size()));
             }
+        }
+        if (tick / kNodeWindowTicks != sampledTick_ / kNodeWindowTicks) {
+            reportBetweenNodes(tick);
         }
         sampledTick_ = tick;
         SwarmSnapshot swarm = tracks_.snapshot(static_cast<int>(tick), distanceBeforeRestart_);
@@ -453,6 +481,7 @@ class Session {
         }
         figures_.worldRestarts = (resumed_ ? resumed_->worldRestarts : 0) + state_->worldRestarts();
         figures_.convergenceTick = judge_.tick();
+        figures_.betweenNodes = nodeLinks_.total();
         for (int k = 0; k < dds::kSampleFaultKinds; ++k) {
             figures_.refusedAtMonitor[k] = (resumed_ ? resumed_->refusedAtMonitor[k] : 0) +
                                            refusals_.of(static_cast<dds::SampleFault>(k));
@@ -485,7 +514,7 @@ class Session {
         }
         run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_,
                                      telemetryAtSteadyState_, figures_, options_, agesMs_, ticksMissingAtEnd_,
-                                     staleAtTheEnd(), roster_.speakers()});
+                                     staleAtTheEnd(), roster_.speakers(), &nodeLinks_});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));
@@ -561,6 +590,7 @@ class Session {
     dds::AreaAssembler area_;
     std::uint32_t mapVersionSeen_ = 0;
     RobotTracks tracks_;
+    NodeLinks nodeLinks_;  ///< delivery between the nodes the robots run on
     ConvergenceJudge judge_;
     std::map<std::uint32_t, msg::Telemetry> telemetry_;
     std::map<std::uint32_t, msg::Telemetry> telemetryAtSteadyState_;  ///< this monitor's; not checkpointed

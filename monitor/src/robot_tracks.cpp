@@ -90,16 +90,18 @@ std::vector<Silenced> RobotTracks::silent(long long nowNs, long long silenceNs, 
     return lost;
 }
 
-std::uint64_t RobotTracks::inRangeOf(std::uint32_t id, double rangeCells) const {
+std::vector<std::uint32_t> RobotTracks::inRangeOf(std::uint32_t id, double rangeCells) const {
+    std::vector<std::uint32_t> inRange;
     const auto self = tracks_.find(id);
     if (self == tracks_.end()) {
-        return 0;
+        return inRange;
     }
-    std::uint64_t expected = 0;
     for (const auto& [other, t] : tracks_) {
-        expected += other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells;
+        if (other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells) {
+            inRange.push_back(other);
+        }
     }
-    return expected;
+    return inRange;
 }
 
 SwarmSnapshot RobotTracks::snapshot(int tick, double distanceBefore) const {

@@ -20,6 +20,47 @@ double percentile(std::vector<double> values, double q) {
     return values[k];
 }
 
+/// Delivery and beacon age between each pair of nodes: the counts the monitor kept, the ages from each
+/// robot's last telemetry.
+std::vector<record::NodePairDelivery> betweenNodes(const NodeLinks& links,
+                                                   const std::map<std::uint32_t, msg::Telemetry>& telemetry) {
+    struct Ages {
+        double sumMs = 0.0;
+        std::uint64_t count = 0;
+        std::uint64_t lost = 0;
+    };
+    std::map<NodeLinks::Pair, Ages> ages;
+    for (const auto& [id, t] : telemetry) {
+        const std::string* to = links.nodeOf(id);
+        for (const msg::NodeDelivery& d : t.by_node()) {
+            const std::string* from = links.nameOf(d.node());
+            if (to != nullptr && from != nullptr) {
+                Ages& a = ages[{*from, *to}];
+                a.sumMs += d.beacon_age_sum_ms();
+                a.count += d.beacon_ages();
+                a.lost += d.beacons_lost();
+            }
+        }
+    }
+    std::map<NodeLinks::Pair, record::NodePairDelivery> rows;
+    for (const auto& [pair, count] : links.total()) {
+        rows[pair] = {pair.first, pair.second, count.expected, count.heard, 0.0, 0.0};
+    }
+    for (const auto& [pair, a] : ages) {
+        record::NodePairDelivery& row = rows[pair];
+        row.from = pair.first;
+        row.to = pair.second;
+        row.beaconAgeMeanMs = a.count > 0 ? a.sumMs / static_cast<double>(a.count) : 0.0;
+        row.lossRate =
+            a.count + a.lost > 0 ? static_cast<double>(a.lost) / static_cast<double>(a.count + a.lost) : 0.0;
+    }
+    std::vector<record::NodePairDelivery> out;
+    for (auto& [pair, row] : rows) {
+        out.push_back(std::move(row));
+    }
+    return out;
+}
+
 record::NetworkSummary networkSummary(const SummaryInputs& in) {
     record::NetworkSummary net;
     net.transport = dds::transportName(in.options.network.transport);
@@ -59,6 +100,10 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     if (in.figures.inRangeExpected > 0) {
         net.inRangeDelivery =
             static_cast<double>(in.figures.inRangeHeard) / static_cast<double>(in.figures.inRangeExpected);
+    }
+    if (in.nodeLinks != nullptr) {
+        net.robotsByNode = in.nodeLinks->robotsByNode();
+        net.betweenNodes = betweenNodes(*in.nodeLinks, in.telemetry);
     }
     return net;
 }

@@ -7,8 +7,15 @@
 #      swarm-dvf image loaded in each; a second up is refused while it is up;
 #   4. the swarm runs the image on every node: a global service's task completes on each of the three,
 #      without a registry;
-#   5. docker/stack.yml with 30 agents on the cluster: spread 10 / 10 / 10 over the nodes, all joined and
-#      alive, converged, coverage within 3 points of swarm sim on the same scenario and seed;
+#   5. docker/stack.yml with 30 agents on the cluster, four runs:
+#      a. clean: spread 10 / 10 / 10 over the nodes, the discovery servers on two nodes, all joined and
+#         alive, converged, coverage within 3 points of swarm sim on the same scenario and seed, the record
+#         naming each robot's node and every pair of nodes hearing each other;
+#      b. a cut of the overlay's VXLAN between nodes 2 and 3 for 10 s: reported as a cut between those two
+#         nodes and healed, each side hearing itself throughout, no robot lost;
+#      c. kernel loss of 20 % by mark in the agent tasks: measured from node to node as within one;
+#      d. node 3 killed: its robots lost within 2 s, the rest converge, the node marked down, nothing
+#         restarted that the stack does not restart;
 #   6. down: no node container, network or node cgroup is left.
 # Exits 77 (ctest: skipped) with the reason when no Docker engine answers or node containers cannot run here.
 # Usage: tests/docker/cluster_test.sh REPOSITORY_ROOT SWARM_BINARY
@@ -98,28 +105,97 @@ check "a global service's task completed on each node ($done_on)" \
   test "$done_on" = "node-1 Complete node-2 Complete node-3 Complete "
 
 # --- 5. the stack across the nodes ---------------------------------------------------------------
-# docker/stack.yml deployed on the manager with 30 agents: the scheduler spreads them 10 / 10 / 10, they
-# find the two discovery servers by name over the overlay between the nodes, join and converge, and the
-# coverage is the simulator's on the same scenario and seed.
 node1="$SWARM_CLUSTER_NAME-node-1"
-docker exec -i -e SWARM_AGENTS=30 -e SWARM_SCENARIO=circle -e SWARM_MAX_SECONDS=300 "$node1" \
-  docker stack deploy --resolve-image never -c - dvf <"$root/docker/stack.yml" >"$scratch/deploy.log" 2>&1 ||
-  { cat "$scratch/deploy.log"; echo "FAILED: docker stack deploy on the cluster"; exit 1; }
-until=$(($(date +%s) + 300))
-monitor_state=""
-while [ "$(date +%s)" -lt "$until" ]; do
-  monitor_state="$("$cluster" exec 1 docker service ps dvf_monitor --format '{{.CurrentState}}' | sed -n 1p)"
-  case "$monitor_state" in Complete* | Failed* | Rejected*) break ;; esac
-  sleep 2
-done
-placement="$("$cluster" exec 1 docker service ps dvf_agent --format '{{.Node}}' | sort | uniq -c | awk '{print $2 "=" $1}' | tr '\n' ' ')"
+in_manager() { "$cluster" exec 1 "$@"; }
+# deploy NAME VAR=VALUE...: docker/stack.yml as stack dvf on the manager, 30 agents, the run's record in
+# /runs/NAME of the monitor's volume; the two discovery servers on the manager and a worker.
+deploy() {
+  local name="$1"
+  shift
+  local env=(-e SWARM_AGENTS=30 -e SWARM_SCENARIO=circle -e SWARM_MAX_SECONDS=300 -e SWARM_RUN="$name"
+    -e SWARM_DISCOVERY_1_ROLE=worker)
+  local pair
+  for pair in "$@"; do env+=(-e "$pair"); done
+  docker exec -i "${env[@]}" "$node1" \
+    docker stack deploy --resolve-image never -c - dvf <"$root/docker/stack.yml" >"$scratch/deploy-$name.log" 2>&1 ||
+    { cat "$scratch/deploy-$name.log"; echo "FAILED: docker stack deploy on the cluster"; exit 1; }
+}
+monitor_container() { in_manager docker ps -aq --filter label=com.docker.swarm.service.name=dvf_monitor | sed -n 1p; }
+# The events the monitor has logged so far.
+events_so_far() { in_manager sh -c "docker exec $(monitor_container) cat /runs/$1/events.log" 2>/dev/null || true; }
+# wait_for_event NAME TEXT SECONDS
+wait_for_event() {
+  local until=$(($(date +%s) + $3))
+  until events_so_far "$1" | grep -q -- "$2"; do
+    [ "$(date +%s)" -lt "$until" ] || return 1
+    sleep 1
+  done
+}
+# Waits up to 300 s for the monitor's task to end; prints its state.
+wait_for_monitor_end() {
+  local until=$(($(date +%s) + 300)) state=""
+  while [ "$(date +%s)" -lt "$until" ]; do
+    state="$(in_manager docker service ps dvf_monitor --format '{{.CurrentState}}' | sed -n 1p)"
+    case "$state" in Complete* | Failed* | Rejected*) break ;; esac
+    sleep 2
+  done
+  echo "$state"
+}
+# collect NAME: the record of run NAME off the manager (docker/cluster.sh runs); sets run.
+collect() {
+  rm -rf "$scratch/runs"
+  "$cluster" runs dvf "$scratch/runs" >/dev/null || true
+  run="$scratch/runs/$1"
+  [ -f "$run/summary.json" ]
+}
+# Removes the stack and waits for its tasks and network to be gone from every node still up.
+remove_stack() {
+  in_manager docker stack rm dvf >/dev/null
+  local until=$(($(date +%s) + 90)) n left
+  while [ "$(date +%s)" -lt "$until" ]; do
+    left=0
+    for n in 1 2 3; do
+      [ "$(docker inspect -f '{{.State.Running}}' "$SWARM_CLUSTER_NAME-node-$n")" = true ] || continue
+      left=$((left + $("$cluster" exec "$n" sh -c 'docker ps -aq --filter label=com.docker.stack.namespace=dvf; docker network ls -q --filter name=dvf_swarm' | wc -l)))
+    done
+    [ "$left" -eq 0 ] && return 0
+    sleep 1
+  done
+  echo "FAILED: the stack's tasks or network still there 90 s after docker stack rm"
+  exit 1
+}
+# between FROM TO FIELD: summary.json's between_nodes field for that pair ("none" when there is no row).
+between() {
+  python3 - "$run/summary.json" "$@" <<'PY'
+import json, sys
+rows = json.load(open(sys.argv[1]))["network"]["between_nodes"]
+row = [r for r in rows if r["from"] == sys.argv[2] and r["to"] == sys.argv[3]]
+print(row[0][sys.argv[4]] if row else "none")
+PY
+}
+at_least() { python3 -c "import sys; sys.exit(not (isinstance($1, (int, float)) and $1 >= $2))" 2>/dev/null; }
+at_most() { python3 -c "import sys; sys.exit(not (isinstance($1, (int, float)) and $1 <= $2))" 2>/dev/null; }
+robots_on() { python3 -c "import json; print(' '.join(map(str, json.load(open('$run/summary.json'))['network']['nodes'].get('$1', []))))"; }
+nodes=(node-1 node-2 node-3)
+
+# 5a. A clean run: the scheduler spreads the agents 10 / 10 / 10, they find the two discovery servers by
+# name over the overlay between the nodes, join and converge, the coverage is the simulator's on the same
+# scenario and seed, and every node hears every other.
+deploy clean SWARM_DOMAIN=1
+dashboard="http://$SWARM_CLUSTER_NET.11:8080/api/state"
+state=""
+if wait_for_event clean "all_joined" 240; then
+  state="$(python3 -c "import urllib.request; print(urllib.request.urlopen('$dashboard', timeout=5).read().decode())" 2>&1 || true)"
+fi
+check "the dashboard on node 1's address answers the host with the 30 robots ($dashboard)" \
+  python3 -c "import json,sys; sys.exit(0 if len(json.loads(sys.argv[1])['robots']) == 30 else 1)" "$state"
+monitor_state="$(wait_for_monitor_end)"
+placement="$(in_manager docker service ps dvf_agent --format '{{.Node}}' | sort | uniq -c | awk '{print $2 "=" $1}' | tr '\n' ' ')"
 check "the 30 agents spread over the three nodes ($placement)" test "$placement" = "node-1=10 node-2=10 node-3=10 "
+servers="$(for s in 0 1; do in_manager docker service ps "dvf_discovery-$s" --format '{{.Node}}' | sed -n 1p; done | tr '\n' ' ')"
+check "the two discovery servers on two nodes ($servers)" test "$(tr ' ' '\n' <<<"$servers" | sort -u | grep -c node)" -eq 2
 check "the monitor ended the run ($monitor_state)" has "$monitor_state" "Complete"
-monitor="$("$cluster" exec 1 docker ps -aq --filter label=com.docker.swarm.service.name=dvf_monitor | sed -n 1p)"
-"$cluster" exec 1 sh -c "rm -rf /tmp/runs && docker cp $monitor:/runs /tmp/runs" >/dev/null 2>&1 || true
-docker cp "$node1:/tmp/runs" "$scratch/runs" >/dev/null 2>&1 || true
-run="$(dirname "$(find "$scratch/runs" -name summary.json 2>/dev/null | sed -n 1p)")"
-if [ -f "$run/summary.json" ]; then
+if collect clean; then
   check "the swarm across the nodes converged (convergence_tick $(summary convergence_tick))" \
     test "$(summary convergence_tick)" != null
   check "all 30 alive at the end ($(summary alive))" test "$(summary alive)" = 30
@@ -127,12 +203,122 @@ if [ -f "$run/summary.json" ]; then
   sim_coverage="$(python3 -c "import json; print(json.load(open('$scratch/sim/summary.json'))['coverage_rate'])")"
   check "coverage within 3 points of swarm sim's ($(summary coverage_rate) against $sim_coverage)" \
     python3 -c "import sys; sys.exit(abs($(summary coverage_rate) - $sim_coverage) > 0.03)"
+  for node in "${nodes[@]}"; do
+    check "the record puts 10 robots on $node ($(robots_on "$node"))" test "$(wc -w <<<"$(robots_on "$node")")" -eq 10
+  done
+  figures=""
+  for from in "${nodes[@]}"; do
+    for to in "${nodes[@]}"; do
+      delivery="$(between "$from" "$to" delivery)"
+      check "beacons from $from reach the robots on $to (delivery $delivery)" at_least "$delivery" 0.98
+      figures="$figures $from>$to $delivery $(between "$from" "$to" beacon_age_mean_ms) ms;"
+    done
+  done
 else
   check "the monitor's record came off node 1" false
+fi
+remove_stack
+
+# 5b. A cut between node 2 and node 3 (their VXLAN to each other dropped in the nodes' own namespaces) for
+# 10 s once the swarm runs: the robots on each side keep hearing their own side, the monitor reports the cut
+# between the two nodes, and after the heal every pair of nodes hears each other again.
+vxlan_rule() {  # vxlan_rule -I|-D NODE OTHER: drop (or stop dropping) NODE's overlay traffic to OTHER
+  "$cluster" exec "$2" iptables "$1" OUTPUT -d "$SWARM_CLUSTER_NET.$((10 + $3))" -p udp --dport 4789 -j DROP
+}
+deploy cut SWARM_DOMAIN=2 SWARM_MAX_TICKS=450
+if wait_for_event cut "all_joined" 240; then
+  sleep 5
+  vxlan_rule -I 2 3 && vxlan_rule -I 3 2
+  sleep 10
+  vxlan_rule -D 2 3 && vxlan_rule -D 3 2
+else
+  check "the cut run's robots all joined" false
+fi
+monitor_state="$(wait_for_monitor_end)"
+check "the monitor ended the cut run ($monitor_state)" has "$monitor_state" "Complete"
+if collect cut; then
+  for pair in "node-2 to=node-3" "node-3 to=node-2"; do
+    cut="$(grep "nodes_cut from=$pair " "$run/events.log" || true)"
+    check "the monitor reported the cut from=$pair (${cut:-no such event})" test -n "$cut"
+    healed="$(grep "nodes_heard from=$pair " "$run/events.log" || true)"
+    check "... and its heal (${healed:-no such event})" test -n "$healed"
+  done
+  others="$(grep "nodes_cut" "$run/events.log" | grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" || true)"
+  check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
+  for node in node-2 node-3; do
+    delivery="$(between "$node" "$node" delivery)"
+    check "the robots on $node kept hearing each other (delivery $delivery)" at_least "$delivery" 0.98
+  done
+  delivery="$(between node-2 node-3 delivery)"
+  check "the record shows the loss between node-2 and node-3 (delivery $delivery)" at_most "$delivery" 0.95
+  check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
+  lost="$(grep -c " lost agent=" "$run/events.log" || true)"
+  check "the monitor, on node 1, lost none of them ($lost lost events)" test "$lost" -eq 0
+else
+  check "the cut run's record came off node 1" false
+fi
+remove_stack
+
+# 5c. Kernel loss by mark inside the agent tasks, measured across nodes as within one.
+deploy loss SWARM_DOMAIN=3 SWARM_KERNEL_LOSS=20%
+monitor_state="$(wait_for_monitor_end)"
+check "the monitor ended the run with kernel loss ($monitor_state)" has "$monitor_state" "Complete"
+if collect loss; then
+  for pair in "node-1 node-1" "node-2 node-1" "node-3 node-2" "node-1 node-3"; do
+    # shellcheck disable=SC2086  # the pair is two words
+    rate="$(between $pair loss_rate)"
+    check "the agents measured the kernel's 20 % loss from ${pair% *} to ${pair#* } ($rate)" \
+      python3 -c "import sys; sys.exit(not 0.15 <= $rate <= 0.25)"
+  done
+else
+  check "the kernel-loss run's record came off node 1" false
+fi
+remove_stack
+
+# 5d. Node 3 killed (docker kill of its container) once the swarm runs: its robots reported lost within 2 s,
+# the other 20 converge and the run ends with its summary; the swarm marks node 3 down and restarts no
+# robot and no world or monitor (a discovery server on node 3 comes back elsewhere: the stack asks for it).
+deploy kill SWARM_DOMAIN=4 SWARM_MAX_TICKS=400
+killed_ns=0
+if wait_for_event kill "all_joined" 240; then
+  sleep 2
+  on_node3="$(in_manager docker service ps dvf_agent --filter node=node-3 --format '{{.ID}}' | wc -l)"
+  killed_ns="$(date +%s%N)"
+  docker kill "$SWARM_CLUSTER_NAME-node-3" >/dev/null
+else
+  check "the kill run's robots all joined" false
+fi
+until=$(($(date +%s) + 60))
+state3=""
+while [ "$(date +%s)" -lt "$until" ]; do
+  state3="$(in_manager docker node ls --format '{{.Hostname}} {{.Status}}' | grep '^node-3 ' || true)"
+  [ "$state3" = "node-3 Down" ] && break
+  sleep 1
+done
+check "the swarm marks node 3 down ($state3)" test "$state3" = "node-3 Down"
+monitor_state="$(wait_for_monitor_end)"
+check "the monitor ended the run without node 3 ($monitor_state)" has "$monitor_state" "Complete"
+tasks="$(in_manager docker service ps dvf_agent -q | wc -l) $(in_manager docker service ps dvf_world -q | wc -l) $(in_manager docker service ps dvf_monitor -q | wc -l)"
+check "no agent, world or monitor task started again (tasks: $tasks)" test "$tasks" = "30 1 1"
+if collect kill; then
+  victims=()
+  read -r -a victims <<<"$(robots_on node-3)"
+  check "node 3 ran 10 robots (${victims[*]}; $on_node3 agent tasks)" test "${#victims[@]}" -eq 10
+  late=""
+  for id in "${victims[@]}"; do
+    lost_ns="$(grep -o "wall_ns=[0-9]* .* lost agent=$id " "$run/events.log" | sed -n 's/wall_ns=\([0-9]*\).*/\1/p' | sed -n 1p)"
+    if [ -z "$lost_ns" ] || [ $((lost_ns - killed_ns)) -gt 2000000000 ]; then late="$late $id"; fi
+  done
+  check "each of node 3's robots reported lost within 2 s of the kill (late or never:${late:- none})" test -z "$late"
+  check "the other 20 converged (convergence_tick $(summary convergence_tick))" test "$(summary convergence_tick)" != null
+  check "20 alive at the end ($(summary alive))" test "$(summary alive)" = 20
+else
+  check "the kill run's record came off node 1" false
 fi
 
 # --- 6. down -----------------------------------------------------------------------------------
 "$cluster" down >"$scratch/down.log" 2>&1
 check "down leaves no node container, network or cgroup ($(leftovers | tr '\n' ' '))" test -z "$(leftovers)"
 echo "timings: up 3 nodes $up_seconds s (images built or cached, loaded into each node)"
+echo "between nodes in the clean run (from>to delivery beacon age):$figures"
 checks_end "docker cluster test"

@@ -157,6 +157,18 @@ TEST(SwarmRun, TwentyAgentProcessesCoverTheCircleAndConverge) {
     EXPECT_NE(summary.find("\"mode\": \"distributed\""), std::string::npos);
     EXPECT_TRUE(fs::exists(dir / "run" / "metrics.csv"));
     EXPECT_NE(readAll(dir / "run" / "events.log").find("all_joined agents=20"), std::string::npos);
+    // Every robot on this host, which hears itself: one node, one pair of nodes.
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    std::string ids;
+    for (int id = 0; id < 20; ++id) {
+        ids += (id > 0 ? ", " : "") + std::to_string(id);
+    }
+    EXPECT_NE(summary.find("\"nodes\": {\"" + std::string(host) + "\": [" + ids + "]}"), std::string::npos)
+        << summary;
+    EXPECT_NE(summary.find("{\"from\": \"" + std::string(host) + "\", \"to\": \"" + std::string(host) + "\""),
+              std::string::npos)
+        << summary;
     EXPECT_TRUE(processesWith({"--domain 61"}).empty());
     EXPECT_EQ(sharedMemoryFiles(), shmBefore);
 }

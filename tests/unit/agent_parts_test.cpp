@@ -189,6 +189,34 @@ TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
     EXPECT_EQ(t.samples_rejected()[static_cast<int>(swarm::dds::SampleFault::OffMap)], 2u);
 }
 
+TEST(Reports, TheTelemetrySaysByTheSendersNodeWhatTheRobotHeldFreshAndHowOldTheBeaconsWere) {
+    BeaconCounters counters;
+    Beacon near = numbered(1, 1, 1'000'000'000);
+    near.node = 7;
+    Beacon far = numbered(2, 1, 1'000'000'000);
+    far.node = 9;
+    counters.delivered(near, 3, 1'010'000'000);  // 10 ms old
+    counters.delivered(far, 3, 1'030'000'000);   // 30 ms
+    far.seq += 3;                                // two lost
+    counters.delivered(far, 4, 1'050'000'000);   // 50 ms
+    swarm::agent::RobotReport report{5, 30, 1.0, 3, 3, {{9, 2}, {11, 1}}};
+    const auto t = swarm::agent::telemetryOf(report, counters, {});
+    ASSERT_EQ(t.by_node().size(), 3u)
+        << "nodes 7 (a beacon, none fresh now), 9 and 11 (fresh, no beacon yet)";
+    EXPECT_EQ(t.by_node()[0].node(), 7u);
+    EXPECT_EQ(t.by_node()[0].in_range_fresh(), 0u);
+    EXPECT_EQ(t.by_node()[0].beacon_ages(), 1u);
+    EXPECT_DOUBLE_EQ(t.by_node()[0].beacon_age_sum_ms(), 10.0);
+    EXPECT_EQ(t.by_node()[1].node(), 9u);
+    EXPECT_EQ(t.by_node()[1].in_range_fresh(), 2u);
+    EXPECT_EQ(t.by_node()[1].beacon_ages(), 2u);
+    EXPECT_DOUBLE_EQ(t.by_node()[1].beacon_age_sum_ms(), 80.0);
+    EXPECT_EQ(t.by_node()[1].beacons_lost(), 2u);
+    EXPECT_EQ(t.by_node()[0].beacons_lost(), 0u);
+    EXPECT_EQ(t.by_node()[2].node(), 11u);
+    EXPECT_EQ(t.by_node()[2].beacon_ages(), 0u);
+}
+
 TEST(TickSchedule, TheFirstTickIsTheNextToStartAndLateTicksAreSkippedAndCounted) {
     EXPECT_EQ(swarm::agent::firstTick(-20), 1);       // before the start: tick 1 (tick 0 is the placement)
     EXPECT_EQ(swarm::agent::firstTick(41), 42);       // a restarted robot joins at the next tick

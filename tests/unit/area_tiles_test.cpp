@@ -186,12 +186,15 @@ TEST(Decoding, APayloadTheCdrDecoderThrowsOnIsASampleThatDoesNotDecode) {
     beacon.converged(true);
     eprosima::fastrtps::rtps::SerializedPayload_t good(beacons.m_typeSize);
     ASSERT_TRUE(beacons.serialize(&beacon, &good));
-    good.data[good.length - 1] = 7;  // `converged`, the last byte, neither 0 nor 1
+    // `converged`, then 3 bytes of alignment and the 4 of `node`: set neither 0 nor 1.
+    const std::uint32_t convergedAt = good.length - 8;
+    ASSERT_EQ(good.data[convergedAt], 1);
+    good.data[convergedAt] = 7;
     msg::Beacon back;
     EXPECT_FALSE(beacons.deserialize(&good, &back));
     msg::Beacon fine;
     auto again = payloadOf(std::vector<unsigned char>(good.data, good.data + good.length));
-    again.data[again.length - 1] = 1;
+    again.data[convergedAt] = 1;
     EXPECT_TRUE(beacons.deserialize(&again, &fine));
     EXPECT_TRUE(fine.converged());
 }

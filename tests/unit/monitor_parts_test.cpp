@@ -2,6 +2,8 @@
 // the summary it writes.
 #include <gtest/gtest.h>
 
+#include "swarm/dds/node_key.hpp"
+#include "swarm/monitor/node_links.hpp"
 #include "swarm/monitor/robot_tracks.hpp"
 #include "swarm/monitor/run_summary.hpp"
 
@@ -29,6 +31,81 @@ std::vector<std::uint32_t> ids(const std::vector<Silenced>& lost) {
         out.push_back(s.id);
     }
     return out;
+}
+
+msg::NodeDelivery heardOn(const std::string& node, std::uint32_t fresh) {
+    msg::NodeDelivery d;
+    d.node(dds::nodeKey(node));
+    d.in_range_fresh(fresh);
+    return d;
+}
+
+TEST(NodeLinks, CountsWhomEachRobotShouldHearAgainstWhomItHeldFreshByThePairOfNodes) {
+    NodeLinks links;
+    links.place(1, "node-a");
+    links.place(2, "node-a");
+    links.place(3, "node-b");
+    // Robot 1 should hear 2 (node-a), 3 (node-b) and 4 (no telemetry yet: left out); it held one on each
+    // node, and says it held 3 on node-b, more than it should: counted as the one it should.
+    links.count(1, {2, 3, 4}, {heardOn("node-a", 1), heardOn("node-b", 3)});
+    links.count(3, {1, 2}, {heardOn("node-a", 1)});
+    using Pair = NodeLinks::Pair;
+    EXPECT_EQ(links.total().at(Pair("node-a", "node-a")).expected, 1u);
+    EXPECT_EQ(links.total().at(Pair("node-a", "node-a")).heard, 1u);
+    EXPECT_EQ(links.total().at(Pair("node-b", "node-a")).heard, 1u);
+    EXPECT_EQ(links.total().at(Pair("node-a", "node-b")).expected, 2u);
+    EXPECT_EQ(links.total().at(Pair("node-a", "node-b")).heard, 1u);
+    EXPECT_EQ(links.total().size(), 3u);
+    EXPECT_EQ(links.robotsByNode().at("node-a"), (std::vector<std::uint32_t>{1, 2}));
+    EXPECT_EQ(*links.nameOf(dds::nodeKey("node-b")), "node-b");
+    EXPECT_EQ(links.nameOf(dds::nodeKey("node-c")), nullptr);
+}
+
+TEST(NodeLinks, APairBelowHalfItsDeliveryInAWindowIsCutAndHeardAgainFromNinetyPercent) {
+    NodeLinks links;
+    links.place(1, "node-a");
+    links.place(2, "node-b");
+    links.count(1, {2}, {});  // one expected, none heard: too few to judge
+    EXPECT_TRUE(links.judge().empty());
+    for (int k = 0; k < 6; ++k) {
+        links.count(1, {2}, {heardOn("node-b", k < 2 ? 1 : 0)});  // 2 of 6
+    }
+    const auto cut = links.judge();
+    ASSERT_EQ(cut.size(), 1u);
+    EXPECT_TRUE(cut[0].cut);
+    EXPECT_EQ(cut[0].pair, NodeLinks::Pair("node-b", "node-a"));
+    EXPECT_NEAR(cut[0].delivery, 2.0 / 6.0, 1e-12);
+    for (int k = 0; k < 10; ++k) {
+        links.count(1, {2}, {heardOn("node-b", k < 8 ? 1 : 0)});  // 8 of 10: better, not yet heard again
+    }
+    EXPECT_TRUE(links.judge().empty());
+    EXPECT_TRUE(links.judge().empty()) << "an empty window changes nothing";
+    for (int k = 0; k < 10; ++k) {
+        links.count(1, {2}, {heardOn("node-b", k < 9 ? 1 : 0)});
+    }
+    const auto heard = links.judge();
+    ASSERT_EQ(heard.size(), 1u);
+    EXPECT_FALSE(heard[0].cut);
+    EXPECT_EQ(links.total().at(NodeLinks::Pair("node-b", "node-a")).expected, 27u);
+}
+
+TEST(NodeLinks, ANameThatIsNotANodeNameIsUnnamed) {
+    NodeLinks links;
+    links.place(1, "two words");
+    links.place(2, "");
+    EXPECT_EQ(*links.nodeOf(1), NodeLinks::kUnnamed);
+    EXPECT_EQ(links.robotsByNode().at(NodeLinks::kUnnamed).size(), 2u);
+    EXPECT_EQ(links.nodeOf(3), nullptr);
+}
+
+TEST(NodeKey, NamesAreOneWordOfAtMostSixtyFourCharactersAndTheirKeysDiffer) {
+    EXPECT_TRUE(dds::isNodeName("node-1"));
+    EXPECT_TRUE(dds::isNodeName("ip-10-0-0-7.eu-west-1.compute.internal"));
+    EXPECT_FALSE(dds::isNodeName(""));
+    EXPECT_FALSE(dds::isNodeName("node 1"));
+    EXPECT_FALSE(dds::isNodeName(std::string(65, 'a')));
+    EXPECT_NE(dds::nodeKey("node-1"), dds::nodeKey("node-2"));
+    EXPECT_EQ(dds::nodeKey("node-1"), dds::nodeKey(std::string("node-1")));
 }
 
 TEST(RobotTracks, ARobotJoinsMovesAndItsDistanceIsItsMovesOrTheChordOverAGap) {
@@ -64,10 +141,10 @@ TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAlive
     tracks.hear(beacon(1, {3, 4}, 1, 1), 0);   // 5 cells away
     tracks.hear(beacon(2, {0, 9}, 1, 1), 0);   // 9
     tracks.hear(beacon(3, {0, 20}, 1, 1), 0);  // 20
-    EXPECT_EQ(tracks.inRangeOf(0, 10), 2u);
+    EXPECT_EQ(tracks.inRangeOf(0, 10).size(), 2u);
     EXPECT_EQ(tracks.fail({2}), std::vector<std::uint32_t>{2});
-    EXPECT_EQ(tracks.inRangeOf(0, 10), 1u) << "a lost robot is not expected to be heard";
-    EXPECT_EQ(tracks.inRangeOf(42, 10), 0u);
+    EXPECT_EQ(tracks.inRangeOf(0, 10).size(), 1u) << "a lost robot is not expected to be heard";
+    EXPECT_TRUE(tracks.inRangeOf(42, 10).empty());
 }
 
 TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComesAfter) {
@@ -223,6 +300,51 @@ TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {
     EXPECT_EQ(s.continuity->monitorRestarts, 1);
     EXPECT_EQ(s.continuity->ticksMissing, 3 + 2);
     EXPECT_DOUBLE_EQ(measuredLoss(telemetry), 0.05);
+}
+
+TEST(RunSummary, SaysTheRobotsOfEachNodeAndTheDeliveryAndBeaconAgeBetweenEachPairOfNodes) {
+    config::ScenarioSpec spec;
+    spec.agents = 2;
+    msg::RunControl control;
+    control.tick_ns(100'000'000);
+    std::vector<record::TickSample> series(1);
+    NodeLinks links;
+    links.place(0, "node-a");
+    links.place(1, "node-b");
+    for (int k = 0; k < 4; ++k) {
+        links.count(0, {1}, {heardOn("node-b", k < 3 ? 1 : 0)});
+    }
+    std::map<std::uint32_t, msg::Telemetry> telemetry;
+    msg::NodeDelivery fromB = heardOn("node-b", 1);
+    fromB.beacon_age_sum_ms(30);
+    fromB.beacon_ages(10);
+    fromB.beacons_lost(10);
+    msg::NodeDelivery fromNowhere = heardOn("node-z", 1);  // a key no robot's node has: left out
+    fromNowhere.beacon_ages(5);
+    telemetry[0].by_node({fromB, fromNowhere});
+    const Checkpoint figures;
+    const MonitorOptions options;
+    const std::vector<double> ages;
+    SummaryInputs in{spec, control, series, std::nullopt, telemetry, telemetry, figures, options, ages};
+    in.nodeLinks = &links;
+    const record::RunSummary s = summarizeRun(in);
+    const record::NetworkSummary& n = *s.network;
+    EXPECT_EQ(n.robotsByNode.at("node-a"), (std::vector<std::uint32_t>{0}));
+    EXPECT_EQ(n.robotsByNode.at("node-b"), (std::vector<std::uint32_t>{1}));
+    ASSERT_EQ(n.betweenNodes.size(), 1u);
+    EXPECT_EQ(n.betweenNodes[0].from, "node-b");
+    EXPECT_EQ(n.betweenNodes[0].to, "node-a");
+    EXPECT_EQ(n.betweenNodes[0].expected, 4u);
+    EXPECT_EQ(n.betweenNodes[0].heard, 3u);
+    EXPECT_DOUBLE_EQ(n.betweenNodes[0].beaconAgeMeanMs, 3.0);
+    EXPECT_DOUBLE_EQ(n.betweenNodes[0].lossRate, 0.5);
+    const std::string json = record::summaryJson(s);
+    EXPECT_NE(json.find("\"nodes\": {\"node-a\": [0], \"node-b\": [1]}"), std::string::npos) << json;
+    EXPECT_NE(
+        json.find(
+            "{\"from\": \"node-b\", \"to\": \"node-a\", \"expected\": 4, \"heard\": 3, \"delivery\": 0.75"),
+        std::string::npos)
+        << json;
 }
 
 TEST(RunSummary, SteadyStateBeaconsAreEachAgentsReceivedBetweenItsFirstSettledAndLastTelemetryPerTick) {

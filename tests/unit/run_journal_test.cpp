@@ -122,6 +122,8 @@ TEST(MonitorCheckpoint, ReadsBackWhatWasSaved) {
     c.inRangeExpected = 900;
     c.inRangeHeard = 899;
     c.refusedAtMonitor[static_cast<int>(dds::SampleFault::ForeignState)] = 108;
+    c.betweenNodes[{"node-2", "node-1"}] = {40, 39};
+    c.betweenNodes[{"node-1", "node-1"}] = {50, 50};
     const std::string path = monitor::checkpointPath(dir.string());
     ASSERT_TRUE(monitor::saveCheckpoint(c, path));
     const auto back = monitor::loadCheckpoint(path);
@@ -136,6 +138,9 @@ TEST(MonitorCheckpoint, ReadsBackWhatWasSaved) {
     EXPECT_EQ(b.beaconsAtMonitor, 12345U);
     EXPECT_EQ(b.inRangeHeard, 899U);
     EXPECT_EQ(b.refusedAtMonitor, c.refusedAtMonitor);
+    ASSERT_EQ(b.betweenNodes.size(), 2u);
+    EXPECT_EQ(b.betweenNodes.at({"node-2", "node-1"}).expected, 40u);
+    EXPECT_EQ(b.betweenNodes.at({"node-2", "node-1"}).heard, 39u);
     EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
 }
 
@@ -151,4 +156,9 @@ TEST(MonitorCheckpoint, NoneIsNothingAndAMalformedOneIsAnErrorNamingTheLine) {
     EXPECT_NE(bad.error().find("monitor.state:3: not a line of a monitor checkpoint: restarts lots"),
               std::string::npos)
         << bad.error();
+    for (const char* line :
+         {"between_nodes node-1 node-2 5 6", "between_nodes no/de node-2 5 4", "between_nodes node-1 5 4"}) {
+        std::ofstream(path) << "swarm-monitor-checkpoint 1\nrun_id r\n" << line << "\n";
+        EXPECT_FALSE(monitor::loadCheckpoint(path)) << line << ": more heard than expected, or no node name";
+    }
 }

@@ -1,5 +1,7 @@
 #include "swarm/app/process.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <csignal>
 #include <ctime>
@@ -25,6 +27,12 @@ bool stopRequested() {
 }
 void requestStop() {
     gStop.store(true);
+}
+
+std::string hostName() {
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    return host;
 }
 
 void sleepUntil(long long wallNs) {

@@ -65,11 +65,8 @@ void Perception::perceive(const Vec2& position, int now, Rng& rng, std::vector<P
 }
 
 std::size_t Perception::freshInRange(const Vec2& position, int now) const {
-    const double reachSq = robot_.perceptionCells * robot_.perceptionCells;
     std::size_t fresh = 0;
-    for (const auto& [id, b] : held_) {
-        fresh += b.sentTick >= now - 2 && (b.pos - position).squaredNorm() <= reachSq ? 1 : 0;
-    }
+    visitFreshInRange(position, now, [&fresh](const Beacon&) { ++fresh; });
     return fresh;
 }
 

@@ -278,6 +278,74 @@ core::Result<std::vector<AreaVersion>> parseAreas(const std::string& index, cons
 
 }  // namespace files
 
+namespace {
+
+/// {"node": [ids], ...}.
+std::string robotsByNodeJson(const std::map<std::string, std::vector<std::uint32_t>>& byNode) {
+    std::string out = "{";
+    for (const auto& [node, ids] : byNode) {
+        out += (out.size() > 1 ? ", " : "") + quoted(node) + ": [";
+        for (std::size_t k = 0; k < ids.size(); ++k) {
+            out += (k > 0 ? ", " : "") + std::to_string(ids[k]);
+        }
+        out += "]";
+    }
+    return out + "}";
+}
+
+/// [{"from": ..., "to": ..., ...}, ...], one line each.
+std::string betweenNodesJson(const std::vector<NodePairDelivery>& pairs) {
+    std::string out = "[";
+    for (const NodePairDelivery& p : pairs) {
+        out += std::string(out.size() > 1 ? "," : "") + "\n      {\"from\": " + quoted(p.from) +
+               ", \"to\": " + quoted(p.to) + ", \"expected\": " + std::to_string(p.expected) +
+               ", \"heard\": " + std::to_string(p.heard) + ", \"delivery\": " +
+               (p.expected > 0 ? files::number(static_cast<double>(p.heard) / static_cast<double>(p.expected))
+                               : std::string("null")) +
+               ", \"beacon_age_mean_ms\": " + files::number(p.beaconAgeMeanMs) +
+               ", \"loss_rate\": " + files::number(p.lossRate) + "}";
+    }
+    return out + (pairs.empty() ? "]" : "\n    ]");
+}
+
+/// summary.json's "network".
+std::string networkJson(const NetworkSummary& n) {
+    std::ostringstream out;
+    out << "{\n"
+        << "    \"transport\": \"" << n.transport << "\",\n"
+        << "    \"discovery\": \"" << n.discovery << "\",\n"
+        << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
+        << "    \"mailboxes\": " << (n.mailboxes ? "true" : "false") << ",\n"
+        << "    \"security\": \"" << n.security << "\",\n"
+        << "    \"agent_processes\": " << n.agentProcesses << ",\n"
+        << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
+        << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
+        << "    \"agent_loss_rate\": " << files::number(n.agentLossRate) << ",\n"
+        << "    \"agent_beacon_age_mean_ms\": " << files::number(n.agentBeaconAgeMeanMs) << ",\n"
+        << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
+        << "    \"beacon_age_p50_ms\": " << files::number(n.beaconAgeP50Ms) << ",\n"
+        << "    \"beacon_age_p99_ms\": " << files::number(n.beaconAgeP99Ms) << ",\n"
+        << "    \"all_joined_seconds\": "
+        << (n.allJoinedSeconds ? files::number(*n.allJoinedSeconds) : "null") << ",\n"
+        << "    \"in_range_delivery\": " << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null")
+        << ",\n"
+        << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
+        << "    \"steady_state\": "
+        << (n.steadyState ? "{\"from_tick\": " + std::to_string(n.steadyState->fromTick) +
+                                ", \"beacons_received_by_agents_per_tick\": " +
+                                files::number(n.steadyState->beaconsReceivedByAgentsPerTick) + "}"
+                          : std::string("null"))
+        << ",\n"
+        << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
+        << ", \"by_agents\": " << countsObject(n.rejectedByAgents)
+        << ", \"at_world\": " << countsObject(n.rejectedAtWorld) << "},\n"
+        << "    \"nodes\": " << robotsByNodeJson(n.robotsByNode) << ",\n"
+        << "    \"between_nodes\": " << betweenNodesJson(n.betweenNodes) << "\n  }";
+    return out.str();
+}
+
+}  // namespace
+
 std::string summaryJson(const RunSummary& s) {
     const core::PlacementMetrics& m = s.final;
     std::ostringstream out;
@@ -316,35 +384,7 @@ std::string summaryJson(const RunSummary& s) {
         << ", \"jitter_ms\": " << files::number(s.link.jitterMs)
         << ", \"range_cells\": " << files::number(s.link.rangeCells) << "}";
     if (s.network) {
-        const NetworkSummary& n = *s.network;
-        out << ",\n  \"network\": {\n"
-            << "    \"transport\": \"" << n.transport << "\",\n"
-            << "    \"discovery\": \"" << n.discovery << "\",\n"
-            << "    \"dds_chosen_by\": \"" << n.ddsChosenBy << "\",\n"
-            << "    \"mailboxes\": " << (n.mailboxes ? "true" : "false") << ",\n"
-            << "    \"security\": \"" << n.security << "\",\n"
-            << "    \"agent_processes\": " << n.agentProcesses << ",\n"
-            << "    \"beacons_received_by_agents\": " << n.beaconsReceivedByAgents << ",\n"
-            << "    \"beacons_lost_by_agents\": " << n.beaconsLostByAgents << ",\n"
-            << "    \"agent_loss_rate\": " << files::number(n.agentLossRate) << ",\n"
-            << "    \"agent_beacon_age_mean_ms\": " << files::number(n.agentBeaconAgeMeanMs) << ",\n"
-            << "    \"beacons_at_monitor\": " << n.beaconsAtMonitor << ",\n"
-            << "    \"beacon_age_p50_ms\": " << files::number(n.beaconAgeP50Ms) << ",\n"
-            << "    \"beacon_age_p99_ms\": " << files::number(n.beaconAgeP99Ms) << ",\n"
-            << "    \"all_joined_seconds\": "
-            << (n.allJoinedSeconds ? files::number(*n.allJoinedSeconds) : "null") << ",\n"
-            << "    \"in_range_delivery\": "
-            << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null") << ",\n"
-            << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
-            << "    \"steady_state\": "
-            << (n.steadyState ? "{\"from_tick\": " + std::to_string(n.steadyState->fromTick) +
-                                    ", \"beacons_received_by_agents_per_tick\": " +
-                                    files::number(n.steadyState->beaconsReceivedByAgentsPerTick) + "}"
-                              : std::string("null"))
-            << ",\n"
-            << "    \"rejected\": {\"at_monitor\": " << countsObject(n.rejectedAtMonitor)
-            << ", \"by_agents\": " << countsObject(n.rejectedByAgents)
-            << ", \"at_world\": " << countsObject(n.rejectedAtWorld) << "}\n  }";
+        out << ",\n  \"network\": " << networkJson(*s.network);
     }
     if (!s.partitions.empty()) {
         out << ",\n  \"partitions\": [";

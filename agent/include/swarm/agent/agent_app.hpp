@@ -16,7 +16,9 @@ struct AgentOptions {
     dds::NetworkOptions network;
     std::vector<std::uint32_t> ids;  ///< the robots it runs; empty: ask the world for `robots` of them
     int robots = 1;                  ///< how many robots, when the world gives the ids
-    double maxSeconds = 3600;        ///< hard bound on the process's life
+    /// The node (host) the process runs on, as beacons and telemetry carry it (dds::isNodeName).
+    std::string node;
+    double maxSeconds = 3600;  ///< hard bound on the process's life
     /// Where each robot's body is kept (bodyPathOf): an agent started again with the same ids and folder
     /// takes its robots back from there. Empty: kept nowhere.
     std::string bodyDir;

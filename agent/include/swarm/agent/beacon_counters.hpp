@@ -2,6 +2,7 @@
 /// What an agent's telemetry reports of the beacons it hears. Pure: no DDS.
 
 #include <cstdint>
+#include <map>
 #include <unordered_map>
 
 #include "swarm/core/perception.hpp"
@@ -13,13 +14,24 @@ namespace swarm::agent {
 /// by DDS). A beacon that was never for us (out of range, across a partition) is no gap.
 class BeaconCounters {
   public:
+    /// The beacons delivered from the robots of one node.
+    struct FromNode {
+        std::uint64_t received = 0;
+        double ageSumMs = 0.0;
+        std::uint64_t lost = 0;
+    };
+
     /// A gap in a sender's numbering counts as loss only this soon after we last heard it.
     static constexpr long long kLossWindowTicks = 10;
 
     /// A beacon delivered at our tick `tick`, our clock reading `nowNs`.
     void delivered(const core::Beacon& b, long long tick, long long nowNs) {
+        const double ageMs = static_cast<double>(nowNs - b.stampNs) / 1e6;
         ++received;
-        ageSumMs += static_cast<double>(nowNs - b.stampNs) / 1e6;
+        ageSumMs += ageMs;
+        FromNode& node = byNode[b.node];
+        ++node.received;
+        node.ageSumMs += ageMs;
         auto [it, first] = last_.try_emplace(b.from, Seen{b.seq, tick});
         if (first) {
             return;
@@ -28,6 +40,7 @@ class BeaconCounters {
         // run, not loss.
         if (b.seq > it->second.seq + 1 && tick - it->second.tick <= kLossWindowTicks) {
             lost += b.seq - it->second.seq - 1;
+            node.lost += b.seq - it->second.seq - 1;
         }
         if (b.seq > it->second.seq) {
             it->second = {b.seq, tick};
@@ -45,6 +58,7 @@ class BeaconCounters {
     double ageSumMs = 0.0;   // latency the delivered beacons had when delivered
     std::uint64_t lost = 0;  // sequence gaps
     std::uint32_t overruns = 0;
+    std::map<std::uint32_t, FromNode> byNode;  // by the key of the senders' node (dds::nodeKey)
 
   private:
     struct Seen {

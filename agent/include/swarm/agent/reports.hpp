@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 
 #include "swarm/agent/beacon_counters.hpp"
 #include "swarm/core/controller.hpp"
@@ -26,9 +27,11 @@ struct RobotReport {
     double distance = 0.0;           ///< moved so far, by this process and its predecessors
     std::size_t neighboursHeld = 0;  ///< neighbours whose beacon the perception holds
     std::size_t freshInRange = 0;    ///< of them, within range with the newest beacon possible
+    std::map<std::uint32_t, std::uint32_t> freshInRangeByNode;  ///< those, by the key of their node
 };
 
-/// The telemetry of `robot`, with the beacon counters and the samples refused so far, by fault.
+/// The telemetry of `robot`, with the beacon counters and the samples refused so far, by fault; by_node has
+/// an entry for each node it holds a fresh neighbour of or has had a beacon from.
 msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& counters,
                            const std::array<std::uint64_t, dds::kSampleFaultKinds>& refused);
 

@@ -5,11 +5,13 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 
 #include "swarm/core/result.hpp"
 #include "swarm/dds/sample_check.hpp"
+#include "swarm/monitor/node_links.hpp"
 
 namespace swarm::monitor {
 
@@ -24,6 +26,7 @@ struct Checkpoint {
     std::uint64_t inRangeExpected = 0;
     std::uint64_t inRangeHeard = 0;
     std::array<std::uint64_t, dds::kSampleFaultKinds> refusedAtMonitor{};
+    std::map<NodeLinks::Pair, NodeLinks::Count> betweenNodes;  ///< NodeLinks::total()
 };
 
 /// DIR/monitor.state.

@@ -83,9 +83,9 @@ class RobotTracks {
     /// since, lost now.
     std::vector<Silenced> silent(long long nowNs, long long silenceNs, long long rediscoveryNs);
 
-    /// How many of the other alive robots are within `rangeCells` of robot `id` (0 when unknown): the
+    /// The other alive robots within `rangeCells` of robot `id` (none when unknown), in id order: the
     /// neighbours it should hear.
-    std::uint64_t inRangeOf(std::uint32_t id, double rangeCells) const;
+    std::vector<std::uint32_t> inRangeOf(std::uint32_t id, double rangeCells) const;
 
     /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
     SwarmSnapshot snapshot(int tick, double distanceBefore) const;

@@ -10,6 +10,7 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/monitor/checkpoint.hpp"
 #include "swarm/monitor/monitor_app.hpp"
+#include "swarm/monitor/node_links.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm_msgs.h"
 
@@ -29,6 +30,7 @@ struct SummaryInputs {
     int ticksMissingAtEnd = 0;                ///< after the record's last sample, for a monitor started late
     std::vector<std::uint32_t> unheardSinceRestart;  ///< RobotTracks::unheardSinceResume at the end
     std::size_t agentProcesses = 0;                  ///< dds::Roster::speakers at the end
+    const NodeLinks* nodeLinks = nullptr;            ///< delivery between the robots' nodes, when known
 };
 
 record::RunSummary summarizeRun(const SummaryInputs& in);

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <string>
 
 namespace swarm::app {
 
@@ -32,6 +33,9 @@ inline double nsToMs(long long ns) {
 inline double nsToSeconds(long long ns) {
     return static_cast<double>(ns) / 1e9;
 }
+
+/// This host's name (gethostname; empty if it has none).
+std::string hostName();
 
 /// Sleeps until CLOCK_REALTIME reaches `wallNs`, waking early (within 100 ms) on a stop request.
 void sleepUntil(long long wallNs);

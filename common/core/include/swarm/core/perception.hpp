@@ -25,9 +25,10 @@ namespace swarm::core {
 struct Beacon {
     std::uint32_t from = 0;
     Vec2 pos = Vec2::Zero();
-    int sentTick = 0;       ///< the tick whose move `pos` is the result of
-    std::uint64_t seq = 0;  ///< the sender's numbering, carried for the driver's counters (unused here)
-    long long stampNs = 0;  ///< the sender's clock at sending, carried likewise
+    int sentTick = 0;        ///< the tick whose move `pos` is the result of
+    std::uint64_t seq = 0;   ///< the sender's numbering, carried for the driver's counters (unused here)
+    long long stampNs = 0;   ///< the sender's clock at sending, carried likewise
+    std::uint32_t node = 0;  ///< the key of the sender's node (host), carried likewise
 };
 
 /// What became of an offered beacon.
@@ -70,7 +71,17 @@ class Perception {
     const std::map<std::uint32_t, Beacon>& held() const { return held_; }
     std::size_t heldCount() const { return held_.size(); }
     /// Of them, those within range of `position` whose newest beacon is at most one tick older than the
-    /// freshest possible at `now` (the one of tick now − 1).
+    /// freshest possible at `now` (the one of tick now − 1), each passed to `visit`.
+    template <typename Visit>
+    void visitFreshInRange(const Vec2& position, int now, Visit&& visit) const {
+        const double reachSq = robot_.perceptionCells * robot_.perceptionCells;
+        for (const auto& [id, b] : held_) {
+            if (b.sentTick >= now - 2 && (b.pos - position).squaredNorm() <= reachSq) {
+                visit(b);
+            }
+        }
+    }
+    /// How many visitFreshInRange() visits.
     std::size_t freshInRange(const Vec2& position, int now) const;
 
   private:

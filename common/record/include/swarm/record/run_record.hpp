@@ -56,6 +56,17 @@ struct SteadyStateBeacons {
 };
 
 /// What the network did during a distributed run, as the monitor and the agents measured it.
+/// Delivery from the robots on one node to the robots on another, or on the same (docs/orchestrators.md,
+/// "Beacons between nodes").
+struct NodePairDelivery {
+    std::string from;              ///< the senders' node
+    std::string to;                ///< the receivers' node
+    std::uint64_t expected = 0;    ///< as inRangeDelivery's, of the senders on `from` and receivers on `to`
+    std::uint64_t heard = 0;       ///< of them, held fresh
+    double beaconAgeMeanMs = 0.0;  ///< as agentBeaconAgeMeanMs, of the beacons from `from` used on `to`
+    double lossRate = 0.0;         ///< as agentLossRate, of the beacons from `from` to `to`
+};
+
 struct NetworkSummary {
     std::string transport;                      ///< "shm" or "udp"
     std::string discovery;                      ///< "simple" or "server"
@@ -83,6 +94,9 @@ struct NetworkSummary {
     std::map<std::string, std::uint64_t> rejectedAtMonitor;
     std::map<std::string, std::uint64_t> rejectedByAgents;
     std::map<std::string, std::uint64_t> rejectedAtWorld;
+    /// The robots on each node (host) their telemetry named, by node; and delivery between each pair.
+    std::map<std::string, std::vector<std::uint32_t>> robotsByNode;
+    std::vector<NodePairDelivery> betweenNodes;
 };
 
 /// What the kernel did to packets between agent hosts in a `swarm run --netns` (docs/network.md).
