@@ -152,7 +152,8 @@ runs() {
   local volume="/var/lib/docker/volumes/${1}_runs/_data"
   in_node 1 test -d "$volume" || { echo "cluster: node 1 has no runs volume of stack $1" >&2; return 1; }
   mkdir -p "$2"
-  docker cp "$(node_name 1):$volume/." "$2"
+  # Through tar: the node's /var/lib/docker is a tmpfs, which docker cp does not see.
+  in_node 1 tar -C "$volume" -cf - . | tar -C "$2" -xf -
 }
 
 case "${1:-}" in
