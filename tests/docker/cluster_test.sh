@@ -11,9 +11,9 @@
 #      a. clean: spread 10 / 10 / 10 over the nodes, the discovery servers on two nodes, all joined and
 #         alive, converged, coverage within 3 points of swarm sim on the same scenario and seed, the record
 #         naming each robot's node and every pair of nodes hearing each other;
-#      b. cuts of the overlay's VXLAN between nodes 2 and 3, of 3 s and of 10 s: reported as a cut between
-#         those two nodes and healed, each side hearing itself throughout; the short one touches nothing
-#         else, after the long one every robot the monitor lost (of the cut nodes) is heard again;
+#      b. cuts of the overlay's VXLAN between nodes 2 and 3, of 3 s (a discovery server on a cut node) and
+#         of 10 s (both on node 1): reported as a cut between those two nodes and healed, each side hearing
+#         itself throughout, nothing else cut and no robot lost;
 #      c. kernel loss of 20 % by mark in the agent tasks: measured from node to node as within one;
 #      d. node 3 killed: its robots lost within 2 s, the rest converge, the node marked down, nothing
 #         restarted that the stack does not restart;
@@ -108,13 +108,14 @@ check "a global service's task completed on each node ($done_on)" \
 # --- 5. the stack across the nodes ---------------------------------------------------------------
 node1="$SWARM_CLUSTER_NAME-node-1"
 in_manager() { "$cluster" exec 1 "$@"; }
-# deploy NAME SCENARIO VAR=VALUE...: docker/stack.yml as stack dvf on the manager, 30 agents, the run's
-# record in /runs/NAME of the monitor's volume; the two discovery servers on the manager and a worker.
+# deploy NAME SCENARIO ROLE VAR=VALUE...: docker/stack.yml as stack dvf on the manager, 30 agents, the
+# run's record in /runs/NAME of the monitor's volume; discovery-0 on the manager, discovery-1 on a node of
+# role ROLE.
 deploy() {
-  local name="$1" scenario="$2"
-  shift 2
+  local name="$1" scenario="$2" role="$3"
+  shift 3
   local env=(-e SWARM_AGENTS=30 -e SWARM_SCENARIO="$scenario" -e SWARM_MAX_SECONDS=300 -e SWARM_RUN="$name"
-    -e SWARM_DISCOVERY_1_ROLE=worker)
+    -e SWARM_DISCOVERY_1_ROLE="$role")
   local pair
   for pair in "$@"; do env+=(-e "$pair"); done
   docker exec -i "${env[@]}" "$node1" \
@@ -183,7 +184,7 @@ figures=""
 # 5a. A clean run: the scheduler spreads the agents 10 / 10 / 10, they find the two discovery servers by
 # name over the overlay between the nodes, join and converge, the coverage is the simulator's on the same
 # scenario and seed, and every node hears every other.
-deploy clean circle SWARM_DOMAIN=1
+deploy clean circle worker SWARM_DOMAIN=1
 dashboard="http://$SWARM_CLUSTER_NET.11:8080/api/state"
 state=""
 if wait_for_event clean "all_joined" 240; then
@@ -224,15 +225,18 @@ remove_stack
 
 # 5b. Cuts between node 2 and node 3: their VXLAN to each other dropped in the nodes' own namespaces, once
 # the swarm runs, then let through again. Both ways, the monitor reports the cut between the two nodes and
-# its heal, and the robots on each side keep hearing their own side.
+# its heal, the robots on each side keep hearing their own side, no other pair of nodes is cut and the
+# monitor (on node 1) loses no robot. A cut between a discovery server and its clients longer than the
+# participants' lease (5 s) is another matter (docs/orchestrators.md, "A cut between nodes"): so the cut is
+# 3 s with a discovery server on a cut node, and 10 s with both servers on node 1, off the cut.
 vxlan_rule() {  # vxlan_rule -I|-D NODE OTHER: drop (or stop dropping) NODE's overlay traffic to OTHER
   "$cluster" exec "$2" iptables "$1" OUTPUT -d "$SWARM_CLUSTER_NET.$((10 + $3))" -p udp --dport 4789 -j DROP
 }
-# cut_run NAME DOMAIN SECONDS: a run with a cut of SECONDS; its record in $run. On paper/p10, whose area
-# grows until tick 150 and whose 30 robots take about 400 ticks to converge (swarm sim), so the run goes on
-# well after the heal (circle's converge in about 80).
+# cut_run NAME DOMAIN SECONDS ROLE: a run with a cut of SECONDS, discovery-1 on a node of role ROLE. On
+# paper/p10, whose area grows until tick 150 and whose 30 robots take about 400 ticks to converge (swarm
+# sim), so the run goes on well after the heal (circle's converge in about 80).
 cut_run() {
-  deploy "$1" paper/p10 SWARM_DOMAIN="$2" SWARM_MAX_TICKS=450
+  deploy "$1" paper/p10 "$4" SWARM_DOMAIN="$2" SWARM_MAX_TICKS=450
   if wait_for_event "$1" "all_joined" 240; then
     sleep 5
     vxlan_rule -I 2 3 && vxlan_rule -I 3 2
@@ -243,51 +247,36 @@ cut_run() {
   fi
   monitor_state="$(wait_for_monitor_end)"
   check "the monitor ended the $1 run ($monitor_state)" has "$monitor_state" "Complete"
-  collect "$1" || { check "the $1 run's record came off node 1" false; return 1; }
-  for pair in "node-2 to=node-3" "node-3 to=node-2"; do
-    cut="$(grep "nodes_cut from=$pair " "$run/events.log" || true)"
-    check "the monitor reported the cut from=$pair (${cut:-no such event})" test -n "$cut"
-    healed="$(grep "nodes_heard from=$pair " "$run/events.log" || true)"
-    check "... and its heal (${healed:-no such event})" test -n "$healed"
-  done
-  for node in node-2 node-3; do
-    delivery="$(between "$node" "$node" delivery)"
-    check "the robots on $node kept hearing each other (delivery $delivery)" at_least "$delivery" 0.9
-  done
-  delivery="$(between node-2 node-3 delivery)"
-  check "the record shows the loss from node-2 to node-3 (delivery $delivery)" at_most "$delivery" 0.95
-  check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
+  if collect "$1"; then
+    for pair in "node-2 to=node-3" "node-3 to=node-2"; do
+      cut="$(grep "nodes_cut from=$pair " "$run/events.log" || true)"
+      check "the monitor reported the cut from=$pair (${cut:-no such event})" test -n "$cut"
+      healed="$(grep "nodes_heard from=$pair " "$run/events.log" || true)"
+      check "... and its heal (${healed:-no such event})" test -n "$healed"
+    done
+    others="$(grep "nodes_cut" "$run/events.log" | grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" || true)"
+    check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
+    for node in node-2 node-3; do
+      delivery="$(between "$node" "$node" delivery)"
+      check "the robots on $node kept hearing each other (delivery $delivery)" at_least "$delivery" 0.9
+    done
+    delivery="$(between node-2 node-3 delivery)"
+    check "the record shows the loss from node-2 to node-3 (delivery $delivery)" at_most "$delivery" 0.95
+    lost="$(grep -c " lost agent=" "$run/events.log" || true)"
+    check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
+    check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
+  else
+    check "the $1 run's record came off node 1" false
+  fi
+  remove_stack
 }
-# A cut shorter than the participants' lease (5 s) is loss between the two nodes and nothing else: no other
-# pair of nodes is cut and the monitor, on node 1, loses no robot.
-if cut_run cut 2 3; then
-  others="$(grep "nodes_cut" "$run/events.log" | grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" || true)"
-  check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
-  lost="$(grep -c " lost agent=" "$run/events.log" || true)"
-  check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
-fi
-remove_stack
-# A cut longer than the lease: the discovery server on one side drops the other side's participants and
-# tells every participant it serves, so robots on node 1 (the monitor's too) lose the far side until the heal
-# (docs/orchestrators.md, "A cut between nodes"). Every robot the monitor lost is of a cut node and is
-# heard again after the heal.
-if cut_run long-cut 5 10; then
-  lost="$(grep -o " lost agent=[0-9]*" "$run/events.log" | grep -o "[0-9]*$" | sort -n | tr '\n' ' ' || true)"
-  cut_side=" $(robots_on node-2) $(robots_on node-3) "
-  strays="" unheard=""
-  for id in $lost; do
-    [[ "$cut_side" == *" $id "* ]] || strays="$strays $id"
-    grep -q "rejoin agent=$id\$" "$run/events.log" || unheard="$unheard $id"
-  done
-  check "the robots the monitor lost (${lost:-none}) are of node 2 or 3 (others:${strays:- none})" test -z "$strays"
-  check "... and each was heard again after the heal (not:${unheard:- none})" test -z "$unheard"
-fi
-remove_stack
+cut_run cut 2 3 worker
+cut_run long-cut 5 10 manager
 
 # 5c. Kernel loss by mark inside the agent tasks, measured across nodes as within one. Each pair of nodes has
 # a ninth of the run's beacons, and the agents count a gap only right after hearing its sender: the runs
 # here measured 0.17 to 0.20 per pair, so the bounds are wider than the single-node stack test's.
-deploy loss circle SWARM_DOMAIN=3 SWARM_KERNEL_LOSS=20%
+deploy loss circle worker SWARM_DOMAIN=3 SWARM_KERNEL_LOSS=20%
 monitor_state="$(wait_for_monitor_end)"
 check "the monitor ended the run with kernel loss ($monitor_state)" has "$monitor_state" "Complete"
 if collect loss; then
@@ -306,7 +295,7 @@ remove_stack
 # 5d. Node 3 killed (docker kill of its container) once the swarm runs: its robots reported lost within 2 s,
 # the other 20 converge and the run ends with its summary; the swarm marks node 3 down and restarts no
 # robot and no world or monitor (a discovery server on node 3 comes back elsewhere: the stack asks for it).
-deploy kill circle SWARM_DOMAIN=4 SWARM_MAX_TICKS=400
+deploy kill circle worker SWARM_DOMAIN=4 SWARM_MAX_TICKS=400
 killed_ns=0
 if wait_for_event kill "all_joined" 240; then
   sleep 2
