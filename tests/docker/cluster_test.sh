@@ -180,10 +180,13 @@ at_most() { python3 -c "import sys; sys.exit(not (isinstance($1, (int, float)) a
 robots_on() { python3 -c "import json; print(' '.join(map(str, json.load(open('$run/summary.json'))['network']['nodes'].get('$1', []))))"; }
 nodes=(node-1 node-2 node-3)
 figures=""
+# The host's CPU time so far, busy and all, in clock ticks (/proc/stat), for the share a run used.
+cpu_ticks() { awk '/^cpu / { print $2 + $3 + $4 + $7 + $8 + $9, $2 + $3 + $4 + $5 + $6 + $7 + $8 + $9 }' /proc/stat; }
 
 # 5a. A clean run: the scheduler spreads the agents 10 / 10 / 10, they find the two discovery servers by
 # name over the overlay between the nodes, join and converge, the coverage is the simulator's on the same
 # scenario and seed, and every node hears every other.
+read -r busy_before all_before <<<"$(cpu_ticks)"
 deploy clean circle worker SWARM_DOMAIN=1
 dashboard="http://$SWARM_CLUSTER_NET.11:8080/api/state"
 state=""
@@ -193,6 +196,8 @@ fi
 check "the dashboard on node 1's address answers the host with the 30 robots ($dashboard)" \
   python3 -c "import json,sys; sys.exit(0 if len(json.loads(sys.argv[1])['robots']) == 30 else 1)" "$state"
 monitor_state="$(wait_for_monitor_end)"
+read -r busy_after all_after <<<"$(cpu_ticks)"
+host_cpu="$(((busy_after - busy_before) * 100 / (all_after - all_before))) % of the host's cores from deploy to the monitor's end"
 placement="$(in_manager docker service ps dvf_agent --format '{{.Node}}' | sort | uniq -c | awk '{print $2 "=" $1}' | tr '\n' ' ')"
 check "the 30 agents spread over the three nodes ($placement)" test "$placement" = "node-1=10 node-2=10 node-3=10 "
 servers="$(for s in 0 1; do in_manager docker service ps "dvf_discovery-$s" --format '{{.Node}}' | sed -n 1p; done | tr '\n' ' ')"
@@ -209,6 +214,8 @@ if collect clean; then
   for node in "${nodes[@]}"; do
     check "the record puts 10 robots on $node ($(robots_on "$node"))" test "$(wc -w <<<"$(robots_on "$node")")" -eq 10
   done
+  figures=" all heard $(summary all_joined_seconds) s after the monitor started; delivery $(summary in_range_delivery);\
+ beacon age at the monitor p50 $(summary beacon_age_p50_ms) ms, p99 $(summary beacon_age_p99_ms) ms; $host_cpu;"
   for from in "${nodes[@]}"; do
     for to in "${nodes[@]}"; do
       delivery="$(between "$from" "$to" delivery)"
@@ -341,5 +348,5 @@ fi
 "$cluster" down >"$scratch/down.log" 2>&1
 check "down leaves no node container, network or cgroup ($(leftovers | tr '\n' ' '))" test -z "$(leftovers)"
 echo "timings: up 3 nodes $up_seconds s (images built or cached, loaded into each node)"
-echo "between nodes in the clean run (from>to delivery beacon age):$figures"
+echo "the clean run:$figures (from>to: delivery, agents' mean beacon age)"
 checks_end "docker cluster test"

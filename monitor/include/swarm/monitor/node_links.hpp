@@ -21,8 +21,9 @@ class NodeLinks {
   public:
     using Pair = std::pair<std::string, std::string>;  ///< (senders' node, receivers' node)
     struct Count {
-        std::uint64_t expected = 0;  ///< neighbours on the senders' node within d_max, as the monitor saw them
-        std::uint64_t heard = 0;     ///< of them, those the receiver held fresh
+        std::uint64_t expected =
+            0;                    ///< neighbours on the senders' node within d_max, as the monitor saw them
+        std::uint64_t heard = 0;  ///< of them, those the receiver held fresh
     };
     struct Change {
         Pair pair;
