@@ -104,12 +104,9 @@ std::optional<msg::Telemetry> HostedRobot::telemetry(long long tick, const dds::
         return std::nullopt;
     }
     lastTelemetryTick_ = tick;
-    RobotReport report{id(), tick, distance(), perception_->heldCount(), 0, {}};
+    RobotReport report{id(), tick, distance(), perception_->heldCount(), {}};
     perception_->visitFreshInRange(robot_->position(), static_cast<int>(tick),
-                                   [&report](const core::Beacon& b) {
-                                       ++report.freshInRange;
-                                       ++report.freshInRangeByNode[b.node];
-                                   });
+                                   [&report](const core::Beacon& b) { ++report.freshInRangeByNode[b.node]; });
     return telemetryOf(report, counters_,
                        processRefusals ? refusals_.plus(*processRefusals) : refusals_.byFault());
 }

@@ -25,7 +25,11 @@ msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& count
     t.tick(static_cast<std::uint32_t>(robot.tick));
     t.distance(robot.distance);
     t.neighbours_heard(static_cast<std::uint32_t>(robot.neighboursHeld));
-    t.in_range_fresh(static_cast<std::uint32_t>(robot.freshInRange));
+    std::uint32_t fresh = 0;
+    for (const auto& [node, count] : robot.freshInRangeByNode) {
+        fresh += count;
+    }
+    t.in_range_fresh(fresh);
     t.beacons_received(counters.received);
     t.beacons_lost(counters.lost);
     t.loop_overruns(counters.overruns);

@@ -166,8 +166,8 @@ remove_stack() {
   echo "FAILED: the stack's tasks or network still there 90 s after docker stack rm"
   exit 1
 }
-# between FROM TO FIELD: summary.json's between_nodes field for that pair ("none" when there is no row).
-between() {
+# pair_field FROM TO FIELD: summary.json's between_nodes field for that pair ("none" when there is no row).
+pair_field() {
   python3 - "$run/summary.json" "$@" <<'PY'
 import json, sys
 rows = json.load(open(sys.argv[1]))["network"]["between_nodes"]
@@ -175,8 +175,6 @@ row = [r for r in rows if r["from"] == sys.argv[2] and r["to"] == sys.argv[3]]
 print(row[0][sys.argv[4]] if row else "none")
 PY
 }
-at_least() { python3 -c "import sys; sys.exit(not (isinstance($1, (int, float)) and $1 >= $2))" 2>/dev/null; }
-at_most() { python3 -c "import sys; sys.exit(not (isinstance($1, (int, float)) and $1 <= $2))" 2>/dev/null; }
 robots_on() { python3 -c "import json; print(' '.join(map(str, json.load(open('$run/summary.json'))['network']['nodes'].get('$1', []))))"; }
 nodes=(node-1 node-2 node-3)
 figures=""
@@ -218,11 +216,11 @@ if collect clean; then
  beacon age at the monitor p50 $(summary beacon_age_p50_ms) ms, p99 $(summary beacon_age_p99_ms) ms; $host_cpu;"
   for from in "${nodes[@]}"; do
     for to in "${nodes[@]}"; do
-      delivery="$(between "$from" "$to" delivery)"
+      delivery="$(pair_field "$from" "$to" delivery)"
       # At least 90 %: a pair has a few dozen samples in a run this short, and the monitor and the agents
       # place a moving robot at the edge of d_max each from its own beacon (99 % over the whole swarm).
-      check "beacons from $from reach the robots on $to (delivery $delivery)" at_least "$delivery" 0.9
-      figures="$figures $from>$to $delivery $(between "$from" "$to" beacon_age_mean_ms) ms;"
+      check "beacons from $from reach the robots on $to (delivery $delivery)" between 0.9 "$delivery" 1
+      figures="$figures $from>$to $delivery $(pair_field "$from" "$to" beacon_age_mean_ms) ms;"
     done
   done
 else
@@ -264,11 +262,11 @@ cut_run() {
     others="$(grep "nodes_cut" "$run/events.log" | grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" || true)"
     check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
     for node in node-2 node-3; do
-      delivery="$(between "$node" "$node" delivery)"
-      check "the robots on $node kept hearing each other (delivery $delivery)" at_least "$delivery" 0.9
+      delivery="$(pair_field "$node" "$node" delivery)"
+      check "the robots on $node kept hearing each other (delivery $delivery)" between 0.9 "$delivery" 1
     done
-    delivery="$(between node-2 node-3 delivery)"
-    check "the record shows the loss from node-2 to node-3 (delivery $delivery)" at_most "$delivery" 0.95
+    delivery="$(pair_field node-2 node-3 delivery)"
+    check "the record shows the loss from node-2 to node-3 (delivery $delivery)" between 0 "$delivery" 0.95
     lost="$(grep -c " lost agent=" "$run/events.log" || true)"
     check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
     check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
@@ -289,10 +287,10 @@ check "the monitor ended the run with kernel loss ($monitor_state)" has "$monito
 if collect loss; then
   for pair in "node-1 node-1" "node-2 node-1" "node-3 node-2" "node-1 node-3"; do
     # shellcheck disable=SC2086  # the pair is two words
-    rate="$(between $pair loss_rate)"
+    rate="$(pair_field $pair loss_rate)"
     # shellcheck disable=SC2086
-    check "the agents measured the kernel's 20 % loss from ${pair% *} to ${pair#* } ($rate, $(between $pair heard) of $(between $pair expected) in-range heard fresh)" \
-      python3 -c "import sys; sys.exit(not 0.12 <= $rate <= 0.28)"
+    check "the agents measured the kernel's 20 % loss from ${pair% *} to ${pair#* } ($rate, $(pair_field $pair heard) of $(pair_field $pair expected) in-range heard fresh)" \
+      between 0.12 "$rate" 0.28
   done
 else
   check "the kernel-loss run's record came off node 1" false

@@ -177,7 +177,8 @@ TEST(Reports, TheBeaconAndTheTelemetrySayWhatTheRobotAndItsCountersHold) {
     refusals.count(swarm::dds::SampleFault::OffMap, participant(7));
     swarm::dds::Refusals stateRefusals;  // the process's own, added to its first robot's
     stateRefusals.count(swarm::dds::SampleFault::OffMap, participant(8));
-    const auto t = swarm::agent::telemetryOf({5, 30, 12.5, 4, 3}, counters, refusals.plus(stateRefusals));
+    const auto t =
+        swarm::agent::telemetryOf({5, 30, 12.5, 4, {{0, 3}}}, counters, refusals.plus(stateRefusals));
     EXPECT_EQ(t.agent_id(), 5u);
     EXPECT_EQ(t.tick(), 30u);
     EXPECT_DOUBLE_EQ(t.distance(), 12.5);
@@ -199,8 +200,9 @@ TEST(Reports, TheTelemetrySaysByTheSendersNodeWhatTheRobotHeldFreshAndHowOldTheB
     counters.delivered(far, 3, 1'030'000'000);   // 30 ms
     far.seq += 3;                                // two lost
     counters.delivered(far, 4, 1'050'000'000);   // 50 ms
-    swarm::agent::RobotReport report{5, 30, 1.0, 3, 3, {{9, 2}, {11, 1}}};
+    swarm::agent::RobotReport report{5, 30, 1.0, 3, {{9, 2}, {11, 1}}};
     const auto t = swarm::agent::telemetryOf(report, counters, {});
+    EXPECT_EQ(t.in_range_fresh(), 3u) << "the fresh neighbours of every node";
     ASSERT_EQ(t.by_node().size(), 3u)
         << "nodes 7 (a beacon, none fresh now), 9 and 11 (fresh, no beacon yet)";
     EXPECT_EQ(t.by_node()[0].node(), 7u);

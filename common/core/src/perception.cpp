@@ -64,10 +64,4 @@ void Perception::perceive(const Vec2& position, int now, Rng& rng, std::vector<P
     }
 }
 
-std::size_t Perception::freshInRange(const Vec2& position, int now) const {
-    std::size_t fresh = 0;
-    visitFreshInRange(position, now, [&fresh](const Beacon&) { ++fresh; });
-    return fresh;
-}
-
 }  // namespace swarm::core

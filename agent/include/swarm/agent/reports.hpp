@@ -26,8 +26,8 @@ struct RobotReport {
     long long tick = 0;
     double distance = 0.0;           ///< moved so far, by this process and its predecessors
     std::size_t neighboursHeld = 0;  ///< neighbours whose beacon the perception holds
-    std::size_t freshInRange = 0;    ///< of them, within range with the newest beacon possible
-    std::map<std::uint32_t, std::uint32_t> freshInRangeByNode;  ///< those, by the key of their node
+    /// Of them, those within range with the newest beacon possible, by the key of their node.
+    std::map<std::uint32_t, std::uint32_t> freshInRangeByNode;
 };
 
 /// The telemetry of `robot`, with the beacon counters and the samples refused so far, by fault; by_node has

@@ -81,8 +81,6 @@ class Perception {
             }
         }
     }
-    /// How many visitFreshInRange() visits.
-    std::size_t freshInRange(const Vec2& position, int now) const;
 
   private:
     struct InFlight {
