@@ -142,7 +142,8 @@ case "$role" in
       robots_per_agent
       # Creating containers is slow (40 took 38 s here): wait longer than the world's 60 s default.
       number SWARM_JOIN_TIMEOUT "${SWARM_JOIN_TIMEOUT:-180}"
-      args="--agents $((SWARM_AGENTS * ${SWARM_ROBOTS_PER_AGENT:-1})) --join-timeout ${SWARM_JOIN_TIMEOUT:-180}"
+      # The monitor is a service of the same stack: tick 0 waits until it hears every robot.
+      args="--agents $((SWARM_AGENTS * ${SWARM_ROBOTS_PER_AGENT:-1})) --join-timeout ${SWARM_JOIN_TIMEOUT:-180} --await-monitor"
     else
       number SWARM_JOIN_SETTLE "${SWARM_JOIN_SETTLE:-5}"
       args="--join-settle ${SWARM_JOIN_SETTLE:-5}"

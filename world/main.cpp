@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
                        "Run with as many agents as join: start when none has joined for this many seconds")
             ->check(swarm::app::positiveNumber())
             ->excludes(agentsOpt);
+    cli.add_flag("--await-monitor", options.awaitMonitor,
+                 "Tick 0 also waits until the monitor hears every robot (not with --join-settle)")
+        ->excludes(joinSettleOpt);
     double startDelay = 0;
     auto* startDelayOpt =
         cli.add_option("--start-delay", startDelay,

@@ -223,6 +223,9 @@ class AgentRun {
         if (const Stop stop = followRobots()) {
             return stop;
         }
+        if (patience_) {
+            monitorWatch_.emplace(dds::wallClockNs(), patience_->ns(spec_.agents));
+        }
         if (core::sharedPheromone(spec_.controller)) {
             auto opened = PheromoneLink::open(*node_, stateSubscriber_, eventPublisher_, spec_.map);
             if (!opened) {
@@ -278,15 +281,26 @@ class AgentRun {
     /// Takes the beacons heard before tick 0 (each robot keeps them for its first tick) and, while the run
     /// waits, tells the world each time one of its robots hears one more of the robots that start within its
     /// d_max: the world starts the clock once every robot hears all of its own (docs/dds.md, Assembly).
+    /// So it does each time the monitor comes to match both our telemetry and our beacons, or stops: with
+    /// --await-monitor the world starts only once the monitor hears every robot.
     void hearStartNeighbours() {
         const std::vector<KeptBeacon>& taken = takeBeacons();
+        const bool heardByMonitor = monitorMatchesBoth();
+        const bool monitorNews = heardByMonitor != heardByMonitorSaid_;
+        heardByMonitorSaid_ = heardByMonitor;
         for (auto& r : robots_) {
-            if (r->hearBeforeStart(taken) && runWaiting()) {
-                msg::JoinRequest report = r->joining().request(
-                    static_cast<std::int32_t>(r->startNeighbours()), r->startNeighboursHeard());
+            if ((r->hearBeforeStart(taken) || monitorNews) && runWaiting()) {
+                msg::JoinRequest report =
+                    r->joining().request(static_cast<std::int32_t>(r->startNeighbours()),
+                                         r->startNeighboursHeard(), heardByMonitor);
                 joinWriter_->write(&report);
             }
         }
+    }
+
+    /// The monitor is the only reader of the telemetry and of the every-beacon topic.
+    bool monitorMatchesBoth() const {
+        return dds::matchedReaders(telemetryWriter_) > 0 && dds::matchedReaders(allBeaconsWriter_) > 0;
     }
 
     /// With --rejoin-after, whether to join again as a new participant because a start neighbour of one of
@@ -337,6 +351,9 @@ class AgentRun {
             if (deafToAStartNeighbour()) {
                 return notJoined_;
             }
+            if (const Stop stop = watchTheMonitor()) {
+                return stop;
+            }
             const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
             app::sleepUntil(control_->state() == msg::RunState::RUNNING
                                 ? std::min<long long>(next, control_->start_ns())
@@ -356,7 +373,6 @@ class AgentRun {
         for (auto& r : robots_) {
             r->takeKept(tick);
         }
-        giveUpTick_ = patience_ ? tick + patience_->ns(spec_.agents) / control_->tick_ns() : 0;
         const long long phaseNs = tickPhaseNs(robots_.front()->id(), clock.tickNs);
         while (timeLeft()) {
             app::sleepUntil(clock.tickStartNs(tick) + phaseNs);
@@ -465,15 +481,48 @@ class AgentRun {
         if (const Stop stop = followRobots()) {
             return stop;
         }
-        // The monitor is the telemetry's only reader: never matched by then, it cannot hear these robots at
-        // all.
-        if (patience_ && !monitorHeard_) {
-            monitorHeard_ = dds::matchedReaders(telemetryWriter_) > 0;
-            if (!monitorHeard_ && tick >= giveUpTick_) {
-                spdlog::warn("agent {}: the monitor has not matched its telemetry", robots_.front()->id());
-                return notJoined_;
-            }
+        return watchTheMonitor();
+    }
+
+    /// With --rejoin-after: a writer made again, or a new participant, for a monitor that has not matched
+    /// our telemetry and beacons in time (MonitorWatch).
+    Stop watchTheMonitor() {
+        using Verdict = MonitorWatch::Verdict;
+        if (!monitorWatch_) {
+            return std::nullopt;
         }
+        switch (monitorWatch_->observe(dds::wallClockNs(), dds::matchedReaders(telemetryWriter_) > 0,
+                                       dds::matchedReaders(allBeaconsWriter_) > 0)) {
+            case Verdict::Wait:
+            case Verdict::Heard:
+                return std::nullopt;
+            case Verdict::MakeTelemetryAgain:
+                return makeAgain(eventPublisher_, telemetryWriter_, "telemetry",
+                                 node_->writerOn<msg::TelemetryPubSubType>(
+                                     eventPublisher_, dds::kTelemetryTopic, dds::kEventWriterProfile));
+            case Verdict::MakeBeaconsAgain:
+                return makeAgain(beaconPublisher_, allBeaconsWriter_, "every-beacon",
+                                 node_->writerOn<msg::BeaconPubSubType>(
+                                     beaconPublisher_, dds::kAllBeaconsTopic, dds::kBeaconWriterProfile));
+            case Verdict::JoinAgain:
+                spdlog::warn("agent {}: the monitor has matched neither its telemetry nor its beacons",
+                             robots_.front()->id());
+                return notJoined_;
+        }
+        return std::nullopt;
+    }
+
+    /// `writer`, which the monitor has not matched, replaced by `made` (made beside it: the old one is
+    /// deleted once the new one exists).
+    Stop makeAgain(fdds::Publisher* publisher, fdds::DataWriter*& writer, const char* what,
+                   core::Result<fdds::DataWriter*> made) {
+        spdlog::warn("agent {}: the monitor has matched one of its writers but not its {} writer: made again",
+                     robots_.front()->id(), what);
+        if (!made) {
+            return stopWith(app::kExitFailure, made.error());
+        }
+        node_->remove(publisher, writer);
+        writer = made.value();
         return std::nullopt;
     }
 
@@ -510,8 +559,8 @@ class AgentRun {
     std::optional<PheromoneLink> pheromone_;
 
     std::map<std::uint32_t, long long> joinedAtNs_;  ///< robots the world let in, and when we learned it
-    long long giveUpTick_ = 0;   ///< the tick by which the monitor must have matched our telemetry
-    bool monitorHeard_ = false;  ///< the monitor has matched our telemetry once (it may leave at the end)
+    std::optional<MonitorWatch> monitorWatch_;       ///< with --rejoin-after, from the robots' taking on
+    bool heardByMonitorSaid_ = false;                ///< what our last join report told the world
 };
 
 /// The participant id to run as: the spare when the last process of any of `ids` died with the primary one.

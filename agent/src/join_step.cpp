@@ -11,12 +11,30 @@ long long RejoinPatience::ns(std::size_t peers) const {
     return static_cast<long long>(seconds * 1e9);
 }
 
-msg::JoinRequest JoinStep::request(std::int32_t startNeighbours, std::uint32_t heard) const {
+MonitorWatch::Verdict MonitorWatch::observe(long long nowNs, bool telemetryMatched, bool beaconsMatched) {
+    telemetryHeard_ = telemetryHeard_ || telemetryMatched;
+    beaconsHeard_ = beaconsHeard_ || beaconsMatched;
+    if (telemetryHeard_ && beaconsHeard_) {
+        return Verdict::Heard;
+    }
+    if (nowNs < giveUpNs_) {
+        return Verdict::Wait;
+    }
+    if (!telemetryHeard_ && !beaconsHeard_) {
+        return Verdict::JoinAgain;
+    }
+    giveUpNs_ = nowNs + patienceNs_;
+    return telemetryHeard_ ? Verdict::MakeBeaconsAgain : Verdict::MakeTelemetryAgain;
+}
+
+msg::JoinRequest JoinStep::request(std::int32_t startNeighbours, std::uint32_t heard,
+                                   bool heardByMonitor) const {
     msg::JoinRequest join;
     join.token(token_);
     join.requested_id(id_ ? static_cast<std::int32_t>(*id_) : -1);
     join.start_neighbours(startNeighbours);
     join.start_neighbours_heard(heard);
+    join.heard_by_monitor(heardByMonitor);
     return join;
 }
 

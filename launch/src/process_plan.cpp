@@ -139,7 +139,8 @@ ProcessSpec ProcessPlan::world(int restarts) const {
                                      "--max-ticks",
                                      std::to_string(spec_.maxTicks),
                                      "--state",
-                                     (fs::path(placement_.runDir) / "logs" / "world.state").string()};
+                                     (fs::path(placement_.runDir) / "logs" / "world.state").string(),
+                                     "--await-monitor"};
     if (options_.joinTimeoutSeconds) {
         argv.insert(argv.end(), {"--join-timeout", std::to_string(*options_.joinTimeoutSeconds)});
     } else if (options_.secure) {

@@ -304,6 +304,35 @@ TEST(SwarmRun, ARunWhoseRobotsCannotHearTheirStartNeighboursDoesNotStart) {
     EXPECT_EQ(readAll(dir / "world.log").find("tick 0 in"), std::string::npos) << readAll(dir / "world.log");
 }
 
+TEST(SwarmRun, AWorldThatAwaitsTheMonitorStartsOnlyOnceTheMonitorHearsEveryRobot) {
+    // Before tick 0 waited for the monitor, a secured run could start with a robot the monitor had not
+    // matched; its agent joined again mid-run, and the run converged in the gap with that robot counted
+    // lost (CI, 2026-12-23: 11 of 12 alive, exit 0). Here the monitor comes 3 s after the robots are ready.
+    const fs::path dir = scratch("await-monitor");
+    HandStartedRun run(dir, 101);
+    run.startWorldWith({"--agents", "3", "--await-monitor", "--max-ticks", "60"});
+    for (int i = 0; i < 3; ++i) {
+        run.startAgent(i);
+    }
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "world.log",
+                            std::regex("all 3 agents joined; tick 0 once .* and the monitor hears it"), 30s,
+                            log))
+        << log;
+    std::this_thread::sleep_for(3s);
+    EXPECT_EQ(readAll(dir / "world.log").find("tick 0 in"), std::string::npos)
+        << "started without the monitor\n"
+        << readAll(dir / "world.log");
+    run.startMonitor();
+    ASSERT_TRUE(waitForLine(dir / "world.log", std::regex("tick 0 in"), 30s, log)) << log;
+    ASSERT_TRUE(run.waitForMonitor(60s)) << readAll(dir / "monitor.log");
+    EXPECT_EQ(run.monitorStatus(), 0) << readAll(dir / "monitor.log");
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_NE(events.find("tick=0 all_joined agents=3"), std::string::npos)
+        << "the monitor heard every robot before tick 0\n"
+        << events;
+}
+
 TEST(SwarmRun, ARunWhoseSwarmCannotAssembleEndsAtTheJoinTimeoutAndLeavesNothingBehind) {
     const fs::path dir = scratch("cannot-assemble");
     const auto shmBefore = sharedMemoryFiles();

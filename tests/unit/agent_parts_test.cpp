@@ -317,3 +317,32 @@ TEST(RejoinPatience, GrowsWithTheRunsRobotsAndDoublesWithEachAttempt) {
     EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 2}.ns(40)), 36 * second);
     EXPECT_EQ((swarm::agent::RejoinPatience{8.0, 3}.ns(0)), 32 * second);
 }
+
+TEST(MonitorWatch, WaitsItsPatienceThenMakesAgainTheWriterTheMonitorHasNotMatched) {
+    using Verdict = swarm::agent::MonitorWatch::Verdict;
+    swarm::agent::MonitorWatch watch(/*sinceNs=*/1000, /*patienceNs=*/100);
+    EXPECT_EQ(watch.observe(1099, false, true), Verdict::Wait);
+    EXPECT_EQ(watch.observe(1100, false, true), Verdict::MakeTelemetryAgain);
+    // As long again for the new writer.
+    EXPECT_EQ(watch.observe(1150, false, true), Verdict::Wait);
+    EXPECT_EQ(watch.observe(1200, false, true), Verdict::MakeTelemetryAgain);
+    EXPECT_EQ(watch.observe(1201, true, true), Verdict::Heard);
+
+    swarm::agent::MonitorWatch deafToBeacons(1000, 100);
+    EXPECT_EQ(deafToBeacons.observe(1100, true, false), Verdict::MakeBeaconsAgain);
+}
+
+TEST(MonitorWatch, JoinsAgainWhenTheMonitorHearsNothingOfItsParticipant) {
+    using Verdict = swarm::agent::MonitorWatch::Verdict;
+    swarm::agent::MonitorWatch watch(1000, 100);
+    EXPECT_EQ(watch.observe(1050, false, false), Verdict::Wait);
+    EXPECT_EQ(watch.observe(1100, false, false), Verdict::JoinAgain);
+}
+
+TEST(MonitorWatch, AMonitorThatMatchedBothOnceIsHeardAfterItLeaves) {
+    using Verdict = swarm::agent::MonitorWatch::Verdict;
+    swarm::agent::MonitorWatch watch(1000, 100);
+    EXPECT_EQ(watch.observe(1010, true, false), Verdict::Wait);
+    EXPECT_EQ(watch.observe(1020, false, true), Verdict::Heard);
+    EXPECT_EQ(watch.observe(5000, false, false), Verdict::Heard);
+}

@@ -54,17 +54,31 @@ TEST_F(JoinBookTest, AJoinForNoRobotInParticularIsRefusedWhenEveryRobotOfTheRunI
 TEST_F(JoinBookTest, ARobotsHolderTellsHowManyOfItsStartNeighboursItHearsAndNobodyElseCan) {
     grantedId(book.ask(-1, "a", participant(1), presence));
     grantedId(book.ask(-1, "b", participant(2), presence));
-    EXPECT_EQ(book.hearingAllCount(), 0u);
-    EXPECT_EQ(book.notHearingAll(), "0 (start not known yet), 1 (start not known yet)");
+    EXPECT_EQ(book.readyCount(false), 0u);
+    EXPECT_EQ(book.notReady(false), "0 (start not known yet), 1 (start not known yet)");
     EXPECT_TRUE(book.update("a", participant(1), {3, 3}));
     EXPECT_TRUE(book.update("b", participant(2), {4, 1}));
     EXPECT_FALSE(book.update("b", participant(3), {4, 4})) << "a replayed token is a join, not a report";
     EXPECT_FALSE(book.update("c", participant(3), {0, 0})) << "nobody's robot";
-    EXPECT_EQ(book.hearingAllCount(), 1u);
-    EXPECT_EQ(book.notHearingAll(), "1 (hears 1 of 4)");
+    EXPECT_EQ(book.readyCount(false), 1u);
+    EXPECT_EQ(book.notReady(false), "1 (hears 1 of 4)");
     EXPECT_TRUE(book.update("b", participant(2), {4, 4}));
-    EXPECT_EQ(book.hearingAllCount(), 2u);
-    EXPECT_EQ(book.notHearingAll(), "");
+    EXPECT_EQ(book.readyCount(false), 2u);
+    EXPECT_EQ(book.notReady(false), "");
+}
+
+TEST_F(JoinBookTest, AwaitingTheMonitorARobotIsReadyOnceItAlsoSaysTheMonitorHearsIt) {
+    grantedId(book.ask(-1, "a", participant(1), presence));
+    grantedId(book.ask(-1, "b", participant(2), presence));
+    book.update("a", participant(1), {3, 3, true});
+    book.update("b", participant(2), {2, 2, false});
+    EXPECT_EQ(book.readyCount(false), 2u) << "without --await-monitor the monitor is not waited for";
+    EXPECT_EQ(book.readyCount(true), 1u);
+    EXPECT_EQ(book.notReady(true), "1 (not heard by the monitor)");
+    book.update("b", participant(2), {2, 1, true});
+    EXPECT_EQ(book.notReady(true), "1 (hears 1 of 2)") << "its neighbours are said first";
+    book.update("b", participant(2), {2, 2, true});
+    EXPECT_EQ(book.readyCount(true), 2u);
 }
 
 TEST_F(JoinBookTest, ARobotTakenOverByANewProcessHearsNothingUntilThatOneSays) {
@@ -72,7 +86,7 @@ TEST_F(JoinBookTest, ARobotTakenOverByANewProcessHearsNothingUntilThatOneSays) {
     book.update("a", participant(1), {2, 2});
     presence.left(participant(1));
     EXPECT_EQ(grantedId(book.ask(0, "a2", participant(2), presence)), 0u);
-    EXPECT_EQ(book.hearingAllCount(), 0u);
+    EXPECT_EQ(book.readyCount(false), 0u);
     EXPECT_FALSE(book.update("a", participant(1), {2, 2})) << "the process that held it has gone";
 }
 

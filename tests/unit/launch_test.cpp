@@ -103,6 +103,7 @@ TEST(ProcessPlan, TheWorldRunsTheScenarioWithItsStateAndARestartedOneTakesAFresh
     EXPECT_EQ(valueOf(first.argv, "--seed"), "4");
     EXPECT_EQ(valueOf(first.argv, "--max-ticks"), "300");
     EXPECT_EQ(valueOf(first.argv, "--state"), "/runs/r/logs/world.state");
+    EXPECT_TRUE(has(first.argv, "--await-monitor")) << "swarm run always starts a monitor";
     EXPECT_EQ(valueOf(first.argv, "--controller"), "vfa");
     EXPECT_EQ(valueOf(first.argv, "--loss"), "0.200000") << "the world publishes the link model";
     EXPECT_FALSE(has(first.argv, "--join-timeout")) << "the world's own default";

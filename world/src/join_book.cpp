@@ -128,20 +128,22 @@ std::string listIds(const std::vector<std::uint32_t>& ids, std::size_t limit) {
     return listOf(items, limit);
 }
 
-std::size_t JoinBook::hearingAllCount() const {
-    return static_cast<std::size_t>(
-        std::count_if(hearing_.begin(), hearing_.end(), [](const auto& h) { return h.second.hearsAll(); }));
+std::size_t JoinBook::readyCount(bool monitorMustHear) const {
+    return static_cast<std::size_t>(std::count_if(
+        hearing_.begin(), hearing_.end(), [&](const auto& h) { return h.second.ready(monitorMustHear); }));
 }
 
-std::string JoinBook::notHearingAll(std::size_t limit) const {
+std::string JoinBook::notReady(bool monitorMustHear, std::size_t limit) const {
     std::vector<std::string> items;
     for (const auto& [id, report] : hearing_) {
-        if (!report.hearsAll()) {
-            items.push_back(std::to_string(id) + (report.neighbours < 0
-                                                      ? std::string(" (start not known yet)")
-                                                      : " (hears " + std::to_string(report.heard) + " of " +
-                                                            std::to_string(report.neighbours) + ")"));
+        if (report.ready(monitorMustHear)) {
+            continue;
         }
+        std::string why = report.neighbours < 0 ? "start not known yet"
+                          : !report.hearsAll()  ? "hears " + std::to_string(report.heard) + " of " +
+                                                     std::to_string(report.neighbours)
+                                               : "not heard by the monitor";
+        items.push_back(std::to_string(id) + " (" + why + ")");
     }
     return listOf(items, limit);
 }

@@ -47,7 +47,8 @@ bool answerJoins(fdds::DataReader* requests, fdds::DataWriter* assignments, cons
     }
     dds::takeAll<msg::JoinRequest>(requests, [&](const msg::JoinRequest& j, const fdds::SampleInfo& info) {
         const dds::SenderKey from = dds::senderOf(info);
-        const StartHearingReport hearing{j.start_neighbours(), j.start_neighbours_heard()};
+        const StartHearingReport hearing{j.start_neighbours(), j.start_neighbours_heard(),
+                                         j.heard_by_monitor()};
         if (book.update(j.token(), from, hearing)) {
             return;  // a robot we know telling how many of its start neighbours it hears
         }
@@ -397,8 +398,8 @@ class Session {
     /// While the run waits: starts it once it has assembled, or says why it gives up.
     Assembly assemble(long long now) {
         const int joined = static_cast<int>(joins_.joinedCount());
-        const Assembly next =
-            assembly_.decide(joined, static_cast<int>(joins_.hearingAllCount()), now, bootNs_, lastJoinNs_);
+        const Assembly next = assembly_.decide(
+            joined, static_cast<int>(joins_.readyCount(options_.awaitMonitor)), now, bootNs_, lastJoinNs_);
         if (next == Assembly::Start) {
             startRun(now);
         } else if (next == Assembly::GiveUp && joined < spec_.agents) {
@@ -408,15 +409,16 @@ class Session {
         } else if (next == Assembly::GiveUp) {
             spdlog::error(
                 "world: all {} agents joined, but within the join timeout of {:.0f} s these robots did not "
-                "hear "
-                "every robot that starts within their d_max (discovery between them had not completed): {}",
-                joined, assembly_.joinTimeoutSeconds, joins_.notHearingAll());
+                "hear every robot that starts within their d_max{} (discovery had not completed): {}",
+                joined, assembly_.joinTimeoutSeconds,
+                options_.awaitMonitor ? ", or the monitor did not hear them" : "",
+                joins_.notReady(options_.awaitMonitor));
         } else if (!settles() && joined == spec_.agents && !allJoinedSaid_) {
             allJoinedSaid_ = true;
             spdlog::info(
                 "world: all {} agents joined; tick 0 once each robot hears the robots that start within "
-                "its d_max",
-                joined);
+                "its d_max{}",
+                joined, options_.awaitMonitor ? " and the monitor hears it" : "");
         }
         return next;
     }

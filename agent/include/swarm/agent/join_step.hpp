@@ -28,6 +28,35 @@ struct RejoinPatience {
     long long ns(std::size_t peers) const;
 };
 
+/// Whether the monitor hears a secured participant's robots, from what it matched: the monitor is the only
+/// reader of the telemetry and of `swarm/beacon/all`. From the moment the process has its robots, the
+/// monitor must have matched both writers within the patience. If it matched one of them, the participants'
+/// handshake held and only the other endpoint's match was lost: make that writer again and wait as long once
+/// more, keeping the participant that the monitor and the neighbours hear. Joining again instead silenced
+/// the robots at the monitor for the seconds a new participant takes to authenticate, and a run that
+/// converged in that gap ended with a robot counted lost (CI, 2026-12-23: 11 of 12 alive, exit 0). If the
+/// monitor matched neither, it has never heard this participant: join again.
+class MonitorWatch {
+  public:
+    enum class Verdict {
+        Wait,                ///< not both matched yet, still within the patience
+        Heard,               ///< both have been matched (once is enough: the monitor may leave at the end)
+        MakeTelemetryAgain,  ///< the monitor matches the beacons but not the telemetry: a new writer
+        MakeBeaconsAgain,    ///< the monitor matches the telemetry but not the beacons: a new writer
+        JoinAgain,           ///< the monitor matches nothing of ours: a new participant
+    };
+    MonitorWatch(long long sinceNs, long long patienceNs)
+        : giveUpNs_(sinceNs + patienceNs), patienceNs_(patienceNs) {}
+    /// At `nowNs`, with whether the monitor matches our telemetry writer and our every-beacon writer now.
+    Verdict observe(long long nowNs, bool telemetryMatched, bool beaconsMatched);
+
+  private:
+    long long giveUpNs_;
+    long long patienceNs_;
+    bool telemetryHeard_ = false;
+    bool beaconsHeard_ = false;
+};
+
 class JoinStep {
   public:
     /// `token`: unique to this process; `id`: the robot id it was started with (none: ask the world for one);
@@ -39,7 +68,9 @@ class JoinStep {
 
     /// The request that announces us (and asks for an id when we have none), saying that `heard` of our
     /// `startNeighbours` have been heard (-1: our start is not known yet).
-    msg::JoinRequest request(std::int32_t startNeighbours = -1, std::uint32_t heard = 0) const;
+    /// `heardByMonitor`: the monitor matches this process's telemetry and every-beacon writers.
+    msg::JoinRequest request(std::int32_t startNeighbours = -1, std::uint32_t heard = 0,
+                             bool heardByMonitor = false) const;
     /// The world's assignments believed since the last call: the one for our token gives our id.
     void assigned(const std::vector<msg::Assignment>& believed);
 

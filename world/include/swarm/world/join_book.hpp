@@ -22,12 +22,15 @@ struct Grant {
     dds::SenderKey participant{};
 };
 
-/// What a robot's agent last said, in its join request, of the robots that start within its d_max: the run
-/// starts once every robot hears all of its own (docs/dds.md, Assembly).
+/// What a robot's agent last said, in its join request, of the robots that start within its d_max and of
+/// the monitor: the run starts once every robot hears all of its own and, with --await-monitor, is heard by
+/// the monitor (docs/dds.md, Assembly).
 struct StartHearingReport {
     std::int32_t neighbours = -1;  ///< -1: the agent does not know its start yet
     std::uint32_t heard = 0;
+    bool heardByMonitor = false;  ///< the monitor matches the agent's telemetry and every-beacon writers
     bool hearsAll() const { return neighbours >= 0 && heard >= static_cast<std::uint32_t>(neighbours); }
+    bool ready(bool monitorMustHear) const { return hearsAll() && (heardByMonitor || !monitorMustHear); }
 };
 
 /// A join that claims an id another participant holds and is still on the domain with.
@@ -79,10 +82,12 @@ class JoinBook {
     std::vector<std::uint32_t> missing(int expected) const;
     /// Every join in force: one per id.
     std::vector<Grant> granted() const;
-    /// How many of the robots joined hear all of their start neighbours.
-    std::size_t hearingAllCount() const;
-    /// "3 (hears 1 of 4), 7 (start not known yet)" for the joined robots that do not (at most `limit`).
-    std::string notHearingAll(std::size_t limit = 20) const;
+    /// How many of the robots joined hear all of their start neighbours (and, if `monitorMustHear`, are
+    /// heard by the monitor).
+    std::size_t readyCount(bool monitorMustHear) const;
+    /// "3 (hears 1 of 4), 7 (start not known yet), 9 (not heard by the monitor)" for the joined robots that
+    /// are not (at most `limit`).
+    std::string notReady(bool monitorMustHear, std::size_t limit = 20) const;
 
   private:
     struct Request {

@@ -26,6 +26,10 @@ struct WorldOptions {
     /// Between the last join and tick 0; default 1 s + 50 ms per agent: agents beacon meanwhile, and
     /// discovery takes longer to settle the more participants there are (docs/dds.md).
     std::optional<double> startDelaySeconds;
+    /// Tick 0 also waits until the monitor hears every robot (each agent says whether the monitor matches
+    /// its telemetry and beacons): a run the monitor cannot see from its start is not started. Not with
+    /// joinSettleSeconds, whose agents learn their starts only at the start.
+    bool awaitMonitor = false;
     double maxSeconds = 3600;  ///< hard bound on the process's life
     /// Where the world keeps what it needs to resume its run after a crash (world_state.hpp); a world
     /// started again with the same arguments finds it there and resumes. Empty: kept nowhere.
