@@ -88,15 +88,34 @@ PY
 # net.ipv4.neigh.default.gc_thresh3 (1024 by default), is too small for $1 containers that all talk to each
 # other (about N x (N + 4) entries, the estimate `swarm run --netns` uses): past the cap a container can send
 # nothing ("neighbor table overflow" in dmesg). Containers cannot raise it; the host's root can.
+neighbour_entries_needed() {
+  local hosts=$(($1 + 2))
+  echo $((hosts * (hosts + 4) + $(wc -l </proc/net/arp) + 256))
+}
 neighbour_table_check() {
-  local hosts=$(($1 + 2)) cap
+  local cap needed
   cap="$(cat /proc/sys/net/ipv4/neigh/default/gc_thresh3 2>/dev/null || echo 0)"
-  local needed=$((hosts * (hosts + 4) + $(wc -l </proc/net/arp) + 256))
+  needed="$(neighbour_entries_needed "$1")"
   if [ "$cap" -lt "$needed" ]; then
     echo "warning: net.ipv4.neigh.default.gc_thresh3 is $cap, too small for $1 agent containers;" \
       "run: sudo sysctl -w net.ipv4.neigh.default.gc_thresh3=$needed net.ipv4.neigh.default.gc_thresh2=$((needed / 2))"
     return 1
   fi
+}
+# neighbour_table_fit N: as root, raises that cap for N containers when it is too small (a three-node
+# cluster of 30 agents overflowed it here: agents that never heard some of their neighbours, "neighbor table
+# overflow" in dmesg), saying so, and sets the array neighbour_table_restore to the command that puts the
+# old values back (empty: nothing to put back), for the caller to run at its end.
+neighbour_table_fit() {
+  neighbour_table_restore=()
+  neighbour_table_check "$1" >/dev/null && return 0
+  local needed old2 old3
+  needed="$(neighbour_entries_needed "$1")"
+  old2="$(cat /proc/sys/net/ipv4/neigh/default/gc_thresh2)"
+  old3="$(cat /proc/sys/net/ipv4/neigh/default/gc_thresh3)"
+  sysctl -qw net.ipv4.neigh.default.gc_thresh3="$needed" net.ipv4.neigh.default.gc_thresh2="$((needed / 2))" || return 1
+  neighbour_table_restore=(sysctl -qw net.ipv4.neigh.default.gc_thresh3="$old3" net.ipv4.neigh.default.gc_thresh2="$old2")
+  echo "raised net.ipv4.neigh.default.gc_thresh3 from $old3 to $needed for $1 containers (put back at the end)"
 }
 
 # Kills $1 agent containers half a second after the world's delay to tick 0 ($2 s, from wait_for_start) has

@@ -14,6 +14,7 @@ add_executable(swarm_unit_tests
   unit/delay_line_test.cpp
   unit/durable_state_test.cpp
   unit/controller_test.cpp
+  unit/convergence_test.cpp
   unit/domain_lock_test.cpp
   unit/dvf_test.cpp
   unit/dynamics_test.cpp

@@ -430,7 +430,7 @@ class AgentRun {
     /// each beacons (so that no robot decides on a sibling's beacon of this tick, as in swarm sim); then
     /// bodies, readers and telemetry.
     Stop step(long long tick) {
-        const std::vector<dds::AreaAssembler::Rect> changes = area_.takeChanges();
+        const std::vector<core::Cell> changes = area_.takeChanges();
         if (!changes.empty()) {
             spec_.map = area_.grid();
             boundary_.emplace(spec_.map);

@@ -63,13 +63,12 @@ void HostedRobot::hear(std::span<const KeptBeacon> taken, long long tick, long l
 }
 
 core::Status HostedRobot::decideAndMove(long long tick, const RobotWorld& world,
-                                        std::span<const dds::AreaAssembler::Rect> areaChanges,
+                                        std::span<const core::Cell> areaChanges,
                                         const core::PheromoneField* field) {
     // Any map change updates the process's copy; only one within d_max releases a converged robot.
-    const bool areaChangedNearby = std::any_of(areaChanges.begin(), areaChanges.end(), [&](const auto& rect) {
-        return dds::distanceToRect(robot_->position(), rect) <= world.spec.robot.perceptionCells;
-    });
-    const bool released = areaChangedNearby || core::anyHeals(world.spec.partitions, static_cast<int>(tick));
+    const bool released =
+        core::changedWithin(areaChanges, robot_->position(), world.spec.robot.perceptionCells) ||
+        core::anyHeals(world.spec.partitions, static_cast<int>(tick));
     robot_->move(robot_->decide(perceived_, world.spec.map, world.boundary, released, *rng_, field),
                  world.spec.map);
     if (const auto fault = core::positionFault(id(), robot_->position(), world.spec.map)) {

@@ -5,6 +5,7 @@ add_library(swarm_core
   src/boundary.cpp
   src/controller.cpp
   src/controllers.cpp
+  src/convergence.cpp
   src/disperse.cpp
   src/dvf.cpp
   src/dynamics.cpp

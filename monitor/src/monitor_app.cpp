@@ -16,6 +16,7 @@
 #include "swarm/app/progress.hpp"
 #include "swarm/app/run_scenario.hpp"
 #include "swarm/config/scenario.hpp"
+#include "swarm/core/convergence.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/sample_file.hpp"
@@ -38,6 +39,10 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 constexpr long long kPollNs = 20'000'000;
+/// How long robots lost to silence may stay unheard before a monitor on discovery servers makes its
+/// participant again (RediscoveryRule): a robot that was only silent for a moment, or a restarted agent, is
+/// heard again well within it.
+constexpr long long kRediscoveryWaitNs = 5'000'000'000;
 
 /// Whether the run `control` describes is over at `nowNs`: the world stopped it, or its clock has passed
 /// max_ticks (the world stops then).
@@ -137,30 +142,67 @@ class Session {
             }
             nodeLinks_.resume(figures_.betweenNodes);
         }
-        judge_ = ConvergenceJudge(figures_.convergenceTick);
-        auto created = dds::Node::create(options_.network, "monitor");
+        judge_ = core::ConvergenceJudge(core::ChangeSeen::NextTick, figures_.convergenceTick);
+        return connect();
+    }
+
+    /// The participant and its readers; a participant made again (renewParticipant) replaces the one before,
+    /// which goes first: both would have the same participant id.
+    Stop connect() {
+        dds::NetworkOptions network = options_.network;
+        if (node_) {
+            network.guidPrefix = dds::nextPrefix(node_->guidPrefix());
+            node_.reset();
+        }
+        auto created = dds::Node::create(network, "monitor");
         if (!created) {
             return stopWith(app::kExitFailure, created.error());
         }
         node_ = std::move(created).value();
-        stateSubscriber_ = node_->subscriber();
-        beaconSubscriber_ = node_->subscriber();
+        fdds::Subscriber* stateSubscriber = node_->subscriber();
+        fdds::Subscriber* beaconSubscriber = node_->subscriber();
         dds::EndpointBatch made;
         auto* control = made(node_->readerOn<msg::RunControlPubSubType>(
-            stateSubscriber_, dds::kRunControlTopic, dds::kStateReaderProfile));
-        auto* tiles = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
+            stateSubscriber, dds::kRunControlTopic, dds::kStateReaderProfile));
+        auto* tiles = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber, dds::kAreaTileTopic,
                                                                     dds::kStateReaderProfile));
         telemetryReader_ = made(node_->readerOn<msg::TelemetryPubSubType>(
-            stateSubscriber_, dds::kTelemetryTopic, dds::kEventReaderProfile));
+            stateSubscriber, dds::kTelemetryTopic, dds::kEventReaderProfile));
         auto* assignments = made(node_->readerOn<msg::AssignmentPubSubType>(
-            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile));
-        beaconReader_ = made(node_->readerOn<msg::BeaconPubSubType>(beaconSubscriber_, dds::kAllBeaconsTopic,
+            stateSubscriber, dds::kAssignmentTopic, dds::kStateReaderProfile));
+        beaconReader_ = made(node_->readerOn<msg::BeaconPubSubType>(beaconSubscriber, dds::kAllBeaconsTopic,
                                                                     dds::kBeaconReaderProfile));
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
-        state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor",
-                       dds::runIdentity(options_.network));
+        if (state_) {
+            state_->readFrom(control, tiles, assignments, node_->presence());
+        } else {
+            state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor",
+                           dds::runIdentity(options_.network));
+        }
+        return std::nullopt;
+    }
+
+    /// With discovery servers: a new participant when robots lost to silence are not heard again
+    /// (RediscoveryRule); until it hears them, no verdict on the swarm (RobotTracks::listenAgain).
+    Stop renewParticipantIfDue(long long now, long long tick) {
+        if (options_.network.discoveryServers.empty()) {
+            return std::nullopt;
+        }
+        const std::size_t unheard = rediscovery_.waiting();
+        if (!rediscovery_.due(now)) {
+            return std::nullopt;
+        }
+        event(tick, "participant made again robots_unheard=" + std::to_string(unheard));
+        spdlog::warn(
+            "monitor: {} robots lost {:.0f} s ago or more are not heard again; making the "
+            "participant again, which the discovery servers tell everything they know",
+            unheard, app::nsToSeconds(kRediscoveryWaitNs));
+        if (const Stop stop = connect()) {
+            return stop;
+        }
+        tracks_.listenAgain(now);
         return std::nullopt;
     }
 
@@ -193,6 +235,9 @@ class Session {
         }
         takeTelemetry(now, running);
         checkLiveness(now, tick);
+        if (const Stop stop = renewParticipantIfDue(now, tick)) {
+            return stop;
+        }
         if (running && area_.complete() && sampleTick > sampledTick_) {
             if (const Stop stop = sample(tick)) {
                 return stop;
@@ -323,6 +368,7 @@ class Session {
                 event(tick, "join agent=" + std::to_string(b.agent_id()) + (tick > 0 ? " late=1" : ""),
                       tick > 0);
             } else if (news == RobotTracks::News::Rejoined) {
+                rediscovery_.heard(b.agent_id());
                 event(tick, "rejoin agent=" + std::to_string(b.agent_id()));
             }
         });
@@ -363,7 +409,8 @@ class Session {
                                  app::nsToSeconds(now - figures_.bootNs) > *figures_.allJoinedSeconds + 5.0;
             if (running && settled) {
                 const std::vector<std::uint32_t> inRange =
-                    tracks_.inRangeOf(t.agent_id(), spec_->robot.perceptionCells);
+                    tracks_.inRangeOf(t.agent_id(), spec_->robot.perceptionCells, spec_->partitions,
+                                      static_cast<int>(t.tick()));
                 figures_.inRangeExpected += inRange.size();
                 figures_.inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), inRange.size());
                 nodeLinks_.count(t.agent_id(), inRange, t.by_node());
@@ -388,6 +435,9 @@ class Session {
              tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6), rediscoveryNs)) {
             event(tick, "lost agent=" + std::to_string(lost.id) +
                             (lost.sinceRestart ? " reason=unheard_since_restart" : " reason=silent"));
+            if (!lost.sinceRestart) {
+                rediscovery_.lost(lost.id, now);
+            }
         }
         if (spec_ && !figures_.allJoinedSeconds && everyRobotAccountedFor()) {
             figures_.allJoinedSeconds = app::nsToSeconds(now - figures_.bootNs);
@@ -448,8 +498,9 @@ class Session {
         }
         // After a restart, the robots not heard again yet stand where the record last had them: no verdict
         // on such a swarm, neither converged nor a broken converged stretch.
-        if (!tracks_.rehearing() && judge_.judge(static_cast<int>(tick), everyRobotAccountedFor(), swarm,
-                                                 control_->last_change_tick())) {
+        if (!tracks_.rehearing() &&
+            judge_.judge(static_cast<int>(tick), static_cast<int>(swarm.positions.size()), swarm.converged,
+                         everyRobotAccountedFor(), control_->last_change_tick())) {
             event(tick, "converged alive=" + std::to_string(swarm.positions.size()));
         }
         ended_ = (judge_.tick() && spec_->stopAtConvergence) || tick >= spec_->maxTicks;
@@ -575,8 +626,6 @@ class Session {
     Checkpoint figures_;                 ///< the run's figures so far, as the checkpoint keeps them
     std::optional<Checkpoint> resumed_;  ///< the dead monitor's, when this one continues its record
     std::unique_ptr<dds::Node> node_;
-    fdds::Subscriber* stateSubscriber_ = nullptr;
-    fdds::Subscriber* beaconSubscriber_ = nullptr;
     fdds::DataReader* telemetryReader_ = nullptr;
     fdds::DataReader* beaconReader_ = nullptr;  ///< all beacons; taken once the map is known
     dds::Refusals refusals_;                    ///< every sample refused here, for summary.json
@@ -590,8 +639,9 @@ class Session {
     dds::AreaAssembler area_;
     std::uint32_t mapVersionSeen_ = 0;
     RobotTracks tracks_;
+    RediscoveryRule rediscovery_{kRediscoveryWaitNs};
     NodeLinks nodeLinks_;  ///< delivery between the nodes the robots run on
-    ConvergenceJudge judge_;
+    core::ConvergenceJudge judge_{core::ChangeSeen::NextTick};
     std::map<std::uint32_t, msg::Telemetry> telemetry_;
     std::map<std::uint32_t, msg::Telemetry> telemetryAtSteadyState_;  ///< this monitor's; not checkpointed
     bool telemetryUnsaved_ = false;  ///< taken since monitor.telemetry was last written (agents send 1 Hz)

@@ -18,6 +18,15 @@ void RobotTracks::resumeFrom(const record::Frame& frame, long long nowNs) {
     }
 }
 
+void RobotTracks::listenAgain(long long nowNs) {
+    for (auto& [id, t] : tracks_) {
+        if (t.alive) {
+            t.heardSinceResume = false;
+            t.lastHeardNs = nowNs;
+        }
+    }
+}
+
 RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) {
     if (failed_.count(beacon.id) > 0) {
         return News::FromFailed;
@@ -90,14 +99,17 @@ std::vector<Silenced> RobotTracks::silent(long long nowNs, long long silenceNs, 
     return lost;
 }
 
-std::vector<std::uint32_t> RobotTracks::inRangeOf(std::uint32_t id, double rangeCells) const {
+std::vector<std::uint32_t> RobotTracks::inRangeOf(std::uint32_t id, double rangeCells,
+                                                  const std::vector<core::Partition>& partitions,
+                                                  int tick) const {
     std::vector<std::uint32_t> inRange;
     const auto self = tracks_.find(id);
     if (self == tracks_.end()) {
         return inRange;
     }
     for (const auto& [other, t] : tracks_) {
-        if (other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells) {
+        if (other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells &&
+            !core::anyCuts(partitions, tick, id, other)) {
             inRange.push_back(other);
         }
     }
@@ -129,18 +141,22 @@ std::vector<record::RobotPosition> RobotTracks::alivePositions() const {
     return alive;
 }
 
-bool ConvergenceJudge::judge(int tick, bool allJoined, const SwarmSnapshot& swarm, long long lastChangeTick) {
-    const bool converged = allJoined && !swarm.positions.empty() &&
-                           swarm.converged == static_cast<int>(swarm.positions.size()) &&
-                           tick > lastChangeTick;
-    if (!converged) {
-        tick_.reset();
+void RediscoveryRule::lost(std::uint32_t id, long long nowNs) {
+    if (waiting_.empty()) {
+        sinceNs_ = nowNs;
+    }
+    waiting_.insert(id);
+}
+
+void RediscoveryRule::heard(std::uint32_t id) {
+    waiting_.erase(id);
+}
+
+bool RediscoveryRule::due(long long nowNs) {
+    if (waiting_.empty() || nowNs - sinceNs_ < waitNs_) {
         return false;
     }
-    if (tick_) {
-        return false;
-    }
-    tick_ = tick;
+    waiting_.clear();
     return true;
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -86,11 +87,12 @@ int NetnsLab::removeStale() {
         }
         const std::string rest = name.substr(std::char_traits<char>::length(kNamePrefix));
         const auto dash = rest.find('-');
+        const std::string ownerText = rest.substr(0, dash);
         pid_t owner = 0;
-        try {
-            owner = static_cast<pid_t>(std::stol(rest.substr(0, dash)));
-        } catch (...) {
-            continue;
+        const auto [end, error] =
+            std::from_chars(ownerText.data(), ownerText.data() + ownerText.size(), owner);
+        if (error != std::errc() || end != ownerText.data() + ownerText.size()) {
+            continue;  // not a name this lab gave
         }
         if (owner > 0 && kill(owner, 0) != 0 && errno == ESRCH && deleteNamespace(name)) {
             ++removed;

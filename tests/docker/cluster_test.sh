@@ -11,9 +11,10 @@
 #      a. clean: spread 10 / 10 / 10 over the nodes, the discovery servers on two nodes, all joined and
 #         alive, converged, coverage within 3 points of swarm sim on the same scenario and seed, the record
 #         naming each robot's node and every pair of nodes hearing each other;
-#      b. cuts of the overlay's VXLAN between nodes 2 and 3, of 3 s (a discovery server on a cut node) and
-#         of 10 s (both on node 1): reported as a cut between those two nodes and healed, each side hearing
-#         itself throughout, nothing else cut and no robot lost;
+#      b. cuts of the overlay's VXLAN between nodes 2 and 3, of 3 s and of 10 s, a discovery server on a cut
+#         node: reported as a cut between those two nodes and healed, each side hearing itself throughout,
+#         nothing else cut; no robot lost in the short cut, and in the long one every robot the server's
+#         dispose took from the monitor heard again (the monitor makes its participant again);
 #      c. kernel loss of 20 % by mark in the agent tasks: measured from node to node as within one;
 #      d. node 3 killed: its robots lost within 2 s, the rest converge, the node marked down, nothing
 #         restarted that the stack does not restart;
@@ -41,8 +42,12 @@ source "$root/docker/session.sh"  # summary KEY (of $run/summary.json)
 cleanup() {
   "$cluster" down >/dev/null 2>&1 || true
   rm -rf "$scratch"
+  [ "${#neighbour_table_restore[@]}" -eq 0 ] || "${neighbour_table_restore[@]}"
 }
+neighbour_table_restore=()
 trap cleanup EXIT
+# 30 agents, the world, the monitor, two discovery servers and the three nodes.
+neighbour_table_fit 37 || skip "the kernel's neighbour table is too small for the cluster and cannot be raised here"
 leftovers() {
   docker ps -aq --filter "label=swarm-dvf.cluster=$SWARM_CLUSTER_NAME" | sed -n 1p
   docker network ls -q --filter "name=^$SWARM_CLUSTER_NAME\$" | sed -n 1p
@@ -230,18 +235,19 @@ remove_stack
 
 # 5b. Cuts between node 2 and node 3: their VXLAN to each other dropped in the nodes' own namespaces, once
 # the swarm runs, then let through again. Both ways, the monitor reports the cut between the two nodes and
-# its heal, the robots on each side keep hearing their own side, no other pair of nodes is cut and the
-# monitor (on node 1) loses no robot. A cut between a discovery server and its clients longer than the
-# participants' lease (5 s) is another matter (docs/orchestrators.md, "A cut between nodes"): so the cut is
-# 3 s with a discovery server on a cut node, and 10 s with both servers on node 1, off the cut.
+# its heal, the robots on each side keep hearing their own side and no other pair of nodes is cut. Both
+# with discovery-1 on a worker, so on a cut node. In the 3 s cut the monitor (on node 1) loses no robot. A
+# cut longer than the participants' lease (5 s) makes that server dispose the other side's participants to
+# every client, the monitor too (docs/orchestrators.md, "A cut between nodes"): in the 10 s cut the monitor
+# may lose them, but then makes its participant again and hears every robot again before the run ends.
 vxlan_rule() {  # vxlan_rule -I|-D NODE OTHER: drop (or stop dropping) NODE's overlay traffic to OTHER
   "$cluster" exec "$2" iptables "$1" OUTPUT -d "$SWARM_CLUSTER_NET.$((10 + $3))" -p udp --dport 4789 -j DROP
 }
-# cut_run NAME DOMAIN SECONDS ROLE: a run with a cut of SECONDS, discovery-1 on a node of role ROLE. On
+# cut_run NAME DOMAIN SECONDS: a run with a cut of SECONDS, discovery-1 on a worker. On
 # paper/p10, whose area grows until tick 150 and whose 30 robots take about 400 ticks to converge (swarm
 # sim), so the run goes on well after the heal (circle's converge in about 80).
 cut_run() {
-  deploy "$1" paper/p10 "$4" SWARM_DOMAIN="$2" SWARM_MAX_TICKS=450
+  deploy "$1" paper/p10 worker SWARM_DOMAIN="$2" SWARM_MAX_TICKS=450
   if wait_for_event "$1" "all_joined" 240; then
     sleep 5
     vxlan_rule -I 2 3 && vxlan_rule -I 3 2
@@ -268,15 +274,23 @@ cut_run() {
     delivery="$(pair_field node-2 node-3 delivery)"
     check "the record shows the loss from node-2 to node-3 (delivery $delivery)" between 0 "$delivery" 0.95
     lost="$(grep -c " lost agent=" "$run/events.log" || true)"
-    check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
+    renewed="$(grep -o "participant made again.*" "$run/events.log" || true)"
+    if [ "$3" -lt 5 ]; then
+      check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
+    elif [ "$lost" -gt 0 ]; then
+      check "the monitor, having lost $lost robots to the server's dispose, made its participant again (${renewed:-no such event})" \
+        test -n "$renewed"
+    fi
     check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
+    check "none left unheard at the end ($(summary unheard_since_restart))" test "$(summary unheard_since_restart)" = "[]"
+    figures="$figures $1: $lost lost, ${renewed:-no new participant};"
   else
     check "the $1 run's record came off node 1" false
   fi
   remove_stack
 }
-cut_run cut 2 3 worker
-cut_run long-cut 5 10 manager
+cut_run cut 2 3
+cut_run long-cut 5 10
 
 # 5c. Kernel loss by mark inside the agent tasks, measured across nodes as within one. Each pair of nodes has
 # a ninth of the run's beacons, and the agents count a gap only right after hearing its sender: the runs
@@ -346,5 +360,5 @@ fi
 "$cluster" down >"$scratch/down.log" 2>&1
 check "down leaves no node container, network or cgroup ($(leftovers | tr '\n' ' '))" test -z "$(leftovers)"
 echo "timings: up 3 nodes $up_seconds s (images built or cached, loaded into each node)"
-echo "the clean run:$figures (from>to: delivery, agents' mean beacon age)"
+echo "figures:$figures (the clean run from>to: delivery, agents' mean beacon age)"
 checks_end "docker cluster test"

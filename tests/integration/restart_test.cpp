@@ -191,6 +191,42 @@ TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotP
     EXPECT_TRUE(processesWith({"--domain 92"}).empty());
 }
 
+TEST(ProcessDeath, AMonitorOnADiscoveryServerThatStillMissesALostRobotMakesItsParticipantAgain) {
+    // A discovery server disposes a participant whose lease ran out to every client (here: agent 3 stopped
+    // for 8 s); on a cluster, a cut between the nodes does the same to a whole node's robots, and 2.9.1's
+    // servers did not always announce them again (docs/orchestrators.md, "A cut between nodes"). The
+    // monitor makes its participant again 5 s after the loss, hears the other robots again without losing
+    // them, and robot 3 once it is back; the run goes on to its end with all six.
+    const fs::path dir = scratch("renewed-monitor");
+    std::ofstream(dir / "long.textproto")
+        << "name: \"long\"\nmap: \"" << kSource << "/maps/circle.pgm\"\nagents: 6\nseed: 3\nmax_ticks: 220\n"
+        << "stop_at_convergence: false\n";
+    const pid_t pid = spawnSwarm({"run", (dir / "long.textproto").string(), "--discovery-server", "--domain",
+                                  "102", "--out", (dir / "run").string(), "--quiet", "--max-seconds", "120"},
+                                 dir / "swarm.log");
+    std::string log;
+    ASSERT_TRUE(waitForLine(dir / "run" / "logs" / "world.log", std::regex("tick 0 in"), 60s, log)) << log;
+    std::this_thread::sleep_for(4s);
+    const pid_t agent = theProcessWith({"swarm-agent", "--domain 102", "--id 3 "});
+    ASSERT_GT(agent, 0);
+    kill(agent, SIGSTOP);
+    ASSERT_TRUE(waitForLine(dir / "run" / "events.log", std::regex("participant made again robots_unheard=1"),
+                            20s, log))
+        << log;
+    std::this_thread::sleep_for(2s);
+    kill(agent, SIGCONT);
+    EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");
+    const std::string events = readAll(dir / "run" / "events.log");
+    EXPECT_EQ(occurrences(events, " lost agent="), 1u) << "only robot 3, not the ones heard again\n"
+                                                       << events;
+    EXPECT_NE(events.find("lost agent=3 reason=silent"), std::string::npos) << events;
+    EXPECT_NE(events.find("rejoin agent=3"), std::string::npos) << events;
+    const std::string summary = readAll(dir / "run" / "summary.json");
+    EXPECT_EQ(jsonNumber(summary, "alive"), 6) << summary;
+    EXPECT_EQ(summary.find("\"unheard_since_restart\": []") != std::string::npos, true) << summary;
+    EXPECT_TRUE(processesWith({"--domain 102"}).empty());
+}
+
 TEST(ProcessDeath, ARestartedMonitorThatCannotHearTheWorldEndsByItsClockAndSaysSo) {
     // Deaf from its restart at about tick 20 of 100: it never hears the world's STOPPED. It used to wait for
     // it until swarm run killed it ("the monitor had not finished 10 s after the world ended").

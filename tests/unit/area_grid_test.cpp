@@ -47,6 +47,14 @@ TEST(AreaGrid, NearestInsideCellIsTheClosestCentre) {
     EXPECT_FALSE(AreaGrid(5, 5).nearestInside({1, 1}).has_value());
 }
 
+TEST(AreaGrid, AChangeConcernsARobotWhenAChangedCellsCentreIsWithinItsRange) {
+    const std::vector<Cell> changed = {{10, 10}, {40, 40}};  // centres (10.5, 10.5) and (40.5, 40.5)
+    EXPECT_TRUE(swarm::core::changedWithin(changed, {10.5, 15.5}, 5.0)) << "exactly at the range";
+    EXPECT_FALSE(swarm::core::changedWithin(changed, {10.5, 15.6}, 5.0));
+    EXPECT_TRUE(swarm::core::changedWithin(changed, {40.5, 36.0}, 5.0));
+    EXPECT_FALSE(swarm::core::changedWithin({}, {10.5, 10.5}, 5.0));
+}
+
 TEST(InsideCellRanks, TheKthIsTheKthInsideCellInRowMajorOrder) {
     Rng rng(5, 0);
     for (const auto& [width, height] : {std::pair{1, 1}, {63, 2}, {64, 3}, {65, 65}, {130, 7}}) {

@@ -35,7 +35,7 @@ TEST(AreaTiles, AChangeRepublishesOnlyTheTilesItTouchesAndOldVersionsAreIgnored)
     for (const auto& t : swarm::dds::cutTiles(grid, 0)) {
         assembler.apply(t);
     }
-    assembler.takeChanges();
+    EXPECT_TRUE(assembler.takeChanges().empty()) << "receiving the map changes nothing";
     const std::vector<swarm::core::Cell> changed = {{5, 5}, {6, 6}, {70, 90}};
     for (const swarm::core::Cell& c : changed) {
         grid.setLevel(c, 0);
@@ -48,7 +48,7 @@ TEST(AreaTiles, AChangeRepublishesOnlyTheTilesItTouchesAndOldVersionsAreIgnored)
     }
     EXPECT_EQ(assembler.grid(), grid);
     EXPECT_EQ(assembler.version(), 1u);
-    EXPECT_EQ(assembler.takeChanges().size(), 2u);
+    EXPECT_EQ(assembler.takeChanges(), changed) << "the cells whose level changed, not the tiles'";
     // A late copy of version 0 must not undo the change.
     EXPECT_EQ(assembler.apply(swarm::dds::cutTiles(swarm::core::AreaGrid(100, 100, 1), 0)[0]),
               swarm::dds::TileOutcome::Stale);
@@ -94,13 +94,6 @@ TEST(AreaTiles, LevelsTravelRunLengthCodedAndCodeBackExactly) {
     EXPECT_EQ(swarm::dds::runLengthDecode(runs, 1024), levels);
     EXPECT_FALSE(swarm::dds::runLengthDecode(runs, 1023)) << "codes one cell more than asked";
     EXPECT_EQ(swarm::dds::runLengthDecode({}, 0), std::vector<std::uint8_t>{});
-}
-
-TEST(AreaTiles, DistanceToARectangleOfCells) {
-    const swarm::dds::AreaAssembler::Rect rect{{10, 10}, {19, 19}};  // covers [10, 20) x [10, 20)
-    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({15, 15}, rect), 0.0);
-    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({25, 15}, rect), 5.0);
-    EXPECT_DOUBLE_EQ(swarm::dds::distanceToRect({23, 24}, rect), 5.0);
 }
 
 TEST(BeaconTopics, AnAgentReadsItsCellAndTheEightAround) {

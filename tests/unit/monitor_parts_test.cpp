@@ -135,16 +135,64 @@ TEST(RobotTracks, SilentRobotsAreLostOnceAndComeBackAsRejoined) {
     EXPECT_EQ(tracks.alivePositions().size(), 2u);
 }
 
+TEST(RobotTracks, AfterANewParticipantTheAliveRobotsAreWaitedForAgainAndTheLostStayLost) {
+    RobotTracks tracks;
+    tracks.hear(beacon(1, {1, 1}, 1, 10), 0);
+    tracks.hear(beacon(2, {2, 2}, 1, 10), 0);
+    tracks.silent(2 * kSecond, kSecond, 10 * kSecond);   // both lost
+    tracks.hear(beacon(1, {1, 1}, 2, 20), 3 * kSecond);  // 1 is back
+    tracks.listenAgain(4 * kSecond);
+    EXPECT_TRUE(tracks.rehearing()) << "no verdict until the new participant hears robot 1";
+    EXPECT_EQ(tracks.unheardSinceResume(), std::vector<std::uint32_t>{1});
+    EXPECT_EQ(tracks.accountedFor(), 1u) << "robot 2, lost, is accounted for";
+    EXPECT_TRUE(tracks.silent(6 * kSecond, kSecond, 10 * kSecond).empty()) << "the rediscovery allowance";
+    EXPECT_EQ(tracks.hear(beacon(2, {2, 2}, 2, 30), 7 * kSecond), RobotTracks::News::Rejoined);
+    EXPECT_EQ(tracks.hear(beacon(1, {1, 1}, 3, 30), 7 * kSecond), RobotTracks::News::Moved);
+    EXPECT_FALSE(tracks.rehearing());
+}
+
+TEST(RediscoveryRule, RobotsLostAndNotHeardAgainCallForOneNewParticipant) {
+    RediscoveryRule rule(5 * kSecond);
+    rule.lost(3, 10 * kSecond);
+    rule.lost(4, 11 * kSecond);
+    EXPECT_FALSE(rule.due(14 * kSecond));
+    rule.heard(3);
+    EXPECT_EQ(rule.waiting(), 1u);
+    EXPECT_TRUE(rule.due(15 * kSecond)) << "5 s after the first loss, robot 4 still unheard";
+    EXPECT_FALSE(rule.due(30 * kSecond)) << "robot 4 called for one new participant, not more";
+    rule.lost(5, 31 * kSecond);
+    EXPECT_TRUE(rule.due(36 * kSecond)) << "a new loss is a new call";
+}
+
+TEST(RediscoveryRule, RobotsThatComeBackCallForNothing) {
+    RediscoveryRule rule(5 * kSecond);
+    rule.lost(3, 10 * kSecond);
+    rule.heard(3);
+    EXPECT_FALSE(rule.due(60 * kSecond));
+}
+
 TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAliveOthers) {
     RobotTracks tracks;
     tracks.hear(beacon(0, {0, 0}, 1, 1), 0);
     tracks.hear(beacon(1, {3, 4}, 1, 1), 0);   // 5 cells away
     tracks.hear(beacon(2, {0, 9}, 1, 1), 0);   // 9
     tracks.hear(beacon(3, {0, 20}, 1, 1), 0);  // 20
-    EXPECT_EQ(tracks.inRangeOf(0, 10).size(), 2u);
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0).size(), 2u);
     EXPECT_EQ(tracks.fail({2}), std::vector<std::uint32_t>{2});
-    EXPECT_EQ(tracks.inRangeOf(0, 10).size(), 1u) << "a lost robot is not expected to be heard";
-    EXPECT_TRUE(tracks.inRangeOf(42, 10).empty());
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0).size(), 1u) << "a lost robot is not expected to be heard";
+    EXPECT_TRUE(tracks.inRangeOf(42, 10, {}, 0).empty());
+}
+
+TEST(RobotTracks, ANeighbourTheScenariosPartitionCutsOffIsNotExpectedToBeHeardWhileItLasts) {
+    RobotTracks tracks;
+    tracks.hear(beacon(0, {0, 0}, 1, 1), 0);
+    tracks.hear(beacon(1, {3, 4}, 1, 1), 0);
+    tracks.hear(beacon(2, {0, 9}, 1, 1), 0);
+    const std::vector<core::Partition> partitions = {{10, 20, {1}}};  // robot 1 apart from ticks 10 to 19
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 9), (std::vector<std::uint32_t>{1, 2}));
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 10), (std::vector<std::uint32_t>{2}));
+    EXPECT_TRUE(tracks.inRangeOf(1, 10, partitions, 19).empty());
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 20), (std::vector<std::uint32_t>{1, 2}));
 }
 
 TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComesAfter) {
@@ -216,26 +264,6 @@ TEST(RobotTracks, ARestartedMonitorWaitsToHearEachRobotAgainBeforeItCountsItAndG
     EXPECT_TRUE(late[0].sinceRestart) << "never heard in the 10 s since the restart";
     EXPECT_EQ(tracks.accountedFor(), 3u) << "given up: no longer waited for";
     EXPECT_FALSE(tracks.rehearing());
-}
-
-TEST(ConvergenceJudge, TheFirstTickOfTheLastConvergedStretchAfterTheLastChangeCounts) {
-    SwarmSnapshot all;
-    all.positions = {{0, 0}, {1, 1}};
-    all.converged = 2;
-    SwarmSnapshot one = all;
-    one.converged = 1;
-    ConvergenceJudge judge;
-    EXPECT_FALSE(judge.judge(10, true, all, 10)) << "the change of tick 10 is applied at 11";
-    EXPECT_FALSE(judge.judge(11, false, all, 10)) << "not every robot has joined";
-    EXPECT_TRUE(judge.judge(12, true, all, 10));
-    EXPECT_FALSE(judge.judge(13, true, all, 10)) << "said once";
-    EXPECT_EQ(judge.tick(), 12);
-    EXPECT_FALSE(judge.judge(14, true, one, 10));
-    EXPECT_FALSE(judge.tick()) << "a robot moving again ends the stretch";
-    EXPECT_TRUE(judge.judge(15, true, all, 10));
-    EXPECT_EQ(judge.tick(), 15);
-    EXPECT_FALSE(ConvergenceJudge().judge(1, true, SwarmSnapshot{}, -1)) << "no robot alive is not converged";
-    EXPECT_EQ(ConvergenceJudge(40).tick(), 40) << "a restarted monitor keeps its predecessor's";
 }
 
 TEST(RunSummary, AddsUpTheAgentsTelemetryAndStatesTheRecordsGaps) {

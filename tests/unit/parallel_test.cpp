@@ -7,6 +7,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 using namespace swarm::core;
@@ -49,6 +50,17 @@ TEST(RunEach, AFreeThreadTakesTheNextJobWhileAnotherIsStillBusy) {
     EXPECT_TRUE(firstSawSecond);
 }
 
-TEST(RunEach, NoJobsIsNothingToDo) {
-    runEach(2, std::span<const std::function<void()>>{});
+TEST(ParallelFor, FewerThanTwoIndicesAreOneCallOnTheCallingThread) {
+    for (const std::size_t count : {0U, 1U}) {
+        std::vector<std::array<std::size_t, 2>> calls;
+        std::thread::id ranOn;
+        parallelFor(8, count, [&](std::size_t begin, std::size_t end, int worker) {
+            calls.push_back({begin, end});
+            ranOn = std::this_thread::get_id();
+            EXPECT_EQ(worker, 0);
+        });
+        ASSERT_EQ(calls.size(), 1U) << count << " indices";
+        EXPECT_EQ(calls[0], (std::array<std::size_t, 2>{0, count}));
+        EXPECT_EQ(ranOn, std::this_thread::get_id());
+    }
 }

@@ -92,6 +92,21 @@ TEST(Perception, BeaconsFromBeyondRangeOrAcrossAPartitionAreNotOnTheLinkAndLostO
     EXPECT_TRUE(idsPerceived(p, {10, 10}, 2, rng).empty());
 }
 
+TEST(Perception, SensedDirectlyTheSameRobotsAreInReachAsOnTheLink) {
+    core::Rng rng(1, 0);
+    const core::Partition cut{0, 50, {3}};
+    const Perception p(0, core::RobotParams{20.0, 0.2}, staleAfter(10), core::LinkParams{}, {cut}, kTickMs);
+    std::vector<core::Perceived> out;
+    p.senseDirectly(1, {31, 10}, {10, 10}, 2, rng, out);  // 21 cells away
+    p.senseDirectly(3, {11, 10}, {10, 10}, 2, rng, out);  // on the other side of the partition
+    EXPECT_TRUE(out.empty());
+    p.senseDirectly(2, {11, 10}, {10, 10}, 2, rng, out);
+    p.senseDirectly(3, {11, 10}, {10, 10}, 50, rng, out);  // healed
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_EQ(out[0].id, 2u);
+    EXPECT_EQ(out[1].id, 3u);
+}
+
 TEST(Perception, TheSimulatorAndAnAgentFedTheSameBeaconsHoldTheSameNeighboursTickByTick) {
     // A run with latency, a partition, failures and a short memory, and no draw that decides anything (no
     // loss, no jitter, no range noise), so that the order in which beacons come cannot matter: the simulator

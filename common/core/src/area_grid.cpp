@@ -71,6 +71,13 @@ InsideCellRanks::InsideCellRanks(const AreaGrid& grid) : grid_(grid) {
     }
 }
 
+bool changedWithin(std::span<const Cell> changed, const Vec2& position, double rangeCells) {
+    const double reachSq = rangeCells * rangeCells;
+    return std::any_of(changed.begin(), changed.end(), [&](const Cell& c) {
+        return (AreaGrid::centre(c) - position).squaredNorm() <= reachSq;
+    });
+}
+
 Cell InsideCellRanks::at(std::size_t k) const {
     // The last block with fewer than k + 1 inside cells before it holds the one of rank k.
     const auto block =

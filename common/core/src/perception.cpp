@@ -13,9 +13,7 @@ Perception::Perception(std::uint32_t self, const RobotParams& robot, const Noise
       sigmaCells_(noise.rangeNoiseFactor * robot.perceptionCells) {}
 
 Offered Perception::offer(const Beacon& beacon, const Vec2& position, int now, Rng& rng) {
-    // The same test as the simulator's spatial index, so that both draw the link for the same beacons.
-    const double reachSq = robot_.perceptionCells * robot_.perceptionCells;
-    if ((beacon.pos - position).squaredNorm() > reachSq || anyCuts(partitions_, now, self_, beacon.from)) {
+    if (!inReach(beacon.from, beacon.pos, position, now)) {
         return Offered::NotForUs;
     }
     double delayMs = 0.0;

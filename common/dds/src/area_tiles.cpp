@@ -114,7 +114,8 @@ TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
     if (held && *held >= tile.map_version()) {
         return TileOutcome::Stale;
     }
-    haveTiles_ += held ? 0 : 1;
+    const bool update = held.has_value();
+    haveTiles_ += update ? 0 : 1;
     held = tile.map_version();
     version_ = std::max(version_, tile.map_version());
     const int col0 = static_cast<int>(tile.origin_col());
@@ -122,27 +123,22 @@ TileOutcome AreaAssembler::apply(const msg::AreaTile& tile) {
     std::size_t k = 0;
     for (int r = row0; r < row0 + static_cast<int>(tile.rows()); ++r) {
         for (int c = col0; c < col0 + static_cast<int>(tile.cols()); ++c) {
-            if (grid_.contains({r, c})) {
+            if (grid_.contains({r, c}) && grid_.level({r, c}) != (*levels)[k]) {
                 grid_.setLevel({r, c}, (*levels)[k]);
+                if (update) {
+                    changes_.push_back({r, c});
+                }
             }
             ++k;
         }
     }
-    changes_.push_back(
-        {{row0, col0}, {row0 + static_cast<int>(tile.rows()) - 1, col0 + static_cast<int>(tile.cols()) - 1}});
     return TileOutcome::Applied;
 }
 
-std::vector<AreaAssembler::Rect> AreaAssembler::takeChanges() {
-    std::vector<Rect> out;
+std::vector<core::Cell> AreaAssembler::takeChanges() {
+    std::vector<core::Cell> out;
     out.swap(changes_);
     return out;
-}
-
-double distanceToRect(const core::Vec2& pos, const AreaAssembler::Rect& rect) {
-    const double dx = std::max({rect.first.col - pos.x(), 0.0, pos.x() - (rect.last.col + 1)});
-    const double dy = std::max({rect.first.row - pos.y(), 0.0, pos.y() - (rect.last.row + 1)});
-    return std::hypot(dx, dy);
 }
 
 }  // namespace swarm::dds

@@ -35,7 +35,7 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
 bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what) {
     const SenderKey sender = senderOf(info);
     const int before = world_.successions();
-    if (world_.believe(sender, presence_)) {
+    if (world_.believe(sender, *presence_)) {
         if (world_.successions() != before) {
             spdlog::info("{}: the run's world left the domain; participant {} speaks for it now", who_,
                          hexOf(sender));

@@ -49,13 +49,10 @@ void Simulation::applySchedule(int now) {
     }
     boundary_ = core::BoundaryField(area_);
     ++areaVersion_;
-    const double reachSq = spec_.robot.perceptionCells * spec_.robot.perceptionCells;
     for (std::size_t i = 0; i < robots_.size(); ++i) {
-        const Vec2& p = robots_[i].position();
         surroundingsChanged_[i] =
-            surroundingsChanged_[i] || std::any_of(changed.begin(), changed.end(), [&](const core::Cell& c) {
-                return (core::AreaGrid::centre(c) - p).squaredNorm() <= reachSq;
-            });
+            surroundingsChanged_[i] ||
+            core::changedWithin(changed, robots_[i].position(), spec_.robot.perceptionCells);
     }
 }
 
@@ -63,13 +60,11 @@ void Simulation::observe(std::size_t i, int now, std::vector<core::Perceived>& o
     const Vec2& self = positions_[i];
     core::Rng& rng = robotRngs_[i];
     core::Perception& perception = perceptions_[i];
-    const auto selfId = static_cast<std::uint32_t>(i);
     if (!spec_.link.any()) {
-        // Every beacon of the tick before delivered at once: the robots in range now, sensed directly.
         out.clear();
         index_.forEachWithin(self, spec_.robot.perceptionCells, [&](std::uint32_t j, const Vec2& position) {
-            if (j != i && alive_[j] && !core::anyCuts(spec_.partitions, now, selfId, j)) {
-                perception.sense(j, position, self, rng, out);
+            if (j != i && alive_[j]) {
+                perception.senseDirectly(j, position, self, now, rng, out);
             }
         });
         return;
@@ -139,13 +134,9 @@ bool Simulation::step() {
     }
     tick_ = now;
 
-    const bool countable = allConverged && now >= spec_.lastScheduledChangeTick() && aliveCount() > 0;
-    if (!countable) {
-        convergenceTick_.reset();
-    } else if (!convergenceTick_) {
-        convergenceTick_ = now;
-    }
-    finished_ = (convergenceTick_ && spec_.stopAtConvergence) || tick_ >= spec_.maxTicks || aliveCount() == 0;
+    const int alive = aliveCount();
+    convergence_.judge(now, alive, allConverged ? alive : 0, true, spec_.lastScheduledChangeTick());
+    finished_ = (convergence_.tick() && spec_.stopAtConvergence) || tick_ >= spec_.maxTicks || alive == 0;
     return !finished_;
 }
 

@@ -66,12 +66,12 @@ class HostedRobot {
     /// The beacons taken at `tick` go through the intake to the perception, which holds them for their
     /// latency; what it delivers is counted.
     void hear(std::span<const KeptBeacon> taken, long long tick, long long nowNs);
-    /// Decides and moves (through the actuator's delay). `areaChanges`: where the map changed since the last
-    /// tick; one within d_max (or a partition that heals) releases a converged robot. `field`: BAPS's shared
+    /// Decides and moves (through the actuator's delay). `areaChanges`: the cells the map changed since the
+    /// last tick; one within d_max (core::changedWithin, or a partition that heals) releases a converged
+    /// robot. `field`: BAPS's shared
     /// field, else null. Fails (the process stops) when the move left the map.
     core::Status decideAndMove(long long tick, const RobotWorld& world,
-                               std::span<const dds::AreaAssembler::Rect> areaChanges,
-                               const core::PheromoneField* field);
+                               std::span<const core::Cell> areaChanges, const core::PheromoneField* field);
     /// Its beacon of `tick` (0: while the swarm assembles), for the process to write.
     msg::Beacon beacon(long long tick, long long nowNs);
     /// Its body record; fails with the message of a file error.

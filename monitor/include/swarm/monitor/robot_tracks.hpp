@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
+#include "swarm/core/link_model.hpp"
 #include "swarm/record/run_record.hpp"
 
 namespace swarm::monitor {
@@ -72,6 +73,10 @@ class RobotTracks {
     /// after the gap adds the straight chord from there to its distance.
     void resumeFrom(const record::Frame& frame, long long nowNs);
 
+    /// A monitor that made its participant again (RediscoveryRule) at `nowNs` treats every alive robot as a
+    /// restarted one does: not accounted for until heard again or given up after the rediscovery allowance.
+    void listenAgain(long long nowNs);
+
     /// Takes a beacon heard at `nowNs`. The distance adds the beacon's own last move, or over a sequence
     /// gap the straight chord from the last position heard (the best guess).
     News hear(const HeardBeacon& beacon, long long nowNs);
@@ -83,9 +88,12 @@ class RobotTracks {
     /// since, lost now.
     std::vector<Silenced> silent(long long nowNs, long long silenceNs, long long rediscoveryNs);
 
-    /// The other alive robots within `rangeCells` of robot `id` (none when unknown), in id order: the
-    /// neighbours it should hear.
-    std::vector<std::uint32_t> inRangeOf(std::uint32_t id, double rangeCells) const;
+    /// The other alive robots within `rangeCells` of robot `id` (none when unknown) that none of the
+    /// scenario's `partitions` cuts off from it at `tick`, in id order: the neighbours it should hear. A
+    /// partition is part of the scenario, as the link model is: delivery is measured against what the model
+    /// lets through, and a partition is never reported as loss between nodes.
+    std::vector<std::uint32_t> inRangeOf(std::uint32_t id, double rangeCells,
+                                         const std::vector<core::Partition>& partitions, int tick) const;
 
     /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
     SwarmSnapshot snapshot(int tick, double distanceBefore) const;
@@ -106,17 +114,29 @@ class RobotTracks {
     std::set<std::uint32_t> failed_;
 };
 
-/// The first tick of the stretch during which every robot has joined and every alive one says it has
-/// converged, counted only after the world's last area change (agents apply a change the tick after).
-class ConvergenceJudge {
+/// When a monitor on discovery servers makes its participant again (docs/orchestrators.md, "A cut between
+/// nodes"). A server that lost a participant to its lease, through a cut between them, disposes it to every
+/// client, and Fast DDS 2.9.1's clients drop it although the other server still has it; after the heal that
+/// server may never announce some of them again (races fixed upstream in 2.14.5 / 3.2.3). A new participant
+/// is sent everything each server knows. So robots lost to silence and not heard again within `waitNs` of the
+/// first of them call for a new participant, once: robots that do not come back after it, as a killed
+/// node's, call for no other.
+class RediscoveryRule {
   public:
-    explicit ConvergenceJudge(std::optional<int> resumed = std::nullopt) : tick_(resumed) {}
-    /// Judges the sample of `tick`; true when the swarm has converged at this very tick (the event).
-    bool judge(int tick, bool allJoined, const SwarmSnapshot& swarm, long long lastChangeTick);
-    std::optional<int> tick() const { return tick_; }
+    explicit RediscoveryRule(long long waitNs) : waitNs_(waitNs) {}
+    /// Robot `id` fell silent at `nowNs`.
+    void lost(std::uint32_t id, long long nowNs);
+    /// Robot `id` was heard again.
+    void heard(std::uint32_t id);
+    /// True once it is time (the robots waited for are then the new participant's to hear again).
+    bool due(long long nowNs);
+    /// How many robots it waits for.
+    std::size_t waiting() const { return waiting_.size(); }
 
   private:
-    std::optional<int> tick_;
+    long long waitNs_;
+    std::set<std::uint32_t> waiting_;
+    long long sinceNs_ = 0;  ///< when the first of them fell silent
 };
 
 }  // namespace swarm::monitor

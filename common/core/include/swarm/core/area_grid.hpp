@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace swarm::core {
@@ -69,6 +70,11 @@ class AreaGrid {
     int insideCount_ = 0;
     std::vector<Level> levels_;
 };
+
+/// Whether any of the `changed` cells has its centre within `rangeCells` of `position`: a change of the map
+/// a robot there must look at again (a converged robot is released). The one rule of swarm sim and the
+/// agents, both fed the cells whose level changed.
+bool changedWithin(std::span<const Cell> changed, const Vec2& position, double rangeCells);
 
 /// The inside cells of a grid by rank, the k-th in row-major order, without listing them (a list of every
 /// inside cell is 8 bytes a cell: 100 MB at 4096 x 4096). Reads the grid it was made of, which must stay as

@@ -44,10 +44,28 @@ class Perception {
     Perception(std::uint32_t self, const RobotParams& robot, const NoiseParams& noise, const LinkParams& link,
                const std::vector<Partition>& partitions, double tickMs);
 
-    /// A beacon reaches the radio during tick `now`, the robot standing at `position`. Beacons from beyond
-    /// the perception range, or across a partition, are not heard; the others cross their sender's link
-    /// (drawn from the receiver's `rng`), which may lose them or hold them for their latency.
+    /// Whether robot `from`, at `fromPos`, is on our link at tick `now`, we standing at `position`: within
+    /// the perception range (the simulator's spatial index makes the same test) and across no partition.
+    /// The one definition of who can hear whom, for offer() and for the simulator's direct sensing.
+    bool inReach(std::uint32_t from, const Vec2& fromPos, const Vec2& position, int now) const {
+        return (fromPos - position).squaredNorm() <= robot_.perceptionCells * robot_.perceptionCells &&
+               !anyCuts(partitions_, now, self_, from);
+    }
+
+    /// A beacon reaches the radio during tick `now`, the robot standing at `position`. Beacons not
+    /// inReach() are not heard; the others cross their sender's link (drawn from the receiver's `rng`),
+    /// which may lose them or hold them for their latency.
     Offered offer(const Beacon& beacon, const Vec2& position, int now, Rng& rng);
+
+    /// Without a link model every beacon of the tick before is delivered at once, so the simulator senses
+    /// robot `id` at `pos` directly at tick `now`: sense(), if it is inReach(). Inline: called for every
+    /// robot in range of every robot, every tick.
+    void senseDirectly(std::uint32_t id, const Vec2& pos, const Vec2& position, int now, Rng& rng,
+                       std::vector<Perceived>& out) const {
+        if (inReach(id, pos, position, now)) {
+            sense(id, pos, position, rng, out);
+        }
+    }
 
     /// The neighbours the controller sees at tick `now`: the beacons due by the tick's start delivered (a
     /// newer sent tick replaces an older one, never the reverse), those silent too long forgotten, then each

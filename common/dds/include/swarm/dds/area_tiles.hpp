@@ -44,22 +44,16 @@ class AreaAssembler {
     const core::AreaGrid& grid() const { return grid_; }
     /// Highest map version applied so far.
     std::uint32_t version() const { return version_; }
-    /// Cell rectangles (inclusive) changed since the last call, then forgets them.
-    struct Rect {
-        core::Cell first;
-        core::Cell last;
-    };
-    std::vector<Rect> takeChanges();
+    /// The cells whose level a newer version of their tile changed since the last call (a tile's first
+    /// arrival changes none: that is the map being received), then forgets them.
+    std::vector<core::Cell> takeChanges();
 
   private:
     core::AreaGrid grid_;
     std::vector<std::optional<std::uint32_t>> tileVersions_;
     std::size_t haveTiles_ = 0;
     std::uint32_t version_ = 0;
-    std::vector<Rect> changes_;
+    std::vector<core::Cell> changes_;
 };
-
-/// Distance from `pos` to the nearest point of a cell rectangle, cells.
-double distanceToRect(const core::Vec2& pos, const AreaAssembler::Rect& rect);
 
 }  // namespace swarm::dds

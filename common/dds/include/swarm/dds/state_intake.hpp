@@ -27,11 +27,21 @@ class StateIntake {
         : controlReader_(control),
           tileReader_(tiles),
           assignmentReader_(assignments),
-          presence_(presence),
+          presence_(&presence),
           world_(identity && identity->worldByParticipant ? WorldSource(identity->runId) : WorldSource()),
           runId_(identity ? std::optional<std::string>(identity->runId) : std::nullopt),
           refusals_(refusals),
           who_(std::move(who)) {}
+
+    /// Reads from these readers, and this presence, from now on: those of a participant made again. What it
+    /// believes of the world (WorldSource) stays.
+    void readFrom(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
+                  eprosima::fastdds::dds::DataReader* assignments, const Presence& presence) {
+        controlReader_ = control;
+        tileReader_ = tiles;
+        assignmentReader_ = assignments;
+        presence_ = &presence;
+    }
 
     /// Takes every sample the readers hold: the newest run control into `control`, tiles into `area`,
     /// assignments into `roster` (who the world let in, and as which robot). Returns the assignments it
@@ -52,7 +62,7 @@ class StateIntake {
     eprosima::fastdds::dds::DataReader* controlReader_;
     eprosima::fastdds::dds::DataReader* tileReader_;
     eprosima::fastdds::dds::DataReader* assignmentReader_;
-    const Presence& presence_;
+    const Presence* presence_;
     WorldSource world_;
     std::optional<std::string> runId_;  ///< the run this process was told it belongs to
     Refusals& refusals_;

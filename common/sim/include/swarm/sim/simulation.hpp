@@ -11,6 +11,7 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/controller.hpp"
+#include "swarm/core/convergence.hpp"
 #include "swarm/core/link_model.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/core/noise.hpp"
@@ -37,7 +38,7 @@ class Simulation {
     int tick() const { return tick_; }
     /// The tick since which every alive robot has been converged, counted only after the last
     /// scheduled change of the world; nothing while the swarm is not converged.
-    std::optional<int> convergenceTick() const { return convergenceTick_; }
+    std::optional<int> convergenceTick() const { return convergence_.tick(); }
 
     const core::AreaGrid& area() const { return area_; }
     /// Every robot's position and state now.
@@ -81,7 +82,7 @@ class Simulation {
     core::SpatialIndex index_;
     int tick_ = 0;
     bool finished_ = false;
-    std::optional<int> convergenceTick_;
+    core::ConvergenceJudge convergence_{core::ChangeSeen::SameTick};
     std::optional<std::string> fault_;
 };
 
