@@ -146,64 +146,94 @@ class Session {
         return connect();
     }
 
-    /// The participant and its readers; a participant made again (renewParticipant) replaces the one before,
-    /// which goes first: both would have the same participant id.
+    /// The participant and its readers.
     Stop connect() {
-        dds::NetworkOptions network = options_.network;
-        if (node_) {
-            network.guidPrefix = dds::nextPrefix(node_->guidPrefix());
-            node_.reset();
+        auto made = participantWithReaders(options_.network);
+        if (!made) {
+            return stopWith(app::kExitFailure, made.error());
         }
+        adopt(std::move(made).value());
+        return std::nullopt;
+    }
+
+    /// A participant of the monitor's with the readers it takes from.
+    struct Participant {
+        std::unique_ptr<dds::Node> node;
+        fdds::DataReader* control = nullptr;
+        fdds::DataReader* tiles = nullptr;
+        fdds::DataReader* assignments = nullptr;
+        fdds::DataReader* telemetry = nullptr;
+        fdds::DataReader* beacons = nullptr;
+    };
+    static core::Result<Participant> participantWithReaders(const dds::NetworkOptions& network) {
         auto created = dds::Node::create(network, "monitor");
         if (!created) {
-            return stopWith(app::kExitFailure, created.error());
+            return core::Error{created.error()};
         }
-        node_ = std::move(created).value();
-        fdds::Subscriber* stateSubscriber = node_->subscriber();
-        fdds::Subscriber* beaconSubscriber = node_->subscriber();
+        Participant p{std::move(created).value()};
+        dds::Node& node = *p.node;
+        fdds::Subscriber* stateSubscriber = node.subscriber();
         dds::EndpointBatch made;
-        auto* control = made(node_->readerOn<msg::RunControlPubSubType>(
-            stateSubscriber, dds::kRunControlTopic, dds::kStateReaderProfile));
-        auto* tiles = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber, dds::kAreaTileTopic,
-                                                                    dds::kStateReaderProfile));
-        telemetryReader_ = made(node_->readerOn<msg::TelemetryPubSubType>(
-            stateSubscriber, dds::kTelemetryTopic, dds::kEventReaderProfile));
-        auto* assignments = made(node_->readerOn<msg::AssignmentPubSubType>(
-            stateSubscriber, dds::kAssignmentTopic, dds::kStateReaderProfile));
-        beaconReader_ = made(node_->readerOn<msg::BeaconPubSubType>(beaconSubscriber, dds::kAllBeaconsTopic,
-                                                                    dds::kBeaconReaderProfile));
+        p.control = made(node.readerOn<msg::RunControlPubSubType>(stateSubscriber, dds::kRunControlTopic,
+                                                                  dds::kStateReaderProfile));
+        p.tiles = made(node.readerOn<msg::AreaTilePubSubType>(stateSubscriber, dds::kAreaTileTopic,
+                                                              dds::kStateReaderProfile));
+        p.telemetry = made(node.readerOn<msg::TelemetryPubSubType>(stateSubscriber, dds::kTelemetryTopic,
+                                                                   dds::kEventReaderProfile));
+        p.assignments = made(node.readerOn<msg::AssignmentPubSubType>(stateSubscriber, dds::kAssignmentTopic,
+                                                                      dds::kStateReaderProfile));
+        p.beacons = made(node.readerOn<msg::BeaconPubSubType>(node.subscriber(), dds::kAllBeaconsTopic,
+                                                              dds::kBeaconReaderProfile));
         if (!made.status()) {
-            return stopWith(app::kExitFailure, made.status().error());
+            return core::Error{made.status().error()};
         }
+        return p;
+    }
+
+    /// Reads from `p` from now on; the participant before it, if any, goes once nothing refers to it.
+    void adopt(Participant p) {
+        telemetryReader_ = p.telemetry;
+        beaconReader_ = p.beacons;
         if (state_) {
-            state_->readFrom(control, tiles, assignments, node_->presence());
+            state_->readFrom(p.control, p.tiles, p.assignments, p.node->presence());
         } else {
-            state_.emplace(control, tiles, assignments, node_->presence(), refusals_, "monitor",
+            state_.emplace(p.control, p.tiles, p.assignments, p.node->presence(), refusals_, "monitor",
                            dds::runIdentity(options_.network));
         }
-        return std::nullopt;
+        node_ = std::move(p.node);
     }
 
     /// With discovery servers: a new participant when robots lost to silence are not heard again
     /// (RediscoveryRule); until it hears them, no verdict on the swarm (RobotTracks::listenAgain).
-    Stop renewParticipantIfDue(long long now, long long tick) {
+    void renewParticipantIfDue(long long now, long long tick) {
         if (options_.network.discoveryServers.empty()) {
-            return std::nullopt;
+            return;
         }
         const std::size_t unheard = rediscovery_.waiting();
         if (!rediscovery_.due(now)) {
-            return std::nullopt;
+            return;
         }
-        event(tick, "participant made again robots_unheard=" + std::to_string(unheard));
         spdlog::warn(
-            "monitor: {} robots lost {:.0f} s ago or more are not heard again; making the "
-            "participant again, which the discovery servers tell everything they know",
+            "monitor: {} robots lost {:.0f} s ago or more are not heard again; making the participant again, "
+            "which the discovery servers tell everything they know",
             unheard, app::nsToSeconds(kRediscoveryWaitNs));
-        if (const Stop stop = connect()) {
-            return stop;
+        // Made beside the old one, which keeps its participant id and ports until the new one exists: so
+        // with an id of Fast DDS's choosing, and the GUID prefix that goes with it (the same id would make
+        // the same prefix, which the servers and peers take for the participant that just left). One that
+        // cannot be made (a server whose node died does not resolve until the orchestrator starts it
+        // elsewhere) leaves the old one in place, and the monitor goes on as it was.
+        dds::NetworkOptions network = options_.network;
+        network.participantId.reset();
+        auto made = participantWithReaders(network);
+        if (!made) {
+            spdlog::warn("monitor: the new participant could not be made ({}); keeping the one it has",
+                         made.error());
+            event(tick, "participant not made again robots_unheard=" + std::to_string(unheard));
+            return;
         }
+        adopt(std::move(made).value());
+        event(tick, "participant made again robots_unheard=" + std::to_string(unheard));
         tracks_.listenAgain(now);
-        return std::nullopt;
     }
 
     /// One pass of the loop at `now`: the world's state, beacons, telemetry, liveness, and a sample once a
@@ -235,9 +265,7 @@ class Session {
         }
         takeTelemetry(now, running);
         checkLiveness(now, tick);
-        if (const Stop stop = renewParticipantIfDue(now, tick)) {
-            return stop;
-        }
+        renewParticipantIfDue(now, tick);
         if (running && area_.complete() && sampleTick > sampledTick_) {
             if (const Stop stop = sample(tick)) {
                 return stop;

@@ -265,8 +265,18 @@ cut_run() {
       healed="$(grep "nodes_heard from=$pair " "$run/events.log" || true)"
       check "... and its heal (${healed:-no such event})" test -n "$healed"
     done
-    others="$(grep "nodes_cut" "$run/events.log" | grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" || true)"
-    check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
+    others="$(grep -o "nodes_cut from=[^ ]* to=[^ ]*" "$run/events.log" |
+      grep -v -e "from=node-2 to=node-3" -e "from=node-3 to=node-2" | sort -u || true)"
+    if [ "$3" -lt 5 ]; then
+      check "no other pair of nodes reported cut (${others:-none})" test -z "$others"
+    else
+      # Past the lease the server on the cut disposes the far side's participants to the third node's
+      # agents too: a cut they live through, reported as such, and healed.
+      while read -r other; do
+        [ -n "$other" ] || continue
+        check "the $other the server's dispose made was heard again" grep -q "nodes_heard ${other#nodes_cut } " "$run/events.log"
+      done <<<"$others"
+    fi
     for node in node-2 node-3; do
       delivery="$(pair_field "$node" "$node" delivery)"
       check "the robots on $node kept hearing each other (delivery $delivery)" between 0.9 "$delivery" 1

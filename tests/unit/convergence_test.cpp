@@ -18,7 +18,8 @@ TEST(ConvergenceJudge, TheFirstTickOfTheConvergedStretchCountsAndAMovingRobotEnd
     EXPECT_EQ(judge.tick(), 15);
     EXPECT_FALSE(ConvergenceJudge(ChangeSeen::SameTick).judge(1, 0, 0, true, -1))
         << "no robot alive is not converged";
-    EXPECT_EQ(ConvergenceJudge(ChangeSeen::NextTick, 40).tick(), 40) << "a restarted monitor keeps its predecessor's";
+    EXPECT_EQ(ConvergenceJudge(ChangeSeen::NextTick, 40).tick(), 40)
+        << "a restarted monitor keeps its predecessor's";
 }
 
 TEST(ConvergenceJudge, TheLastChangeCountsFromTheTickTheRobotsActOnIt) {

@@ -7,8 +7,6 @@
 #include <limits>
 #include <set>
 
-#include "swarm/dds/node.hpp"
-
 namespace swarm::dds {
 namespace {
 
@@ -210,14 +208,3 @@ TEST(BeaconCheck, NamesEachFaultAsSummaryJsonDoes) {
 
 }  // namespace
 }  // namespace swarm::dds
-
-TEST(NextPrefix, MovesOnlyTheProcesssRandomPartSoTheNewParticipantIsNotTakenForTheOldOne) {
-    const swarm::dds::SenderKey old{0x01, 0x0f, 0x12, 0x34, 0x56, 0x78, 0xff, 0xff, 0x03, 0, 0, 0};
-    const swarm::dds::SenderKey next = swarm::dds::nextPrefix(old);
-    EXPECT_NE(next, old);
-    EXPECT_EQ(next[6], 0x00);
-    EXPECT_EQ(next[7], 0x00) << "the 16-bit random part wraps";
-    EXPECT_TRUE(std::equal(old.begin(), old.begin() + 6, next.begin())) << "vendor, host and process";
-    EXPECT_TRUE(std::equal(old.begin() + 8, old.end(), next.begin() + 8)) << "the participant id";
-    EXPECT_NE(swarm::dds::nextPrefix(next), next);
-}

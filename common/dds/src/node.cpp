@@ -286,22 +286,6 @@ void Node::takeMailboxes() {
     }
 }
 
-SenderKey Node::guidPrefix() const {
-    const auto& prefix = participant_->guid().guidPrefix;
-    SenderKey key{};
-    std::copy(prefix.value, prefix.value + key.size(), key.begin());
-    return key;
-}
-
-SenderKey nextPrefix(const SenderKey& prefix) {
-    SenderKey next = prefix;
-    // Bytes 6 and 7 are the per-process random part (GuidUtils in Fast DDS 2.9).
-    const auto random = static_cast<std::uint16_t>((prefix[6] | (prefix[7] << 8)) + 1);
-    next[6] = static_cast<std::uint8_t>(random & 0xFF);
-    next[7] = static_cast<std::uint8_t>(random >> 8);
-    return next;
-}
-
 const Presence& Node::presence() const {
     return presenceListener_->presence;
 }

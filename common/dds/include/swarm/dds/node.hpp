@@ -71,12 +71,6 @@ struct NetworkOptions {
 /// What `network` tells a process of its run, for its StateIntake.
 std::optional<RunIdentity> runIdentity(const NetworkOptions& network);
 
-/// A prefix for a participant made again in this process in place of the one with `prefix`: Fast DDS would
-/// make the same prefix again for the same participant id (vendor, host, process, a random part fixed per
-/// process, the id), and the discovery servers and peers take that for the participant that just left; the
-/// random part moves on instead.
-SenderKey nextPrefix(const SenderKey& prefix);
-
 /// Participant ids at or above this use the ports of the next domain up (docs/dds.md).
 inline constexpr int kParticipantIdsPerDomain = 120;
 
@@ -150,8 +144,6 @@ class Node {
     void remove(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader);
 
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
-    /// This participant's GUID prefix.
-    SenderKey guidPrefix() const;
     /// Who discovery has found on the domain, and who has left it, since this Node began.
     const Presence& presence() const;
     /// Hands what waits in this process's mailboxes (Mailboxes::PostAndOwn) to its readers, in this thread;
