@@ -131,12 +131,7 @@ class AgentRun {
         eventPublisher_ = node_->publisher();
         beaconPublisher_ = node_->publisher();
         dds::EndpointBatch made;
-        controlReader_ = made(node_->readerOn<msg::RunControlPubSubType>(
-            stateSubscriber_, dds::kRunControlTopic, dds::kStateReaderProfile));
-        tileReader_ = made(node_->readerOn<msg::AreaTilePubSubType>(stateSubscriber_, dds::kAreaTileTopic,
-                                                                    dds::kStateReaderProfile));
-        assignmentReader_ = made(node_->readerOn<msg::AssignmentPubSubType>(
-            stateSubscriber_, dds::kAssignmentTopic, dds::kStateReaderProfile));
+        const dds::StateReaders state = dds::stateReadersOn(*node_, stateSubscriber_, made);
         joinWriter_ = made(node_->writerOn<msg::JoinRequestPubSubType>(
             eventPublisher_, dds::kJoinRequestTopic, dds::kStateWriterProfile));
         telemetryWriter_ = made(node_->writerOn<msg::TelemetryPubSubType>(
@@ -146,9 +141,9 @@ class AgentRun {
         if (!made.status()) {
             return stopWith(app::kExitFailure, made.status().error());
         }
-        state_.emplace(controlReader_, tileReader_, assignmentReader_, node_->presence(), processRefusals_,
-                       "agent", dds::runIdentity(options_.network));
-        stateArrives_.emplace(std::vector<fdds::DataReader*>{controlReader_, tileReader_, assignmentReader_});
+        state_.emplace(state, node_->presence(), processRefusals_, "agent",
+                       dds::runIdentity(options_.network));
+        stateArrives_.emplace(std::vector<fdds::DataReader*>{state.control, state.tiles, state.assignments});
         return std::nullopt;
     }
 
@@ -536,9 +531,6 @@ class AgentRun {
     fdds::Subscriber* stateSubscriber_ = nullptr;
     fdds::Publisher* eventPublisher_ = nullptr;
     fdds::Publisher* beaconPublisher_ = nullptr;
-    fdds::DataReader* controlReader_ = nullptr;
-    fdds::DataReader* tileReader_ = nullptr;
-    fdds::DataReader* assignmentReader_ = nullptr;
     fdds::DataWriter* joinWriter_ = nullptr;
     fdds::DataWriter* telemetryWriter_ = nullptr;
     fdds::DataWriter* allBeaconsWriter_ = nullptr;  ///< every robot's beacon, for the monitor

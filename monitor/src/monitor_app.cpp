@@ -159,9 +159,7 @@ class Session {
     /// A participant of the monitor's with the readers it takes from.
     struct Participant {
         std::unique_ptr<dds::Node> node;
-        fdds::DataReader* control = nullptr;
-        fdds::DataReader* tiles = nullptr;
-        fdds::DataReader* assignments = nullptr;
+        dds::StateReaders state;
         fdds::DataReader* telemetry = nullptr;
         fdds::DataReader* beacons = nullptr;
     };
@@ -174,14 +172,9 @@ class Session {
         dds::Node& node = *p.node;
         fdds::Subscriber* stateSubscriber = node.subscriber();
         dds::EndpointBatch made;
-        p.control = made(node.readerOn<msg::RunControlPubSubType>(stateSubscriber, dds::kRunControlTopic,
-                                                                  dds::kStateReaderProfile));
-        p.tiles = made(node.readerOn<msg::AreaTilePubSubType>(stateSubscriber, dds::kAreaTileTopic,
-                                                              dds::kStateReaderProfile));
+        p.state = dds::stateReadersOn(node, stateSubscriber, made);
         p.telemetry = made(node.readerOn<msg::TelemetryPubSubType>(stateSubscriber, dds::kTelemetryTopic,
                                                                    dds::kEventReaderProfile));
-        p.assignments = made(node.readerOn<msg::AssignmentPubSubType>(stateSubscriber, dds::kAssignmentTopic,
-                                                                      dds::kStateReaderProfile));
         p.beacons = made(node.readerOn<msg::BeaconPubSubType>(node.subscriber(), dds::kAllBeaconsTopic,
                                                               dds::kBeaconReaderProfile));
         if (!made.status()) {
@@ -195,9 +188,9 @@ class Session {
         telemetryReader_ = p.telemetry;
         beaconReader_ = p.beacons;
         if (state_) {
-            state_->readFrom(p.control, p.tiles, p.assignments, p.node->presence());
+            state_->readFrom(p.state, p.node->presence());
         } else {
-            state_.emplace(p.control, p.tiles, p.assignments, p.node->presence(), refusals_, "monitor",
+            state_.emplace(p.state, p.node->presence(), refusals_, "monitor",
                            dds::runIdentity(options_.network));
         }
         node_ = std::move(p.node);

@@ -3,14 +3,23 @@
 #include <spdlog/spdlog.h>
 
 #include "swarm/dds/node.hpp"
+#include "swarm/dds/topics.hpp"
+#include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+StateReaders stateReadersOn(Node& node, fdds::Subscriber* subscriber, EndpointBatch& made) {
+    return {
+        made(node.readerOn<msg::RunControlPubSubType>(subscriber, kRunControlTopic, kStateReaderProfile)),
+        made(node.readerOn<msg::AreaTilePubSubType>(subscriber, kAreaTileTopic, kStateReaderProfile)),
+        made(node.readerOn<msg::AssignmentPubSubType>(subscriber, kAssignmentTopic, kStateReaderProfile))};
+}
+
 std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& control, AreaAssembler& area,
                                                Roster& roster) {
-    takeAll<msg::RunControl>(controlReader_, [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
+    takeAll<msg::RunControl>(readers_.control, [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
         if (!fromWorld(info, "run control")) {
             return;
         }
@@ -20,15 +29,17 @@ std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& c
         }
         control = c;
     });
-    takeAll<msg::AreaTile>(
-        tileReader_, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) { applyTile(area, t, info); });
-    std::vector<msg::Assignment> believed;
-    takeAll<msg::Assignment>(assignmentReader_, [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
-        if (fromWorld(info, "an assignment")) {
-            roster.assign(a.agent_id(), a.participant());
-            believed.push_back(a);
-        }
+    takeAll<msg::AreaTile>(readers_.tiles, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
+        applyTile(area, t, info);
     });
+    std::vector<msg::Assignment> believed;
+    takeAll<msg::Assignment>(readers_.assignments,
+                             [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
+                                 if (fromWorld(info, "an assignment")) {
+                                     roster.assign(a.agent_id(), a.participant());
+                                     believed.push_back(a);
+                                 }
+                             });
     return believed;
 }
 

@@ -16,17 +16,27 @@
 
 namespace swarm::dds {
 
+class EndpointBatch;
+class Node;
+
+/// The readers of the world's three state topics: run control, area tiles, assignments.
+struct StateReaders {
+    eprosima::fastdds::dds::DataReader* control = nullptr;
+    eprosima::fastdds::dds::DataReader* tiles = nullptr;
+    eprosima::fastdds::dds::DataReader* assignments = nullptr;
+};
+/// The three on `subscriber` with the state reader profile, each made through `made` (a failure is its
+/// status, and that reader nullptr).
+StateReaders stateReadersOn(Node& node, eprosima::fastdds::dds::Subscriber* subscriber, EndpointBatch& made);
+
 /// Reads the world's three state topics. Every refusal is counted in the given Refusals and the first of
 /// each sender and fault logged, as `who`. Run control of another run id than `identity`'s (when the
 /// process was told its run) or than the first believed is refused too.
 class StateIntake {
   public:
-    StateIntake(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
-                eprosima::fastdds::dds::DataReader* assignments, const Presence& presence, Refusals& refusals,
-                std::string who, const std::optional<RunIdentity>& identity = std::nullopt)
-        : controlReader_(control),
-          tileReader_(tiles),
-          assignmentReader_(assignments),
+    StateIntake(const StateReaders& readers, const Presence& presence, Refusals& refusals, std::string who,
+                const std::optional<RunIdentity>& identity = std::nullopt)
+        : readers_(readers),
           presence_(&presence),
           world_(identity && identity->worldByParticipant ? WorldSource(identity->runId) : WorldSource()),
           runId_(identity ? std::optional<std::string>(identity->runId) : std::nullopt),
@@ -35,11 +45,8 @@ class StateIntake {
 
     /// Reads from these readers, and this presence, from now on: those of a participant made again. What it
     /// believes of the world (WorldSource) stays.
-    void readFrom(eprosima::fastdds::dds::DataReader* control, eprosima::fastdds::dds::DataReader* tiles,
-                  eprosima::fastdds::dds::DataReader* assignments, const Presence& presence) {
-        controlReader_ = control;
-        tileReader_ = tiles;
-        assignmentReader_ = assignments;
+    void readFrom(const StateReaders& readers, const Presence& presence) {
+        readers_ = readers;
         presence_ = &presence;
     }
 
@@ -59,9 +66,7 @@ class StateIntake {
                    const eprosima::fastdds::dds::SampleInfo& info);
     void refuse(SampleFault fault, const SenderKey& sender, const char* what);
 
-    eprosima::fastdds::dds::DataReader* controlReader_;
-    eprosima::fastdds::dds::DataReader* tileReader_;
-    eprosima::fastdds::dds::DataReader* assignmentReader_;
+    StateReaders readers_;
     const Presence* presence_;
     WorldSource world_;
     std::optional<std::string> runId_;  ///< the run this process was told it belongs to
