@@ -29,6 +29,7 @@ add_executable(swarm_unit_tests
   unit/perception_test.cpp
   unit/pgm_test.cpp
   unit/pheromone_tiles_test.cpp
+  unit/rediscovery_test.cpp
   unit/process_groups_test.cpp
   unit/render_test.cpp
   unit/result_test.cpp

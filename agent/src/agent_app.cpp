@@ -21,6 +21,7 @@
 #include "swarm/core/controllers.hpp"
 #include "swarm/dds/area_tiles.hpp"
 #include "swarm/dds/node_key.hpp"
+#include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -114,36 +115,74 @@ class AgentRun {
     }
     bool runWaiting() const { return control_->state() == msg::RunState::WAITING; }
 
-    /// The participant, its state readers and its join and telemetry writers.
-    Stop connect() {
+    /// A participant of the agent's with its state readers and its join, telemetry and every-beacon writers
+    /// (the robots' beacon writers and readers, and BAPS's field, are made on it once it is in use).
+    struct Participant {
+        std::unique_ptr<dds::Node> node;
+        fdds::Subscriber* stateSubscriber = nullptr;
+        fdds::Publisher* eventPublisher = nullptr;
+        fdds::Publisher* beaconPublisher = nullptr;
+        dds::StateReaders state;
+        fdds::DataWriter* join = nullptr;
+        fdds::DataWriter* telemetry = nullptr;
+        fdds::DataWriter* allBeacons = nullptr;  ///< every robot's beacon, for the monitor
+    };
+
+    core::Result<Participant> participantOn(const dds::NetworkOptions& network) const {
         const std::string name = options_.ids.empty() ? "agent-" + std::to_string(getpid())
                                                       : "agent-" + std::to_string(options_.ids.front());
+        auto created = dds::Node::create(network, name);
+        if (!created) {
+            return core::Error{created.error()};
+        }
+        Participant p{std::move(created).value()};
+        dds::Node& node = *p.node;
+        p.stateSubscriber = node.subscriber();
+        p.eventPublisher = node.publisher();
+        p.beaconPublisher = node.publisher();
+        dds::EndpointBatch made;
+        p.state = dds::stateReadersOn(node, p.stateSubscriber, made);
+        p.join = made(node.writerOn<msg::JoinRequestPubSubType>(p.eventPublisher, dds::kJoinRequestTopic,
+                                                                dds::kStateWriterProfile));
+        p.telemetry = made(node.writerOn<msg::TelemetryPubSubType>(p.eventPublisher, dds::kTelemetryTopic,
+                                                                   dds::kEventWriterProfile));
+        p.allBeacons = made(node.writerOn<msg::BeaconPubSubType>(p.beaconPublisher, dds::kAllBeaconsTopic,
+                                                                 dds::kBeaconWriterProfile));
+        if (!made.status()) {
+            return core::Error{made.status().error()};
+        }
+        return p;
+    }
+
+    /// The network options of our participants.
+    dds::NetworkOptions network() const {
         dds::NetworkOptions network = options_.network;
         if (network.mailboxes != dds::Mailboxes::None) {
             network.mailboxes = dds::Mailboxes::PostAndOwn;  // emptied at each tick (runTicks)
         }
-        auto created = dds::Node::create(network, name);
-        if (!created) {
-            return stopWith(app::kExitFailure, created.error());
+        return network;
+    }
+
+    /// Reads the world's state from `p` from now on; the participant before it, if any, is deleted (its
+    /// robots' endpoints must be gone by then).
+    void adopt(Participant p) {
+        if (state_) {
+            state_->readFrom(p.state, p.node->presence());
+        } else {
+            state_.emplace(p.state, p.node->presence(), processRefusals_, "agent",
+                           dds::runIdentity(options_.network));
         }
-        node_ = std::move(created).value();
-        stateSubscriber_ = node_->subscriber();
-        eventPublisher_ = node_->publisher();
-        beaconPublisher_ = node_->publisher();
-        dds::EndpointBatch made;
-        const dds::StateReaders state = dds::stateReadersOn(*node_, stateSubscriber_, made);
-        joinWriter_ = made(node_->writerOn<msg::JoinRequestPubSubType>(
-            eventPublisher_, dds::kJoinRequestTopic, dds::kStateWriterProfile));
-        telemetryWriter_ = made(node_->writerOn<msg::TelemetryPubSubType>(
-            eventPublisher_, dds::kTelemetryTopic, dds::kEventWriterProfile));
-        allBeaconsWriter_ = made(node_->writerOn<msg::BeaconPubSubType>(
-            beaconPublisher_, dds::kAllBeaconsTopic, dds::kBeaconWriterProfile));
-        if (!made.status()) {
-            return stopWith(app::kExitFailure, made.status().error());
+        stateArrives_.emplace(
+            std::vector<fdds::DataReader*>{p.state.control, p.state.tiles, p.state.assignments});
+        participant_ = std::move(p);
+    }
+
+    Stop connect() {
+        auto made = participantOn(network());
+        if (!made) {
+            return stopWith(app::kExitFailure, made.error());
         }
-        state_.emplace(state, node_->presence(), processRefusals_, "agent",
-                       dds::runIdentity(options_.network));
-        stateArrives_.emplace(std::vector<fdds::DataReader*>{state.control, state.tiles, state.assignments});
+        adopt(std::move(made).value());
         return std::nullopt;
     }
 
@@ -159,7 +198,7 @@ class AgentRun {
             robots_.push_back(std::make_unique<HostedRobot>(token + ":" + std::to_string(i), id,
                                                             dds::wallClockNs(), patience_));
             msg::JoinRequest request = robots_.back()->joining().request();
-            joinWriter_->write(&request);
+            participant_.join->write(&request);
         }
         for (;;) {
             pollState();
@@ -182,8 +221,8 @@ class AgentRun {
     JoinStep::State joinedState() const {
         bool allReady = true;
         for (const auto& r : robots_) {
-            const JoinStep::State s =
-                r->joining().state(control_, area_.complete(), dds::wallClockNs(), node_->presence().count());
+            const JoinStep::State s = r->joining().state(control_, area_.complete(), dds::wallClockNs(),
+                                                         participant_.node->presence().count());
             if (s == JoinStep::State::RunOver || s == JoinStep::State::GiveUp) {
                 return s;
             }
@@ -213,8 +252,15 @@ class AgentRun {
                      robots_.size() > 1
                          ? fmt::format(" with {} robots: {}", robots_.size(), fmt::join(robotIds(), ", "))
                          : "");
-        writers_.emplace(*node_, beaconPublisher_, spec_.robot.perceptionCells, robots_.size());
-        readers_.emplace(*node_, spec_.robot.perceptionCells);
+        return robotEndpoints();
+    }
+
+    /// The beacon writers and readers of every robot on the participant in use and, for BAPS, the shared
+    /// field (a field opened again is assembled again from the world's tiles); the monitor's watch begins.
+    Stop robotEndpoints() {
+        writers_.emplace(*participant_.node, participant_.beaconPublisher, spec_.robot.perceptionCells,
+                         robots_.size());
+        readers_.emplace(*participant_.node, spec_.robot.perceptionCells);
         if (const Stop stop = followRobots()) {
             return stop;
         }
@@ -222,7 +268,8 @@ class AgentRun {
             monitorWatch_.emplace(dds::wallClockNs(), patience_->ns(spec_.agents));
         }
         if (core::sharedPheromone(spec_.controller)) {
-            auto opened = PheromoneLink::open(*node_, stateSubscriber_, eventPublisher_, spec_.map);
+            auto opened = PheromoneLink::open(*participant_.node, participant_.stateSubscriber,
+                                              participant_.eventPublisher, spec_.map);
             if (!opened) {
                 return stopWith(app::kExitFailure, opened.error());
             }
@@ -288,14 +335,15 @@ class AgentRun {
                 msg::JoinRequest report =
                     r->joining().request(static_cast<std::int32_t>(r->startNeighbours()),
                                          r->startNeighboursHeard(), heardByMonitor);
-                joinWriter_->write(&report);
+                participant_.join->write(&report);
             }
         }
     }
 
     /// The monitor is the only reader of the telemetry and of the every-beacon topic.
     bool monitorMatchesBoth() const {
-        return dds::matchedReaders(telemetryWriter_) > 0 && dds::matchedReaders(allBeaconsWriter_) > 0;
+        return dds::matchedReaders(participant_.telemetry) > 0 &&
+               dds::matchedReaders(participant_.allBeacons) > 0;
     }
 
     /// With --rejoin-after, whether to join again as a new participant because a start neighbour of one of
@@ -320,13 +368,16 @@ class AgentRun {
     }
 
     void beaconAll(long long tick) {
+        if (movingSilently()) {
+            return;
+        }
         const long long nowNs = dds::wallClockNs();
         for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
             if (!robots_[slot]->failed()) {
                 msg::Beacon b = robots_[slot]->beacon(tick, nowNs);
                 b.node(nodeKey_);
                 writers_->write(slot, b);
-                allBeaconsWriter_->write(&b);
+                participant_.allBeacons->write(&b);
             }
         }
     }
@@ -376,7 +427,7 @@ class AgentRun {
             }
             // With mailboxes, what the neighbours sent since the last tick arrives now, with no wake-up of
             // its own.
-            node_->takeMailboxes();
+            participant_.node->takeMailboxes();
             pollState();
             if (control_->state() == msg::RunState::STOPPED) {
                 break;
@@ -386,6 +437,9 @@ class AgentRun {
                 break;
             }
             if (const Stop stop = step(tick)) {
+                return *stop;
+            }
+            if (const Stop stop = moveParticipantIfDue()) {
                 return *stop;
             }
             const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs() - phaseNs));
@@ -443,6 +497,9 @@ class AgentRun {
                 continue;
             }
             r->hear(taken, tick, nowNs);
+            if (onDiscoveryServers()) {
+                noteWhoIsHeard(*r, nowNs);
+            }
             if (auto moved =
                     r->decideAndMove(tick, world, changes, pheromone_ ? &pheromone_->field() : nullptr);
                 !moved) {
@@ -468,9 +525,12 @@ class AgentRun {
                 return stopWith(app::kExitFailure, kept.error());
             }
             // The process's own refusals (state samples) go out once, with its first robot's.
+            if (movingSilently()) {
+                continue;
+            }
             if (auto t = r->telemetry(tick, r == robots_.front() ? &processRefusals_ : nullptr)) {
                 t->node(options_.node);
-                telemetryWriter_->write(&*t);
+                participant_.telemetry->write(&*t);
             }
         }
         if (const Stop stop = followRobots()) {
@@ -479,6 +539,100 @@ class AgentRun {
         return watchTheMonitor();
     }
 
+    bool onDiscoveryServers() const { return !options_.network.discoveryServers.empty(); }
+
+    /// What the rediscovery rule learns from robot `r`'s last perceive(): the neighbours silenced while
+    /// surely in reach are lost (not those the scenario failed: they are silent by design), every beacon
+    /// delivered is heard.
+    void noteWhoIsHeard(const HostedRobot& r, long long nowNs) {
+        const auto& failed = control_->failed_agents();
+        for (const std::uint32_t id : r.silencedInReach()) {
+            if (std::find(failed.begin(), failed.end(), id) == failed.end()) {
+                rediscovery_.lost(id, nowNs);
+            }
+        }
+        for (const core::Beacon& b : r.delivered()) {
+            rediscovery_.heard(b.from);
+        }
+    }
+
+    /// On discovery servers: the move to a new participant the rediscovery rule calls for, step by step
+    /// (ParticipantMove), between ticks.
+    Stop moveParticipantIfDue() {
+        using Step = ParticipantMove::Step;
+        const long long now = dds::wallClockNs();
+        if (!move_) {
+            if (onDiscoveryServers() && rediscovery_.due(now)) {
+                startMove(now);
+            }
+            return std::nullopt;
+        }
+        const dds::SenderKey inUse = participant_.node->key();
+        switch (move_->observe(now, dds::matchedReaders(next_ ? next_->join : participant_.join) > 0,
+                               participant_.node->presence().isHere(movedFrom_),
+                               allRobotsAssignedTo(inUse))) {
+            case Step::Wait:
+                return std::nullopt;
+            case Step::DropOld:
+                return dropOldParticipant();
+            case Step::AskAgain:
+                for (auto& r : robots_) {
+                    msg::JoinRequest request = r->joining().request();
+                    participant_.join->write(&request);
+                }
+                return std::nullopt;
+            case Step::Done:
+                spdlog::info(
+                    "agent {}: the world gave its robots to participant {}; they beacon again after {:.0f} "
+                    "ms "
+                    "of silence",
+                    robots_.front()->id(), dds::hexOf(inUse), app::nsToMs(now - move_->silentSinceNs()));
+                move_.reset();
+                return std::nullopt;
+        }
+        return std::nullopt;
+    }
+
+    /// A new participant beside the one in use, with a participant id of Fast DDS's choosing (the same id
+    /// would make the same GUID prefix, which the servers and peers take for the participant that is still
+    /// there). One that cannot be made (a server whose node died does not resolve until the orchestrator
+    /// starts it elsewhere) leaves the old one in place.
+    void startMove(long long now) {
+        spdlog::warn(
+            "agent {}: neighbours silent while surely in reach have not been heard for {:.0f} s; making its "
+            "participant again, which the discovery servers tell everything they know",
+            robots_.front()->id(), app::nsToSeconds(dds::kRediscoveryWaitNs));
+        dds::NetworkOptions beside = network();
+        beside.participantId.reset();
+        auto made = participantOn(beside);
+        if (!made) {
+            spdlog::warn("agent {}: the new participant could not be made ({}); keeping the one it has",
+                         robots_.front()->id(), made.error());
+            return;
+        }
+        next_.emplace(std::move(made).value());
+        movedFrom_ = participant_.node->key();
+        move_.emplace(now);
+    }
+
+    /// The participant made beside takes over: the robots' endpoints go with the old one and are made on it.
+    Stop dropOldParticipant() {
+        writers_.reset();
+        readers_.reset();
+        pheromone_.reset();
+        adopt(std::move(*next_));
+        next_.reset();
+        return robotEndpoints();
+    }
+
+    bool allRobotsAssignedTo(const dds::SenderKey& participant) const {
+        return std::all_of(robots_.begin(), robots_.end(),
+                           [&](const auto& r) { return roster_.assignedTo(r->id(), participant); });
+    }
+
+    /// From the old participant's deletion until the world gives the new one the robots (ParticipantMove).
+    bool movingSilently() const { return move_ && move_->silent(); }
+
     /// With --rejoin-after: a writer made again, or a new participant, for a monitor that has not matched
     /// our telemetry and beacons in time (MonitorWatch).
     Stop watchTheMonitor() {
@@ -486,19 +640,21 @@ class AgentRun {
         if (!monitorWatch_) {
             return std::nullopt;
         }
-        switch (monitorWatch_->observe(dds::wallClockNs(), dds::matchedReaders(telemetryWriter_) > 0,
-                                       dds::matchedReaders(allBeaconsWriter_) > 0)) {
+        switch (monitorWatch_->observe(dds::wallClockNs(), dds::matchedReaders(participant_.telemetry) > 0,
+                                       dds::matchedReaders(participant_.allBeacons) > 0)) {
             case Verdict::Wait:
             case Verdict::Heard:
                 return std::nullopt;
             case Verdict::MakeTelemetryAgain:
-                return makeAgain(eventPublisher_, telemetryWriter_, "telemetry",
-                                 node_->writerOn<msg::TelemetryPubSubType>(
-                                     eventPublisher_, dds::kTelemetryTopic, dds::kEventWriterProfile));
+                return makeAgain(
+                    participant_.eventPublisher, participant_.telemetry, "telemetry",
+                    participant_.node->writerOn<msg::TelemetryPubSubType>(
+                        participant_.eventPublisher, dds::kTelemetryTopic, dds::kEventWriterProfile));
             case Verdict::MakeBeaconsAgain:
-                return makeAgain(beaconPublisher_, allBeaconsWriter_, "every-beacon",
-                                 node_->writerOn<msg::BeaconPubSubType>(
-                                     beaconPublisher_, dds::kAllBeaconsTopic, dds::kBeaconWriterProfile));
+                return makeAgain(
+                    participant_.beaconPublisher, participant_.allBeacons, "every-beacon",
+                    participant_.node->writerOn<msg::BeaconPubSubType>(
+                        participant_.beaconPublisher, dds::kAllBeaconsTopic, dds::kBeaconWriterProfile));
             case Verdict::JoinAgain:
                 spdlog::warn("agent {}: the monitor has matched neither its telemetry nor its beacons",
                              robots_.front()->id());
@@ -516,7 +672,7 @@ class AgentRun {
         if (!made) {
             return stopWith(app::kExitFailure, made.error());
         }
-        node_->remove(publisher, writer);
+        participant_.node->remove(publisher, writer);
         writer = made.value();
         return std::nullopt;
     }
@@ -527,13 +683,7 @@ class AgentRun {
     int notJoined_;
     std::optional<RejoinPatience>
         patience_;  ///< with --rejoin-after: when to join again as a new participant
-    std::unique_ptr<dds::Node> node_;
-    fdds::Subscriber* stateSubscriber_ = nullptr;
-    fdds::Publisher* eventPublisher_ = nullptr;
-    fdds::Publisher* beaconPublisher_ = nullptr;
-    fdds::DataWriter* joinWriter_ = nullptr;
-    fdds::DataWriter* telemetryWriter_ = nullptr;
-    fdds::DataWriter* allBeaconsWriter_ = nullptr;  ///< every robot's beacon, for the monitor
+    Participant participant_;
     std::optional<dds::DataWait> stateArrives_;
 
     std::optional<msg::RunControl> control_;
@@ -553,6 +703,11 @@ class AgentRun {
     std::map<std::uint32_t, long long> joinedAtNs_;  ///< robots the world let in, and when we learned it
     std::optional<MonitorWatch> monitorWatch_;       ///< with --rejoin-after, from the robots' taking on
     bool heardByMonitorSaid_ = false;                ///< what our last join report told the world
+
+    dds::RediscoveryRule rediscovery_;     ///< on discovery servers: when to make the participant again
+    std::optional<ParticipantMove> move_;  ///< the move to a new participant under way
+    std::optional<Participant> next_;  ///< the participant made beside the one in use, until it takes over
+    dds::SenderKey movedFrom_{};       ///< the participant the robots move away from
 };
 
 /// The participant id to run as: the spare when the last process of any of `ids` died with the primary one.

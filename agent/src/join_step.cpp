@@ -27,6 +27,37 @@ MonitorWatch::Verdict MonitorWatch::observe(long long nowNs, bool telemetryMatch
     return telemetryHeard_ ? Verdict::MakeBeaconsAgain : Verdict::MakeTelemetryAgain;
 }
 
+ParticipantMove::Step ParticipantMove::observe(long long nowNs, bool newMatchesWorld, bool oldStillSeen,
+                                               bool granted) {
+    const long long inPhase = nowNs - sinceNs_;
+    switch (phase_) {
+        case Phase::Beside:
+            if (!newMatchesWorld && inPhase < kMatchWaitNs) {
+                return Step::Wait;
+            }
+            phase_ = Phase::Dropped;
+            sinceNs_ = nowNs;
+            silentSinceNs_ = nowNs;
+            return Step::DropOld;
+        case Phase::Dropped:
+            if (oldStillSeen && inPhase < kLeaveWaitNs) {
+                return Step::Wait;
+            }
+            phase_ = Phase::Asked;
+            sinceNs_ = nowNs;
+            return Step::AskAgain;
+        case Phase::Asked:
+            if (!granted) {
+                return Step::Wait;
+            }
+            phase_ = Phase::Over;
+            return Step::Done;
+        case Phase::Over:
+            return Step::Done;
+    }
+    return Step::Wait;
+}
+
 msg::JoinRequest JoinStep::request(std::int32_t startNeighbours, std::uint32_t heard,
                                    bool heardByMonitor) const {
     msg::JoinRequest join;

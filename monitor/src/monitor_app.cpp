@@ -19,6 +19,7 @@
 #include "swarm/core/convergence.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/sample_file.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
@@ -39,11 +40,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 constexpr long long kPollNs = 20'000'000;
-/// How long robots lost to silence may stay unheard before a monitor on discovery servers makes its
-/// participant again (RediscoveryRule): a robot that was only silent for a moment, or a restarted agent, is
-/// heard again well within it.
-constexpr long long kRediscoveryWaitNs = 5'000'000'000;
-
 /// Whether the run `control` describes is over at `nowNs`: the world stopped it, or its clock has passed
 /// max_ticks (the world stops then).
 /// How long after the run's last tick a monitor waits for the world's STOPPED before it ends by its clock.
@@ -209,7 +205,7 @@ class Session {
         spdlog::warn(
             "monitor: {} robots lost {:.0f} s ago or more are not heard again; making the participant again, "
             "which the discovery servers tell everything they know",
-            unheard, app::nsToSeconds(kRediscoveryWaitNs));
+            unheard, app::nsToSeconds(dds::kRediscoveryWaitNs));
         // Made beside the old one, which keeps its participant id and ports until the new one exists: so
         // with an id of Fast DDS's choosing, and the GUID prefix that goes with it (the same id would make
         // the same prefix, which the servers and peers take for the participant that just left). One that
@@ -660,7 +656,7 @@ class Session {
     dds::AreaAssembler area_;
     std::uint32_t mapVersionSeen_ = 0;
     RobotTracks tracks_;
-    RediscoveryRule rediscovery_{kRediscoveryWaitNs};
+    dds::RediscoveryRule rediscovery_;
     NodeLinks nodeLinks_;  ///< delivery between the nodes the robots run on
     core::ConvergenceJudge judge_{core::ChangeSeen::NextTick};
     std::map<std::uint32_t, msg::Telemetry> telemetry_;

@@ -191,12 +191,14 @@ TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotP
     EXPECT_TRUE(processesWith({"--domain 92"}).empty());
 }
 
-TEST(ProcessDeath, AMonitorOnADiscoveryServerThatStillMissesALostRobotMakesItsParticipantAgain) {
+TEST(ProcessDeath, AMonitorAndAgentsOnADiscoveryServerThatStillMissALostRobotMakeTheirParticipantsAgain) {
     // A discovery server disposes a participant whose lease ran out to every client (here: agent 3 stopped
     // for 8 s); on a cluster, a cut between the nodes does the same to a whole node's robots, and 2.9.1's
     // servers did not always announce them again (docs/orchestrators.md, "A cut between nodes"). The
-    // monitor makes its participant again 5 s after the loss, hears the other robots again without losing
-    // them, and robot 3 once it is back; the run goes on to its end with all six.
+    // monitor makes its participant again 5 s after the loss, and so does each agent whose robot lost robot 3
+    // while it was surely in reach: they move their robots to the new participant without being lost by the
+    // monitor or refused by anyone, and everyone hears robot 3 once it is back; the run goes on to its end
+    // with all six.
     const fs::path dir = scratch("renewed-monitor");
     std::ofstream(dir / "long.textproto")
         << "name: \"long\"\nmap: \"" << kSource << "/maps/circle.pgm\"\nagents: 6\nseed: 3\nmax_ticks: 220\n"
@@ -224,6 +226,18 @@ TEST(ProcessDeath, AMonitorOnADiscoveryServerThatStillMissesALostRobotMakesItsPa
     const std::string summary = readAll(dir / "run" / "summary.json");
     EXPECT_EQ(jsonNumber(summary, "alive"), 6) << summary;
     EXPECT_EQ(summary.find("\"unheard_since_restart\": []") != std::string::npos, true) << summary;
+    EXPECT_EQ(occurrences(summary, "\"impersonation\": 0"), 3u) << "no robot refused, anywhere: " << summary;
+    int moved = 0;
+    for (int id = 0; id < 6; ++id) {
+        const std::string agentLog = readAll(dir / "run" / "logs" / ("agent-" + std::to_string(id) + ".log"));
+        const std::size_t made = occurrences(agentLog, "making its participant again");
+        EXPECT_LE(made, 1u) << "one loss, one new participant at most\n" << agentLog;
+        EXPECT_EQ(occurrences(agentLog, "they beacon again"), made) << agentLog;
+        moved += static_cast<int>(made);
+    }
+    EXPECT_GT(moved, 0) << "robot 3 stood within reach of another when it stopped";
+    EXPECT_EQ(occurrences(readAll(dir / "run" / "logs" / "agent-3.log"), "making its participant again"), 0u)
+        << "the stopped one lost nobody in reach: all had time to leave";
     EXPECT_TRUE(processesWith({"--domain 102"}).empty());
 }
 

@@ -346,3 +346,31 @@ TEST(MonitorWatch, AMonitorThatMatchedBothOnceIsHeardAfterItLeaves) {
     EXPECT_EQ(watch.observe(1020, false, true), Verdict::Heard);
     EXPECT_EQ(watch.observe(5000, false, false), Verdict::Heard);
 }
+
+TEST(ParticipantMove, TheOldParticipantGoesOnceTheNewOneMatchesTheWorldAndTheRobotsAreSilentUntilTheGrant) {
+    using Move = swarm::agent::ParticipantMove;
+    using Step = Move::Step;
+    Move move(/*sinceNs=*/0);
+    EXPECT_FALSE(move.silent()) << "the old participant beacons on beside the new one";
+    EXPECT_EQ(move.observe(10, false, true, false), Step::Wait);
+    EXPECT_EQ(move.observe(20, true, true, false), Step::DropOld);
+    EXPECT_TRUE(move.silent());
+    EXPECT_EQ(move.silentSinceNs(), 20);
+    EXPECT_EQ(move.observe(30, true, true, false), Step::Wait) << "the new one still sees the old one";
+    EXPECT_EQ(move.observe(40, true, false, false), Step::AskAgain);
+    EXPECT_EQ(move.observe(50, true, false, false), Step::Wait) << "the world has not answered yet";
+    EXPECT_TRUE(move.silent());
+    EXPECT_EQ(move.observe(60, true, false, true), Step::Done);
+}
+
+TEST(ParticipantMove, NeitherAMatchNorTheOldOnesLeavingIsWaitedForLongerThanItsAllowance) {
+    using Move = swarm::agent::ParticipantMove;
+    using Step = Move::Step;
+    Move move(1000);
+    EXPECT_EQ(move.observe(1000 + Move::kMatchWaitNs - 1, false, true, false), Step::Wait);
+    EXPECT_EQ(move.observe(1000 + Move::kMatchWaitNs, false, true, false), Step::DropOld)
+        << "a new participant that matches no world yet: the old one did not hear the swarm either";
+    const long long dropped = 1000 + Move::kMatchWaitNs;
+    EXPECT_EQ(move.observe(dropped + Move::kLeaveWaitNs - 1, false, true, false), Step::Wait);
+    EXPECT_EQ(move.observe(dropped + Move::kLeaveWaitNs, false, true, false), Step::AskAgain);
+}

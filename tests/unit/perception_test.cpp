@@ -92,6 +92,28 @@ TEST(Perception, BeaconsFromBeyondRangeOrAcrossAPartitionAreNotOnTheLinkAndLostO
     EXPECT_TRUE(idsPerceived(p, {10, 10}, 2, rng).empty());
 }
 
+TEST(Perception, ANeighbourForgottenWhileSurelyStillInReachIsSaidSilencedOneThatMayHaveLeftIsNot) {
+    core::Rng rng(1, 0);
+    core::Partition cut{20, 50, {4}};
+    // Range 10 cells, 0.2 cells a tick: forgotten at tick 13, 12 ticks after its beacon of tick 1, a robot
+    // has moved at most 2.4 cells.
+    Perception p(0, core::RobotParams{10.0, 0.2}, staleAfter(10), core::LinkParams{}, {cut}, kTickMs);
+    p.offer({1, {17, 10}, 1}, {10, 10}, 2, rng);  // 7 cells: 9.4 at most now, still in reach
+    p.offer({2, {18, 10}, 1}, {10, 10}, 2, rng);  // 8 cells: may be 10.4 away now
+    EXPECT_EQ(idsPerceived(p, {10, 10}, 12, rng), (std::vector<std::uint32_t>{1, 2}));
+    EXPECT_TRUE(p.silencedInReach().empty());
+    EXPECT_TRUE(idsPerceived(p, {10, 10}, 13, rng).empty());
+    EXPECT_EQ(p.silencedInReach(), std::vector<std::uint32_t>{1});
+    EXPECT_TRUE(idsPerceived(p, {10, 10}, 14, rng).empty());
+    EXPECT_TRUE(p.silencedInReach().empty()) << "said once, when forgotten";
+
+    p.offer({4, {11, 10}, 18}, {10, 10}, 19, rng);
+    p.offer({5, {11, 10}, 18}, {10, 10}, 19, rng);
+    EXPECT_EQ(idsPerceived(p, {10, 10}, 19, rng), (std::vector<std::uint32_t>{4, 5}));
+    idsPerceived(p, {10, 10}, 30, rng);
+    EXPECT_EQ(p.silencedInReach(), std::vector<std::uint32_t>{5}) << "robot 4 is behind a partition";
+}
+
 TEST(Perception, SensedDirectlyTheSameRobotsAreInReachAsOnTheLink) {
     core::Rng rng(1, 0);
     const core::Partition cut{0, 50, {3}};

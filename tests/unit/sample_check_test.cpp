@@ -121,6 +121,18 @@ TEST(Roster, CountsTheParticipantsThatSpeakForRobotsOnceEachHoweverManyRobotsThe
     EXPECT_EQ(roster.speakers(), 1u) << "the world gave robot 5 to the first process";
 }
 
+TEST(Roster, SaysWhetherARobotIsAssignedToAParticipantAsTheWorldLastSaid) {
+    Roster roster;
+    EXPECT_FALSE(roster.assignedTo(1, kRobot));
+    EXPECT_FALSE(roster.admit(1, kRobot, 10));
+    EXPECT_FALSE(roster.assignedTo(1, kRobot)) << "a first speaker is not the world's word";
+    roster.assign(1, kRobot);
+    EXPECT_TRUE(roster.assignedTo(1, kRobot));
+    roster.assign(1, kStranger);  // the robot's process moved to a new participant
+    EXPECT_FALSE(roster.assignedTo(1, kRobot));
+    EXPECT_TRUE(roster.assignedTo(1, kStranger));
+}
+
 TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {
     WorldSource world;
     const Presence none;

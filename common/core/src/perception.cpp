@@ -31,6 +31,7 @@ Offered Perception::offer(const Beacon& beacon, const Vec2& position, int now, R
 void Perception::perceive(const Vec2& position, int now, Rng& rng, std::vector<Perceived>& out,
                           std::vector<Beacon>* delivered) {
     out.clear();
+    silencedInReach_.clear();
     if (delivered != nullptr) {
         delivered->clear();
     }
@@ -54,7 +55,15 @@ void Perception::perceive(const Vec2& position, int now, Rng& rng, std::vector<P
     inFlight_.resize(kept);
     for (auto it = held_.begin(); it != held_.end();) {
         if (now - 1 - it->second.sentTick > noise_.staleTicks) {
-            it = held_.erase(it);  // silent for too long: gone (failed, out of range, or cut off)
+            // Silent for too long: gone (failed, out of range, or cut off).
+            const double reachLeft =
+                robot_.perceptionCells -
+                robot_.speedCellsPerTick * static_cast<double>(now - it->second.sentTick);
+            if (reachLeft >= 0 && (it->second.pos - position).squaredNorm() <= reachLeft * reachLeft &&
+                !anyCuts(partitions_, now, self_, it->first)) {
+                silencedInReach_.push_back(it->first);
+            }
+            it = held_.erase(it);
         } else {
             sense(it->first, it->second.pos, position, rng, out);
             ++it;

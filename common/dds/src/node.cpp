@@ -290,6 +290,13 @@ const Presence& Node::presence() const {
     return presenceListener_->presence;
 }
 
+SenderKey Node::key() const {
+    SenderKey key{};
+    const auto& prefix = participant_->guid().guidPrefix.value;
+    std::copy(prefix, prefix + key.size(), key.begin());
+    return key;
+}
+
 Node::~Node() {
     if (mailboxes_) {
         mailboxes_->stop();  // no drain of its own while the participant goes

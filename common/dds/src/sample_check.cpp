@@ -99,6 +99,11 @@ void Roster::assign(std::uint32_t agentId, const SenderKey& participant) {
     firstSpeakers_.erase(agentId);
 }
 
+bool Roster::assignedTo(std::uint32_t agentId, const SenderKey& participant) const {
+    const auto assigned = assigned_.find(agentId);
+    return assigned != assigned_.end() && assigned->second == participant;
+}
+
 std::optional<SampleFault> Roster::admit(std::uint32_t agentId, const SenderKey& sender,
                                          std::uint32_t agents) {
     if (const auto assigned = assigned_.find(agentId); assigned != assigned_.end()) {

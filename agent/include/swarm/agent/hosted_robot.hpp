@@ -83,6 +83,10 @@ class HostedRobot {
     void release();
 
     BeaconCounters& counters() { return counters_; }
+    /// Of its neighbours, those the last hear() forgot while surely still in reach
+    /// (core::Perception::silencedInReach), and the beacons it delivered.
+    const std::vector<std::uint32_t>& silencedInReach() const { return perception_->silencedInReach(); }
+    const std::vector<core::Beacon>& delivered() const { return delivered_; }
 
   private:
     double distance() const { return distanceBefore_ + robot_->distanceMoved(); }

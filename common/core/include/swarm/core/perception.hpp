@@ -85,6 +85,12 @@ class Perception {
         }
     }
 
+    /// The neighbours the last perceive() forgot though they are still within reach, wherever they went
+    /// since their last beacon: that one came from closer than the range by more than a robot can move in
+    /// the ticks since, and no partition cuts them off. Silent while surely in reach: failed, cut off from
+    /// us, or not delivered to us (what an agent on discovery servers makes its participant again for).
+    const std::vector<std::uint32_t>& silencedInReach() const { return silencedInReach_; }
+
     /// The newest beacon held of each neighbour now (after the last perceive()), by sender.
     const std::map<std::uint32_t, Beacon>& held() const { return held_; }
     std::size_t heldCount() const { return held_.size(); }
@@ -116,6 +122,7 @@ class Perception {
     std::unordered_map<std::uint32_t, Link> links_;  // one per sender, with its burst state
     std::vector<InFlight> inFlight_;
     std::map<std::uint32_t, Beacon> held_;  // the newest beacon delivered of each sender
+    std::vector<std::uint32_t> silencedInReach_;
 };
 
 }  // namespace swarm::core

@@ -146,6 +146,8 @@ class Node {
     eprosima::fastdds::dds::DomainParticipant* participant() { return participant_; }
     /// Who discovery has found on the domain, and who has left it, since this Node began.
     const Presence& presence() const;
+    /// This participant's GUID prefix: what its samples' senders are known by (senderOf()).
+    SenderKey key() const;
     /// Hands what waits in this process's mailboxes (Mailboxes::PostAndOwn) to its readers, in this thread;
     /// nothing without mailboxes.
     void takeMailboxes();
