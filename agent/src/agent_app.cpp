@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <set>
 
 #include "swarm/agent/beacon_links.hpp"
 #include "swarm/agent/body.hpp"
@@ -541,18 +542,29 @@ class AgentRun {
 
     bool onDiscoveryServers() const { return !options_.network.discoveryServers.empty(); }
 
-    /// What the rediscovery rule learns from robot `r`'s last perceive(): the neighbours silenced while
-    /// surely in reach are lost (not those the scenario failed: they are silent by design), every beacon
-    /// delivered is heard.
+    /// What the rediscovery rule learns from robot `r`'s last perceive(): a neighbour silenced while surely
+    /// in reach (not one the scenario failed: it is silent by design) is lost once its participant has left
+    /// our discovery too, a server's dispose (a cut with no server on it leaves the participants known, and
+    /// calls for nothing); every beacon delivered is heard.
     void noteWhoIsHeard(const HostedRobot& r, long long nowNs) {
         const auto& failed = control_->failed_agents();
         for (const std::uint32_t id : r.silencedInReach()) {
             if (std::find(failed.begin(), failed.end(), id) == failed.end()) {
-                rediscovery_.lost(id, nowNs);
+                silentInReach_.insert(id);
             }
         }
         for (const core::Beacon& b : r.delivered()) {
+            silentInReach_.erase(b.from);
             rediscovery_.heard(b.from);
+        }
+        for (auto it = silentInReach_.begin(); it != silentInReach_.end();) {
+            const std::optional<dds::SenderKey> holder = roster_.holderOf(*it);
+            if (holder && !participant_.node->presence().isHere(*holder)) {
+                rediscovery_.lost(*it, nowNs);
+                it = silentInReach_.erase(it);
+            } else {
+                ++it;
+            }
         }
     }
 
@@ -568,10 +580,18 @@ class AgentRun {
             return std::nullopt;
         }
         const dds::SenderKey inUse = participant_.node->key();
-        switch (move_->observe(now, dds::matchedReaders(next_ ? next_->join : participant_.join) > 0,
+        switch (move_->observe(now, next_ && next_->state.control->get_unread_count() > 0,
                                participant_.node->presence().isHere(movedFrom_),
                                allRobotsAssignedTo(inUse))) {
             case Step::Wait:
+                return std::nullopt;
+            case Step::GiveUp:
+                spdlog::warn(
+                    "agent {}: the new participant has not heard the world in {:.0f} s; keeping the one "
+                    "it has",
+                    robots_.front()->id(), app::nsToSeconds(ParticipantMove::kHearWorldWaitNs));
+                next_.reset();
+                move_.reset();
                 return std::nullopt;
             case Step::DropOld:
                 return dropOldParticipant();
@@ -599,8 +619,10 @@ class AgentRun {
     /// starts it elsewhere) leaves the old one in place.
     void startMove(long long now) {
         spdlog::warn(
-            "agent {}: neighbours silent while surely in reach have not been heard for {:.0f} s; making its "
-            "participant again, which the discovery servers tell everything they know",
+            "agent {}: neighbours silent while surely in reach, and disposed of by a discovery server, have "
+            "not "
+            "been heard for {:.0f} s; making its participant again, which the servers tell everything they "
+            "know",
             robots_.front()->id(), app::nsToSeconds(dds::kRediscoveryWaitNs));
         dds::NetworkOptions beside = network();
         beside.participantId.reset();
@@ -627,7 +649,7 @@ class AgentRun {
 
     bool allRobotsAssignedTo(const dds::SenderKey& participant) const {
         return std::all_of(robots_.begin(), robots_.end(),
-                           [&](const auto& r) { return roster_.assignedTo(r->id(), participant); });
+                           [&](const auto& r) { return roster_.holderOf(r->id()) == participant; });
     }
 
     /// From the old participant's deletion until the world gives the new one the robots (ParticipantMove).
@@ -708,6 +730,7 @@ class AgentRun {
     std::optional<ParticipantMove> move_;  ///< the move to a new participant under way
     std::optional<Participant> next_;  ///< the participant made beside the one in use, until it takes over
     dds::SenderKey movedFrom_{};       ///< the participant the robots move away from
+    std::set<std::uint32_t> silentInReach_;  ///< neighbours silenced while surely in reach, not heard since
 };
 
 /// The participant id to run as: the spare when the last process of any of `ids` died with the primary one.

@@ -27,13 +27,17 @@ MonitorWatch::Verdict MonitorWatch::observe(long long nowNs, bool telemetryMatch
     return telemetryHeard_ ? Verdict::MakeBeaconsAgain : Verdict::MakeTelemetryAgain;
 }
 
-ParticipantMove::Step ParticipantMove::observe(long long nowNs, bool newMatchesWorld, bool oldStillSeen,
+ParticipantMove::Step ParticipantMove::observe(long long nowNs, bool newHearsWorld, bool oldStillSeen,
                                                bool granted) {
     const long long inPhase = nowNs - sinceNs_;
     switch (phase_) {
         case Phase::Beside:
-            if (!newMatchesWorld && inPhase < kMatchWaitNs) {
-                return Step::Wait;
+            if (!newHearsWorld) {
+                if (inPhase < kHearWorldWaitNs) {
+                    return Step::Wait;
+                }
+                phase_ = Phase::Over;
+                return Step::GiveUp;
             }
             phase_ = Phase::Dropped;
             sinceNs_ = nowNs;

@@ -241,8 +241,8 @@ remove_stack
 # on node 1. A cut longer than the participants' lease (5 s) with a server on a cut node makes that server
 # dispose the other side's participants to every client (docs/orchestrators.md, "A cut between nodes"): the
 # monitor may lose them, and then makes its participant again and hears every robot again before the run
-# ends. The agents of the third node lose them too; whether all of them hear each other again is 2.9.1's
-# servers' to say (one pass of three here left one pair of nodes below 90 %), so it is printed, not checked.
+# ends. The agents of the third node lose them too, and each that lost a neighbour surely in reach and does
+# not hear it again makes its participant again: every pair of nodes cut is heard again before the end.
 vxlan_rule() {  # vxlan_rule -I|-D NODE OTHER: drop (or stop dropping) NODE's overlay traffic to OTHER
   "$cluster" exec "$2" iptables "$1" OUTPUT -d "$SWARM_CLUSTER_NET.$((10 + $3))" -p udp --dport 4789 -j DROP
 }
@@ -284,14 +284,25 @@ cut_run() {
     if ! $disposed; then
       check "the monitor lost none of the robots ($lost lost events)" test "$lost" -eq 0
     elif [ "$lost" -gt 0 ]; then
-      check "the monitor, having lost $lost robots to the server's dispose, made its participant again (${renewed:-no such event})" \
-        test -n "$renewed"
+      # Heard again through the agents' new participants, or through its own.
+      rejoined="$(grep -c " rejoin agent=" "$run/events.log" || true)"
+      check "the monitor, having lost $lost robots to the server's dispose, heard $rejoined of them again or made its participant again (${renewed:-no such event})" \
+        test "$rejoined" -ge "$lost" -o -n "$renewed"
     fi
     if $disposed; then
-      local cut_pairs healed_pairs
-      cut_pairs="$(grep -o "nodes_cut from=[^ ]* to=[^ ]*" "$run/events.log" | sed 's/nodes_cut //' | sort -u | tr '\n' ' ')"
-      healed_pairs="$(grep -o "nodes_heard from=[^ ]* to=[^ ]*" "$run/events.log" | sed 's/nodes_heard //' | sort -u | tr '\n' ' ')"
-      figures="$figures $1: pairs cut ${cut_pairs:-none}, heard again ${healed_pairs:-none};"
+      local cut_pairs unhealed="" pair last moved
+      cut_pairs="$(grep -o "nodes_cut from=[^ ]* to=[^ ]*" "$run/events.log" | sed 's/nodes_cut //' | sort -u)"
+      while read -r pair; do
+        [ -n "$pair" ] || continue
+        # The pair's last word: heard again, or still cut when the run ended.
+        last="$(grep -o "nodes_[a-z]* $pair" "$run/events.log" | tail -n 1)"
+        case "$last" in nodes_heard*) ;; *) unhealed="$unhealed ($pair)" ;; esac
+      done <<<"$cut_pairs"
+      cut_pairs="$(echo "$cut_pairs" | sed 's/.*/(&)/' | tr '\n' ' ')"
+      check "every pair of nodes cut was heard again (cut: ${cut_pairs:-none}; not heard again:${unhealed:- none})" \
+        test -z "$unhealed"
+      moved="$(in_manager docker service logs dvf_agent 2>&1 | grep -c "making its participant again" || true)"
+      figures="$figures $1: pairs cut ${cut_pairs:-none}, $moved agents made their participant again;"
     fi
     check "every robot alive at the end ($(summary alive))" test "$(summary alive)" = 30
     check "none left unheard at the end ($(summary unheard_since_restart))" test "$(summary unheard_since_restart)" = "[]"

@@ -193,12 +193,12 @@ TEST(ProcessDeath, ARunThatEndsBeforeARestartedMonitorHearsEveryRobotAgainIsNotP
 
 TEST(ProcessDeath, AMonitorAndAgentsOnADiscoveryServerThatStillMissALostRobotMakeTheirParticipantsAgain) {
     // A discovery server disposes a participant whose lease ran out to every client (here: agent 3 stopped
-    // for 8 s); on a cluster, a cut between the nodes does the same to a whole node's robots, and 2.9.1's
+    // for 13 s); on a cluster, a cut between the nodes does the same to a whole node's robots, and 2.9.1's
     // servers did not always announce them again (docs/orchestrators.md, "A cut between nodes"). The
     // monitor makes its participant again 5 s after the loss, and so does each agent whose robot lost robot 3
-    // while it was surely in reach: they move their robots to the new participant without being lost by the
-    // monitor or refused by anyone, and everyone hears robot 3 once it is back; the run goes on to its end
-    // with all six.
+    // while it was surely in reach, 5 s after the server's dispose: they move their robots to the new
+    // participant without being lost by the monitor or refused by anyone, and everyone hears robot 3 once it
+    // is back; the run goes on to its end with all six.
     const fs::path dir = scratch("renewed-monitor");
     std::ofstream(dir / "long.textproto")
         << "name: \"long\"\nmap: \"" << kSource << "/maps/circle.pgm\"\nagents: 6\nseed: 3\nmax_ticks: 220\n"
@@ -215,6 +215,20 @@ TEST(ProcessDeath, AMonitorAndAgentsOnADiscoveryServerThatStillMissALostRobotMak
     ASSERT_TRUE(waitForLine(dir / "run" / "events.log", std::regex("participant made again robots_unheard=1"),
                             20s, log))
         << log;
+    // The agents count from the server's dispose of robot 3's participant (its lease, 5 s), the monitor from
+    // its silence (1 s): robot 3 stays stopped until a neighbour has made its participant again.
+    const auto anAgentMoved = [&] {
+        for (int id = 0; id < 6; ++id) {
+            if (readAll(dir / "run" / "logs" / ("agent-" + std::to_string(id) + ".log"))
+                    .find("making its participant again") != std::string::npos) {
+                return true;
+            }
+        }
+        return false;
+    };
+    for (int i = 0; i < 100 && !anAgentMoved(); ++i) {
+        std::this_thread::sleep_for(200ms);
+    }
     std::this_thread::sleep_for(2s);
     kill(agent, SIGCONT);
     EXPECT_EQ(waitFor(pid, 90s), 0) << readAll(dir / "swarm.log");

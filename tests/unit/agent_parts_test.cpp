@@ -363,14 +363,21 @@ TEST(ParticipantMove, TheOldParticipantGoesOnceTheNewOneMatchesTheWorldAndTheRob
     EXPECT_EQ(move.observe(60, true, false, true), Step::Done);
 }
 
-TEST(ParticipantMove, NeitherAMatchNorTheOldOnesLeavingIsWaitedForLongerThanItsAllowance) {
+TEST(ParticipantMove, ANewParticipantThatDoesNotHearTheWorldInTimeIsGivenUp) {
     using Move = swarm::agent::ParticipantMove;
     using Step = Move::Step;
     Move move(1000);
-    EXPECT_EQ(move.observe(1000 + Move::kMatchWaitNs - 1, false, true, false), Step::Wait);
-    EXPECT_EQ(move.observe(1000 + Move::kMatchWaitNs, false, true, false), Step::DropOld)
-        << "a new participant that matches no world yet: the old one did not hear the swarm either";
-    const long long dropped = 1000 + Move::kMatchWaitNs;
-    EXPECT_EQ(move.observe(dropped + Move::kLeaveWaitNs - 1, false, true, false), Step::Wait);
-    EXPECT_EQ(move.observe(dropped + Move::kLeaveWaitNs, false, true, false), Step::AskAgain);
+    EXPECT_EQ(move.observe(1000 + Move::kHearWorldWaitNs - 1, false, true, false), Step::Wait);
+    EXPECT_EQ(move.observe(1000 + Move::kHearWorldWaitNs, false, true, false), Step::GiveUp)
+        << "a world across a cut would keep the robots silent until the heal";
+    EXPECT_FALSE(move.silent()) << "the old participant beacons on";
+}
+
+TEST(ParticipantMove, TheOldOnesLeavingIsWaitedForNoLongerThanItsAllowance) {
+    using Move = swarm::agent::ParticipantMove;
+    using Step = Move::Step;
+    Move move(0);
+    EXPECT_EQ(move.observe(10, true, true, false), Step::DropOld);
+    EXPECT_EQ(move.observe(10 + Move::kLeaveWaitNs - 1, true, true, false), Step::Wait);
+    EXPECT_EQ(move.observe(10 + Move::kLeaveWaitNs, true, true, false), Step::AskAgain);
 }

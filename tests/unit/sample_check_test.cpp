@@ -121,16 +121,15 @@ TEST(Roster, CountsTheParticipantsThatSpeakForRobotsOnceEachHoweverManyRobotsThe
     EXPECT_EQ(roster.speakers(), 1u) << "the world gave robot 5 to the first process";
 }
 
-TEST(Roster, SaysWhetherARobotIsAssignedToAParticipantAsTheWorldLastSaid) {
+TEST(Roster, SaysWhichParticipantTheWorldLastGaveARobotTo) {
     Roster roster;
-    EXPECT_FALSE(roster.assignedTo(1, kRobot));
+    EXPECT_EQ(roster.holderOf(1), std::nullopt);
     EXPECT_FALSE(roster.admit(1, kRobot, 10));
-    EXPECT_FALSE(roster.assignedTo(1, kRobot)) << "a first speaker is not the world's word";
+    EXPECT_EQ(roster.holderOf(1), std::nullopt) << "a first speaker is not the world's word";
     roster.assign(1, kRobot);
-    EXPECT_TRUE(roster.assignedTo(1, kRobot));
+    EXPECT_EQ(roster.holderOf(1), kRobot);
     roster.assign(1, kStranger);  // the robot's process moved to a new participant
-    EXPECT_FALSE(roster.assignedTo(1, kRobot));
-    EXPECT_TRUE(roster.assignedTo(1, kStranger));
+    EXPECT_EQ(roster.holderOf(1), kStranger);
 }
 
 TEST(WorldSource, TheFirstSenderOfStateIsTheWorldAndNoOtherIsBelieved) {

@@ -99,9 +99,9 @@ void Roster::assign(std::uint32_t agentId, const SenderKey& participant) {
     firstSpeakers_.erase(agentId);
 }
 
-bool Roster::assignedTo(std::uint32_t agentId, const SenderKey& participant) const {
+std::optional<SenderKey> Roster::holderOf(std::uint32_t agentId) const {
     const auto assigned = assigned_.find(agentId);
-    return assigned != assigned_.end() && assigned->second == participant;
+    return assigned != assigned_.end() ? std::optional(assigned->second) : std::nullopt;
 }
 
 std::optional<SampleFault> Roster::admit(std::uint32_t agentId, const SenderKey& sender,

@@ -59,29 +59,32 @@ class MonitorWatch {
 
 /// An agent on discovery servers moving its robots to a new participant (dds::RediscoveryRule: neighbours
 /// silenced while surely in reach and not heard again), made beside the old one, which beacons on meanwhile
-/// (docs/orchestrators.md, "A cut between nodes"). The old one is deleted once the new one has matched the
-/// world's join reader, or kMatchWaitNs has passed. The new one asks for the robots once its discovery no
+/// (docs/orchestrators.md, "A cut between nodes"). The old one is deleted once the new one hears the world
+/// (its run control came through the new one's own reader); one that does not within kHearWorldWaitNs is
+/// given up, and the old one kept: a world across a cut would not grant the robots until the heal, and they
+/// would be silent all that time. The new one asks for the robots once its discovery no
 /// longer sees the old one, or kLeaveWaitNs has passed: the world grants a robot only when its holder has
 /// left the domain, and counts a join for a held robot as an impersonation. From the old one's deletion
 /// until the world's assignments give the new one every robot its robots are silent: every receiver would
 /// refuse their beacons and telemetry as an impersonation. Pure: the process observes, acts on the step.
 class ParticipantMove {
   public:
-    static constexpr long long kMatchWaitNs = 3'000'000'000;
+    static constexpr long long kHearWorldWaitNs = 3'000'000'000;
     static constexpr long long kLeaveWaitNs = 1'000'000'000;
 
     enum class Step {
         Wait,      ///< nothing to do now
+        GiveUp,    ///< delete the new participant: the old one stays
         DropOld,   ///< delete the old participant and take the new one's endpoints
         AskAgain,  ///< send every robot's join request through the new participant
         Done,      ///< the world gave the new participant every robot: beacon again
     };
     explicit ParticipantMove(long long sinceNs) : sinceNs_(sinceNs) {}
-    /// At `nowNs`: whether the new participant's join writer matches the world's reader, whether the
-    /// participant now in use still sees the old one, and whether the world gave it every robot.
-    Step observe(long long nowNs, bool newMatchesWorld, bool oldStillSeen, bool granted);
+    /// At `nowNs`: whether the new participant hears the world, whether the participant now in use still
+    /// sees the old one, and whether the world gave it every robot.
+    Step observe(long long nowNs, bool newHearsWorld, bool oldStillSeen, bool granted);
     /// Whether the robots are to keep silent now, and since when.
-    bool silent() const { return phase_ != Phase::Beside; }
+    bool silent() const { return phase_ == Phase::Dropped || phase_ == Phase::Asked; }
     long long silentSinceNs() const { return silentSinceNs_; }
 
   private:

@@ -8,13 +8,13 @@
 
 namespace swarm::dds {
 
-/// How long robots lost to silence may stay unheard before a participant on discovery servers is made again: a
-/// robot that was only silent for a moment, or a restarted agent, is heard again well within it.
+/// How long robots lost to silence may stay unheard before a participant on discovery servers is made again:
+/// a robot that was only silent for a moment, or a restarted agent, is heard again well within it.
 inline constexpr long long kRediscoveryWaitNs = 5'000'000'000;
 
-/// A server that lost a participant to its lease, through a cut between them, disposes it to every client, and
-/// Fast DDS 2.9.1's clients drop it although the other server still has it; after the heal that server may
-/// never announce some of them again (races fixed upstream in 2.14.5 / 3.2.3). A new participant is sent
+/// A server that lost a participant to its lease, through a cut between them, disposes it to every client,
+/// and Fast DDS 2.9.1's clients drop it although the other server still has it; after the heal that server
+/// may never announce some of them again (races fixed upstream in 2.14.5 / 3.2.3). A new participant is sent
 /// everything each server knows. So robots lost to silence and not heard again within `waitNs` of the first
 /// of them call for a new participant, once: robots that do not come back after it, as a killed node's, call
 /// for no other.

@@ -48,8 +48,8 @@ class Roster {
 
     /// The world gave `agentId` to `participant`.
     void assign(std::uint32_t agentId, const SenderKey& participant);
-    /// Whether the world gave `agentId` to `participant`.
-    bool assignedTo(std::uint32_t agentId, const SenderKey& participant) const;
+    /// The participant the world gave `agentId` to, if it did.
+    std::optional<SenderKey> holderOf(std::uint32_t agentId) const;
     /// Whether `sender` may speak for robot `agentId`: the id is assigned to it, or is one of the run's
     /// (0..`agents`-1), not assigned yet, and `sender` is the first to speak for it (which this call
     /// records). nullopt: it may.
