@@ -499,25 +499,13 @@ void readDynamics(const proto::Dynamics& in, const pb::TextFormat::ParseInfoTree
     out.shrinkProbability = in.shrink_probability();
 }
 
-}  // namespace
+using Tree = pb::TextFormat::ParseInfoTree;
 
-int ScenarioSpec::lastScheduledChangeTick() const {
-    int last = dynamics.lastEventTick();
-    for (const Failure& f : failures) {
-        last = std::max(last, f.tick);
-    }
-    for (const core::Partition& p : partitions) {
-        last = std::max(last, p.endTick);
-    }
-    return last;
-}
-
-core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
-                                         const Overrides& overrides, MapSource mapSource) {
+/// The scenario's text parsed, or the parser's errors as one message.
+core::Result<proto::Scenario> parseText(const std::string& text, const std::string& path, Tree& tree) {
     proto::Scenario scenario;
     pb::TextFormat::Parser parser;
     CollectErrors syntaxErrors(path);
-    pb::TextFormat::ParseInfoTree tree;
     parser.RecordErrorsTo(&syntaxErrors);
     parser.WriteLocationsTo(&tree);
     if (!parser.ParseFromString(text, &scenario)) {
@@ -527,9 +515,12 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         }
         return core::Error{message.empty() ? path + ": not a valid scenario" : message};
     }
+    return scenario;
+}
 
-    Checker check(path);
-    ScenarioSpec spec;
+/// Name, tick, agents, tick limit, coverage radius and stop rule, with the overrides applied.
+void readRun(const proto::Scenario& scenario, const Tree& tree, Checker& check, const Overrides& overrides,
+             const std::string& path, ScenarioSpec& spec) {
     spec.sourcePath = path;
     spec.name = scenario.has_name() ? scenario.name() : std::filesystem::path(path).stem().string();
     spec.description = scenario.description();
@@ -557,35 +548,38 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
     check.range(spec.rCovCells, aboveUpTo(0, kMaxCells), overrides.rCovCells ? nullptr : &tree, scenario,
                 "r_cov", "r_cov", "the coverage radius", "cells");
     spec.stopAtConvergence = scenario.stop_at_convergence();
+}
 
-    readRobotAndController(scenario, tree, check, overrides.controller, spec.robot, spec.controller,
-                           spec.controllerParameters);
-    readNoise(scenario.noise(), nested(tree, scenario, "noise"), check, spec.tickMs, spec.noise);
-    readDynamics(scenario.dynamics(), nested(tree, scenario, "dynamics"), check, spec.dynamics);
-    readLink(scenario.link(), nested(tree, scenario, "link"), check, overrides, spec.link);
-
-    const proto::Placement& placement = scenario.placement();
-    const auto* placementTree = nested(tree, scenario, "placement");
-    spec.placement.kind = placement.kind() == proto::Placement::CONCENTRATED ? Placement::Kind::Concentrated
-                          : placement.kind() == proto::Placement::EXPLICIT   ? Placement::Kind::Explicit
-                                                                             : Placement::Kind::Random;
-    spec.placement.radiusCells = placement.radius();
-    check.range(placement.radius(), aboveUpTo(0, kMaxCells), placementTree, placement, "radius",
-                "placement.radius", "the concentration radius", "cells");
+/// How the robots start; the positions are checked against the map once it is loaded (checkOnMap).
+void readPlacement(const proto::Placement& placement, const Tree* tree, Checker& check, int agents,
+                   Placement& out) {
+    out.kind = placement.kind() == proto::Placement::CONCENTRATED ? Placement::Kind::Concentrated
+               : placement.kind() == proto::Placement::EXPLICIT   ? Placement::Kind::Explicit
+                                                                  : Placement::Kind::Random;
+    out.radiusCells = placement.radius();
+    check.range(placement.radius(), aboveUpTo(0, kMaxCells), tree, placement, "radius", "placement.radius",
+                "the concentration radius", "cells");
     if (placement.has_centre()) {
-        spec.placement.centre = toVec(placement.centre());
+        out.centre = toVec(placement.centre());
     }
     for (const proto::Point& p : placement.position()) {
-        spec.placement.positions.push_back(toVec(p));
+        out.positions.push_back(toVec(p));
     }
-    if (spec.placement.kind == Placement::Kind::Explicit) {
+    if (out.kind == Placement::Kind::Explicit) {
         check.check(
-            static_cast<int>(spec.placement.positions.size()) == spec.agents, placementTree, placement,
-            "position", "the number of placement.position entries",
-            std::to_string(spec.placement.positions.size()),
-            "EXPLICIT placement needs exactly one position per agent (" + std::to_string(spec.agents) + ")");
+            static_cast<int>(out.positions.size()) == agents, tree, placement, "position",
+            "the number of placement.position entries", std::to_string(out.positions.size()),
+            "EXPLICIT placement needs exactly one position per agent (" + std::to_string(agents) + ")");
     }
+}
 
+std::string agentIdRule(std::uint32_t agents) {
+    return "agent ids are 0.." + std::to_string(agents > 0 ? agents - 1 : 0);
+}
+
+/// The robots the scenario fails, and when.
+void readFailures(const proto::Scenario& scenario, const Tree& tree, Checker& check, std::uint32_t agents,
+                  std::vector<Failure>& out) {
     for (int i = 0; i < scenario.failure_size(); ++i) {
         const proto::Failure& f = scenario.failure(i);
         const auto* failureTree = nested(tree, scenario, "failure", i);
@@ -599,12 +593,16 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         Failure failure{static_cast<int>(f.tick()), static_cast<int>(f.count()), {}};
         for (const std::uint32_t id : f.agent_id()) {
             check.check(id < agents, failureTree, f, "agent_id", "failure.agent_id", std::to_string(id),
-                        "agent ids are 0.." + std::to_string(agents > 0 ? agents - 1 : 0));
+                        agentIdRule(agents));
             failure.ids.push_back(id);
         }
-        spec.failures.push_back(std::move(failure));
+        out.push_back(std::move(failure));
     }
+}
 
+/// The groups of robots cut off from the others, and for which ticks.
+void readPartitions(const proto::Scenario& scenario, const Tree& tree, Checker& check, std::uint32_t agents,
+                    std::vector<core::Partition>& out) {
     for (int i = 0; i < scenario.partition_size(); ++i) {
         const proto::Partition& p = scenario.partition(i);
         const auto* partitionTree = nested(tree, scenario, "partition", i);
@@ -618,14 +616,18 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
         core::Partition partition{static_cast<int>(p.start_tick()), static_cast<int>(p.end_tick()), {}};
         for (const std::uint32_t id : p.agent_id()) {
             check.check(id < agents, partitionTree, p, "agent_id", "partition.agent_id", std::to_string(id),
-                        "agent ids are 0.." + std::to_string(agents > 0 ? agents - 1 : 0));
+                        agentIdRule(agents));
             partition.group.push_back(id);
         }
         std::sort(partition.group.begin(), partition.group.end());
-        spec.partitions.push_back(std::move(partition));
+        out.push_back(std::move(partition));
     }
+}
 
-    // The map: an override is relative to the working directory, the scenario's own is relative to it.
+/// The map's path and, read from a file, the map: an override is relative to the working directory, the
+/// scenario's own is relative to it.
+void readMap(const proto::Scenario& scenario, Checker& check, const Overrides& overrides, MapSource mapSource,
+             const std::string& path, ScenarioSpec& spec) {
     if (mapSource == MapSource::External) {
         spec.mapPath = scenario.map();
     } else if (overrides.mapPath) {
@@ -647,21 +649,64 @@ core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::str
             check.fail("map: " + map.error());
         }
     }
-    if (spec.map.width() > 0) {
-        const auto onMap = [&](const core::Vec2& p) {
-            return p.x() >= 0 && p.y() >= 0 && p.x() < spec.map.width() && p.y() < spec.map.height();
-        };
-        const std::string rule = "positions must lie on the map: 0 <= x < " +
-                                 std::to_string(spec.map.width()) + ", 0 <= y < " +
-                                 std::to_string(spec.map.height()) + " (cells)";
-        for (const core::Vec2& p : spec.placement.positions) {
-            check.check(onMap(p), placementTree, placement, "position", "placement.position", show(p), rule);
-        }
-        if (spec.placement.centre) {
-            check.check(onMap(*spec.placement.centre), placementTree, placement, "centre", "placement.centre",
-                        show(*spec.placement.centre), rule);
-        }
+}
+
+/// The placement's positions and centre lie on the map (when there is one to check against).
+void checkOnMap(const proto::Placement& placement, const Tree* tree, Checker& check,
+                const ScenarioSpec& spec) {
+    if (spec.map.width() <= 0) {
+        return;
     }
+    const auto onMap = [&](const core::Vec2& p) {
+        return p.x() >= 0 && p.y() >= 0 && p.x() < spec.map.width() && p.y() < spec.map.height();
+    };
+    const std::string rule = "positions must lie on the map: 0 <= x < " + std::to_string(spec.map.width()) +
+                             ", 0 <= y < " + std::to_string(spec.map.height()) + " (cells)";
+    for (const core::Vec2& p : spec.placement.positions) {
+        check.check(onMap(p), tree, placement, "position", "placement.position", show(p), rule);
+    }
+    if (spec.placement.centre) {
+        check.check(onMap(*spec.placement.centre), tree, placement, "centre", "placement.centre",
+                    show(*spec.placement.centre), rule);
+    }
+}
+
+}  // namespace
+
+int ScenarioSpec::lastScheduledChangeTick() const {
+    int last = dynamics.lastEventTick();
+    for (const Failure& f : failures) {
+        last = std::max(last, f.tick);
+    }
+    for (const core::Partition& p : partitions) {
+        last = std::max(last, p.endTick);
+    }
+    return last;
+}
+
+core::Result<ScenarioSpec> parseScenario(const std::string& text, const std::string& path,
+                                         const Overrides& overrides, MapSource mapSource) {
+    Tree tree;
+    auto parsed = parseText(text, path, tree);
+    if (!parsed) {
+        return core::Error{parsed.error()};
+    }
+    const proto::Scenario& scenario = parsed.value();
+    Checker check(path);
+    ScenarioSpec spec;
+    readRun(scenario, tree, check, overrides, path, spec);
+    const auto agents = static_cast<std::uint32_t>(spec.agents);
+    readRobotAndController(scenario, tree, check, overrides.controller, spec.robot, spec.controller,
+                           spec.controllerParameters);
+    readNoise(scenario.noise(), nested(tree, scenario, "noise"), check, spec.tickMs, spec.noise);
+    readDynamics(scenario.dynamics(), nested(tree, scenario, "dynamics"), check, spec.dynamics);
+    readLink(scenario.link(), nested(tree, scenario, "link"), check, overrides, spec.link);
+    const auto* placementTree = nested(tree, scenario, "placement");
+    readPlacement(scenario.placement(), placementTree, check, spec.agents, spec.placement);
+    readFailures(scenario, tree, check, agents, spec.failures);
+    readPartitions(scenario, tree, check, agents, spec.partitions);
+    readMap(scenario, check, overrides, mapSource, path, spec);
+    checkOnMap(scenario.placement(), placementTree, check, spec);
     if (!check.ok()) {
         return core::Error{check.errors()};
     }

@@ -344,6 +344,69 @@ std::string networkJson(const NetworkSummary& n) {
     return out.str();
 }
 
+std::string linkJson(const core::LinkParams& link) {
+    std::ostringstream out;
+    out << "{\"loss\": " << files::number(link.lossProbability)
+        << ", \"burst_start\": " << files::number(link.burstStart)
+        << ", \"burst_end\": " << files::number(link.burstEnd)
+        << ", \"latency_ms\": " << files::number(link.latencyMs)
+        << ", \"jitter_ms\": " << files::number(link.jitterMs)
+        << ", \"range_cells\": " << files::number(link.rangeCells) << "}";
+    return out.str();
+}
+
+std::string partitionsJson(const std::vector<PartitionEffect>& partitions) {
+    std::ostringstream out;
+    out << "[";
+    for (std::size_t k = 0; k < partitions.size(); ++k) {
+        const PartitionEffect& e = partitions[k];
+        out << (k ? ",\n    " : "\n    ") << "{\"start_tick\": " << e.partition.startTick
+            << ", \"end_tick\": " << e.partition.endTick << ", \"agents\": [";
+        for (std::size_t i = 0; i < e.partition.group.size(); ++i) {
+            out << (i ? ", " : "") << e.partition.group[i];
+        }
+        out << "], \"coverage_at_start\": " << files::number(e.coverageAtStart)
+            << ", \"coverage_at_heal\": " << files::number(e.coverageAtHeal)
+            << ", \"coverage_final\": " << files::number(e.coverageFinal)
+            << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null")
+            << "}";
+    }
+    out << "\n  ]";
+    return out.str();
+}
+
+std::string kernelJson(const KernelImpairment& k) {
+    std::ostringstream out;
+    out << "{\"loss\": " << files::number(k.lossProbability) << ", \"delay_ms\": " << files::number(k.delayMs)
+        << ", \"jitter_ms\": " << files::number(k.jitterMs)
+        << ", \"tc_netem_in_kernel\": " << (k.netemInKernel ? "true" : "false") << "}";
+    return out.str();
+}
+
+std::string continuityJson(const RecordContinuity& c) {
+    std::ostringstream out;
+    out << "{\"monitor_restarts\": " << c.monitorRestarts << ", \"world_restarts\": " << c.worldRestarts
+        << ", \"ticks_missing\": " << c.ticksMissing << ", \"unheard_since_restart\": [";
+    for (std::size_t k = 0; k < c.unheardSinceRestart.size(); ++k) {
+        out << (k > 0 ? ", " : "") << c.unheardSinceRestart[k];
+    }
+    out << "]}";
+    return out.str();
+}
+
+/// The placement's figures at the end, and how the robots stand on the area's levels.
+std::string finalPlacementFields(const core::PlacementMetrics& m) {
+    std::ostringstream out;
+    out << "  \"coverage_rate\": " << files::number(m.coverageRate) << ",\n"
+        << "  \"covered_cells\": " << m.coveredCells << ",\n"
+        << "  \"area_cells\": " << m.areaCells << ",\n"
+        << "  \"entropy\": " << files::number(m.entropy) << ",\n"
+        << "  \"entropy_normalized\": " << files::number(m.entropyNormalized) << ",\n"
+        << "  \"nn_distance_mean\": " << files::number(m.nearestNeighbourMean) << ",\n"
+        << "  \"nn_distance_cv\": " << files::number(m.nearestNeighbourCv) << ",\n";
+    return out.str();
+}
+
 }  // namespace
 
 std::string summaryJson(const RunSummary& s) {
@@ -364,60 +427,24 @@ std::string summaryJson(const RunSummary& s) {
         << "  \"sample_every_ticks\": " << s.sampleEveryTicks << ",\n"
         << "  \"convergence_tick\": " << (s.convergenceTick ? std::to_string(*s.convergenceTick) : "null")
         << ",\n"
-        << "  \"coverage_rate\": " << files::number(m.coverageRate) << ",\n"
-        << "  \"covered_cells\": " << m.coveredCells << ",\n"
-        << "  \"area_cells\": " << m.areaCells << ",\n"
-        << "  \"entropy\": " << files::number(m.entropy) << ",\n"
-        << "  \"entropy_normalized\": " << files::number(m.entropyNormalized) << ",\n"
-        << "  \"nn_distance_mean\": " << files::number(m.nearestNeighbourMean) << ",\n"
-        << "  \"nn_distance_cv\": " << files::number(m.nearestNeighbourCv) << ",\n"
-        << "  \"total_distance\": " << files::number(s.totalDistance) << ",\n"
+        << finalPlacementFields(m) << "  \"total_distance\": " << files::number(s.totalDistance) << ",\n"
         << "  \"robots_per_level\": [";
     for (std::size_t k = 0; k < m.robotsPerLevel.size(); ++k) {
         out << (k ? ", " : "") << m.robotsPerLevel[k];
     }
     out << "],\n"
-        << "  \"link_configured\": {\"loss\": " << files::number(s.link.lossProbability)
-        << ", \"burst_start\": " << files::number(s.link.burstStart)
-        << ", \"burst_end\": " << files::number(s.link.burstEnd)
-        << ", \"latency_ms\": " << files::number(s.link.latencyMs)
-        << ", \"jitter_ms\": " << files::number(s.link.jitterMs)
-        << ", \"range_cells\": " << files::number(s.link.rangeCells) << "}";
+        << "  \"link_configured\": " << linkJson(s.link);
     if (s.network) {
         out << ",\n  \"network\": " << networkJson(*s.network);
     }
     if (!s.partitions.empty()) {
-        out << ",\n  \"partitions\": [";
-        for (std::size_t k = 0; k < s.partitions.size(); ++k) {
-            const PartitionEffect& e = s.partitions[k];
-            out << (k ? ",\n    " : "\n    ") << "{\"start_tick\": " << e.partition.startTick
-                << ", \"end_tick\": " << e.partition.endTick << ", \"agents\": [";
-            for (std::size_t i = 0; i < e.partition.group.size(); ++i) {
-                out << (i ? ", " : "") << e.partition.group[i];
-            }
-            out << "], \"coverage_at_start\": " << files::number(e.coverageAtStart)
-                << ", \"coverage_at_heal\": " << files::number(e.coverageAtHeal)
-                << ", \"coverage_final\": " << files::number(e.coverageFinal)
-                << ", \"recovered_tick\": " << (e.recoveredTick ? std::to_string(*e.recoveredTick) : "null")
-                << "}";
-        }
-        out << "\n  ]";
+        out << ",\n  \"partitions\": " << partitionsJson(s.partitions);
     }
     if (s.kernel) {
-        const KernelImpairment& k = *s.kernel;
-        out << ",\n  \"kernel_configured\": {\"loss\": " << files::number(k.lossProbability)
-            << ", \"delay_ms\": " << files::number(k.delayMs)
-            << ", \"jitter_ms\": " << files::number(k.jitterMs)
-            << ", \"tc_netem_in_kernel\": " << (k.netemInKernel ? "true" : "false") << "}";
+        out << ",\n  \"kernel_configured\": " << kernelJson(*s.kernel);
     }
     if (s.continuity) {
-        out << ",\n  \"record\": {\"monitor_restarts\": " << s.continuity->monitorRestarts
-            << ", \"world_restarts\": " << s.continuity->worldRestarts
-            << ", \"ticks_missing\": " << s.continuity->ticksMissing << ", \"unheard_since_restart\": [";
-        for (std::size_t k = 0; k < s.continuity->unheardSinceRestart.size(); ++k) {
-            out << (k > 0 ? ", " : "") << s.continuity->unheardSinceRestart[k];
-        }
-        out << "]}";
+        out << ",\n  \"record\": " << continuityJson(*s.continuity);
     }
     out << "\n}\n";
     return out.str();
@@ -554,22 +581,17 @@ core::Result<RunRecord> readRunDirectory(const std::string& dir) {
         dir);
 }
 
-core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::string& dir) {
-    namespace fs = std::filesystem;
-    const auto where = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
-    RunRecord record;
-    const auto summary = read("summary.json");
-    if (!summary) {
-        return core::Error{where("summary.json") + ": cannot open it (is " + dir + " a run directory?)"};
-    }
-    RunSummary& s = record.summary;
-    s.scenario = summaryString(*summary, "scenario");
-    s.mode = summaryString(*summary, "mode");
-    s.controller = summaryString(*summary, "controller");
-    const auto agents = summaryCount(*summary, "agents", core::kMaxAgents, where("summary.json"));
-    const auto ticks = summaryCount(*summary, "ticks", core::kMaxTicks, where("summary.json"));
-    const auto rCov = summaryPositive(*summary, "r_cov", where("summary.json"));
-    const auto tickMs = summaryPositive(*summary, "tick_ms", where("summary.json"));
+namespace {
+
+/// What a record's summary.json says (`file`: its path, for the messages), into `s`.
+core::Status readSummary(const std::string& summary, const std::string& file, RunSummary& s) {
+    s.scenario = summaryString(summary, "scenario");
+    s.mode = summaryString(summary, "mode");
+    s.controller = summaryString(summary, "controller");
+    const auto agents = summaryCount(summary, "agents", core::kMaxAgents, file);
+    const auto ticks = summaryCount(summary, "ticks", core::kMaxTicks, file);
+    const auto rCov = summaryPositive(summary, "r_cov", file);
+    const auto tickMs = summaryPositive(summary, "tick_ms", file);
     for (const std::string& fault : {agents.error(), ticks.error(), rCov.error(), tickMs.error()}) {
         if (!fault.empty()) {
             return core::Error{fault};
@@ -578,23 +600,21 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     s.agents = agents.value();
     s.ticks = ticks.value();
     // Records made before sampling hold every tick.
-    if (summaryNumber(*summary, "sample_every_ticks")) {
-        const auto every =
-            summaryCount(*summary, "sample_every_ticks", core::kMaxTicks, where("summary.json"));
+    if (summaryNumber(summary, "sample_every_ticks")) {
+        const auto every = summaryCount(summary, "sample_every_ticks", core::kMaxTicks, file);
         if (!every || every.value() < 1) {
-            return core::Error{every ? where("summary.json") + ": \"sample_every_ticks\" must be at least 1"
-                                     : every.error()};
+            return core::Error{every ? file + ": \"sample_every_ticks\" must be at least 1" : every.error()};
         }
         s.sampleEveryTicks = every.value();
     }
     s.rCovCells = rCov.value();
     s.tickMs = tickMs.value();
-    const auto alive = summaryCount(*summary, "alive", core::kMaxAgents, where("summary.json"));
-    const auto convergence = summaryConvergence(*summary, where("summary.json"));
-    const auto coverage = summaryMeasure(*summary, "coverage_rate", where("summary.json"));
-    const auto entropy = summaryMeasure(*summary, "entropy", where("summary.json"));
-    const auto entropyNormalized = summaryMeasure(*summary, "entropy_normalized", where("summary.json"));
-    const auto distance = summaryMeasure(*summary, "total_distance", where("summary.json"));
+    const auto alive = summaryCount(summary, "alive", core::kMaxAgents, file);
+    const auto convergence = summaryConvergence(summary, file);
+    const auto coverage = summaryMeasure(summary, "coverage_rate", file);
+    const auto entropy = summaryMeasure(summary, "entropy", file);
+    const auto entropyNormalized = summaryMeasure(summary, "entropy_normalized", file);
+    const auto distance = summaryMeasure(summary, "total_distance", file);
     for (const std::string& fault : {alive.error(), convergence.error(), coverage.error(), entropy.error(),
                                      entropyNormalized.error(), distance.error()}) {
         if (!fault.empty()) {
@@ -607,6 +627,22 @@ core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::stri
     s.final.entropy = entropy.value();
     s.final.entropyNormalized = entropyNormalized.value();
     s.totalDistance = distance.value();
+    return {};
+}
+
+}  // namespace
+
+core::Result<RunRecord> parseRunFiles(const RunFileReader& read, const std::string& dir) {
+    namespace fs = std::filesystem;
+    const auto where = [&](const std::string& name) { return (fs::path(dir) / name).string(); };
+    RunRecord record;
+    const auto summary = read("summary.json");
+    if (!summary) {
+        return core::Error{where("summary.json") + ": cannot open it (is " + dir + " a run directory?)"};
+    }
+    if (const core::Status known = readSummary(*summary, where("summary.json"), record.summary); !known) {
+        return core::Error{known.error()};
+    }
 
     const auto metrics = read("metrics.csv");
     if (!metrics) {

@@ -379,73 +379,78 @@ core::Status writeScenePng(const Scene& scene, const std::string& path, double p
     return writePng(surface.get(), path);
 }
 
-core::Status writePlotPng(const Plot& plot, const std::string& path, int width, int height) {
+namespace {
+
+/// Where a plot's data go on its image: the data's ranges, padded, and the plotting rectangle.
+struct PlotFrame {
     double xMin = INFINITY, xMax = -INFINITY, yMin = INFINITY, yMax = -INFINITY;
+    double left = 80, right = 20, top = 56, bottom = 50;
+    double plotW = 0, plotH = 0;
+
+    double px(double x) const { return left + (x - xMin) / (xMax - xMin) * plotW; }
+    double py(double y) const { return top + (1.0 - (y - yMin) / (yMax - yMin)) * plotH; }
+};
+
+/// The frame of `plot` on a `width` x `height` image; none when it has no data.
+std::optional<PlotFrame> frameOf(const Plot& plot, int width, int height) {
+    PlotFrame f;
     for (const Series& s : plot.series) {
         for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-            xMin = std::min(xMin, s.x[i]);
-            xMax = std::max(xMax, s.x[i]);
-            yMin = std::min({yMin, s.y[i], i < s.yLow.size() ? s.yLow[i] : s.y[i]});
-            yMax = std::max({yMax, s.y[i], i < s.yHigh.size() ? s.yHigh[i] : s.y[i]});
+            f.xMin = std::min(f.xMin, s.x[i]);
+            f.xMax = std::max(f.xMax, s.x[i]);
+            f.yMin = std::min({f.yMin, s.y[i], i < s.yLow.size() ? s.yLow[i] : s.y[i]});
+            f.yMax = std::max({f.yMax, s.y[i], i < s.yHigh.size() ? s.yHigh[i] : s.y[i]});
         }
     }
-    if (!(xMin <= xMax)) {
-        return core::Error{path + ": nothing to plot (no data)"};
+    if (!(f.xMin <= f.xMax)) {
+        return std::nullopt;
     }
     if (!plot.xTickLabels.empty()) {
-        xMin = -0.5;
-        xMax = static_cast<double>(plot.xTickLabels.size()) - 0.5;
+        f.xMin = -0.5;
+        f.xMax = static_cast<double>(plot.xTickLabels.size()) - 0.5;
     }
-    if (xMax - xMin < 1e-9) {
-        xMin -= 1;
-        xMax += 1;
+    if (f.xMax - f.xMin < 1e-9) {
+        f.xMin -= 1;
+        f.xMax += 1;
     } else if (plot.xTickLabels.empty()) {
-        const double xPad = 0.03 * (xMax - xMin);  // so that end points and their bars are not cut
-        xMin -= xPad;
-        xMax += xPad;
+        const double xPad = 0.03 * (f.xMax - f.xMin);  // so that end points and their bars are not cut
+        f.xMin -= xPad;
+        f.xMax += xPad;
     }
-    const double pad = std::max(1e-9, 0.05 * (yMax - yMin));
-    yMin = plot.yMin.value_or(yMin - pad);
-    yMax = plot.yMax.value_or(yMax + pad);
-    if (yMax - yMin < 1e-9) {
-        yMin -= 1;
-        yMax += 1;
+    const double pad = std::max(1e-9, 0.05 * (f.yMax - f.yMin));
+    f.yMin = plot.yMin.value_or(f.yMin - pad);
+    f.yMax = plot.yMax.value_or(f.yMax + pad);
+    if (f.yMax - f.yMin < 1e-9) {
+        f.yMin -= 1;
+        f.yMax += 1;
     }
+    f.bottom = plot.xTickLabels.empty() ? 50 : 120;
+    f.plotW = width - f.left - f.right;
+    f.plotH = height - f.top - f.bottom;
+    return f;
+}
 
-    auto made = newSurface(width, height, path);
-    if (!made) {
-        return core::Error{made.error()};
-    }
-    const SurfacePtr surface = std::move(made).value();
-    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
-    cairo_t* cr = context.get();
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    const double left = 80, right = 20, top = 56, bottom = plot.xTickLabels.empty() ? 50 : 120;
-    const double plotW = width - left - right;
-    const double plotH = height - top - bottom;
-    const auto px = [&](double x) { return left + (x - xMin) / (xMax - xMin) * plotW; };
-    const auto py = [&](double y) { return top + (1.0 - (y - yMin) / (yMax - yMin)) * plotH; };
-
+/// The grid, the ticks and their labels, the box, the title and the axis labels.
+void drawAxes(cairo_t* cr, const Plot& plot, const PlotFrame& f, int height) {
     cairo_set_line_width(cr, 1);
     cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
-    const double yStep = tickStep(yMax - yMin, 6);
-    for (double y = std::ceil(yMin / yStep) * yStep; y <= yMax + 1e-9; y += yStep) {
-        cairo_move_to(cr, left, py(y));
-        cairo_line_to(cr, left + plotW, py(y));
+    const double yStep = tickStep(f.yMax - f.yMin, 6);
+    for (double y = std::ceil(f.yMin / yStep) * yStep; y <= f.yMax + 1e-9; y += yStep) {
+        cairo_move_to(cr, f.left, f.py(y));
+        cairo_line_to(cr, f.left + f.plotW, f.py(y));
         cairo_stroke(cr);
-        drawText(cr, left - 6, py(y) + 4, tickText(y), 11, false, true);
+        drawText(cr, f.left - 6, f.py(y) + 4, tickText(y), 11, false, true);
         cairo_set_source_rgb(cr, 0.88, 0.88, 0.88);
     }
     if (plot.xTickLabels.empty()) {
-        const double xStep = tickStep(xMax - xMin, 8);
-        for (double x = std::ceil(xMin / xStep) * xStep; x <= xMax + 1e-9; x += xStep) {
-            drawText(cr, px(x) - 8, top + plotH + 18, tickText(x), 11);
+        const double xStep = tickStep(f.xMax - f.xMin, 8);
+        for (double x = std::ceil(f.xMin / xStep) * xStep; x <= f.xMax + 1e-9; x += xStep) {
+            drawText(cr, f.px(x) - 8, f.top + f.plotH + 18, tickText(x), 11);
         }
     } else {
         for (std::size_t i = 0; i < plot.xTickLabels.size(); ++i) {
             cairo_save(cr);
-            cairo_move_to(cr, px(static_cast<double>(i)) - 4, top + plotH + 12);
+            cairo_move_to(cr, f.px(static_cast<double>(i)) - 4, f.top + f.plotH + 12);
             cairo_rotate(cr, M_PI / 4);
             cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
             cairo_set_font_size(cr, 10);
@@ -454,18 +459,21 @@ core::Status writePlotPng(const Plot& plot, const std::string& path, int width, 
         }
     }
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    cairo_rectangle(cr, left, top, plotW, plotH);
+    cairo_rectangle(cr, f.left, f.top, f.plotW, f.plotH);
     cairo_stroke(cr);
-    drawText(cr, left, 24, plot.title, 15);
-    drawText(cr, left + plotW / 2 - 30, height - 8, plot.xLabel, 12);
+    drawText(cr, f.left, 24, plot.title, 15);
+    drawText(cr, f.left + f.plotW / 2 - 30, height - 8, plot.xLabel, 12);
     cairo_save(cr);
-    cairo_move_to(cr, 20, top + plotH / 2 + 40);
+    cairo_move_to(cr, 20, f.top + f.plotH / 2 + 40);
     cairo_rotate(cr, -M_PI / 2);
     cairo_set_font_size(cr, 12);
     cairo_show_text(cr, plot.yLabel.c_str());
     cairo_restore(cr);
+}
 
-    cairo_rectangle(cr, left, top, plotW, plotH);
+/// Each series in its colour, within the box: its error bars, then its line or its points.
+void drawSeries(cairo_t* cr, const Plot& plot, const PlotFrame& f) {
+    cairo_rectangle(cr, f.left, f.top, f.plotW, f.plotH);
     cairo_clip(cr);
     for (std::size_t k = 0; k < plot.series.size(); ++k) {
         const Series& s = plot.series[k];
@@ -475,18 +483,18 @@ core::Status writePlotPng(const Plot& plot, const std::string& path, int width, 
         const bool bars = !s.yLow.empty() && s.yLow.size() == s.y.size() && s.yHigh.size() == s.y.size();
         const std::size_t n = std::min(s.x.size(), s.y.size());
         for (std::size_t i = 0; bars && i < n; ++i) {
-            cairo_move_to(cr, px(s.x[i]), py(s.yLow[i]));
-            cairo_line_to(cr, px(s.x[i]), py(s.yHigh[i]));
+            cairo_move_to(cr, f.px(s.x[i]), f.py(s.yLow[i]));
+            cairo_line_to(cr, f.px(s.x[i]), f.py(s.yHigh[i]));
             cairo_stroke(cr);
         }
         for (std::size_t i = 0; i < n; ++i) {
             if (s.points) {
-                cairo_arc(cr, px(s.x[i]), py(s.y[i]), 3.5, 0, 2 * M_PI);
+                cairo_arc(cr, f.px(s.x[i]), f.py(s.y[i]), 3.5, 0, 2 * M_PI);
                 cairo_fill(cr);
             } else if (i == 0) {
-                cairo_move_to(cr, px(s.x[i]), py(s.y[i]));
+                cairo_move_to(cr, f.px(s.x[i]), f.py(s.y[i]));
             } else {
-                cairo_line_to(cr, px(s.x[i]), py(s.y[i]));
+                cairo_line_to(cr, f.px(s.x[i]), f.py(s.y[i]));
             }
         }
         if (!s.points) {
@@ -494,18 +502,42 @@ core::Status writePlotPng(const Plot& plot, const std::string& path, int width, 
         }
     }
     cairo_reset_clip(cr);
-    // The legend: one line between the title and the plot, left to right.
-    double legendX = left;
+}
+
+/// The legend: one line between the title and the plot, left to right.
+void drawLegend(cairo_t* cr, const Plot& plot, const PlotFrame& f) {
+    double legendX = f.left;
     for (std::size_t k = 0; k < plot.series.size(); ++k) {
         setColour(cr, kPalette[k % std::size(kPalette)]);
-        cairo_rectangle(cr, legendX, top - 16, 14, 4);
+        cairo_rectangle(cr, legendX, f.top - 16, 14, 4);
         cairo_fill(cr);
         cairo_set_font_size(cr, 11);
         cairo_text_extents_t extents;
         cairo_text_extents(cr, plot.series[k].name.c_str(), &extents);
-        drawText(cr, legendX + 20, top - 11, plot.series[k].name, 11);
+        drawText(cr, legendX + 20, f.top - 11, plot.series[k].name, 11);
         legendX += 20 + extents.x_advance + 24;
     }
+}
+
+}  // namespace
+
+core::Status writePlotPng(const Plot& plot, const std::string& path, int width, int height) {
+    const std::optional<PlotFrame> frame = frameOf(plot, width, height);
+    if (!frame) {
+        return core::Error{path + ": nothing to plot (no data)"};
+    }
+    auto made = newSurface(width, height, path);
+    if (!made) {
+        return core::Error{made.error()};
+    }
+    const SurfacePtr surface = std::move(made).value();
+    ContextPtr context(cairo_create(surface.get()), &cairo_destroy);
+    cairo_t* cr = context.get();
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    drawAxes(cr, plot, *frame, height);
+    drawSeries(cr, plot, *frame);
+    drawLegend(cr, plot, *frame);
     return writePng(surface.get(), path);
 }
 
