@@ -4,8 +4,8 @@ add_library(swarm_agent src/agent_app.cpp src/beacon_intake.cpp src/beacon_links
 add_library(swarm::agent ALIAS swarm_agent)
 target_include_directories(swarm_agent PUBLIC include)
 target_compile_features(swarm_agent PUBLIC cxx_std_20)
-target_link_libraries(swarm_agent PUBLIC swarm::dds swarm::config PRIVATE swarm::app swarm::schedule spdlog::spdlog swarm::warnings)
+target_link_libraries(swarm_agent PUBLIC swarm::dds swarm::config PRIVATE swarm::dds_process swarm::schedule spdlog::spdlog swarm::warnings)
 
 add_executable(swarm-agent main.cpp)
-target_link_libraries(swarm-agent PRIVATE swarm::agent swarm::app CLI11::CLI11 spdlog::spdlog swarm::warnings)
+target_link_libraries(swarm-agent PRIVATE swarm::agent swarm::dds_process CLI11::CLI11 spdlog::spdlog swarm::warnings)
 set_target_properties(swarm-agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

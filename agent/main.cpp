@@ -9,9 +9,9 @@
 #include "swarm/agent/agent_app.hpp"
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/exit_code.hpp"
-#include "swarm/app/network_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/dds/node_key.hpp"
+#include "swarm/dds_process/network_flags.hpp"
 
 int main(int argc, char** argv) {
     CLI::App cli{"swarm-agent: a DVF robot as a process (or several robots sharing one), talking DDS"};

@@ -7,6 +7,6 @@ target_compile_features(swarm_commands PUBLIC cxx_std_20)
 target_link_libraries(swarm_commands PUBLIC swarm::config swarm::record PRIVATE swarm::app swarm::render swarm::sim swarm::web swarm::warnings Threads::Threads)
 
 add_executable(swarm main.cpp)
-target_link_libraries(swarm PRIVATE swarm::commands swarm::launch swarm::bench swarm::app CLI11::CLI11 swarm::warnings)
+target_link_libraries(swarm PRIVATE swarm::commands swarm::launch swarm::bench swarm::dds_process CLI11::CLI11 swarm::warnings)
 add_dependencies(swarm swarm-world swarm-agent swarm-monitor swarm-netdelay)
 set_target_properties(swarm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

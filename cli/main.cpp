@@ -3,11 +3,11 @@
 #include <CLI/CLI.hpp>
 
 #include "swarm/app/command_line.hpp"
-#include "swarm/app/network_flags.hpp"
-#include "swarm/app/run_scenario.hpp"
+#include "swarm/app/impairment_flags.hpp"
 #include "swarm/bench/bench_commands.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/core/limits.hpp"
+#include "swarm/dds_process/network_flags.hpp"
 #include "swarm/launch/impair.hpp"
 #include "swarm/launch/mailboxes.hpp"
 #include "swarm/launch/network_choice.hpp"

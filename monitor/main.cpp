@@ -6,8 +6,9 @@
 
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/exit_code.hpp"
-#include "swarm/app/network_flags.hpp"
+#include "swarm/app/impairment_flags.hpp"
 #include "swarm/app/process.hpp"
+#include "swarm/dds_process/network_flags.hpp"
 #include "swarm/monitor/monitor_app.hpp"
 
 int main(int argc, char** argv) {

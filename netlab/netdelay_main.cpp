@@ -22,7 +22,7 @@
 
 #include "swarm/app/command_line.hpp"
 #include "swarm/app/exit_code.hpp"
-#include "swarm/app/network_flags.hpp"
+#include "swarm/app/impairment_flags.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/netlab/delay_line.hpp"
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Fails when a function in the given C++ files is longer than LIMIT lines (CONTRIBUTING: a run() wires
-named parts; no function in agent/, world/, monitor/, cli/, launch/, netlab/ or bench/ over 80 lines).
+named parts; no function in the tree over 80 lines).
 
 A function is a definition whose header ends its line with '{' at the indentation of its enclosing scope
 (clang-formatted code: scripts/lint checks that first); its length runs from that line to its closing brace.

@@ -45,7 +45,7 @@ add_executable(swarm_unit_tests
   unit/writing_cells_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::launch swarm::netlab swarm::bench swarm::dds swarm::world swarm::monitor swarm::agent swarm::schedule
+target_link_libraries(swarm_unit_tests PRIVATE swarm::core swarm::dds_process swarm::config swarm::record swarm::render PkgConfig::CAIRO swarm::sim swarm::commands swarm::launch swarm::netlab swarm::bench swarm::dds swarm::world swarm::monitor swarm::agent swarm::schedule
                                                swarm::warnings GTest::gtest_main)
 gtest_discover_tests(swarm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -16,7 +16,6 @@
 #include "swarm/agent/tick_schedule.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
-#include "swarm/app/run_scenario.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/controllers.hpp"
@@ -25,6 +24,7 @@
 #include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/dds_process/run_scenario.hpp"
 #include "swarm_msgsPubSubTypes.h"
 
 namespace swarm::agent {

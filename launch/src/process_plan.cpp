@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "swarm/app/network_flags.hpp"
+#include "swarm/app/impairment_flags.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/netlab/kernel_impairment.hpp"

@@ -14,7 +14,6 @@
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
 #include "swarm/app/progress.hpp"
-#include "swarm/app/run_scenario.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/convergence.hpp"
 #include "swarm/core/metrics.hpp"
@@ -23,6 +22,7 @@
 #include "swarm/dds/sample_file.hpp"
 #include "swarm/dds/state_intake.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/dds_process/run_scenario.hpp"
 #include "swarm/monitor/checkpoint.hpp"
 #include "swarm/monitor/node_links.hpp"
 #include "swarm/monitor/robot_tracks.hpp"
@@ -425,9 +425,11 @@ class Session {
             const bool settled = figures_.allJoinedSeconds &&
                                  app::nsToSeconds(now - figures_.bootNs) > *figures_.allJoinedSeconds + 5.0;
             if (running && settled) {
+                // Heard within the last two ticks: what an agent counts as fresh
+                // (core::Perception::visitFreshInRange).
                 const std::vector<std::uint32_t> inRange =
                     tracks_.inRangeOf(t.agent_id(), spec_->robot.perceptionCells, spec_->partitions,
-                                      static_cast<int>(t.tick()));
+                                      static_cast<int>(t.tick()), now - 2 * control_->tick_ns());
                 figures_.inRangeExpected += inRange.size();
                 figures_.inRangeHeard += std::min<std::uint64_t>(t.in_range_fresh(), inRange.size());
                 nodeLinks_.count(t.agent_id(), inRange, t.by_node());

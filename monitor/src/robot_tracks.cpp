@@ -100,16 +100,16 @@ std::vector<Silenced> RobotTracks::silent(long long nowNs, long long silenceNs, 
 }
 
 std::vector<std::uint32_t> RobotTracks::inRangeOf(std::uint32_t id, double rangeCells,
-                                                  const std::vector<core::Partition>& partitions,
-                                                  int tick) const {
+                                                  const std::vector<core::Partition>& partitions, int tick,
+                                                  long long heardSinceNs) const {
     std::vector<std::uint32_t> inRange;
     const auto self = tracks_.find(id);
     if (self == tracks_.end()) {
         return inRange;
     }
     for (const auto& [other, t] : tracks_) {
-        if (other != id && t.alive && (t.pos - self->second.pos).norm() <= rangeCells &&
-            !core::anyCuts(partitions, tick, id, other)) {
+        if (other != id && t.alive && t.lastHeardNs >= heardSinceNs &&
+            (t.pos - self->second.pos).norm() <= rangeCells && !core::anyCuts(partitions, tick, id, other)) {
             inRange.push_back(other);
         }
     }

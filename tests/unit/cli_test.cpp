@@ -4,10 +4,10 @@
 #include <sstream>
 
 #include "swarm/app/exit_code.hpp"
-#include "swarm/app/network_flags.hpp"
 #include "swarm/bench/stats.hpp"
 #include "swarm/cli/commands.hpp"
 #include "swarm/config/data_dir.hpp"
+#include "swarm/dds_process/network_flags.hpp"
 #include "swarm/netlab/kernel_impairment.hpp"
 #include "swarm/record/run_record.hpp"
 #include "test_support.hpp"

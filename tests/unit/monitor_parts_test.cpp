@@ -157,10 +157,10 @@ TEST(RobotTracks, TheScenariosFailuresGoAtOnceAndTheNeighboursInRangeAreTheAlive
     tracks.hear(beacon(1, {3, 4}, 1, 1), 0);   // 5 cells away
     tracks.hear(beacon(2, {0, 9}, 1, 1), 0);   // 9
     tracks.hear(beacon(3, {0, 20}, 1, 1), 0);  // 20
-    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0).size(), 2u);
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0, 0).size(), 2u);
     EXPECT_EQ(tracks.fail({2}), std::vector<std::uint32_t>{2});
-    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0).size(), 1u) << "a lost robot is not expected to be heard";
-    EXPECT_TRUE(tracks.inRangeOf(42, 10, {}, 0).empty());
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 0, 0).size(), 1u) << "a lost robot is not expected to be heard";
+    EXPECT_TRUE(tracks.inRangeOf(42, 10, {}, 0, 0).empty());
 }
 
 TEST(RobotTracks, ANeighbourTheScenariosPartitionCutsOffIsNotExpectedToBeHeardWhileItLasts) {
@@ -169,10 +169,19 @@ TEST(RobotTracks, ANeighbourTheScenariosPartitionCutsOffIsNotExpectedToBeHeardWh
     tracks.hear(beacon(1, {3, 4}, 1, 1), 0);
     tracks.hear(beacon(2, {0, 9}, 1, 1), 0);
     const std::vector<core::Partition> partitions = {{10, 20, {1}}};  // robot 1 apart from ticks 10 to 19
-    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 9), (std::vector<std::uint32_t>{1, 2}));
-    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 10), (std::vector<std::uint32_t>{2}));
-    EXPECT_TRUE(tracks.inRangeOf(1, 10, partitions, 19).empty());
-    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 20), (std::vector<std::uint32_t>{1, 2}));
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 9, 0), (std::vector<std::uint32_t>{1, 2}));
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 10, 0), (std::vector<std::uint32_t>{2}));
+    EXPECT_TRUE(tracks.inRangeOf(1, 10, partitions, 19, 0).empty());
+    EXPECT_EQ(tracks.inRangeOf(0, 10, partitions, 20, 0), (std::vector<std::uint32_t>{1, 2}));
+}
+
+TEST(RobotTracks, ANeighbourTheMonitorHasNotHeardLatelyIsNotExpectedToBeHeard) {
+    RobotTracks tracks;
+    tracks.hear(beacon(0, {0, 0}, 1, 1), 3 * kSecond);
+    tracks.hear(beacon(1, {3, 4}, 1, 1), 1 * kSecond);  // killed, not lost yet
+    tracks.hear(beacon(2, {0, 9}, 1, 1), 3 * kSecond);
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 30, 2 * kSecond), std::vector<std::uint32_t>{2});
+    EXPECT_EQ(tracks.inRangeOf(0, 10, {}, 30, kSecond), (std::vector<std::uint32_t>{1, 2}));
 }
 
 TEST(RobotTracks, ARobotTheScenarioFailedStaysLostThoughABeaconItSentBeforeComesAfter) {

@@ -7,7 +7,6 @@
 
 #include "swarm/app/exit_code.hpp"
 #include "swarm/app/process.hpp"
-#include "swarm/app/run_scenario.hpp"
 #include "swarm/core/controllers.hpp"
 #include "swarm/core/dynamics.hpp"
 #include "swarm/core/file.hpp"

@@ -88,12 +88,16 @@ class RobotTracks {
     /// since, lost now.
     std::vector<Silenced> silent(long long nowNs, long long silenceNs, long long rediscoveryNs);
 
-    /// The other alive robots within `rangeCells` of robot `id` (none when unknown) that none of the
-    /// scenario's `partitions` cuts off from it at `tick`, in id order: the neighbours it should hear. A
-    /// partition is part of the scenario, as the link model is: delivery is measured against what the model
-    /// lets through, and a partition is never reported as loss between nodes.
+    /// The other alive robots within `rangeCells` of robot `id` (none when unknown), heard at or after
+    /// `heardSinceNs`, that none of the scenario's `partitions` cuts off from it at `tick`, in id order: the
+    /// neighbours it should hear. A partition is part of the scenario, as the link model is: delivery is
+    /// measured against what the model lets through, and a partition is never reported as loss between
+    /// nodes. A robot the monitor has not heard lately is not expected either: a killed one stays alive
+    /// here until its silence is long enough to call it lost, and its neighbours no longer hear it from
+    /// the moment it died.
     std::vector<std::uint32_t> inRangeOf(std::uint32_t id, double rangeCells,
-                                         const std::vector<core::Partition>& partitions, int tick) const;
+                                         const std::vector<core::Partition>& partitions, int tick,
+                                         long long heardSinceNs) const;
 
     /// The state sampled at `tick`; `distanceBefore` is the record's distance when this monitor took over.
     SwarmSnapshot snapshot(int tick, double distanceBefore) const;

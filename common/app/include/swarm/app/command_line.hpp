@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "swarm/app/exit_code.hpp"
+#include "swarm/core/controllers.hpp"
 
 namespace swarm::app {
 
@@ -83,6 +84,13 @@ inline CLI::Validator wholeNumber() {
             return whole ? std::string() : text + " is not a whole number from 0 to 18446744073709551615";
         },
         "0 to 2^64-1", "");
+}
+
+/// --controller NAME: the robots run NAME (with its defaults unless the scenario chose it and set them).
+/// CLI11 refuses another name with the allowed ones (exit 2).
+inline void addControllerFlag(CLI::App& cli, std::optional<std::string>& controller) {
+    cli.add_option("--controller", controller, "The robots' controller, replacing the scenario's")
+        ->check(CLI::IsMember(core::controllerNames()));
 }
 
 }  // namespace swarm::app

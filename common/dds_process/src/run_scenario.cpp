@@ -1,4 +1,4 @@
-#include "swarm/app/run_scenario.hpp"
+#include "swarm/dds_process/run_scenario.hpp"
 
 #include <vector>
 
@@ -23,11 +23,6 @@ core::Result<config::ScenarioSpec> scenarioOfRun(const msg::RunControl& control)
     spec.maxTicks = static_cast<int>(control.max_ticks());
     spec.link = dds::fromMessage(control.link());  // the world's, with the command line's overrides
     return spec;
-}
-
-void addControllerFlag(CLI::App& cli, std::optional<std::string>& controller) {
-    cli.add_option("--controller", controller, "The robots' controller, replacing the scenario's")
-        ->check(CLI::IsMember(core::controllerNames()));
 }
 
 }  // namespace swarm::app
