@@ -241,6 +241,10 @@ class AgentRun {
         }
         spec_ = std::move(parsed).value();
         spec_.map = area_.grid();
+        if (spec_.map.insideCount() == 0) {
+            // Bad data from the world: no robot could start anywhere (core::loadPgm refuses such a file).
+            return stopWith(app::kExitFailure, "the world's map has no inside cell: nothing to cover");
+        }
         boundary_.emplace(spec_.map);
         area_.takeChanges();
         for (auto& r : robots_) {

@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
-#include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "swarm/core/rng.hpp"
+#include "swarm/schedule/schedule.hpp"
 #include "test_support.hpp"
 
 using namespace swarm::core;
@@ -74,6 +74,16 @@ TEST(InsideCellRanks, TheKthIsTheKthInsideCellInRowMajorOrder) {
         for (std::size_t k = 0; k < listed.size(); ++k) {
             ASSERT_EQ(ranks.at(k), listed[k]) << width << " x " << height << ", rank " << k;
         }
-        EXPECT_THROW(ranks.at(listed.size()), std::out_of_range);
+        EXPECT_EQ(ranks.at(listed.size()), std::nullopt);
     }
+}
+
+TEST(InsideCellRanks, AMapWithNoInsideCellHasNoneToGiveAndNoPointIsDrawnInside) {
+    const AreaGrid outside(10, 10);
+    const InsideCellRanks ranks(outside);
+    EXPECT_EQ(ranks.count(), 0u);
+    EXPECT_EQ(ranks.at(0), std::nullopt);
+    Rng rng(1, 0);
+    EXPECT_EQ(swarm::schedule::randomInsidePoint(ranks, rng), swarm::core::Vec2(0.0, 0.0))
+        << "the corner, documented: loadPgm and the agent refuse such a map before any robot is placed";
 }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <stdexcept>
 #include <string>
 
 namespace swarm::core {
@@ -78,7 +77,10 @@ bool changedWithin(std::span<const Cell> changed, const Vec2& position, double r
     });
 }
 
-Cell InsideCellRanks::at(std::size_t k) const {
+std::optional<Cell> InsideCellRanks::at(std::size_t k) const {
+    if (k >= count_) {
+        return std::nullopt;
+    }
     // The last block with fewer than k + 1 inside cells before it holds the one of rank k.
     const auto block =
         static_cast<std::size_t>(std::upper_bound(before_.begin(), before_.end(), k) - before_.begin() - 1);
@@ -87,11 +89,10 @@ Cell InsideCellRanks::at(std::size_t k) const {
     for (std::size_t cell = block * kBlockCells; cell < levels.size(); ++cell) {
         if (levels[cell] > 0 && rank++ == k) {
             const auto width = static_cast<std::size_t>(grid_.width());
-            return {static_cast<int>(cell / width), static_cast<int>(cell % width)};
+            return Cell{static_cast<int>(cell / width), static_cast<int>(cell % width)};
         }
     }
-    throw std::out_of_range("InsideCellRanks::at: rank " + std::to_string(k) + " of " +
-                            std::to_string(count_));
+    return std::nullopt;  // not reached: count_ counts the cells the loop goes through
 }
 
 }  // namespace swarm::core

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "swarm/core/dynamics.hpp"
 
@@ -16,8 +17,12 @@ constexpr int kPlacementTries = 1000;
 }  // namespace
 
 Vec2 randomInsidePoint(const core::InsideCellRanks& cells, core::Rng& rng) {
-    const core::Cell cell = cells.at(rng.below(cells.count()));
-    return {cell.col + rng.uniform01(), cell.row + rng.uniform01()};
+    const std::optional<core::Cell> cell =
+        cells.count() > 0 ? cells.at(rng.below(cells.count())) : std::nullopt;
+    if (!cell) {
+        return {0.0, 0.0};
+    }
+    return {cell->col + rng.uniform01(), cell->row + rng.uniform01()};
 }
 
 std::vector<Vec2> initialPositions(const config::ScenarioSpec& spec, core::Rng& rng) {

@@ -84,8 +84,8 @@ class InsideCellRanks {
     explicit InsideCellRanks(const AreaGrid& grid);
 
     std::size_t count() const { return count_; }
-    /// The inside cell of rank k; std::out_of_range when k >= count().
-    Cell at(std::size_t k) const;
+    /// The inside cell of rank k; none when k >= count().
+    std::optional<Cell> at(std::size_t k) const;
 
   private:
     static constexpr std::size_t kBlockCells = 64;

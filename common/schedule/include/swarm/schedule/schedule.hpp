@@ -16,7 +16,9 @@ namespace swarm::schedule {
 /// The random stream of the world (placement, spreading, failures); robots use their ids as streams.
 inline constexpr std::uint64_t kWorldStream = 1ULL << 40;
 
-/// A point drawn uniformly from the area's inside cells (a cell, then a point in it).
+/// A point drawn uniformly from the area's inside cells (a cell, then a point in it). A map with no inside
+/// cell has none to give (core::loadPgm refuses such a map, and an agent one from the world): the map's
+/// corner.
 core::Vec2 randomInsidePoint(const core::InsideCellRanks& cells, core::Rng& rng);
 
 /// Initial positions for a scenario's placement (Table 2's Random, Concentrate, or an explicit list).
