@@ -503,7 +503,7 @@ class AgentRun {
             }
             r->hear(taken, tick, nowNs);
             if (onDiscoveryServers()) {
-                noteWhoIsHeard(*r, nowNs);
+                noteWhoIsHeard(*r);
             }
             if (auto moved =
                     r->decideAndMove(tick, world, changes, pheromone_ ? &pheromone_->field() : nullptr);
@@ -529,10 +529,10 @@ class AgentRun {
             if (auto kept = r->keep(tick, control_->run_id(), participantId); !kept) {
                 return stopWith(app::kExitFailure, kept.error());
             }
-            // The process's own refusals (state samples) go out once, with its first robot's.
             if (movingSilently()) {
                 continue;
             }
+            // The process's own refusals (state samples) go out once, with its first robot's.
             if (auto t = r->telemetry(tick, r == robots_.front() ? &processRefusals_ : nullptr)) {
                 t->node(options_.node);
                 participant_.telemetry->write(&*t);
@@ -546,11 +546,9 @@ class AgentRun {
 
     bool onDiscoveryServers() const { return !options_.network.discoveryServers.empty(); }
 
-    /// What the rediscovery rule learns from robot `r`'s last perceive(): a neighbour silenced while surely
-    /// in reach (not one the scenario failed: it is silent by design) is lost once its participant has left
-    /// our discovery too, a server's dispose (a cut with no server on it leaves the participants known, and
-    /// calls for nothing); every beacon delivered is heard.
-    void noteWhoIsHeard(const HostedRobot& r, long long nowNs) {
+    /// What robot `r`'s last perceive() tells of its neighbours: one silenced while surely in reach (not one
+    /// the scenario failed: it is silent by design) is waited for; every beacon delivered is heard.
+    void noteWhoIsHeard(const HostedRobot& r) {
         const auto& failed = control_->failed_agents();
         for (const std::uint32_t id : r.silencedInReach()) {
             if (std::find(failed.begin(), failed.end(), id) == failed.end()) {
@@ -561,6 +559,12 @@ class AgentRun {
             silentInReach_.erase(b.from);
             rediscovery_.heard(b.from);
         }
+    }
+
+    /// Once a tick, after every robot's noteWhoIsHeard(): a neighbour waited for is lost to the rediscovery
+    /// rule once its participant has left our discovery too, a server's dispose (a cut with no server on it
+    /// leaves the participants known, and calls for nothing).
+    void loseTheDisposed(long long nowNs) {
         for (auto it = silentInReach_.begin(); it != silentInReach_.end();) {
             const std::optional<dds::SenderKey> holder = roster_.holderOf(*it);
             if (holder && !participant_.node->presence().isHere(*holder)) {
@@ -578,7 +582,11 @@ class AgentRun {
         using Step = ParticipantMove::Step;
         const long long now = dds::wallClockNs();
         if (!move_) {
-            if (onDiscoveryServers() && rediscovery_.due(now)) {
+            if (!onDiscoveryServers()) {
+                return std::nullopt;
+            }
+            loseTheDisposed(now);
+            if (rediscovery_.due(now)) {
                 startMove(now);
             }
             return std::nullopt;
