@@ -44,6 +44,7 @@ find_package(fastrtps REQUIRED)
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(sim)
 add_subdirectory(agent)
 add_subdirectory(world)
 add_subdirectory(monitor)

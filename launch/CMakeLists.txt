@@ -15,4 +15,4 @@ add_library(swarm_launch
 add_library(swarm::launch ALIAS swarm_launch)
 target_include_directories(swarm_launch PUBLIC include)
 target_compile_features(swarm_launch PUBLIC cxx_std_20)
-target_link_libraries(swarm_launch PUBLIC swarm::config swarm::dds swarm::netlab swarm::record PRIVATE swarm::app swarm::schedule swarm::world swarm::warnings Threads::Threads)
+target_link_libraries(swarm_launch PUBLIC swarm::config swarm::dds swarm::netlab swarm::record PRIVATE swarm::app swarm::dds_process swarm::schedule swarm::warnings Threads::Threads)

@@ -52,8 +52,8 @@ int superviseCommand(Supervisor& supervisor, const std::vector<std::string>* del
                 exitCode = child.status;
                 done = true;
             } else if (index == delayerIndex) {
-                app::complainf("swarm impair: swarm-netdelay ended with status %d: stopping %s\n",
-                               child.status,
+                app::complainf("swarm impair: swarm-netdelay ended with %s: stopping %s\n",
+                               howItEnded(child).c_str(),
                                supervisor.children()[static_cast<std::size_t>(commandIndex)].name.c_str());
                 delayerDied = true;
             }

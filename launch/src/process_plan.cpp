@@ -5,10 +5,10 @@
 #include "swarm/app/impairment_flags.hpp"
 #include "swarm/core/limits.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/dds_process/join_timeout.hpp"
 #include "swarm/netlab/kernel_impairment.hpp"
 #include "swarm/schedule/process_groups.hpp"
 #include "swarm/schedule/schedule.hpp"
-#include "swarm/world/join_book.hpp"
 
 namespace swarm::launch {
 
@@ -145,7 +145,7 @@ ProcessSpec ProcessPlan::world(int restarts) const {
         argv.insert(argv.end(), {"--join-timeout", std::to_string(*options_.joinTimeoutSeconds)});
     } else if (options_.secure) {
         // The world's default, plus the staggered start and two agents' worth of joining again.
-        const double seconds = world::defaultJoinTimeoutSeconds(spec_.agents) +
+        const double seconds = app::defaultJoinTimeoutSeconds(spec_.agents) +
                                spec_.agents * kSecureAgentStaggerMs / 1000.0 +
                                2.0 * kSecureRejoinAfterSeconds;
         argv.insert(argv.end(), {"--join-timeout", std::to_string(seconds)});

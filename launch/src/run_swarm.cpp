@@ -47,20 +47,6 @@ std::string selfDir() {
     return ec ? std::string(".") : exe.parent_path().string();
 }
 
-/// The message of the last "[error]" line of a process's log (spdlog's format), or "".
-std::string lastErrorLine(const fs::path& log) {
-    std::ifstream in(log);
-    std::string line;
-    std::string last;
-    constexpr std::string_view kMark = "[error] ";
-    while (std::getline(in, line)) {
-        if (const auto at = line.find(kMark); at != std::string::npos) {
-            last = line.substr(at + kMark.size());
-        }
-    }
-    return last;
-}
-
 core::Result<int> freeUdpPort() {
     const int s = socket(AF_INET, SOCK_DGRAM, 0);
     if (s < 0) {
@@ -278,13 +264,13 @@ int watch(Supervisor& supervisor, const ProcessPlan& plan, Children& children, d
             step = run.ended(children.roleOf(index), child.status, app::stopRequested(),
                              std::chrono::steady_clock::now());
             if (step == Step::RestartMonitor) {
-                app::tell("swarm run: the monitor died (status " + std::to_string(child.status) +
+                app::tell("swarm run: the monitor died (" + howItEnded(child) +
                           "); restarting it, it continues the record");
                 if (!restart(supervisor, plan.monitor(run.monitorRestarts()), children.monitor)) {
                     return app::kExitFailure;
                 }
             } else if (step == Step::RestartWorld) {
-                app::tell("swarm run: the world died (status " + std::to_string(child.status) +
+                app::tell("swarm run: the world died (" + howItEnded(child) +
                           "); restarting it, it resumes the run");
                 if (!restart(supervisor, plan.world(run.worldRestarts()), children.world)) {
                     return app::kExitFailure;
@@ -328,8 +314,8 @@ int finish(Supervisor& supervisor, const ProcessPlan& plan, const Children& chil
         exitCode = app::kExitFailure;
     } else if (const Supervisor::Child& w = supervisor.children()[static_cast<std::size_t>(children.world)];
                w.status != 0) {
-        const std::string why = lastErrorLine(plan.logPath("world"));
-        app::complain("swarm run: the world ended with status " + std::to_string(w.status) + ": " +
+        const std::string why = lastWords(plan.logPath("world"), w);
+        app::complain("swarm run: the world ended with " + howItEnded(w) + ": " +
                       (why.empty() ? "see " + plan.logPath("world") : why));
         exitCode = app::kExitFailure;
     }

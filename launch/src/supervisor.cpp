@@ -91,7 +91,8 @@ std::vector<int> Supervisor::reap() {
         int status = 0;
         if (waitpid(c.pid, &status, WNOHANG) == c.pid) {
             c.running = false;
-            c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+            c.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+            c.status = c.signal == 0 ? WEXITSTATUS(status) : 128 + c.signal;
             ended.push_back(static_cast<int>(i));
         }
     }
@@ -192,6 +193,31 @@ int Supervisor::removeSharedMemory(int domain) {
     }
     shmFiles_.clear();
     return removed;
+}
+
+std::string howItEnded(const Supervisor::Child& child) {
+    if (child.signal == 0) {
+        return "status " + std::to_string(child.status);
+    }
+    const char* name = sigabbrev_np(child.signal);
+    return name != nullptr ? std::string("SIG") + name : "signal " + std::to_string(child.signal);
+}
+
+std::string lastWords(const std::string& logFile, const Supervisor::Child& child) {
+    std::ifstream in(logFile);
+    std::string line;
+    std::string lastError;
+    std::string lastLine;
+    constexpr std::string_view kMark = "[error] ";
+    while (std::getline(in, line)) {
+        if (const auto at = line.find(kMark); at != std::string::npos) {
+            lastError = line.substr(at + kMark.size());
+        }
+        if (!line.empty()) {
+            lastLine = line;
+        }
+    }
+    return child.signal != 0 ? lastLine : lastError;
 }
 
 }  // namespace swarm::launch

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "swarm/dds_process/join_timeout.hpp"
+
 namespace swarm::world {
 namespace {
 
@@ -173,8 +175,8 @@ TEST_F(JoinBookTest, MissingListsTheExpectedIdsThatHaveNotJoined) {
 }
 
 TEST(JoinBook, TheJoinTimeoutGrowsWithTheSwarm) {
-    EXPECT_DOUBLE_EQ(defaultJoinTimeoutSeconds(0), 20.0);
-    EXPECT_GT(defaultJoinTimeoutSeconds(300), defaultJoinTimeoutSeconds(100));
+    EXPECT_DOUBLE_EQ(app::defaultJoinTimeoutSeconds(0), 20.0);
+    EXPECT_GT(app::defaultJoinTimeoutSeconds(300), app::defaultJoinTimeoutSeconds(100));
 }
 
 TEST(JoinBook, ListIdsNamesTheFirstFewAndCountsTheRest) {

@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
 #include <set>
+#include <thread>
 
 #include "swarm/app/exit_code.hpp"
 #include "swarm/config/scenario.hpp"
 #include "swarm/launch/process_plan.hpp"
 #include "swarm/launch/run_watch.hpp"
+#include "swarm/launch/supervisor.hpp"
 #include "test_support.hpp"
 
 namespace swarm::launch {
@@ -82,7 +87,10 @@ TEST(ProcessPlan, RobotsSharingProcessesAreEachInOneProcessAndAProcessIsAPartici
         std::string expected;
         for (const std::uint32_t id : plan.robotsOf(p)) {
             everyRobot.insert(id);
-            expected += (expected.empty() ? "" : ",") + std::to_string(id);
+            if (!expected.empty()) {
+                expected += ',';
+            }
+            expected += std::to_string(id);
         }
         EXPECT_EQ(valueOf(agent.argv, "--id"), expected);
     }
@@ -363,6 +371,35 @@ TEST(RunWatch, ARunLongerThanMaxSecondsEnds) {
     EXPECT_EQ(run.tick(t0 + std::chrono::seconds(59)), Step::Continue);
     EXPECT_EQ(run.tick(t0 + std::chrono::seconds(61)), Step::End);
     EXPECT_NE(run.why().find("--max-seconds 60"), std::string::npos) << run.why();
+}
+
+/// Runs `script` under sh as a supervised child, to its end.
+Supervisor::Child ranToItsEnd(Supervisor& supervisor, const std::string& script, const std::string& log) {
+    const int index = supervisor.start("child", {"/bin/sh", "-c", script}, log).value();
+    while (supervisor.children()[static_cast<std::size_t>(index)].running) {
+        supervisor.reap();
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return supervisor.children()[static_cast<std::size_t>(index)];
+}
+
+TEST(Supervisor, AChildsEndIsItsStatusOrItsSignalWithWhatItsLogLastSaid) {
+    const std::filesystem::path dir = test::scratchDir("supervisor-ends");
+    Supervisor supervisor(dir.string());
+    const std::string exitedLog = (dir / "exited.log").string();
+    const Supervisor::Child exited = ranToItsEnd(
+        supervisor, "echo '[2026-12-24 06:00:00.000] [error] world: no scenario'; echo bye; exit 3",
+        exitedLog);
+    EXPECT_EQ(exited.status, 3);
+    EXPECT_EQ(howItEnded(exited), "status 3");
+    EXPECT_EQ(lastWords(exitedLog, exited), "world: no scenario") << "an exit is explained by its error";
+    // What a failed assertion in a library prints, then abort(3).
+    const std::string abortedLog = (dir / "aborted.log").string();
+    const Supervisor::Child aborted = ranToItsEnd(
+        supervisor, "echo 'world: PDP.cpp:1140: Assertion failed.'; echo; kill -ABRT $$", abortedLog);
+    EXPECT_EQ(aborted.status, 128 + SIGABRT);
+    EXPECT_EQ(howItEnded(aborted), "SIGABRT");
+    EXPECT_EQ(lastWords(abortedLog, aborted), "world: PDP.cpp:1140: Assertion failed.");
 }
 
 }  // namespace

@@ -104,10 +104,6 @@ std::vector<Grant> JoinBook::granted() const {
     return all;
 }
 
-double defaultJoinTimeoutSeconds(int agents) {
-    return 20.0 + 0.1 * agents;
-}
-
 std::string listOf(const std::vector<std::string>& items, std::size_t limit) {
     std::string text;
     for (std::size_t i = 0; i < items.size() && i < limit; ++i) {

@@ -14,6 +14,7 @@
 #include "swarm/dds/link_settings.hpp"
 #include "swarm/dds/pheromone_tiles.hpp"
 #include "swarm/dds/topics.hpp"
+#include "swarm/dds_process/join_timeout.hpp"
 #include "swarm/schedule/schedule.hpp"
 #include "swarm/world/join_book.hpp"
 #include "swarm/world/pheromone_keeper.hpp"
@@ -212,7 +213,7 @@ class Session {
         assembly_.expected = spec_.agents;
         assembly_.settleSeconds = options_.joinSettleSeconds;
         assembly_.joinTimeoutSeconds =
-            options_.joinTimeoutSeconds.value_or(defaultJoinTimeoutSeconds(spec_.agents));
+            options_.joinTimeoutSeconds.value_or(app::defaultJoinTimeoutSeconds(spec_.agents));
         digest_ = digestOf(scenarioText_);
         const auto resumable =
             stateToResume(options_.statePath, digest_, spec_, settles(), assembly_.joinTimeoutSeconds);

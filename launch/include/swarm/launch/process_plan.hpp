@@ -11,7 +11,7 @@
 #include "swarm/config/scenario.hpp"
 #include "swarm/core/result.hpp"
 #include "swarm/launch/network_choice.hpp"
-#include "swarm/launch/run_swarm.hpp"
+#include "swarm/launch/run_options.hpp"
 
 namespace swarm::launch {
 

@@ -21,6 +21,7 @@ class Supervisor {
         pid_t pid = -1;
         bool running = false;
         int status = 0;  ///< exit code, or 128 + signal
+        int signal = 0;  ///< the signal that ended it; 0 when it exited
     };
 
     /// Children start in `workDir` (a clean folder: Fast DDS would load a stray XML profile there).
@@ -55,5 +56,13 @@ class Supervisor {
     std::vector<Child> children_;
     std::set<std::string> shmFiles_;
 };
+
+/// How a child ended, for a message: "status 3", or "SIGABRT" when a signal ended it.
+std::string howItEnded(const Supervisor::Child& child);
+
+/// What a child's log says of its end: the message of its last "[error]" line (spdlog's format); for a
+/// child a signal ended, its last line, since a failed assertion or an uncaught exception prints there
+/// outside spdlog. "" when the log says nothing.
+std::string lastWords(const std::string& logFile, const Supervisor::Child& child);
 
 }  // namespace swarm::launch

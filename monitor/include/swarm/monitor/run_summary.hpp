@@ -9,7 +9,7 @@
 
 #include "swarm/config/scenario.hpp"
 #include "swarm/monitor/checkpoint.hpp"
-#include "swarm/monitor/monitor_app.hpp"
+#include "swarm/monitor/monitor_options.hpp"
 #include "swarm/monitor/node_links.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm_msgs.h"

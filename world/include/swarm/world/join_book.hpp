@@ -105,10 +105,6 @@ class JoinBook {
     std::uint32_t nextFreeId_ = 0;
 };
 
-/// How long the world waits for every expected agent before giving up: discovery takes longer the more
-/// participants there are (docs/dds.md, Scale), so 20 s plus 0.1 s per agent.
-double defaultJoinTimeoutSeconds(int agents);
-
 /// "a, b, c" (at most `limit` items, then "and N more").
 std::string listOf(const std::vector<std::string>& items, std::size_t limit = 20);
 /// "3, 17, 42" (at most `limit` ids, then "and N more").

@@ -18,7 +18,7 @@ struct WorldOptions {
     std::string scenarioPath;
     config::Overrides overrides;
     /// Give up (exit 1, run STOPPED) when not every agent has joined after this long; default
-    /// defaultJoinTimeoutSeconds(agents).
+    /// app::defaultJoinTimeoutSeconds(agents).
     std::optional<double> joinTimeoutSeconds;
     /// When set, the run has as many agents as join: it starts once at least one has joined and none
     /// has for this long (for `docker-compose up --scale agent=N`, where nobody tells the world N).
