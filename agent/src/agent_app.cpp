@@ -136,7 +136,8 @@ class AgentRun {
         if (!created) {
             return core::Error{created.error()};
         }
-        Participant p{std::move(created).value()};
+        Participant p;
+        p.node = std::move(created).value();
         dds::Node& node = *p.node;
         p.stateSubscriber = node.subscriber();
         p.eventPublisher = node.publisher();

@@ -37,8 +37,8 @@ msg::Telemetry telemetryOf(const RobotReport& robot, const BeaconCounters& count
     t.beacon_ages(counters.received);
     t.samples_rejected(refused);
     std::map<std::uint32_t, msg::NodeDelivery> byNode;
-    for (const auto& [node, fresh] : robot.freshInRangeByNode) {
-        byNode[node].in_range_fresh(fresh);
+    for (const auto& [node, count] : robot.freshInRangeByNode) {
+        byNode[node].in_range_fresh(count);
     }
     for (const auto& [node, from] : counters.byNode) {
         byNode[node].beacon_age_sum_ms(from.ageSumMs);

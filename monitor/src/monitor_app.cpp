@@ -164,7 +164,8 @@ class Session {
         if (!created) {
             return core::Error{created.error()};
         }
-        Participant p{std::move(created).value()};
+        Participant p;
+        p.node = std::move(created).value();
         dds::Node& node = *p.node;
         fdds::Subscriber* stateSubscriber = node.subscriber();
         dds::EndpointBatch made;
@@ -582,9 +583,10 @@ class Session {
             spdlog::warn("monitor: stopped before the run started; no summary written");
             return app::kExitNothingRecorded;
         }
-        run_.summary = summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_,
-                                     telemetryAtSteadyState_, figures_, options_, agesMs_, ticksMissingAtEnd_,
-                                     staleAtTheEnd(), roster_.speakers(), &nodeLinks_});
+        run_.summary =
+            summarizeRun({*spec_, *control_, run_.series, judge_.tick(), telemetry_, telemetryAtSteadyState_,
+                          figures_, options_, agesMs_, ticksMissingAtEnd_, staleAtTheEnd(),
+                          roster_.speakers(), &nodeLinks_, tracks_.longestSilence()});
         run_.finalPositions = tracks_.alivePositions();
         const record::RunSummary& s = run_.summary;
         event(s.ticks, std::string("end ") + (s.convergenceTick ? "converged" : "not_converged"));

@@ -37,6 +37,9 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
         return News::Duplicate;
     }
     News news = News::Joined;
+    if (!fresh && t.alive && t.heardSinceResume) {
+        noteSilence(beacon.id, nowNs - t.lastHeardNs);
+    }
     if (!fresh) {
         t.distance += beacon.seq == t.seq + 1 ? beacon.lastMove.norm() : (beacon.pos - t.pos).norm();
         news = t.alive ? News::Moved : News::Rejoined;
@@ -49,6 +52,12 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
     t.alive = true;
     t.heardSinceResume = true;
     return news;
+}
+
+void RobotTracks::noteSilence(std::uint32_t id, long long ns) {
+    if (!longestSilence_ || ns > longestSilence_->ns) {
+        longestSilence_ = LongestSilence{id, ns};
+    }
 }
 
 std::vector<std::uint32_t> RobotTracks::fail(const std::vector<std::uint32_t>& ids) {

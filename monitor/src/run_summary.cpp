@@ -94,6 +94,9 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     net.beaconAgeP50Ms = percentile(in.beaconAgesMs, 0.50);
     net.beaconAgeP99Ms = percentile(in.beaconAgesMs, 0.99);
     net.allJoinedSeconds = in.figures.allJoinedSeconds;
+    if (in.longestSilence) {
+        net.longestSilenceMs = {{in.longestSilence->id, app::nsToMs(in.longestSilence->ns)}};
+    }
     if (const auto perTick = steadyStateBeaconsPerTick(in.telemetryAtSteadyState, in.telemetry)) {
         net.steadyState = record::SteadyStateBeacons{kSteadyStateFromTick, *perTick};
     }

@@ -135,6 +135,27 @@ TEST(RobotTracks, SilentRobotsAreLostOnceAndComeBackAsRejoined) {
     EXPECT_EQ(tracks.alivePositions().size(), 2u);
 }
 
+TEST(RobotTracks, TheLongestSilenceIsOfARobotNotLostAndNotAcrossItsLossOrARestart) {
+    RobotTracks tracks;
+    EXPECT_FALSE(tracks.longestSilence());
+    tracks.hear(beacon(1, {1, 1}, 1, 10), 0);
+    tracks.hear(beacon(2, {2, 2}, 1, 10), 0);
+    EXPECT_FALSE(tracks.longestSilence()) << "one beacon each: no gap yet";
+    tracks.hear(beacon(1, {1, 1}, 2, 20), 300);
+    tracks.hear(beacon(2, {2, 2}, 2, 20), 800);
+    tracks.hear(beacon(1, {1, 1}, 3, 30), 900);
+    ASSERT_TRUE(tracks.longestSilence());
+    EXPECT_EQ(tracks.longestSilence()->id, 2u);
+    EXPECT_EQ(tracks.longestSilence()->ns, 800);
+    // Robot 1 lost, then heard again: the gap it was lost for is not a live robot's silence.
+    tracks.silent(900 + kSecond + 1, kSecond, 10 * kSecond);
+    tracks.hear(beacon(1, {1, 1}, 4, 40), 5 * kSecond);
+    EXPECT_EQ(tracks.longestSilence()->ns, 800);
+    tracks.listenAgain(6 * kSecond);
+    tracks.hear(beacon(2, {2, 2}, 3, 30), 8 * kSecond);
+    EXPECT_EQ(tracks.longestSilence()->ns, 800) << "a gap across the monitor's own new participant";
+}
+
 TEST(RobotTracks, AfterANewParticipantTheAliveRobotsAreWaitedForAgainAndTheLostStayLost) {
     RobotTracks tracks;
     tracks.hear(beacon(1, {1, 1}, 1, 10), 0);

@@ -330,6 +330,11 @@ std::string networkJson(const NetworkSummary& n) {
         << "    \"in_range_delivery\": " << (n.inRangeDelivery ? files::number(*n.inRangeDelivery) : "null")
         << ",\n"
         << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
+        << "    \"longest_silence\": "
+        << (n.longestSilenceMs ? "{\"agent\": " + std::to_string(n.longestSilenceMs->first) +
+                                     ", \"ms\": " + files::number(n.longestSilenceMs->second) + "}"
+                               : std::string("null"))
+        << ",\n"
         << "    \"steady_state\": "
         << (n.steadyState ? "{\"from_tick\": " + std::to_string(n.steadyState->fromTick) +
                                 ", \"beacons_received_by_agents_per_tick\": " +

@@ -43,6 +43,13 @@ struct Silenced {
     bool sinceRestart = false;
 };
 
+/// The longest a robot went unheard between two of its beacons while it was not lost: how near the run
+/// came to calling a live robot lost (MonitorOptions::lostAfterMs).
+struct LongestSilence {
+    std::uint32_t id = 0;
+    long long ns = 0;
+};
+
 /// How long a restarted monitor waits to hear again a robot that was alive in its record before it gives
 /// it up: 10 s plus 0.1 s per robot (a new participant discovered 100 agents in 6 to 8 s on 2 cores).
 constexpr long long rediscoveryAllowanceNs(int agents) {
@@ -112,10 +119,15 @@ class RobotTracks {
     std::vector<std::uint32_t> unheardSinceResume() const;
     /// Where each alive robot is, for final_positions.csv.
     std::vector<record::RobotPosition> alivePositions() const;
+    /// Over the beacons taken since this monitor started (a gap across its own restart is not the robot's).
+    std::optional<LongestSilence> longestSilence() const { return longestSilence_; }
 
   private:
+    void noteSilence(std::uint32_t id, long long ns);
+
     std::map<std::uint32_t, Track> tracks_;
     std::set<std::uint32_t> failed_;
+    std::optional<LongestSilence> longestSilence_;
 };
 
 }  // namespace swarm::monitor

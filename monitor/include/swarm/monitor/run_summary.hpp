@@ -11,6 +11,7 @@
 #include "swarm/monitor/checkpoint.hpp"
 #include "swarm/monitor/monitor_options.hpp"
 #include "swarm/monitor/node_links.hpp"
+#include "swarm/monitor/robot_tracks.hpp"
 #include "swarm/record/run_record.hpp"
 #include "swarm_msgs.h"
 
@@ -28,9 +29,10 @@ struct SummaryInputs {
     const MonitorOptions& options;
     const std::vector<double>& beaconAgesMs;  ///< of the beacons this monitor received
     int ticksMissingAtEnd = 0;                ///< after the record's last sample, for a monitor started late
-    std::vector<std::uint32_t> unheardSinceRestart;  ///< RobotTracks::unheardSinceResume at the end
-    std::size_t agentProcesses = 0;                  ///< dds::Roster::speakers at the end
-    const NodeLinks* nodeLinks = nullptr;            ///< delivery between the robots' nodes, when known
+    std::vector<std::uint32_t> unheardSinceRestart{};  ///< RobotTracks::unheardSinceResume at the end
+    std::size_t agentProcesses = 0;                    ///< dds::Roster::speakers at the end
+    const NodeLinks* nodeLinks = nullptr;              ///< delivery between the robots' nodes, when known
+    std::optional<LongestSilence> longestSilence{};    ///< RobotTracks::longestSilence at the end
 };
 
 record::RunSummary summarizeRun(const SummaryInputs& in);

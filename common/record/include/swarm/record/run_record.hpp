@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
@@ -82,6 +83,9 @@ struct NetworkSummary {
     double beaconAgeP99Ms = 0.0;
     std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
     std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
+    /// The longest a robot the monitor did not call lost went unheard, and which (none: no robot heard
+    /// twice): the margin to the monitor's deadline for calling it lost.
+    std::optional<std::pair<std::uint32_t, double>> longestSilenceMs;
     std::optional<SteadyStateBeacons> steadyState;  ///< none in a run too short for one
     /// Mean latency of the beacons agents used: send stamp to the tick of use, link model included.
     double agentBeaconAgeMeanMs = 0.0;
