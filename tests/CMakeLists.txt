@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(swarm_unit_tests
   unit/area_grid_test.cpp
   unit/area_tiles_test.cpp
+  unit/beacon_deadline_test.cpp
   unit/mailbox_test.cpp
   unit/sample_check_test.cpp
   unit/sample_file_test.cpp

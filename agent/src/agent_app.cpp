@@ -20,6 +20,7 @@
 #include "swarm/core/boundary.hpp"
 #include "swarm/core/controllers.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/beacon_deadline.hpp"
 #include "swarm/dds/node_key.hpp"
 #include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/state_intake.hpp"
@@ -36,7 +37,6 @@ namespace {
 
 // How long a wait for the world's state may last before the stop flag is looked at again.
 constexpr long long kStateWaitNs = 100'000'000;
-constexpr long long kAssemblyBeaconPeriodNs = 500'000'000;
 
 std::string processToken() {
     return app::hostName() + ":" + std::to_string(getpid()) + ":" + std::to_string(dds::wallClockNs());
@@ -388,10 +388,9 @@ class AgentRun {
         }
     }
 
-    /// Until tick 0 begins, beacons where the robots stand, twice a second: neighbours and the monitor
-    /// discover and match them while the swarm is still assembling (not during the first ticks), and nobody
-    /// takes them for dead (the monitor's beacon deadline is 1 s). At the tick rate, these beacons alone
-    /// saturated two cores at 200 agents while discovery was still under way (docs/dds.md, Scale).
+    /// Until tick 0 begins, beacons where the robots stand, at the assembly period
+    /// (dds::beacon_deadline.hpp): neighbours and the monitor discover and match them while the swarm is
+    /// still assembling, not during the first ticks.
     Stop awaitStart() {
         const auto beforeStart = [&] {
             return runWaiting() ||
@@ -406,7 +405,7 @@ class AgentRun {
             if (const Stop stop = watchTheMonitor()) {
                 return stop;
             }
-            const long long next = dds::wallClockNs() + kAssemblyBeaconPeriodNs;
+            const long long next = dds::wallClockNs() + dds::kAssemblyBeaconPeriodNs;
             app::sleepUntil(control_->state() == msg::RunState::RUNNING
                                 ? std::min<long long>(next, control_->start_ns())
                                 : next);

@@ -18,6 +18,7 @@
 #include "swarm/core/convergence.hpp"
 #include "swarm/core/metrics.hpp"
 #include "swarm/dds/area_tiles.hpp"
+#include "swarm/dds/beacon_deadline.hpp"
 #include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/sample_file.hpp"
 #include "swarm/dds/state_intake.hpp"
@@ -441,9 +442,9 @@ class Session {
     /// Every robot of the run heard, or failed by the scenario before it was: none left to wait for.
     bool everyRobotAccountedFor() const { return static_cast<int>(tracks_.accountedFor()) >= spec_->agents; }
 
-    /// Robots the scenario failed are gone at once; others after lostAfterMs of silence, or, not heard
-    /// since this monitor's restart, after the rediscovery allowance. And the moment every robot has been
-    /// heard.
+    /// Robots the scenario failed are gone at once; others after a silence of lostAfterMs once the run
+    /// ticks, of as many assembly beacons before (dds::silenceDeadlineNs), or, not heard since this monitor's
+    /// restart, after the rediscovery allowance. And the moment every robot has been heard.
     void checkLiveness(long long now, long long tick) {
         if (control_) {
             for (const std::uint32_t id : tracks_.fail(control_->failed_agents())) {
@@ -451,8 +452,7 @@ class Session {
             }
         }
         const long long rediscoveryNs = spec_ ? rediscoveryAllowanceNs(spec_->agents) : 0;
-        for (const Silenced& lost :
-             tracks_.silent(now, static_cast<long long>(options_.lostAfterMs * 1e6), rediscoveryNs)) {
+        for (const Silenced& lost : tracks_.silent(now, silenceDeadlineNs(now), rediscoveryNs)) {
             event(tick, "lost agent=" + std::to_string(lost.id) +
                             (lost.sinceRestart ? " reason=unheard_since_restart" : " reason=silent"));
             if (!lost.sinceRestart) {
@@ -463,6 +463,13 @@ class Session {
             figures_.allJoinedSeconds = app::nsToSeconds(now - figures_.bootNs);
             event(tick, "all_joined agents=" + std::to_string(tracks_.accountedFor()));
         }
+    }
+
+    long long silenceDeadlineNs(long long now) const {
+        const auto lostAfterNs = static_cast<long long>(options_.lostAfterMs * 1e6);
+        const bool started = control_ && control_->state() == msg::RunState::RUNNING;
+        return dds::silenceDeadlineNs(lostAfterNs, control_ ? control_->tick_ns() : 0,
+                                      started ? now - control_->start_ns() : -1);
     }
 
     /// Delivery between the nodes is judged once a second: every robot has sent one telemetry by then.

@@ -38,7 +38,7 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
     }
     News news = News::Joined;
     if (!fresh && t.alive && t.heardSinceResume) {
-        noteSilence(beacon.id, nowNs - t.lastHeardNs);
+        noteSilence(beacon.id, nowNs - t.lastHeardNs, nowNs);
     }
     if (!fresh) {
         t.distance += beacon.seq == t.seq + 1 ? beacon.lastMove.norm() : (beacon.pos - t.pos).norm();
@@ -54,9 +54,9 @@ RobotTracks::News RobotTracks::hear(const HeardBeacon& beacon, long long nowNs) 
     return news;
 }
 
-void RobotTracks::noteSilence(std::uint32_t id, long long ns) {
+void RobotTracks::noteSilence(std::uint32_t id, long long ns, long long endedAtNs) {
     if (!longestSilence_ || ns > longestSilence_->ns) {
-        longestSilence_ = LongestSilence{id, ns};
+        longestSilence_ = LongestSilence{id, ns, endedAtNs};
     }
 }
 

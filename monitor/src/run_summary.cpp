@@ -95,7 +95,9 @@ record::NetworkSummary networkSummary(const SummaryInputs& in) {
     net.beaconAgeP99Ms = percentile(in.beaconAgesMs, 0.99);
     net.allJoinedSeconds = in.figures.allJoinedSeconds;
     if (in.longestSilence) {
-        net.longestSilenceMs = {{in.longestSilence->id, app::nsToMs(in.longestSilence->ns)}};
+        net.longestSilence =
+            record::Silence{in.longestSilence->id, app::nsToMs(in.longestSilence->ns),
+                            app::nsToSeconds(in.longestSilence->endedAtNs - in.figures.bootNs)};
     }
     if (const auto perTick = steadyStateBeaconsPerTick(in.telemetryAtSteadyState, in.telemetry)) {
         net.steadyState = record::SteadyStateBeacons{kSteadyStateFromTick, *perTick};

@@ -147,6 +147,7 @@ TEST(RobotTracks, TheLongestSilenceIsOfARobotNotLostAndNotAcrossItsLossOrARestar
     ASSERT_TRUE(tracks.longestSilence());
     EXPECT_EQ(tracks.longestSilence()->id, 2u);
     EXPECT_EQ(tracks.longestSilence()->ns, 800);
+    EXPECT_EQ(tracks.longestSilence()->endedAtNs, 800);
     // Robot 1 lost, then heard again: the gap it was lost for is not a live robot's silence.
     tracks.silent(900 + kSecond + 1, kSecond, 10 * kSecond);
     tracks.hear(beacon(1, {1, 1}, 4, 40), 5 * kSecond);

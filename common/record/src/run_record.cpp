@@ -331,9 +331,10 @@ std::string networkJson(const NetworkSummary& n) {
         << ",\n"
         << "    \"loop_overruns\": " << n.loopOverruns << ",\n"
         << "    \"longest_silence\": "
-        << (n.longestSilenceMs ? "{\"agent\": " + std::to_string(n.longestSilenceMs->first) +
-                                     ", \"ms\": " + files::number(n.longestSilenceMs->second) + "}"
-                               : std::string("null"))
+        << (n.longestSilence ? "{\"agent\": " + std::to_string(n.longestSilence->agent) +
+                                   ", \"ms\": " + files::number(n.longestSilence->ms) + ", \"ended_at_s\": " +
+                                   files::number(n.longestSilence->endedAtSeconds) + "}"
+                             : std::string("null"))
         << ",\n"
         << "    \"steady_state\": "
         << (n.steadyState ? "{\"from_tick\": " + std::to_string(n.steadyState->fromTick) +

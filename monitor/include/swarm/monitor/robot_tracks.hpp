@@ -48,6 +48,7 @@ struct Silenced {
 struct LongestSilence {
     std::uint32_t id = 0;
     long long ns = 0;
+    long long endedAtNs = 0;  ///< when the beacon that ended it was taken
 };
 
 /// How long a restarted monitor waits to hear again a robot that was alive in its record before it gives
@@ -123,7 +124,7 @@ class RobotTracks {
     std::optional<LongestSilence> longestSilence() const { return longestSilence_; }
 
   private:
-    void noteSilence(std::uint32_t id, long long ns);
+    void noteSilence(std::uint32_t id, long long ns, long long endedAtNs);
 
     std::map<std::uint32_t, Track> tracks_;
     std::set<std::uint32_t> failed_;

@@ -7,7 +7,6 @@
 #include <map>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
@@ -68,6 +67,13 @@ struct NodePairDelivery {
     double lossRate = 0.0;         ///< as agentLossRate, of the beacons from `from` to `to`
 };
 
+/// A robot unheard for a while, as the monitor saw it.
+struct Silence {
+    std::uint32_t agent = 0;
+    double ms = 0.0;
+    double endedAtSeconds = 0.0;  ///< as events' t_s: since the first monitor started
+};
+
 struct NetworkSummary {
     std::string transport;                      ///< "shm" or "udp"
     std::string discovery;                      ///< "simple" or "server"
@@ -83,9 +89,9 @@ struct NetworkSummary {
     double beaconAgeP99Ms = 0.0;
     std::optional<double> allJoinedSeconds;  ///< monitor start to the last expected agent's first beacon
     std::uint32_t loopOverruns = 0;          ///< ticks agents had to skip
-    /// The longest a robot the monitor did not call lost went unheard, and which (none: no robot heard
-    /// twice): the margin to the monitor's deadline for calling it lost.
-    std::optional<std::pair<std::uint32_t, double>> longestSilenceMs;
+    /// The longest a robot the monitor did not call lost went unheard (none: no robot heard twice): the
+    /// margin to the monitor's deadline for calling it lost.
+    std::optional<Silence> longestSilence;
     std::optional<SteadyStateBeacons> steadyState;  ///< none in a run too short for one
     /// Mean latency of the beacons agents used: send stamp to the tick of use, link model included.
     double agentBeaconAgeMeanMs = 0.0;
