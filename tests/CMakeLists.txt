@@ -43,6 +43,7 @@ add_executable(swarm_unit_tests
   unit/spatial_index_test.cpp
   unit/thread_id_cache_test.cpp
   unit/world_parts_test.cpp
+  unit/world_session_test.cpp
   unit/writing_cells_test.cpp
 )
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,5 +1,6 @@
 # swarm-world: the area, the run clock and the schedule.
-add_library(swarm_world src/join_book.cpp src/pheromone_keeper.cpp src/world_app.cpp src/world_parts.cpp src/world_state.cpp)
+add_library(swarm_world src/join_book.cpp src/pheromone_keeper.cpp src/world_app.cpp src/world_dds_ports.cpp src/world_parts.cpp
+                        src/world_session.cpp src/world_state.cpp)
 add_library(swarm::world ALIAS swarm_world)
 target_include_directories(swarm_world PUBLIC include)
 target_compile_features(swarm_world PUBLIC cxx_std_20)

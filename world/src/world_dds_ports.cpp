@@ -1,0 +1,96 @@
+#include "swarm/world/world_dds_ports.hpp"
+
+#include "swarm/dds/topics.hpp"
+#include "swarm_msgsPubSubTypes.h"
+
+namespace swarm::world {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+/// Every sample of `reader` that came since the last take, with its sender.
+template <typename Message, typename Heard>
+std::vector<Heard> takeWithSenders(fdds::DataReader* reader) {
+    std::vector<Heard> heard;
+    if (reader != nullptr) {
+        dds::takeAll<Message>(reader, [&](const Message& m, const fdds::SampleInfo& info) {
+            heard.push_back({m, dds::senderOf(info)});
+        });
+    }
+    return heard;
+}
+
+class DdsWorldPorts final : public WorldPorts {
+  public:
+    static core::Result<std::unique_ptr<WorldPorts>> open(const dds::NetworkOptions& network, bool pheromone) {
+        auto created = dds::Node::create(network, "world");
+        if (!created) {
+            return core::Error{created.error()};
+        }
+        auto ports = std::unique_ptr<DdsWorldPorts>(new DdsWorldPorts(std::move(created).value()));
+        if (auto made = ports->makeEndpoints(pheromone); !made) {
+            return core::Error{made.error()};
+        }
+        return std::unique_ptr<WorldPorts>(std::move(ports));
+    }
+
+    void sendControl(const msg::RunControl& control) override { write(control_, control); }
+    void sendTile(const msg::AreaTile& tile) override { write(tiles_, tile); }
+    void sendAssignment(const msg::Assignment& assignment) override { write(assignments_, assignment); }
+    void sendPheromoneTile(const msg::PheromoneTile& tile) override { write(pheromoneTiles_, tile); }
+    std::vector<HeardJoin> takeJoins() override {
+        return takeWithSenders<msg::JoinRequest, HeardJoin>(joins_);
+    }
+    std::vector<HeardDeposit> takeDeposits() override {
+        return takeWithSenders<msg::PheromoneDeposit, HeardDeposit>(deposits_);
+    }
+    const dds::Presence& presence() const override { return node_->presence(); }
+
+  private:
+    explicit DdsWorldPorts(std::unique_ptr<dds::Node> node) : node_(std::move(node)) {}
+
+    core::Status makeEndpoints(bool pheromone) {
+        auto* publisher = node_->publisher();
+        auto* subscriber = node_->subscriber();
+        dds::EndpointBatch made;
+        control_ = made(node_->writerOn<msg::RunControlPubSubType>(publisher, dds::kRunControlTopic,
+                                                                   dds::kStateWriterProfile));
+        tiles_ = made(
+            node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic, dds::kStateWriterProfile));
+        assignments_ = made(node_->writerOn<msg::AssignmentPubSubType>(publisher, dds::kAssignmentTopic,
+                                                                       dds::kStateWriterProfile));
+        joins_ = made(node_->readerOn<msg::JoinRequestPubSubType>(subscriber, dds::kJoinRequestTopic,
+                                                                  dds::kStateReaderProfile));
+        if (pheromone) {
+            deposits_ = made(node_->readerOn<msg::PheromoneDepositPubSubType>(
+                subscriber, dds::kPheromoneDepositTopic, dds::kEventReaderProfile));
+            pheromoneTiles_ = made(node_->writerOn<msg::PheromoneTilePubSubType>(
+                publisher, dds::kPheromoneTileTopic, dds::kStateWriterProfile));
+        }
+        return made.status();
+    }
+
+    template <typename Message>
+    static void write(fdds::DataWriter* writer, const Message& message) {
+        if (writer != nullptr) {
+            writer->write(const_cast<Message*>(&message));  // Fast DDS 2.9 takes a void*; it only reads
+        }
+    }
+
+    std::unique_ptr<dds::Node> node_;
+    fdds::DataWriter* control_ = nullptr;
+    fdds::DataWriter* tiles_ = nullptr;
+    fdds::DataWriter* assignments_ = nullptr;
+    fdds::DataWriter* pheromoneTiles_ = nullptr;
+    fdds::DataReader* joins_ = nullptr;
+    fdds::DataReader* deposits_ = nullptr;
+};
+
+}  // namespace
+
+core::Result<std::unique_ptr<WorldPorts>> ddsWorldPorts(const dds::NetworkOptions& network, bool pheromone) {
+    return DdsWorldPorts::open(network, pheromone);
+}
+
+}  // namespace swarm::world
