@@ -14,11 +14,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # One interface target carries the warning flags (and sanitizers) for every target.
 add_library(swarm_warnings INTERFACE)
 add_library(swarm::warnings ALIAS swarm_warnings)
-# With GCC (the build of every program and test; bench/fuzz.sh's clang tree only fuzzes) warnings are
-# errors: the tree builds clean, and a new warning fails the build instead of hiding in the quiet build's
-# log. GCC 12's -Wrestrict misfires on `"literal" + std::string` (GCC bug 105329), so it is off.
+# GCC 12's -Wrestrict misfires on `"literal" + std::string` (GCC bug 105329), so it is off.
 target_compile_options(swarm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                                -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -Werror>)
+                                                -Wno-sign-conversion $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+# In GCC's optimised build (every program and test; bench/fuzz.sh's clang tree only fuzzes) warnings are
+# errors: the tree builds clean, and a new warning fails the build instead of hiding in the quiet build's
+# log. Not in the sanitizer trees: at -O1 under the sanitizers GCC 12 says std::regex's own std::function
+# members "may be used uninitialized".
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT SWARM_SANITIZE)
+  target_compile_options(swarm_warnings INTERFACE -Werror)
+endif()
 if(SWARM_SANITIZE)
   # -fno-sanitize-recover: a finding fails the test that made it instead of scrolling past.
   target_compile_options(swarm_warnings INTERFACE -fsanitize=${SWARM_SANITIZE} -fno-sanitize-recover=all

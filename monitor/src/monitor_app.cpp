@@ -524,13 +524,21 @@ class Session {
             dashboardState_->setFrame(swarm.frame, sample, measuredLoss(telemetry_));
         }
         // After a restart, the robots not heard again yet stand where the record last had them: no verdict
-        // on such a swarm, neither converged nor a broken converged stretch.
-        if (!tracks_.rehearing() &&
+        // on such a swarm, neither converged nor a broken converged stretch. Nor while the run's world is
+        // gone: its schedule (area changes, failures) may go on unheard. A world restarted but never heard
+        // once let a run end converged, exit 0, without the area changes and failures that world applied
+        // (Fast DDS 2.9.1's shared memory after a SIGKILL; docs/dds.md).
+        const bool worldGone = state_->worldGone();
+        if (worldGone && !worldGoneSaid_) {
+            event(tick, "world_gone");
+        }
+        worldGoneSaid_ = worldGone;
+        if (!tracks_.rehearing() && !worldGone &&
             judge_.judge(static_cast<int>(tick), static_cast<int>(swarm.positions.size()), swarm.converged,
                          everyRobotAccountedFor(), control_->last_change_tick())) {
             event(tick, "converged alive=" + std::to_string(swarm.positions.size()));
         }
-        ended_ = (judge_.tick() && spec_->stopAtConvergence) || tick >= spec_->maxTicks;
+        ended_ = !worldGone && ((judge_.tick() && spec_->stopAtConvergence) || tick >= spec_->maxTicks);
         run_.frames.push_back(std::move(swarm.frame));
         if (const Stop stop = record(sample)) {
             return stop;
@@ -687,6 +695,7 @@ class Session {
     long long resumedAtTick_ = -1;  ///< the record's last sampled tick when this monitor took it over
     bool ended_ = false;
     bool worldsEndUnheard_ = false;  ///< ended by its clock, the world's STOPPED never heard
+    bool worldGoneSaid_ = false;     ///< "world_gone" logged, and the world not back since
     int ticksMissingAtEnd_ = 0;      ///< a monitor started after the run's end has none of its last ticks
 };
 

@@ -352,6 +352,7 @@ TEST(ProcessDeath, AKilledWorldIsRestartedAndResumesTheRunWhoseScheduleGoesOnAsI
     const std::string summary = readAll(run / "summary.json");
     const std::string events = readAll(run / "events.log");
     EXPECT_EQ(jsonNumber(summary, "world_restarts"), 1) << summary;
+    EXPECT_LT(events.find(" world_gone"), events.find(" world restarted")) << events;
     // The same run went on: the area grew into the simulator's cells, the scheduled failures happened, and
     // nobody else was lost (the agents never noticed more than a pause).
     EXPECT_EQ(jsonNumber(summary, "area_cells"), simulated.summary.final.areaCells) << summary;

@@ -155,6 +155,21 @@ TEST(WorldSource, OnceTheWorldHasLeftTheDomainTheNextToSpeakIsTheWorld) {
     EXPECT_FALSE(world.believe(third, presence)) << "while the new world is there";
 }
 
+TEST(WorldSource, TheWorldIsGoneFromItsLeavingUntilAnotherWorldSpeaks) {
+    WorldSource world("run-d7-1");
+    Presence presence;
+    EXPECT_FALSE(world.gone(presence)) << "no world yet is not a world gone";
+    presence.arrived(worldPrefix("run-d7-1", 0));
+    EXPECT_TRUE(world.believe(worldPrefix("run-d7-1", 0), presence));
+    EXPECT_FALSE(world.gone(presence));
+    presence.left(worldPrefix("run-d7-1", 0));
+    EXPECT_TRUE(world.gone(presence));
+    presence.arrived(worldPrefix("run-d7-1", 1));
+    EXPECT_TRUE(world.gone(presence)) << "discovered, but it has not spoken as the world yet";
+    EXPECT_TRUE(world.believe(worldPrefix("run-d7-1", 1), presence));
+    EXPECT_FALSE(world.gone(presence));
+}
+
 TEST(WorldSource, ToldTheRunOnlyItsWorldsParticipantsAreBelievedFromTheFirstSampleOn) {
     WorldSource world("run-d7-1");
     const Presence none;

@@ -164,8 +164,9 @@ TEST(WorldSession, TwoRobotsJoinTheRunStartsOnceTheyHaveAssembledRunsItsTicksAnd
     ASSERT_GE(p.controls.size(), 3u);
     EXPECT_EQ(p.controls.front().state(), msg::RunState::WAITING);
     EXPECT_EQ(p.controls.front().run_id(), "run-test");
-    const auto running = std::find_if(p.controls.begin(), p.controls.end(),
-                                      [](const msg::RunControl& c) { return c.state() == msg::RunState::RUNNING; });
+    const auto running = std::find_if(p.controls.begin(), p.controls.end(), [](const msg::RunControl& c) {
+        return c.state() == msg::RunState::RUNNING;
+    });
     ASSERT_NE(running, p.controls.end());
     // Joined at 100 ms (taken at the next 10 ms poll), tick 0 half a second later.
     EXPECT_NEAR(static_cast<double>(running->start_ns() - kBootNs), 600.0 * kMs, 20.0 * kMs);
@@ -265,8 +266,9 @@ TEST(WorldSession, AWorldStartedAgainAfterACrashResumesTheRunWithItsClockAndJoin
     });
     world.run(first);
     const std::vector<msg::RunControl>& said = world.ports->controls;
-    const auto running = std::find_if(said.begin(), said.end(),
-                                      [](const msg::RunControl& c) { return c.state() == msg::RunState::RUNNING; });
+    const auto running = std::find_if(said.begin(), said.end(), [](const msg::RunControl& c) {
+        return c.state() == msg::RunState::RUNNING;
+    });
     ASSERT_NE(running, said.end());
     ASSERT_FALSE(fs::exists(options.statePath));
     fs::copy_file(kept, options.statePath);
@@ -281,9 +283,9 @@ TEST(WorldSession, AWorldStartedAgainAfterACrashResumesTheRunWithItsClockAndJoin
     EXPECT_EQ(p.controls.front().start_ns(), running->start_ns()) << "the run's own clock";
     EXPECT_EQ(p.controls.front().failed_agents().size(), 1u) << "the failure of tick 3, replayed";
     EXPECT_TRUE(p.assignments.empty()) << "the joins are the state's, not asked again";
-    EXPECT_TRUE(std::all_of(p.tiles.begin(), p.tiles.end(),
-                            [](const msg::AreaTile& t) { return t.map_version() == 1; }))
-        << "the area as changed at tick 2";
+    EXPECT_TRUE(std::all_of(p.tiles.begin(), p.tiles.end(), [](const msg::AreaTile& t) {
+        return t.map_version() == 1;
+    })) << "the area as changed at tick 2";
     EXPECT_EQ(p.controls.back().state(), msg::RunState::STOPPED);
 }
 

@@ -23,7 +23,8 @@ std::vector<Heard> takeWithSenders(fdds::DataReader* reader) {
 
 class DdsWorldPorts final : public WorldPorts {
   public:
-    static core::Result<std::unique_ptr<WorldPorts>> open(const dds::NetworkOptions& network, bool pheromone) {
+    static core::Result<std::unique_ptr<WorldPorts>> open(const dds::NetworkOptions& network,
+                                                          bool pheromone) {
         auto created = dds::Node::create(network, "world");
         if (!created) {
             return core::Error{created.error()};
@@ -56,8 +57,8 @@ class DdsWorldPorts final : public WorldPorts {
         dds::EndpointBatch made;
         control_ = made(node_->writerOn<msg::RunControlPubSubType>(publisher, dds::kRunControlTopic,
                                                                    dds::kStateWriterProfile));
-        tiles_ = made(
-            node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic, dds::kStateWriterProfile));
+        tiles_ = made(node_->writerOn<msg::AreaTilePubSubType>(publisher, dds::kAreaTileTopic,
+                                                               dds::kStateWriterProfile));
         assignments_ = made(node_->writerOn<msg::AssignmentPubSubType>(publisher, dds::kAssignmentTopic,
                                                                        dds::kStateWriterProfile));
         joins_ = made(node_->readerOn<msg::JoinRequestPubSubType>(subscriber, dds::kJoinRequestTopic,

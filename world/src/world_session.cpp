@@ -100,7 +100,8 @@ bool answerJoins(WorldPorts& ports, std::optional<int> idLimit, JoinBook& book, 
 /// and the field's tiles out, each time the PheromoneKeeper has stepped it.
 class PheromoneService {
   public:
-    PheromoneService(const core::AreaGrid& area, const core::PheromoneParams& params) : keeper_(area, params) {}
+    PheromoneService(const core::AreaGrid& area, const core::PheromoneParams& params)
+        : keeper_(area, params) {}
 
     /// Takes the deposits that came, refusing (and counting) those of a participant that is not the
     /// robot's or that the keeper refuses; steps the field through every tick that is half over by `nowNs`
@@ -115,8 +116,9 @@ class PheromoneService {
                 fault = keeper_.offer(d.agent_id(), d.tick(), {d.x(), d.y()}, tick);
             }
             if (fault && refusals.count(*fault, heard.from)) {
-                spdlog::warn("world: refused a pheromone deposit for robot {} from participant {}: {} (counted)",
-                             d.agent_id(), dds::hexOf(heard.from), dds::faultName(*fault));
+                spdlog::warn(
+                    "world: refused a pheromone deposit for robot {} from participant {}: {} (counted)",
+                    d.agent_id(), dds::hexOf(heard.from), dds::faultName(*fault));
             }
         }
         const long long halfOver = clock.tickAt(nowNs - clock.tickNs / 2);
@@ -148,8 +150,8 @@ core::Result<std::optional<WorldState>> stateToResume(const std::string& path, s
         return loaded;
     }
     const WorldState& state = *loaded.value();
-    if (!state.resumableBy(digest, spec.seed, settles ? std::nullopt : std::optional<int>(spec.agents),
-                           nowNs, static_cast<long long>(joinTimeoutSeconds * 1e9))) {
+    if (!state.resumableBy(digest, spec.seed, settles ? std::nullopt : std::optional<int>(spec.agents), nowNs,
+                           static_cast<long long>(joinTimeoutSeconds * 1e9))) {
         spdlog::info("world: {} is of another run, or of one that is over: a new run starts", path);
         return std::optional<WorldState>();
     }
@@ -198,8 +200,8 @@ class Session {
         assembly_.joinTimeoutSeconds =
             options_.joinTimeoutSeconds.value_or(app::defaultJoinTimeoutSeconds(spec_.agents));
         digest_ = digestOf(scenarioText_);
-        const auto resumable =
-            stateToResume(options_.statePath, digest_, spec_, settles(), assembly_.joinTimeoutSeconds, bootNs_);
+        const auto resumable = stateToResume(options_.statePath, digest_, spec_, settles(),
+                                             assembly_.joinTimeoutSeconds, bootNs_);
         if (!resumable) {
             // The world's own file, not the user's: one it cannot read is replaced by the new run's.
             spdlog::warn("world: {}; a new run starts", resumable.error());
@@ -241,9 +243,9 @@ class Session {
         return control;
     }
 
-    /// The ports (the participant, its writers and readers), and the pheromone field of a BAPS run. Told its run, the
-    /// world speaks through the participant its incarnation has (dds::worldPrefix), which every process of
-    /// the run believes and no other.
+    /// The ports (the participant, its writers and readers), and the pheromone field of a BAPS run. Told its
+    /// run, the world speaks through the participant its incarnation has (dds::worldPrefix), which every
+    /// process of the run believes and no other.
     Stop connect() {
         dds::NetworkOptions network = options_.network;
         if (const auto identity = dds::runIdentity(network); identity && identity->worldByParticipant) {
@@ -284,8 +286,7 @@ class Session {
         control_.start_ns(resumed_->startNs);
         control_.state(msg::RunState::RUNNING);
         timeline_->start();
-        timeline_->advanceTo(
-            app::RunClock{control_.start_ns(), control_.tick_ns()}.tickAt(clock_.nowNs()));
+        timeline_->advanceTo(app::RunClock{control_.start_ns(), control_.tick_ns()}.tickAt(clock_.nowNs()));
         control_.failed_agents(timeline_->failedIds());
         spdlog::info("world: run {} resumed at tick {}: area version {}, {} robots failed so far",
                      control_.run_id(), timeline_->appliedTick(), timeline_->mapVersion(),
@@ -320,10 +321,8 @@ class Session {
         if (options_.statePath.empty()) {
             return;
         }
-        const WorldState durable{control_.run_id(),   digest_,
-                                 spec_.seed,          spec_.agents,
-                                 control_.start_ns(), clock_.nowNs(),
-                                 control_.tick_ns(),  spec_.maxTicks,
+        const WorldState durable{control_.run_id(),   digest_,        spec_.seed,         spec_.agents,
+                                 control_.start_ns(), clock_.nowNs(), control_.tick_ns(), spec_.maxTicks,
                                  joins_.granted(),    incarnation_};
         if (auto saved = saveWorldState(durable, options_.statePath); !saved) {
             spdlog::warn("world: {} (a restarted world could not resume this run)", saved.error());

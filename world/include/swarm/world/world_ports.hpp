@@ -42,7 +42,7 @@ class WorldPorts {
 
 /// Makes a world's ports on `network`, the pheromone field's with them when `pheromone`; fails with the
 /// reason.
-using WorldPortsMaker =
-    std::function<core::Result<std::unique_ptr<WorldPorts>>(const dds::NetworkOptions& network, bool pheromone)>;
+using WorldPortsMaker = std::function<core::Result<std::unique_ptr<WorldPorts>>(
+    const dds::NetworkOptions& network, bool pheromone)>;
 
 }  // namespace swarm::world

@@ -174,6 +174,8 @@ class WorldSource {
     bool believe(const SenderKey& sender, const Presence& presence);
     /// How many times a world that left was followed by another.
     int successions() const { return successions_; }
+    /// Whether the world it believes has left the domain (and no other has spoken as the world since).
+    bool gone(const Presence& presence) const { return world_ && presence.hasLeft(*world_); }
 
   private:
     std::vector<SenderKey> worlds_;  ///< told the run: every participant its world may be

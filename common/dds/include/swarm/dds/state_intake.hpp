@@ -59,6 +59,8 @@ class StateIntake {
     void takePheromone(eprosima::fastdds::dds::DataReader* reader, PheromoneAssembler& field);
     /// How many times the run's world was followed by a restarted one (WorldSource).
     int worldRestarts() const { return world_.successions(); }
+    /// Whether the run's world has left the domain and no world has spoken since (WorldSource::gone).
+    bool worldGone() const { return world_.gone(*presence_); }
 
   private:
     bool fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what);
