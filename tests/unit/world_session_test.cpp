@@ -121,7 +121,23 @@ struct WorldUnderTest {
         };
         return runWorldSession(options, make, clock);
     }
+
+    /// Robots 0 and 1 (participants 1 and 2) ask to join at `atNs`, each hearing its start neighbours.
+    void bothJoinAt(ScriptedClock& clock, long long atNs) {
+        clock.at(atNs, [this] {
+            ports->join(0, 1);
+            ports->join(1, 2);
+        });
+    }
 };
+
+/// The first run control that started the run, or nullptr when none did.
+const msg::RunControl* firstRunning(const std::vector<msg::RunControl>& controls) {
+    const auto running = std::find_if(controls.begin(), controls.end(), [](const msg::RunControl& c) {
+        return c.state() == msg::RunState::RUNNING;
+    });
+    return running != controls.end() ? &*running : nullptr;
+}
 
 /// Two robots on the circle for `ticks` ticks, tick 0 half a second after the swarm has assembled.
 WorldOptions twoRobots(const fs::path& scenario, int ticks) {
@@ -150,10 +166,7 @@ fs::path changingCircle(const fs::path& dir) {
 TEST(WorldSession, TwoRobotsJoinTheRunStartsOnceTheyHaveAssembledRunsItsTicksAndStops) {
     ScriptedClock clock;
     WorldUnderTest world{twoRobots(test::sourcePath("scenarios/circle.textproto"), 5)};
-    clock.at(kBootNs + 100 * kMs, [&] {
-        world.ports->join(0, 1);
-        world.ports->join(1, 2);
-    });
+    world.bothJoinAt(clock, kBootNs + 100 * kMs);
     EXPECT_EQ(world.run(clock), app::kExitOk);
     const RecordingPorts& p = *world.ports;
     ASSERT_EQ(p.assignments.size(), 2u);
@@ -164,10 +177,8 @@ TEST(WorldSession, TwoRobotsJoinTheRunStartsOnceTheyHaveAssembledRunsItsTicksAnd
     ASSERT_GE(p.controls.size(), 3u);
     EXPECT_EQ(p.controls.front().state(), msg::RunState::WAITING);
     EXPECT_EQ(p.controls.front().run_id(), "run-test");
-    const auto running = std::find_if(p.controls.begin(), p.controls.end(), [](const msg::RunControl& c) {
-        return c.state() == msg::RunState::RUNNING;
-    });
-    ASSERT_NE(running, p.controls.end());
+    const msg::RunControl* running = firstRunning(p.controls);
+    ASSERT_NE(running, nullptr);
     // Joined at 100 ms (taken at the next 10 ms poll), tick 0 half a second later.
     EXPECT_NEAR(static_cast<double>(running->start_ns() - kBootNs), 600.0 * kMs, 20.0 * kMs);
     EXPECT_EQ(p.controls.back().state(), msg::RunState::STOPPED);
@@ -218,8 +229,7 @@ TEST(WorldSession, ASwarmThatDoesNotAssembleWithinTheJoinTimeoutFailsAndStopsThe
     EXPECT_EQ(world.run(clock), app::kExitFailure);
     const RecordingPorts& p = *world.ports;
     EXPECT_EQ(p.controls.back().state(), msg::RunState::STOPPED);
-    EXPECT_TRUE(std::none_of(p.controls.begin(), p.controls.end(),
-                             [](const msg::RunControl& c) { return c.state() == msg::RunState::RUNNING; }));
+    EXPECT_EQ(firstRunning(p.controls), nullptr) << "never started";
     EXPECT_GE(clock.nowNs(), kBootNs + 2000 * kMs) << "the join timeout";
 }
 
@@ -227,10 +237,7 @@ TEST(WorldSession, TheAreaChangesAndARobotFailsAtTheirTicksOnTheRunsClock) {
     const fs::path dir = test::scratchDir("world-changes");
     ScriptedClock clock;
     WorldUnderTest world{twoRobots(changingCircle(dir), 6)};
-    clock.at(kBootNs + 100 * kMs, [&] {
-        world.ports->join(0, 1);
-        world.ports->join(1, 2);
-    });
+    world.bothJoinAt(clock, kBootNs + 100 * kMs);
     long long startNs = 0;
     std::size_t tilesAtTick1 = 0;
     clock.at(kBootNs + 100 * kMs + 500 * kMs + 150 * kMs, [&] {  // tick 1 of the run
@@ -255,21 +262,15 @@ TEST(WorldSession, AWorldStartedAgainAfterACrashResumesTheRunWithItsClockAndJoin
     const fs::path kept = dir / "kept.state";
     ScriptedClock first;
     WorldUnderTest world{options};
-    first.at(kBootNs + 100 * kMs, [&] {
-        world.ports->join(0, 1);
-        world.ports->join(1, 2);
-    });
+    world.bothJoinAt(first, kBootNs + 100 * kMs);
     // A crash at tick 5 leaves the state file; a stop removes it (nothing left to resume).
     first.at(kBootNs + 1100 * kMs, [&] {
         fs::copy_file(options.statePath, kept);
         first.requestStop();
     });
     world.run(first);
-    const std::vector<msg::RunControl>& said = world.ports->controls;
-    const auto running = std::find_if(said.begin(), said.end(), [](const msg::RunControl& c) {
-        return c.state() == msg::RunState::RUNNING;
-    });
-    ASSERT_NE(running, said.end());
+    const msg::RunControl* running = firstRunning(world.ports->controls);
+    ASSERT_NE(running, nullptr);
     ASSERT_FALSE(fs::exists(options.statePath));
     fs::copy_file(kept, options.statePath);
 
