@@ -1,5 +1,5 @@
 # swarm-monitor: metrics, liveness and the run record.
-add_library(swarm_monitor src/checkpoint.cpp src/monitor_app.cpp src/node_links.cpp src/robot_tracks.cpp src/run_summary.cpp)
+add_library(swarm_monitor src/checkpoint.cpp src/monitor_app.cpp src/monitor_dds_ports.cpp src/monitor_session.cpp src/node_links.cpp src/robot_tracks.cpp src/run_summary.cpp)
 add_library(swarm::monitor ALIAS swarm_monitor)
 target_include_directories(swarm_monitor PUBLIC include)
 target_compile_features(swarm_monitor PUBLIC cxx_std_20)

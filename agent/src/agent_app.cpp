@@ -24,6 +24,7 @@
 #include "swarm/dds/node_key.hpp"
 #include "swarm/dds/rediscovery.hpp"
 #include "swarm/dds/state_intake.hpp"
+#include "swarm/dds/state_readers.hpp"
 #include "swarm/dds/topics.hpp"
 #include "swarm/dds_process/run_scenario.hpp"
 #include "swarm_msgsPubSubTypes.h"
@@ -39,7 +40,7 @@ namespace {
 constexpr long long kStateWaitNs = 100'000'000;
 
 std::string processToken() {
-    return app::hostName() + ":" + std::to_string(getpid()) + ":" + std::to_string(dds::wallClockNs());
+    return app::hostName() + ":" + std::to_string(getpid()) + ":" + std::to_string(app::wallClockNs());
 }
 
 /// The body of robot `self` to take back for run `runId`: the one at `path` when it is this run's. The file
@@ -104,14 +105,15 @@ class AgentRun {
     }
 
   private:
-    bool timeLeft() const { return !app::stopRequested() && dds::wallClockNs() < deadlineNs_; }
+    bool timeLeft() const { return !app::stopRequested() && app::wallClockNs() < deadlineNs_; }
     void pollState() {
-        const std::vector<msg::Assignment> believed = state_->take(control_, area_, roster_);
+        const std::vector<msg::Assignment> believed =
+            state_->take(dds::takeState(participant_.state), control_, area_, roster_);
         for (auto& r : robots_) {
             r->joining().assigned(believed);
         }
         for (const msg::Assignment& a : believed) {
-            joinedAtNs_.try_emplace(a.agent_id(), dds::wallClockNs());
+            joinedAtNs_.try_emplace(a.agent_id(), app::wallClockNs());
         }
     }
     bool runWaiting() const { return control_->state() == msg::RunState::WAITING; }
@@ -169,10 +171,9 @@ class AgentRun {
     /// robots' endpoints must be gone by then).
     void adopt(Participant p) {
         if (state_) {
-            state_->readFrom(p.state, p.node->presence());
+            state_->readFrom(p.node->presence());
         } else {
-            state_.emplace(p.state, p.node->presence(), processRefusals_, "agent",
-                           dds::runIdentity(options_.network));
+            state_.emplace(p.node->presence(), processRefusals_, "agent", dds::runIdentity(options_.network));
         }
         stateArrives_.emplace(
             std::vector<fdds::DataReader*>{p.state.control, p.state.tiles, p.state.assignments});
@@ -198,7 +199,7 @@ class AgentRun {
         for (std::size_t i = 0; i < count; ++i) {
             const auto id = options_.ids.empty() ? std::nullopt : std::optional(options_.ids[i]);
             robots_.push_back(std::make_unique<HostedRobot>(token + ":" + std::to_string(i), id,
-                                                            dds::wallClockNs(), patience_));
+                                                            app::wallClockNs(), patience_));
             msg::JoinRequest request = robots_.back()->joining().request();
             participant_.join->write(&request);
         }
@@ -223,7 +224,7 @@ class AgentRun {
     JoinStep::State joinedState() const {
         bool allReady = true;
         for (const auto& r : robots_) {
-            const JoinStep::State s = r->joining().state(control_, area_.complete(), dds::wallClockNs(),
+            const JoinStep::State s = r->joining().state(control_, area_.complete(), app::wallClockNs(),
                                                          participant_.node->presence().count());
             if (s == JoinStep::State::RunOver || s == JoinStep::State::GiveUp) {
                 return s;
@@ -271,7 +272,7 @@ class AgentRun {
             return stop;
         }
         if (patience_) {
-            monitorWatch_.emplace(dds::wallClockNs(), patience_->ns(spec_.agents));
+            monitorWatch_.emplace(app::wallClockNs(), patience_->ns(spec_.agents));
         }
         if (core::sharedPheromone(spec_.controller)) {
             auto opened = PheromoneLink::open(*participant_.node, participant_.stateSubscriber,
@@ -297,7 +298,7 @@ class AgentRun {
             }
             bodyFile.emplace(std::move(opened).value());
         }
-        r.take(spec_, body, std::move(bodyFile), roster_, dds::wallClockNs());
+        r.take(spec_, body, std::move(bodyFile), roster_, app::wallClockNs());
         return std::nullopt;
     }
 
@@ -308,7 +309,7 @@ class AgentRun {
             positions.push_back(robots_[slot]->position());
             writers_->place(slot, positions.back());
         }
-        if (auto written = writers_->update(dds::wallClockNs()); !written) {
+        if (auto written = writers_->update(app::wallClockNs()); !written) {
             return stopWith(app::kExitFailure, written.error());
         }
         if (auto followed = readers_->follow(positions); !followed) {
@@ -361,7 +362,7 @@ class AgentRun {
         const long long patienceNs = patience_->ns(spec_.agents);
         for (const auto& r : robots_) {
             const std::vector<std::uint32_t> deaf =
-                r->hearing().deafTo(joinedAtNs_, dds::wallClockNs(), r->listeningSinceNs(), patienceNs);
+                r->hearing().deafTo(joinedAtNs_, app::wallClockNs(), r->listeningSinceNs(), patienceNs);
             if (!deaf.empty()) {
                 spdlog::warn(
                     "agent {}: robot {} starts within d_max and joined {:.0f} s ago or more, but it has not "
@@ -377,7 +378,7 @@ class AgentRun {
         if (movingSilently()) {
             return;
         }
-        const long long nowNs = dds::wallClockNs();
+        const long long nowNs = app::wallClockNs();
         for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
             if (!robots_[slot]->failed()) {
                 msg::Beacon b = robots_[slot]->beacon(tick, nowNs);
@@ -394,7 +395,7 @@ class AgentRun {
     Stop awaitStart() {
         const auto beforeStart = [&] {
             return runWaiting() ||
-                   (control_->state() == msg::RunState::RUNNING && dds::wallClockNs() < control_->start_ns());
+                   (control_->state() == msg::RunState::RUNNING && app::wallClockNs() < control_->start_ns());
         };
         while (timeLeft() && beforeStart()) {
             beaconAll(0);
@@ -405,7 +406,7 @@ class AgentRun {
             if (const Stop stop = watchTheMonitor()) {
                 return stop;
             }
-            const long long next = dds::wallClockNs() + dds::kAssemblyBeaconPeriodNs;
+            const long long next = app::wallClockNs() + dds::kAssemblyBeaconPeriodNs;
             app::sleepUntil(control_->state() == msg::RunState::RUNNING
                                 ? std::min<long long>(next, control_->start_ns())
                                 : next);
@@ -420,7 +421,7 @@ class AgentRun {
     /// Tick after tick on the run's clock until the run stops, the scenario fails every robot or time is up.
     int runTicks() {
         const app::RunClock clock{control_->start_ns(), control_->tick_ns()};
-        long long tick = firstTick(clock.tickAt(dds::wallClockNs()));
+        long long tick = firstTick(clock.tickAt(app::wallClockNs()));
         for (auto& r : robots_) {
             r->takeKept(tick);
         }
@@ -447,7 +448,7 @@ class AgentRun {
             if (const Stop stop = moveParticipantIfDue()) {
                 return *stop;
             }
-            const NextTick next = nextTick(tick, clock.tickAt(dds::wallClockNs() - phaseNs));
+            const NextTick next = nextTick(tick, clock.tickAt(app::wallClockNs() - phaseNs));
             for (auto& r : robots_) {
                 r->counters().overruns += next.skipped;
             }
@@ -490,7 +491,7 @@ class AgentRun {
             boundary_.emplace(spec_.map);
         }
         const std::vector<KeptBeacon>& taken = takeBeacons();
-        const long long nowNs = dds::wallClockNs();
+        const long long nowNs = app::wallClockNs();
         // A BAPS robot reads the field as the world last stepped it (through the tick before, when the world
         // keeps time) and lays its deposit where it moved.
         if (pheromone_) {
@@ -580,7 +581,7 @@ class AgentRun {
     /// (ParticipantMove), between ticks.
     Stop moveParticipantIfDue() {
         using Step = ParticipantMove::Step;
-        const long long now = dds::wallClockNs();
+        const long long now = app::wallClockNs();
         if (!move_) {
             if (!onDiscoveryServers()) {
                 return std::nullopt;
@@ -674,7 +675,7 @@ class AgentRun {
         if (!monitorWatch_) {
             return std::nullopt;
         }
-        switch (monitorWatch_->observe(dds::wallClockNs(), dds::matchedReaders(participant_.telemetry) > 0,
+        switch (monitorWatch_->observe(app::wallClockNs(), dds::matchedReaders(participant_.telemetry) > 0,
                                        dds::matchedReaders(participant_.allBeacons) > 0)) {
             case Verdict::Wait:
             case Verdict::Heard:
@@ -775,7 +776,7 @@ int AgentApp::run() {
         }
         options_.network.participantId = chosen;
     }
-    const long long deadlineNs = dds::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
+    const long long deadlineNs = app::wallClockNs() + static_cast<long long>(options_.maxSeconds * 1e9);
     for (int attempt = 1;; ++attempt) {
         const int status = runOnce(deadlineNs, attempt);
         if (status != kNotJoined) {

@@ -1,5 +1,5 @@
 # RAII wrappers around Fast DDS entities, the run's network options, topic and profile names.
-add_library(swarm_dds src/area_tiles.cpp src/beacon_deadline.cpp src/mailbox.cpp src/mailbox_transport.cpp src/pheromone_tiles.cpp src/rediscovery.cpp src/sample_check.cpp src/node.cpp src/security.cpp src/state_intake.cpp)
+add_library(swarm_dds src/area_tiles.cpp src/beacon_deadline.cpp src/mailbox.cpp src/mailbox_transport.cpp src/pheromone_tiles.cpp src/rediscovery.cpp src/sample_check.cpp src/node.cpp src/security.cpp src/state_intake.cpp src/state_readers.cpp)
 add_library(swarm::dds ALIAS swarm_dds)
 target_include_directories(swarm_dds PUBLIC include)
 target_compile_features(swarm_dds PUBLIC cxx_std_20)

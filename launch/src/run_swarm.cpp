@@ -408,7 +408,7 @@ int runSwarm(const RunOptions& options) {
     at.network.qosFile = fs::absolute(at.network.qosFile).string();  // the children run in logs/
     // Every process is told the run's id: only this run's world is believed (dds::WorldSource).
     at.network.runId =
-        "run-d" + std::to_string(at.network.domain) + "-" + std::to_string(dds::wallClockNs() / 1'000'000);
+        "run-d" + std::to_string(at.network.domain) + "-" + std::to_string(app::wallClockNs() / 1'000'000);
     at.choice = choice.value();
     at.kernel = options.kernel;
     if (options.secure) {

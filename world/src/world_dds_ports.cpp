@@ -9,18 +9,6 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-/// Every sample of `reader` that came since the last take, with its sender.
-template <typename Message, typename Heard>
-std::vector<Heard> takeWithSenders(fdds::DataReader* reader) {
-    std::vector<Heard> heard;
-    if (reader != nullptr) {
-        dds::takeAll<Message>(reader, [&](const Message& m, const fdds::SampleInfo& info) {
-            heard.push_back({m, dds::senderOf(info)});
-        });
-    }
-    return heard;
-}
-
 class DdsWorldPorts final : public WorldPorts {
   public:
     static core::Result<std::unique_ptr<WorldPorts>> open(const dds::NetworkOptions& network,
@@ -40,11 +28,9 @@ class DdsWorldPorts final : public WorldPorts {
     void sendTile(const msg::AreaTile& tile) override { write(tiles_, tile); }
     void sendAssignment(const msg::Assignment& assignment) override { write(assignments_, assignment); }
     void sendPheromoneTile(const msg::PheromoneTile& tile) override { write(pheromoneTiles_, tile); }
-    std::vector<HeardJoin> takeJoins() override {
-        return takeWithSenders<msg::JoinRequest, HeardJoin>(joins_);
-    }
+    std::vector<HeardJoin> takeJoins() override { return dds::takeHeard<msg::JoinRequest>(joins_); }
     std::vector<HeardDeposit> takeDeposits() override {
-        return takeWithSenders<msg::PheromoneDeposit, HeardDeposit>(deposits_);
+        return dds::takeHeard<msg::PheromoneDeposit>(deposits_);
     }
     const dds::Presence& presence() const override { return node_->presence(); }
 

@@ -35,7 +35,7 @@ constexpr long long kPredecessorGoneNs = (dds::kLeaseSeconds + 1) * 1'000'000'00
 /// for a robot it knows telling how many of its start neighbours it hears.
 std::optional<Grant> answerJoin(const HeardJoin& heard, const dds::Presence& presence,
                                 std::optional<int> idLimit, JoinBook& book, dds::Refusals& refusals) {
-    const msg::JoinRequest& j = heard.request;
+    const msg::JoinRequest& j = heard.message;
     const dds::SenderKey& from = heard.from;
     const StartHearingReport hearing{j.start_neighbours(), j.start_neighbours_heard(), j.heard_by_monitor()};
     if (book.update(j.token(), from, hearing)) {
@@ -110,7 +110,7 @@ class PheromoneService {
                const JoinBook& joins, dds::Refusals& refusals) {
         const long long tick = clock.tickAt(nowNs);
         for (const HeardDeposit& heard : ports.takeDeposits()) {
-            const msg::PheromoneDeposit& d = heard.deposit;
+            const msg::PheromoneDeposit& d = heard.message;
             auto fault = joins.speaksFor(d.agent_id(), heard.from);
             if (!fault) {
                 fault = keeper_.offer(d.agent_id(), d.tick(), {d.x(), d.y()}, tick);

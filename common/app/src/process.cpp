@@ -35,15 +35,19 @@ std::string hostName() {
     return host;
 }
 
+long long wallClockNs() {
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    return now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+}
+
 void sleepUntil(long long wallNs) {
     // One absolute sleep per slice: a process that waits for its next tick wakes once, at the tick.
     // Slices of at most 100 ms bound how late a stop request is seen when the signal went to one of the
     // middleware's threads (a signal to this thread ends the sleep at once).
     constexpr long long kSliceNs = 100'000'000;
     while (!stopRequested()) {
-        timespec now{};
-        clock_gettime(CLOCK_REALTIME, &now);
-        const long long nowNs = now.tv_sec * 1'000'000'000LL + now.tv_nsec;
+        const long long nowNs = wallClockNs();
         if (nowNs >= wallNs) {
             return;
         }

@@ -8,9 +8,7 @@
 namespace swarm::app {
 
 long long WallClock::nowNs() const {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
+    return app::wallClockNs();
 }
 
 void WallClock::sleepUntil(long long ns) {

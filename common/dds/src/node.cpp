@@ -411,12 +411,6 @@ void DataWait::waitFor(long long timeoutNs) {
                                                  static_cast<std::uint32_t>(timeoutNs % 1'000'000'000)));
 }
 
-long long wallClockNs() {
-    return std::chrono::duration_cast<std::chrono::nanoseconds>(
-               std::chrono::system_clock::now().time_since_epoch())
-        .count();
-}
-
 int matchedReaders(eprosima::fastdds::dds::DataWriter* writer) {
     eprosima::fastdds::dds::PublicationMatchedStatus status;
     return writer->get_publication_matched_status(status) == ReturnCode_t::RETCODE_OK ? status.current_count

@@ -2,49 +2,37 @@
 
 #include <spdlog/spdlog.h>
 
-#include "swarm/dds/node.hpp"
-#include "swarm/dds/topics.hpp"
-#include "swarm_msgsPubSubTypes.h"
-
 namespace swarm::dds {
 
-namespace fdds = eprosima::fastdds::dds;
-
-StateReaders stateReadersOn(Node& node, fdds::Subscriber* subscriber, EndpointBatch& made) {
-    return {
-        made(node.readerOn<msg::RunControlPubSubType>(subscriber, kRunControlTopic, kStateReaderProfile)),
-        made(node.readerOn<msg::AreaTilePubSubType>(subscriber, kAreaTileTopic, kStateReaderProfile)),
-        made(node.readerOn<msg::AssignmentPubSubType>(subscriber, kAssignmentTopic, kStateReaderProfile))};
-}
-
-std::vector<msg::Assignment> StateIntake::take(std::optional<msg::RunControl>& control, AreaAssembler& area,
+std::vector<msg::Assignment> StateIntake::take(const HeardState& heard,
+                                               std::optional<msg::RunControl>& control, AreaAssembler& area,
                                                Roster& roster) {
-    takeAll<msg::RunControl>(readers_.control, [&](const msg::RunControl& c, const fdds::SampleInfo& info) {
-        if (!fromWorld(info, "run control")) {
-            return;
+    for (const auto& [c, from, receivedNs] : heard.controls) {
+        if (!fromWorld(from, "run control")) {
+            continue;
         }
         if ((runId_ && c.run_id() != *runId_) || (control && c.run_id() != control->run_id())) {
-            refuse(SampleFault::ForeignState, senderOf(info), "run control of another run");
-            return;
+            refuse(SampleFault::ForeignState, from, "run control of another run");
+            continue;
         }
         control = c;
-    });
-    takeAll<msg::AreaTile>(readers_.tiles, [&](const msg::AreaTile& t, const fdds::SampleInfo& info) {
-        applyTile(area, t, info);
-    });
+    }
+    for (const auto& [tile, from, receivedNs] : heard.tiles) {
+        if (fromWorld(from, "an area tile") && area.apply(tile) == TileOutcome::Malformed) {
+            refuse(SampleFault::BadTile, from, "an area tile");
+        }
+    }
     std::vector<msg::Assignment> believed;
-    takeAll<msg::Assignment>(readers_.assignments,
-                             [&](const msg::Assignment& a, const fdds::SampleInfo& info) {
-                                 if (fromWorld(info, "an assignment")) {
-                                     roster.assign(a.agent_id(), a.participant());
-                                     believed.push_back(a);
-                                 }
-                             });
+    for (const auto& [a, from, receivedNs] : heard.assignments) {
+        if (fromWorld(from, "an assignment")) {
+            roster.assign(a.agent_id(), a.participant());
+            believed.push_back(a);
+        }
+    }
     return believed;
 }
 
-bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, const char* what) {
-    const SenderKey sender = senderOf(info);
+bool StateIntake::fromWorld(const SenderKey& sender, const char* what) {
     const int before = world_.successions();
     if (world_.believe(sender, *presence_)) {
         if (world_.successions() != before) {
@@ -57,20 +45,13 @@ bool StateIntake::fromWorld(const eprosima::fastdds::dds::SampleInfo& info, cons
     return false;
 }
 
-void StateIntake::applyTile(AreaAssembler& area, const msg::AreaTile& tile,
-                            const eprosima::fastdds::dds::SampleInfo& info) {
-    if (fromWorld(info, "an area tile") && area.apply(tile) == TileOutcome::Malformed) {
-        refuse(SampleFault::BadTile, senderOf(info), "an area tile");
+void StateIntake::takePheromone(const std::vector<Heard<msg::PheromoneTile>>& heard,
+                                PheromoneAssembler& field) {
+    for (const auto& [tile, from, receivedNs] : heard) {
+        if (fromWorld(from, "a pheromone tile") && field.apply(tile) == TileOutcome::Malformed) {
+            refuse(SampleFault::BadTile, from, "a pheromone tile");
+        }
     }
-}
-
-void StateIntake::takePheromone(eprosima::fastdds::dds::DataReader* reader, PheromoneAssembler& field) {
-    takeAll<msg::PheromoneTile>(
-        reader, [&](const msg::PheromoneTile& tile, const eprosima::fastdds::dds::SampleInfo& info) {
-            if (fromWorld(info, "a pheromone tile") && field.apply(tile) == TileOutcome::Malformed) {
-                refuse(SampleFault::BadTile, senderOf(info), "a pheromone tile");
-            }
-        });
 }
 
 void StateIntake::refuse(SampleFault fault, const SenderKey& sender, const char* what) {

@@ -33,7 +33,9 @@ class PheromoneLink {
     }
 
     /// Takes the tiles that came, from the run's world only.
-    void take(dds::StateIntake& state) { state.takePheromone(tiles_, copy_); }
+    void take(dds::StateIntake& state) {
+        state.takePheromone(dds::takeHeard<msg::PheromoneTile>(tiles_), copy_);
+    }
     const core::PheromoneField& field() const { return copy_.field(); }
     /// Robot `self` laid its deposit of `tick` where it stands, `at`.
     void deposit(std::uint32_t self, long long tick, const core::Vec2& at) {

@@ -7,21 +7,15 @@
 #include <vector>
 
 #include "swarm/core/result.hpp"
+#include "swarm/dds/heard.hpp"
 #include "swarm/dds/node.hpp"  // NetworkOptions
 #include "swarm/dds/sample_check.hpp"
 #include "swarm_msgs.h"
 
 namespace swarm::world {
 
-struct HeardJoin {
-    msg::JoinRequest request;
-    dds::SenderKey from;  ///< the participant that sent it
-};
-
-struct HeardDeposit {
-    msg::PheromoneDeposit deposit;
-    dds::SenderKey from;
-};
+using HeardJoin = dds::Heard<msg::JoinRequest>;
+using HeardDeposit = dds::Heard<msg::PheromoneDeposit>;
 
 class WorldPorts {
   public:

@@ -14,6 +14,10 @@ bool stopRequested();
 /// Sets the flag from the program itself (same effect as a signal).
 void requestStop();
 
+/// Nanoseconds of CLOCK_REALTIME: the clock beacon stamps and the run start use, comparable across the
+/// processes and hosts of a run.
+long long wallClockNs();
+
 /// Tick k of a run starts at startNs + k * tickNs (CLOCK_REALTIME, shared by every process of the run).
 struct RunClock {
     long long startNs = 0;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "swarm/core/result.hpp"
+#include "swarm/dds/heard.hpp"
 #include "swarm/dds/sample_check.hpp"
 
 namespace swarm::dds {
@@ -214,6 +215,19 @@ void takeAll(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
     }
 }
 
+/// Every available sample of `reader` (none when it is nullptr: an endpoint not made), with its sender and
+/// when it arrived.
+template <typename T>
+std::vector<Heard<T>> takeHeard(eprosima::fastdds::dds::DataReader* reader) {
+    std::vector<Heard<T>> heard;
+    if (reader != nullptr) {
+        takeAll<T>(reader, [&](const T& sample, const eprosima::fastdds::dds::SampleInfo& info) {
+            heard.push_back({sample, senderOf(info), info.reception_timestamp.to_ns()});
+        });
+    }
+    return heard;
+}
+
 /// Waits for data on a set of readers (a DDS WaitSet on their DATA_AVAILABLE status): a process that
 /// waits for state wakes when it arrives instead of polling. At 200 waiting agents, polling every 10 ms
 /// cost about a third of the host's CPU (docs/dds.md, Scale).
@@ -231,9 +245,5 @@ class DataWait {
     eprosima::fastdds::dds::WaitSet waitSet_;
     std::vector<eprosima::fastdds::dds::StatusCondition*> conditions_;
 };
-
-/// Nanoseconds of CLOCK_REALTIME: the clock beacon stamps and the run start use, comparable across
-/// the processes and hosts of a run.
-long long wallClockNs();
 
 }  // namespace swarm::dds
