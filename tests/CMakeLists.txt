@@ -24,6 +24,7 @@ add_executable(swarm_unit_tests
   unit/link_model_test.cpp
   unit/metrics_test.cpp
   unit/monitor_parts_test.cpp
+  unit/monitor_session_test.cpp
   unit/network_choice_test.cpp
   unit/noise_test.cpp
   unit/parallel_test.cpp

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "session_test_support.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "test_support.hpp"
 
@@ -21,47 +22,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr long long kMs = 1'000'000;
-constexpr long long kBootNs = 1'800'000'000'000'000'000LL;  // a wall clock in 2027
-
-/// Time moves only when the session sleeps; `at` runs a step of the test's when the clock passes its time.
-class ScriptedClock final : public app::SessionClock {
-  public:
-    struct Step {
-        long long atNs;
-        std::function<void()> run;
-    };
-    explicit ScriptedClock(long long startNs = kBootNs) : nowNs_(startNs) {}
-    long long nowNs() const override { return nowNs_; }
-    void sleepUntil(long long ns) override { moveTo(stop_ ? nowNs_ : ns); }
-    void lingerUntil(long long ns) override { moveTo(ns); }
-    bool stopRequested() const override { return stop_; }
-
-    void at(long long ns, std::function<void()> step) { steps_.push_back({ns, std::move(step)}); }
-    void requestStop() { stop_ = true; }
-
-  private:
-    void moveTo(long long ns) {
-        nowNs_ = std::max(nowNs_, ns);
-        for (Step& s : steps_) {
-            if (s.run && s.atNs <= nowNs_) {
-                std::function<void()> run = std::move(s.run);
-                s.run = nullptr;
-                run();
-            }
-        }
-    }
-
-    long long nowNs_;
-    bool stop_ = false;
-    std::vector<Step> steps_;
-};
-
-dds::SenderKey participant(std::uint8_t n) {
-    dds::SenderKey key{};
-    key.fill(n);
-    return key;
-}
+using test::kBootNs;
+using test::kMs;
+using test::participant;
+using test::ScriptedClock;
 
 /// What the session said, and the joins and deposits the test has it hear.
 class RecordingPorts final : public WorldPorts {

@@ -1,0 +1,326 @@
+// The monitor's session on ports and a clock of the test's own: a run heard, judged and written; a robot lost
+// to silence and heard again; strangers' samples refused and counted; the area's change; a world that
+// leaves for good; a participant made again on discovery servers. In milliseconds, without processes or DDS.
+#include "swarm/monitor/monitor_session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "swarm/app/exit_code.hpp"
+#include "swarm/core/pgm.hpp"
+#include "swarm/dds/area_tiles.hpp"
+#include "session_test_support.hpp"
+#include "test_support.hpp"
+
+namespace swarm::monitor {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::kBootNs;
+using test::kMs;
+using test::participant;
+using test::ScriptedClock;
+
+constexpr long long kTickNs = 100 * kMs;
+const std::string kRunId = "run-test";
+
+/// What the test has the monitor hear. It stays with the test; the session owns the ports it is handed,
+/// which take from it.
+struct Airwaves {
+    dds::HeardState state;
+    std::vector<dds::Heard<msg::Beacon>> beacons;
+    std::vector<dds::Heard<msg::Telemetry>> telemetry;
+    dds::Presence here;
+    int portsMade = 0;
+};
+
+class PortsOfTheTest final : public MonitorPorts {
+  public:
+    explicit PortsOfTheTest(Airwaves& air) : air_(air) {}
+    dds::HeardState takeState() override { return std::exchange(air_.state, {}); }
+    std::vector<dds::Heard<msg::Beacon>> takeBeacons() override { return std::exchange(air_.beacons, {}); }
+    std::vector<dds::Heard<msg::Telemetry>> takeTelemetry() override {
+        return std::exchange(air_.telemetry, {});
+    }
+    const dds::Presence& presence() const override { return air_.here; }
+
+  private:
+    Airwaves& air_;
+};
+
+std::string fileText(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+/// A run of robots 0 and 1 (participants 1 and 2) on the circle, by the world of kRunId: what its world says
+/// and its robots beacon, each at its time on the test's clock. Tick 0 is 500 ms after boot.
+class RunScript {
+  public:
+    static constexpr long long kStartNs = kBootNs + 500 * kMs;
+
+    RunScript(Airwaves& air, ScriptedClock& clock, int maxTicks)
+        : air_(air), clock_(clock), maxTicks_(maxTicks), area_(circle()) {}
+
+    static dds::SenderKey world() { return dds::worldPrefix(kRunId, 0); }
+    const core::AreaGrid& area() const { return area_; }
+
+    /// The world and both robots' participants arrive; the world announces the run, its area and the ids.
+    void worldAnnouncesAt(long long atNs) {
+        clock_.at(atNs, [this] {
+            air_.here.arrived(world());
+            air_.here.arrived(participant(1));
+            air_.here.arrived(participant(2));
+            worldSays(control(msg::RunState::WAITING));
+            sendArea(0);
+            for (std::uint32_t id = 0; id < 2; ++id) {
+                msg::Assignment a;
+                a.agent_id(id);
+                a.participant(participant(static_cast<std::uint8_t>(id + 1)));
+                air_.state.assignments.push_back({a, world(), clock_.nowNs()});
+            }
+        });
+        clock_.at(kStartNs - 100 * kMs, [this] { worldSays(control(msg::RunState::RUNNING)); });
+    }
+
+    /// Robot `id` beacons at each of the ticks [from, to] from where it stands, saying it has converged from
+    /// tick `convergedFrom` on.
+    void beacons(std::uint32_t id, int from, int to, int convergedFrom) {
+        for (int t = from; t <= to; ++t) {
+            clock_.at(kStartNs + t * kTickNs + 10 * kMs, [this, id, t, convergedFrom] {
+                beaconOf(id, t, participant(static_cast<std::uint8_t>(id + 1)), t >= convergedFrom);
+            });
+        }
+    }
+
+    /// A beacon for robot `id` of tick `tick` from participant `from`, where robot `id` stands.
+    void beaconOf(std::uint32_t id, int tick, const dds::SenderKey& from, bool converged) {
+        msg::Beacon b;
+        b.agent_id(id);
+        b.x(id == 0 ? 40.0 : 60.0);
+        b.y(50.0);
+        b.tick(static_cast<std::uint32_t>(tick));
+        b.seq(static_cast<std::uint32_t>(tick + 1));
+        b.stamp_ns(clock_.nowNs());
+        b.converged(converged);
+        air_.beacons.push_back({b, from, clock_.nowNs() + kMs});
+    }
+
+    /// The world's tiles of the area as it is now, as version `version`.
+    void sendArea(std::uint32_t version) {
+        for (const msg::AreaTile& tile : dds::cutTiles(area_, version)) {
+            air_.state.tiles.push_back({tile, world(), clock_.nowNs()});
+        }
+    }
+    core::AreaGrid& changeArea() { return area_; }
+
+    void worldSays(const msg::RunControl& control) {
+        air_.state.controls.push_back({control, world(), clock_.nowNs()});
+    }
+
+    msg::RunControl control(msg::RunState state) const {
+        msg::RunControl c;
+        c.run_id(kRunId);
+        c.scenario_text(fileText(test::sourcePath("scenarios/circle.textproto")));
+        c.agents(2);
+        c.seed(1);
+        c.tick_ns(kTickNs);
+        c.max_ticks(static_cast<std::uint32_t>(maxTicks_));
+        c.r_cov(5.0);
+        c.last_change_tick(-1);
+        c.start_ns(state == msg::RunState::WAITING ? 0 : kStartNs);
+        c.state(state);
+        return c;
+    }
+
+  private:
+    static core::AreaGrid circle() {
+        auto loaded = core::loadPgm(test::sourcePath("maps/circle.pgm"));
+        EXPECT_TRUE(loaded) << loaded.error();
+        return loaded ? loaded.value() : core::AreaGrid(1, 1);
+    }
+
+    Airwaves& air_;
+    ScriptedClock& clock_;
+    int maxTicks_;
+    core::AreaGrid area_;
+};
+
+/// A monitor session's run on the test's ports by `clock`, as MonitorApp runs one on DDS and the wall clock.
+struct MonitorUnderTest {
+    MonitorOptions options;
+    Airwaves air;
+
+    explicit MonitorUnderTest(const fs::path& outDir) {
+        options.network.domain = 7;
+        options.network.runId = kRunId;
+        options.outDir = outDir.string();
+        options.progress = false;
+        options.maxSeconds = 60;
+        options.lostAfterMs = 300;
+    }
+
+    int run(ScriptedClock& clock) {
+        const MonitorPortsMaker make = [&](const dds::NetworkOptions&) {
+            ++air.portsMade;
+            return core::Result<std::unique_ptr<MonitorPorts>>(
+                std::unique_ptr<MonitorPorts>(std::make_unique<PortsOfTheTest>(air)));
+        };
+        return runMonitorSession(options, make, clock);
+    }
+
+    std::string events() const { return fileText(fs::path(options.outDir) / "events.log"); }
+    std::string summary() const { return fileText(fs::path(options.outDir) / "summary.json"); }
+};
+
+/// Where `what` first comes in `text`, or npos.
+std::size_t at(const std::string& text, const std::string& what) {
+    return text.find(what);
+}
+
+TEST(MonitorSession, HearsTwoRobotsJudgesTheirConvergenceAndWritesTheRunDirectory) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 8);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 8, 2);
+    run.beacons(1, 0, 8, 3);
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    const std::string events = monitor.events();
+    EXPECT_NE(at(events, "join agent=0"), std::string::npos) << events;
+    EXPECT_NE(at(events, "all_joined agents=2"), std::string::npos) << events;
+    EXPECT_NE(at(events, "tick=3 converged alive=2"), std::string::npos) << "both say so from tick 3\n" << events;
+    EXPECT_NE(at(events, "end converged"), std::string::npos) << events;
+    EXPECT_EQ(at(events, "lost agent"), std::string::npos) << events;
+    EXPECT_NE(at(monitor.summary(), "\"convergence_tick\": 3"), std::string::npos) << monitor.summary();
+    EXPECT_TRUE(fs::exists(fs::path(monitor.options.outDir) / "final_positions.csv"));
+    EXPECT_FALSE(fs::exists(fs::path(monitor.options.outDir) / "monitor.state")) << "the summary holds it";
+}
+
+TEST(MonitorSession, ARobotSilentForLostAfterIsLostAndJoinsAgainWhenItIsHeard) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 14);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 14, 99);
+    run.beacons(1, 0, 3, 99);
+    run.beacons(1, 9, 14, 99);  // silent for 500 ms: lost after 300
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    const std::string events = monitor.events();
+    const std::size_t lost = at(events, "lost agent=1 reason=silent");
+    ASSERT_NE(lost, std::string::npos) << events;
+    EXPECT_NE(events.find("rejoin agent=1", lost), std::string::npos) << events;
+    EXPECT_EQ(at(events, "lost agent=0"), std::string::npos) << events;
+    EXPECT_NE(at(events, "end not_converged"), std::string::npos) << events;
+}
+
+TEST(MonitorSession, AStrangersBeaconsAndRunControlAreRefusedCountedAndChangeNothing) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 8);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 8, 2);
+    run.beacons(1, 0, 8, 2);
+    const dds::SenderKey stranger = participant(9);
+    clock.at(RunScript::kStartNs + 250 * kMs, [&] {
+        monitor.air.here.arrived(stranger);
+        run.beaconOf(0, 2, stranger, false);  // robot 0 is participant 1's
+        msg::RunControl stop = run.control(msg::RunState::STOPPED);
+        monitor.air.state.controls.push_back({stop, stranger, clock.nowNs()});
+    });
+    EXPECT_EQ(monitor.run(clock), app::kExitOk) << "the stranger's STOPPED did not end the run";
+    const std::string summary = monitor.summary();
+    EXPECT_NE(at(summary, "\"impersonation\": 1"), std::string::npos) << summary;
+    EXPECT_NE(at(summary, "\"foreign_state\": 1"), std::string::npos) << summary;
+    EXPECT_NE(at(monitor.events(), "tick=2 converged alive=2"), std::string::npos)
+        << "robot 0's own beacon of tick 2 says converged, the stranger's does not\n"
+        << monitor.events();
+    EXPECT_EQ(at(monitor.events(), "world stopped the run"), std::string::npos) << monitor.events();
+}
+
+TEST(MonitorSession, TheAreaTheWorldChangesIsRecordedAsANewVersionFromItsTick) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 8);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 8, 99);
+    run.beacons(1, 0, 8, 99);
+    int insideBefore = 0;
+    clock.at(RunScript::kStartNs + 4 * kTickNs + 20 * kMs, [&] {
+        core::AreaGrid& area = run.changeArea();
+        insideBefore = area.insideCount();
+        area.setLevel({0, 0}, 1);  // the corner, outside the circle, joins the area
+        run.sendArea(1);
+    });
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    const std::string events = monitor.events();
+    ASSERT_GT(insideBefore, 0);
+    EXPECT_NE(at(events, "map version=1 area_cells=" + std::to_string(insideBefore + 1)), std::string::npos)
+        << events;
+    // The sample of tick 3 is of the area before, tick 4's of the new one (metrics.csv ends a row with
+    // area_cells,area_version).
+    const std::string metrics = fileText(fs::path(monitor.options.outDir) / "metrics.csv");
+    const std::string before = "," + std::to_string(insideBefore) + ",0\n";
+    const std::string after = "," + std::to_string(insideBefore + 1) + ",1\n";
+    EXPECT_NE(metrics.find(before, metrics.find("\n3,")), std::string::npos) << metrics;
+    EXPECT_LT(metrics.find(before, metrics.find("\n3,")), metrics.find("\n4,")) << metrics;
+    EXPECT_LT(metrics.find("\n4,"), metrics.find(after)) << metrics;
+    EXPECT_TRUE(fs::exists(fs::path(monitor.options.outDir) / "areas" / "v1.pgm"));
+}
+
+TEST(MonitorSession, AWorldThatLeavesForGoodLeavesTheRunUnjudgedAndItEndsFailedByItsClock) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 8);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 8, 5);
+    run.beacons(1, 0, 8, 5);
+    clock.at(RunScript::kStartNs + 3 * kTickNs, [&] { monitor.air.here.left(RunScript::world()); });
+    EXPECT_EQ(monitor.run(clock), app::kExitFailure);
+    const std::string events = monitor.events();
+    EXPECT_NE(at(events, "world_gone"), std::string::npos) << events;
+    EXPECT_EQ(at(events, "converged alive"), std::string::npos) << "no verdict while the world is gone\n"
+                                                                 << events;
+    EXPECT_NE(at(events, "run over by the clock"), std::string::npos) << events;
+    EXPECT_GE(clock.nowNs(), RunScript::kStartNs + 8 * kTickNs + 5'000 * kMs) << "the stop's grace";
+}
+
+TEST(MonitorSession, OnDiscoveryServersARobotNotHeardAgainMakesTheParticipantAgainWhichHearsIt) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    monitor.options.network.discoveryServers = {"127.0.0.1:11811"};
+    RunScript run(monitor.air, clock, 100);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 100, 99);
+    run.beacons(1, 0, 3, 99);
+    // Robot 1 is heard again only once the monitor has new ports: what a server's dispose leaves a client.
+    clock.at(RunScript::kStartNs + 4 * kTickNs, [&] {
+        for (int t = 4; t <= 100; ++t) {
+            clock.at(RunScript::kStartNs + t * kTickNs + 10 * kMs, [&, t] {
+                if (monitor.air.portsMade > 1) {
+                    run.beaconOf(1, t, participant(2), false);
+                }
+            });
+        }
+    });
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    EXPECT_EQ(monitor.air.portsMade, 2);
+    const std::string events = monitor.events();
+    const std::size_t madeAgain = at(events, "participant made again robots_unheard=1");
+    ASSERT_NE(madeAgain, std::string::npos) << events;
+    EXPECT_LT(at(events, "lost agent=1 reason=silent"), madeAgain) << events;
+    EXPECT_NE(events.find("rejoin agent=1", madeAgain), std::string::npos) << events;
+}
+
+}  // namespace
+}  // namespace swarm::monitor
