@@ -1,5 +1,5 @@
 # swarm-agent: the robot process.
-add_library(swarm_agent src/agent_app.cpp src/beacon_intake.cpp src/beacon_links.cpp src/body.cpp src/hosted_robot.cpp src/join_step.cpp src/start_hearing.cpp src/start_position.cpp
+add_library(swarm_agent src/agent_app.cpp src/agent_dds_ports.cpp src/agent_session.cpp src/beacon_intake.cpp src/beacon_links.cpp src/body.cpp src/hosted_robot.cpp src/join_step.cpp src/start_hearing.cpp src/start_position.cpp
                         src/reports.cpp)
 add_library(swarm::agent ALIAS swarm_agent)
 target_include_directories(swarm_agent PUBLIC include)

@@ -10,6 +10,7 @@ add_executable(swarm_unit_tests
   unit/sample_file_test.cpp
   unit/baselines_test.cpp
   unit/agent_parts_test.cpp
+  unit/agent_session_test.cpp
   unit/boundary_test.cpp
   unit/cli_test.cpp
   unit/delay_line_test.cpp

@@ -101,9 +101,9 @@ void BeaconWriters::removeUnused() {
     }
 }
 
-void BeaconWriters::write(std::size_t slot, msg::Beacon& beacon) {
+void BeaconWriters::write(std::size_t slot, const msg::Beacon& beacon) {
     for (const Cell& cell : cells_.cellsOf(slot)) {
-        writers_.at(cell)->write(&beacon);
+        dds::writeTo(writers_.at(cell), beacon);
     }
 }
 

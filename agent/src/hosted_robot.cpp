@@ -35,8 +35,8 @@ void HostedRobot::take(const config::ScenarioSpec& spec, const std::optional<Bod
 
 bool HostedRobot::hearBeforeStart(std::span<const KeptBeacon> taken) {
     for (const KeptBeacon& k : taken) {
-        if (intake_->screen(k.beacon, k.sender, 0) == Heard::Believed) {
-            hearing_->heard(k.beacon, k.sender);
+        if (intake_->screen(k.message, k.from, 0) == Heard::Believed) {
+            hearing_->heard(k.message, k.from);
         }
     }
     if (reportedHeard_ == static_cast<std::int64_t>(hearing_->neighboursHeard())) {
@@ -48,13 +48,13 @@ bool HostedRobot::hearBeforeStart(std::span<const KeptBeacon> taken) {
 
 void HostedRobot::takeKept(long long tick) {
     for (const KeptBeacon& k : hearing_->takeKept()) {
-        intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+        intake_->take(k.message, k.from, tick, robot_->position(), *rng_);
     }
 }
 
 void HostedRobot::hear(std::span<const KeptBeacon> taken, long long tick, long long nowNs) {
     for (const KeptBeacon& k : taken) {
-        intake_->take(k.beacon, k.sender, tick, robot_->position(), *rng_);
+        intake_->take(k.message, k.from, tick, robot_->position(), *rng_);
     }
     perception_->perceive(robot_->position(), static_cast<int>(tick), *rng_, perceived_, &delivered_);
     for (const core::Beacon& b : delivered_) {

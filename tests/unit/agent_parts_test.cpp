@@ -140,9 +140,9 @@ TEST(StartHearing, CountsTheRobotsThatStartWithinDMaxHeardAndKeepsTheNewestBeaco
     EXPECT_EQ(hearing.neighboursHeard(), 2u);
     const auto kept = hearing.takeKept();
     ASSERT_EQ(kept.size(), 3u) << "every robot heard goes to the first tick, start neighbour or not";
-    EXPECT_EQ(kept[0].beacon.agent_id(), 1u);
-    EXPECT_EQ(kept[0].beacon.seq(), 2u) << "the newest";
-    EXPECT_EQ(kept[0].sender, participant(1));
+    EXPECT_EQ(kept[0].message.agent_id(), 1u);
+    EXPECT_EQ(kept[0].message.seq(), 2u) << "the newest";
+    EXPECT_EQ(kept[0].from, participant(1));
     EXPECT_TRUE(hearing.takeKept().empty());
     EXPECT_EQ(hearing.neighboursHeard(), 2u) << "handing the beacons on forgets nothing heard";
 }

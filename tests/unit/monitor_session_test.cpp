@@ -6,17 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "session_test_support.hpp"
 #include "swarm/app/exit_code.hpp"
 #include "swarm/core/pgm.hpp"
 #include "swarm/dds/area_tiles.hpp"
-#include "session_test_support.hpp"
 #include "test_support.hpp"
 
 namespace swarm::monitor {
@@ -24,12 +22,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using test::fileText;
 using test::kBootNs;
 using test::kMs;
 using test::participant;
 using test::ScriptedClock;
 
-constexpr long long kTickNs = 100 * kMs;
+constexpr long long kTickNs = 100 * kMs;  // circleRunControl's
 const std::string kRunId = "run-test";
 
 /// What the test has the monitor hear. It stays with the test; the session owns the ports it is handed,
@@ -55,13 +54,6 @@ class PortsOfTheTest final : public MonitorPorts {
   private:
     Airwaves& air_;
 };
-
-std::string fileText(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream text;
-    text << in.rdbuf();
-    return text.str();
-}
 
 /// A run of robots 0 and 1 (participants 1 and 2) on the circle, by the world of kRunId: what its world says
 /// and its robots beacon, each at its time on the test's clock. Tick 0 is 500 ms after boot.
@@ -129,18 +121,7 @@ class RunScript {
     }
 
     msg::RunControl control(msg::RunState state) const {
-        msg::RunControl c;
-        c.run_id(kRunId);
-        c.scenario_text(fileText(test::sourcePath("scenarios/circle.textproto")));
-        c.agents(2);
-        c.seed(1);
-        c.tick_ns(kTickNs);
-        c.max_ticks(static_cast<std::uint32_t>(maxTicks_));
-        c.r_cov(5.0);
-        c.last_change_tick(-1);
-        c.start_ns(state == msg::RunState::WAITING ? 0 : kStartNs);
-        c.state(state);
-        return c;
+        return test::circleRunControl(kRunId, 2, maxTicks_, state, kStartNs);
     }
 
   private:
@@ -199,7 +180,8 @@ TEST(MonitorSession, HearsTwoRobotsJudgesTheirConvergenceAndWritesTheRunDirector
     const std::string events = monitor.events();
     EXPECT_NE(at(events, "join agent=0"), std::string::npos) << events;
     EXPECT_NE(at(events, "all_joined agents=2"), std::string::npos) << events;
-    EXPECT_NE(at(events, "tick=3 converged alive=2"), std::string::npos) << "both say so from tick 3\n" << events;
+    EXPECT_NE(at(events, "tick=3 converged alive=2"), std::string::npos) << "both say so from tick 3\n"
+                                                                         << events;
     EXPECT_NE(at(events, "end converged"), std::string::npos) << events;
     EXPECT_EQ(at(events, "lost agent"), std::string::npos) << events;
     EXPECT_NE(at(monitor.summary(), "\"convergence_tick\": 3"), std::string::npos) << monitor.summary();
@@ -290,7 +272,7 @@ TEST(MonitorSession, AWorldThatLeavesForGoodLeavesTheRunUnjudgedAndItEndsFailedB
     const std::string events = monitor.events();
     EXPECT_NE(at(events, "world_gone"), std::string::npos) << events;
     EXPECT_EQ(at(events, "converged alive"), std::string::npos) << "no verdict while the world is gone\n"
-                                                                 << events;
+                                                                << events;
     EXPECT_NE(at(events, "run over by the clock"), std::string::npos) << events;
     EXPECT_GE(clock.nowNs(), RunScript::kStartNs + 8 * kTickNs + 5'000 * kMs) << "the stop's grace";
 }

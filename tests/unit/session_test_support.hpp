@@ -2,11 +2,17 @@
 // What the session tests share: a clock the test moves and the participants it makes up.
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "swarm/app/session_clock.hpp"
 #include "swarm/dds/sample_check.hpp"
+#include "swarm_msgs.h"
+#include "test_support.hpp"
 
 namespace swarm::test {
 
@@ -52,6 +58,30 @@ inline dds::SenderKey participant(std::uint8_t n) {
     dds::SenderKey key{};
     key.fill(n);
     return key;
+}
+
+inline std::string fileText(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+/// What the world of run `runId` says of a run of `agents` robots on the circle, ticks of 100 ms.
+inline msg::RunControl circleRunControl(const std::string& runId, std::uint32_t agents, int maxTicks,
+                                        msg::RunState state, long long startNs) {
+    msg::RunControl c;
+    c.run_id(runId);
+    c.scenario_text(fileText(sourcePath("scenarios/circle.textproto")));
+    c.agents(agents);
+    c.seed(1);
+    c.tick_ns(100 * kMs);
+    c.max_ticks(static_cast<std::uint32_t>(maxTicks));
+    c.r_cov(5.0);
+    c.last_change_tick(-1);
+    c.start_ns(state == msg::RunState::WAITING ? 0 : startNs);
+    c.state(state);
+    return c;
 }
 
 }  // namespace swarm::test

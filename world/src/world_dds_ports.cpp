@@ -24,10 +24,12 @@ class DdsWorldPorts final : public WorldPorts {
         return std::unique_ptr<WorldPorts>(std::move(ports));
     }
 
-    void sendControl(const msg::RunControl& control) override { write(control_, control); }
-    void sendTile(const msg::AreaTile& tile) override { write(tiles_, tile); }
-    void sendAssignment(const msg::Assignment& assignment) override { write(assignments_, assignment); }
-    void sendPheromoneTile(const msg::PheromoneTile& tile) override { write(pheromoneTiles_, tile); }
+    void sendControl(const msg::RunControl& control) override { dds::writeTo(control_, control); }
+    void sendTile(const msg::AreaTile& tile) override { dds::writeTo(tiles_, tile); }
+    void sendAssignment(const msg::Assignment& assignment) override {
+        dds::writeTo(assignments_, assignment);
+    }
+    void sendPheromoneTile(const msg::PheromoneTile& tile) override { dds::writeTo(pheromoneTiles_, tile); }
     std::vector<HeardJoin> takeJoins() override { return dds::takeHeard<msg::JoinRequest>(joins_); }
     std::vector<HeardDeposit> takeDeposits() override {
         return dds::takeHeard<msg::PheromoneDeposit>(deposits_);
@@ -56,13 +58,6 @@ class DdsWorldPorts final : public WorldPorts {
                 publisher, dds::kPheromoneTileTopic, dds::kStateWriterProfile));
         }
         return made.status();
-    }
-
-    template <typename Message>
-    static void write(fdds::DataWriter* writer, const Message& message) {
-        if (writer != nullptr) {
-            writer->write(const_cast<Message*>(&message));  // Fast DDS 2.9 takes a void*; it only reads
-        }
     }
 
     std::unique_ptr<dds::Node> node_;

@@ -75,7 +75,7 @@ class BeaconWriters {
     /// robot needs; fails with the message of a writer that could not be made.
     core::Status update(long long nowNs);
     /// Writes robot `slot`'s beacon on each of its cells' topics.
-    void write(std::size_t slot, msg::Beacon& beacon);
+    void write(std::size_t slot, const msg::Beacon& beacon);
 
   private:
     core::Status makeMissing(long long nowNs);

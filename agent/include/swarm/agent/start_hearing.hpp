@@ -10,16 +10,14 @@
 #include <vector>
 
 #include "swarm/core/area_grid.hpp"
+#include "swarm/dds/heard.hpp"
 #include "swarm/dds/sample_check.hpp"
 #include "swarm_msgs.h"
 
 namespace swarm::agent {
 
 /// A beacon taken before tick 0, with the participant that sent it.
-struct KeptBeacon {
-    msg::Beacon beacon;
-    dds::SenderKey sender{};
-};
+using KeptBeacon = dds::Heard<msg::Beacon>;
 
 class StartHearing {
   public:

@@ -215,6 +215,14 @@ void takeAll(eprosima::fastdds::dds::DataReader* reader, Visit&& visit) {
     }
 }
 
+/// Writes `message` on `writer` (nothing when it is nullptr: an endpoint not made).
+template <typename Message>
+void writeTo(eprosima::fastdds::dds::DataWriter* writer, const Message& message) {
+    if (writer != nullptr) {
+        writer->write(const_cast<Message*>(&message));  // Fast DDS 2.9 takes a void*; it only reads
+    }
+}
+
 /// Every available sample of `reader` (none when it is nullptr: an endpoint not made), with its sender and
 /// when it arrived.
 template <typename T>
