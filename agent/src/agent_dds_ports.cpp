@@ -110,7 +110,8 @@ class DdsAgentPorts final : public AgentPorts {
         if (!made.status()) {
             return made.status();
         }
-        stateArrives_.emplace(std::vector<fdds::DataReader*>{state_.control, state_.tiles, state_.assignments});
+        stateArrives_.emplace(
+            std::vector<fdds::DataReader*>{state_.control, state_.tiles, state_.assignments});
         return {};
     }
 

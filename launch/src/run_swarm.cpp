@@ -263,6 +263,11 @@ int watch(Supervisor& supervisor, const ProcessPlan& plan, Children& children, d
             const Supervisor::Child& child = supervisor.children()[static_cast<std::size_t>(index)];
             step = run.ended(children.roleOf(index), child.status, app::stopRequested(),
                              std::chrono::steady_clock::now());
+            if (children.roleOf(index) == Role::Agent && crashed(child)) {
+                // The monitor reports its robots lost, or the world that they never joined; neither says why.
+                app::complain("swarm run: " + child.name + " crashed (" + howItEnded(child) +
+                              "): " + lastWords(plan.logPath(child.name), child));
+            }
             if (step == Step::RestartMonitor) {
                 app::tell("swarm run: the monitor died (" + howItEnded(child) +
                           "); restarting it, it continues the record");

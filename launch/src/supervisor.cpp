@@ -203,6 +203,19 @@ std::string howItEnded(const Supervisor::Child& child) {
     return name != nullptr ? std::string("SIG") + name : "signal " + std::to_string(child.signal);
 }
 
+bool crashed(const Supervisor::Child& child) {
+    switch (child.signal) {
+        case SIGABRT:
+        case SIGSEGV:
+        case SIGBUS:
+        case SIGFPE:
+        case SIGILL:
+            return true;
+        default:
+            return false;
+    }
+}
+
 std::string lastWords(const std::string& logFile, const Supervisor::Child& child) {
     std::ifstream in(logFile);
     std::string line;

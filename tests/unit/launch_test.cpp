@@ -383,7 +383,7 @@ Supervisor::Child ranToItsEnd(Supervisor& supervisor, const std::string& script,
     return supervisor.children()[static_cast<std::size_t>(index)];
 }
 
-TEST(Supervisor, AChildsEndIsItsStatusOrItsSignalWithWhatItsLogLastSaid) {
+TEST(Supervisor, AChildsEndIsItsStatusOrItsSignalWithWhatItsLogLastSaidAndWhetherItCrashed) {
     const std::filesystem::path dir = test::scratchDir("supervisor-ends");
     Supervisor supervisor(dir.string());
     const std::string exitedLog = (dir / "exited.log").string();
@@ -400,6 +400,11 @@ TEST(Supervisor, AChildsEndIsItsStatusOrItsSignalWithWhatItsLogLastSaid) {
     EXPECT_EQ(aborted.status, 128 + SIGABRT);
     EXPECT_EQ(howItEnded(aborted), "SIGABRT");
     EXPECT_EQ(lastWords(abortedLog, aborted), "world: PDP.cpp:1140: Assertion failed.");
+    EXPECT_TRUE(crashed(aborted));
+    EXPECT_FALSE(crashed(exited));
+    const Supervisor::Child killed = ranToItsEnd(supervisor, "kill -KILL $$", (dir / "killed.log").string());
+    EXPECT_EQ(howItEnded(killed), "SIGKILL");
+    EXPECT_FALSE(crashed(killed)) << "stopped by someone, not crashed";
 }
 
 }  // namespace

@@ -1,10 +1,12 @@
 // The monitor's session on ports and a clock of the test's own: a run heard, judged and written; a robot lost
 // to silence and heard again; strangers' samples refused and counted; the area's change; a world that
-// leaves for good; a participant made again on discovery servers. In milliseconds, without processes or DDS.
+// leaves for good; a participant made again on discovery servers; a monitor started again after a crash
+// that continues the record. In milliseconds, without processes or DDS.
 #include "swarm/monitor/monitor_session.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -106,6 +108,18 @@ class RunScript {
         b.stamp_ns(clock_.nowNs());
         b.converged(converged);
         air_.beacons.push_back({b, from, clock_.nowNs() + kMs});
+    }
+
+    /// What a participant that comes once the run is under way hears of it (durable state).
+    void stateForALateJoiner() {
+        worldSays(control(msg::RunState::RUNNING));
+        sendArea(0);
+        for (std::uint32_t id = 0; id < 2; ++id) {
+            msg::Assignment a;
+            a.agent_id(id);
+            a.participant(participant(static_cast<std::uint8_t>(id + 1)));
+            air_.state.assignments.push_back({a, world(), clock_.nowNs()});
+        }
     }
 
     /// The world's tiles of the area as it is now, as version `version`.
@@ -302,6 +316,43 @@ TEST(MonitorSession, OnDiscoveryServersARobotNotHeardAgainMakesTheParticipantAga
     ASSERT_NE(madeAgain, std::string::npos) << events;
     EXPECT_LT(at(events, "lost agent=1 reason=silent"), madeAgain) << events;
     EXPECT_NE(events.find("rejoin agent=1", madeAgain), std::string::npos) << events;
+}
+
+/// A process crashing at a moment of the test's.
+struct Crash {};
+
+TEST(MonitorSession, AMonitorStartedAgainAfterACrashContinuesTheRecordAndSaysSo) {
+    ScriptedClock clock;
+    MonitorUnderTest monitor(test::scratchDir("monitor"));
+    RunScript run(monitor.air, clock, 12);
+    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    run.beacons(0, 0, 12, 9);  // converged after the crash: the circle stops at convergence
+    run.beacons(1, 0, 12, 9);
+    clock.at(RunScript::kStartNs + 6 * kTickNs + 30 * kMs, [] { throw Crash{}; });  // tick 5 sampled
+    EXPECT_THROW(monitor.run(clock), Crash);
+    ASSERT_FALSE(fs::exists(fs::path(monitor.options.outDir) / "summary.json"));
+
+    monitor.air.beacons.clear();
+    run.stateForALateJoiner();
+    monitor.options.resume = true;
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    EXPECT_EQ(monitor.air.portsMade, 2);
+    const std::string events = monitor.events();
+    EXPECT_NE(at(events, "monitor restarted restarts=1 record_until_tick=5"), std::string::npos) << events;
+    EXPECT_NE(at(events, "tick=9 converged alive=2"), std::string::npos) << "judged by the new one\n"
+                                                                         << events;
+    EXPECT_NE(at(events, "end converged"), std::string::npos) << events;
+    const std::string summary = monitor.summary();
+    EXPECT_NE(at(summary, "\"monitor_restarts\": 1"), std::string::npos) << summary;
+    EXPECT_NE(at(summary, "\"convergence_tick\": 9"), std::string::npos) << summary;
+    // One row a tick, as if the monitor had not died: it was dead for less than one.
+    const std::string metrics = fileText(fs::path(monitor.options.outDir) / "metrics.csv");
+    for (int tick = 0; tick <= 9; ++tick) {
+        EXPECT_NE(metrics.find("\n" + std::to_string(tick) + ","), std::string::npos) << tick << "\n"
+                                                                                      << metrics;
+    }
+    EXPECT_EQ(std::count(metrics.begin(), metrics.end(), '\n'), 1 + 10)
+        << "the header, then ticks 0 to 9 once";
 }
 
 }  // namespace

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "swarm/core/result.hpp"
 #include "swarm/core/area_grid.hpp"  // Vec2
+#include "swarm/core/result.hpp"
 #include "swarm/dds/heard.hpp"
 #include "swarm/dds/node.hpp"  // NetworkOptions
 #include "swarm/dds/sample_check.hpp"

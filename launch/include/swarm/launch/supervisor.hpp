@@ -59,6 +59,9 @@ class Supervisor {
 
 /// How a child ended, for a message: "status 3", or "SIGABRT" when a signal ended it.
 std::string howItEnded(const Supervisor::Child& child);
+/// Whether `child` crashed: a signal of its own making ended it (SIGABRT from a failed assertion, SIGSEGV,
+/// SIGBUS, SIGFPE, SIGILL), not one it was sent to stop it.
+bool crashed(const Supervisor::Child& child);
 
 /// What a child's log says of its end: the message of its last "[error]" line (spdlog's format); for a
 /// child a signal ended, its last line, since a failed assertion or an uncaught exception prints there
