@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,7 +31,7 @@ using test::participant;
 using test::ScriptedClock;
 
 const std::string kRunId = "run-test";
-constexpr long long kStartNs = kBootNs + 1'000 * kMs;  // tick 0
+constexpr long long kStartNs = kBootNs + 1'500 * kMs;  // tick 0
 constexpr long long kTickNs = 100 * kMs;               // circleRunControl's
 
 /// A process crashing at a moment of the test's.
@@ -100,7 +101,7 @@ class WorldScript {
     static dds::SenderKey world() { return dds::worldPrefix(kRunId, 0); }
 
     /// The run, its area and, once the agent has asked, robot 0 for the participant that asked; tick 0 at
-    /// kStartNs.
+    /// kStartNs, `atNs` at least 100 ms before the run control that says so.
     void announcesAt(long long atNs) {
         air_.clock.at(atNs, [this] {
             air_.here.arrived(world());
@@ -108,7 +109,9 @@ class WorldScript {
             sendArea();
         });
         air_.clock.at(atNs + 50 * kMs, [this] { assignRobot0(); });
-        air_.clock.at(kStartNs - 200 * kMs, [this] { says(control(msg::RunState::RUNNING), world()); });
+        // A second before tick 0, as the world's default start delay: more than an assembly beacon's period,
+        // so the agent has heard it by tick 0.
+        air_.clock.at(kStartNs - 1'000 * kMs, [this] { says(control(msg::RunState::RUNNING), world()); });
     }
 
     /// What a participant that comes once the run is under way hears of it, and robot 0 for it once it asks.
@@ -199,9 +202,12 @@ TEST(AgentSession, JoinsBeaconsUntilTickZeroTicksOnTheRunsClockAndEndsWithTheWor
     EXPECT_EQ(agent.air.joins.front().requested_id(), 0u);
     const std::vector<long long> ticks = agent.beaconTicks();
     ASSERT_FALSE(ticks.empty());
-    EXPECT_TRUE(std::is_sorted(ticks.begin(), ticks.end())) << "one beacon a tick, in order";
     EXPECT_GE(std::count(ticks.begin(), ticks.end(), 0), 2) << "assembly beacons before tick 0, and tick 0's";
-    EXPECT_EQ(ticks.back(), 11) << "the last tick before the stop";
+    const auto firstTicked = std::find_if(ticks.begin(), ticks.end(), [](long long t) { return t > 0; });
+    std::vector<long long> oneATick(11);
+    std::iota(oneATick.begin(), oneATick.end(), 1);
+    EXPECT_EQ(std::vector<long long>(firstTicked, ticks.end()), oneATick)
+        << "then one beacon a tick, ticks 1 to 11: the last before the stop";
     EXPECT_TRUE(std::all_of(agent.air.beacons.begin(), agent.air.beacons.end(),
                             [](const msg::Beacon& b) { return b.agent_id() == 0; }));
     ASSERT_FALSE(agent.air.telemetry.empty());
@@ -227,11 +233,13 @@ TEST(AgentSession, HearsAStartNeighbourBeforeTickZeroAndTellsTheWorld) {
     }
     ASSERT_NE(neighbour, 0u) << "robot 0 of the circle has a start neighbour";
     world.announcesAt(kBootNs + 100 * kMs);
-    clock.at(kBootNs + 300 * kMs, [&] {
+    // With the run's announcement (an agent told its id is ready once it has the run control and the map):
+    // the agent takes the beacon while the run still waits.
+    clock.at(kBootNs + 100 * kMs, [&] {
         agent.air.here.arrived(participant(2));
         world.assign(neighbour, participant(2), "its-token");
     });
-    clock.at(kBootNs + 400 * kMs, [&] {
+    clock.at(kBootNs + 100 * kMs, [&] {
         msg::Beacon b;
         b.agent_id(neighbour);
         b.x(starts[neighbour].x());
@@ -279,6 +287,7 @@ TEST(AgentSession, AJoinTheWorldNeverAnswersIsMadeAgainAsANewParticipantWithRejo
     EXPECT_GE(agent.air.portsMade, 2);
     ASSERT_GE(agent.air.joinsFrom.size(), 2u);
     EXPECT_EQ(agent.air.joinsFrom.front(), participant(20));
+    EXPECT_TRUE(agent.air.here.hasLeft(participant(20))) << "the first participant went";
     EXPECT_EQ(agent.air.joinsFrom.back(), participant(static_cast<std::uint8_t>(19 + agent.air.portsMade)))
         << "the last join from the last participant";
     EXPECT_TRUE(agent.air.beacons.empty()) << "no robot without the world's id";

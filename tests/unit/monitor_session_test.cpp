@@ -1,14 +1,16 @@
 // The monitor's session on ports and a clock of the test's own: a run heard, judged and written; a robot lost
 // to silence and heard again; strangers' samples refused and counted; the area's change; a world that
-// leaves for good; a participant made again on discovery servers; a monitor started again after a crash
-// that continues the record. In milliseconds, without processes or DDS.
+// leaves for good; a participant made again on discovery servers; a late joiner and a late beacon; a monitor
+// started again after a crash that continues the record. In milliseconds, without processes or DDS.
 #include "swarm/monitor/monitor_session.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -88,26 +90,28 @@ class RunScript {
     }
 
     /// Robot `id` beacons at each of the ticks [from, to] from where it stands, saying it has converged from
-    /// tick `convergedFrom` on.
-    void beacons(std::uint32_t id, int from, int to, int convergedFrom) {
+    /// tick `convergedFrom` on; each arrives `ageNs` after it was sent.
+    void beacons(std::uint32_t id, int from, int to, int convergedFrom, long long ageNs = kMs) {
         for (int t = from; t <= to; ++t) {
-            clock_.at(kStartNs + t * kTickNs + 10 * kMs, [this, id, t, convergedFrom] {
-                beaconOf(id, t, participant(static_cast<std::uint8_t>(id + 1)), t >= convergedFrom);
+            clock_.at(kStartNs + t * kTickNs + 10 * kMs, [this, id, t, convergedFrom, ageNs] {
+                beaconOf(id, t, participant(static_cast<std::uint8_t>(id + 1)), t >= convergedFrom, ageNs);
             });
         }
     }
 
-    /// A beacon for robot `id` of tick `tick` from participant `from`, where robot `id` stands.
-    void beaconOf(std::uint32_t id, int tick, const dds::SenderKey& from, bool converged) {
+    /// A beacon for robot `id` of tick `tick` from participant `from`, where robot `id` stands, sent
+    /// `ageNs` before it arrives now.
+    void beaconOf(std::uint32_t id, int tick, const dds::SenderKey& from, bool converged,
+                  long long ageNs = kMs) {
         msg::Beacon b;
         b.agent_id(id);
         b.x(id == 0 ? 40.0 : 60.0);
         b.y(50.0);
         b.tick(static_cast<std::uint32_t>(tick));
         b.seq(static_cast<std::uint32_t>(tick + 1));
-        b.stamp_ns(clock_.nowNs());
+        b.stamp_ns(clock_.nowNs() - ageNs);
         b.converged(converged);
-        air_.beacons.push_back({b, from, clock_.nowNs() + kMs});
+        air_.beacons.push_back({b, from, clock_.nowNs()});
     }
 
     /// What a participant that comes once the run is under way hears of it (durable state).
@@ -178,16 +182,29 @@ struct MonitorUnderTest {
     std::string summary() const { return fileText(fs::path(options.outDir) / "summary.json"); }
 };
 
+/// Each test: a monitor on the test's ports and clock, and the run its world announces 50 ms after boot.
+class MonitorSession : public ::testing::Test {
+  protected:
+    RunScript& announcedRun(int maxTicks) {
+        run_.emplace(monitor.air, clock, maxTicks);
+        run_->worldAnnouncesAt(kBootNs + 50 * kMs);
+        return *run_;
+    }
+
+    ScriptedClock clock;
+    MonitorUnderTest monitor{test::scratchDir("monitor")};
+
+  private:
+    std::optional<RunScript> run_;
+};
+
 /// Where `what` first comes in `text`, or npos.
 std::size_t at(const std::string& text, const std::string& what) {
     return text.find(what);
 }
 
-TEST(MonitorSession, HearsTwoRobotsJudgesTheirConvergenceAndWritesTheRunDirectory) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 8);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, HearsTwoRobotsJudgesTheirConvergenceAndWritesTheRunDirectory) {
+    RunScript& run = announcedRun(8);
     run.beacons(0, 0, 8, 2);
     run.beacons(1, 0, 8, 3);
     EXPECT_EQ(monitor.run(clock), app::kExitOk);
@@ -203,11 +220,8 @@ TEST(MonitorSession, HearsTwoRobotsJudgesTheirConvergenceAndWritesTheRunDirector
     EXPECT_FALSE(fs::exists(fs::path(monitor.options.outDir) / "monitor.state")) << "the summary holds it";
 }
 
-TEST(MonitorSession, ARobotSilentForLostAfterIsLostAndJoinsAgainWhenItIsHeard) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 14);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, ARobotSilentForLostAfterIsLostAndJoinsAgainWhenItIsHeard) {
+    RunScript& run = announcedRun(14);
     run.beacons(0, 0, 14, 99);
     run.beacons(1, 0, 3, 99);
     run.beacons(1, 9, 14, 99);  // silent for 500 ms: lost after 300
@@ -220,11 +234,8 @@ TEST(MonitorSession, ARobotSilentForLostAfterIsLostAndJoinsAgainWhenItIsHeard) {
     EXPECT_NE(at(events, "end not_converged"), std::string::npos) << events;
 }
 
-TEST(MonitorSession, AStrangersBeaconsAndRunControlAreRefusedCountedAndChangeNothing) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 8);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, AStrangersBeaconsAndRunControlAreRefusedCountedAndChangeNothing) {
+    RunScript& run = announcedRun(8);
     run.beacons(0, 0, 8, 2);
     run.beacons(1, 0, 8, 2);
     const dds::SenderKey stranger = participant(9);
@@ -244,11 +255,8 @@ TEST(MonitorSession, AStrangersBeaconsAndRunControlAreRefusedCountedAndChangeNot
     EXPECT_EQ(at(monitor.events(), "world stopped the run"), std::string::npos) << monitor.events();
 }
 
-TEST(MonitorSession, TheAreaTheWorldChangesIsRecordedAsANewVersionFromItsTick) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 8);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, TheAreaTheWorldChangesIsRecordedAsANewVersionFromItsTick) {
+    RunScript& run = announcedRun(8);
     run.beacons(0, 0, 8, 99);
     run.beacons(1, 0, 8, 99);
     int insideBefore = 0;
@@ -268,17 +276,18 @@ TEST(MonitorSession, TheAreaTheWorldChangesIsRecordedAsANewVersionFromItsTick) {
     const std::string metrics = fileText(fs::path(monitor.options.outDir) / "metrics.csv");
     const std::string before = "," + std::to_string(insideBefore) + ",0\n";
     const std::string after = "," + std::to_string(insideBefore + 1) + ",1\n";
-    EXPECT_NE(metrics.find(before, metrics.find("\n3,")), std::string::npos) << metrics;
-    EXPECT_LT(metrics.find(before, metrics.find("\n3,")), metrics.find("\n4,")) << metrics;
-    EXPECT_LT(metrics.find("\n4,"), metrics.find(after)) << metrics;
+    const auto rowOf = [&](int tick) {
+        const std::size_t start = metrics.find("\n" + std::to_string(tick) + ",");
+        return start == std::string::npos ? std::string()
+                                          : metrics.substr(start, metrics.find('\n', start + 1) - start + 1);
+    };
+    EXPECT_TRUE(rowOf(3).ends_with(before)) << metrics;
+    EXPECT_TRUE(rowOf(4).ends_with(after)) << metrics;
     EXPECT_TRUE(fs::exists(fs::path(monitor.options.outDir) / "areas" / "v1.pgm"));
 }
 
-TEST(MonitorSession, AWorldThatLeavesForGoodLeavesTheRunUnjudgedAndItEndsFailedByItsClock) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 8);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, AWorldThatLeavesForGoodLeavesTheRunUnjudgedAndItEndsFailedByItsClock) {
+    RunScript& run = announcedRun(8);
     run.beacons(0, 0, 8, 5);
     run.beacons(1, 0, 8, 5);
     clock.at(RunScript::kStartNs + 3 * kTickNs, [&] { monitor.air.here.left(RunScript::world()); });
@@ -291,12 +300,9 @@ TEST(MonitorSession, AWorldThatLeavesForGoodLeavesTheRunUnjudgedAndItEndsFailedB
     EXPECT_GE(clock.nowNs(), RunScript::kStartNs + 8 * kTickNs + 5'000 * kMs) << "the stop's grace";
 }
 
-TEST(MonitorSession, OnDiscoveryServersARobotNotHeardAgainMakesTheParticipantAgainWhichHearsIt) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
+TEST_F(MonitorSession, OnDiscoveryServersARobotNotHeardAgainMakesTheParticipantAgainWhichHearsIt) {
     monitor.options.network.discoveryServers = {"127.0.0.1:11811"};
-    RunScript run(monitor.air, clock, 100);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+    RunScript& run = announcedRun(100);
     run.beacons(0, 0, 100, 99);
     run.beacons(1, 0, 3, 99);
     // Robot 1 is heard again only once the monitor has new ports: what a server's dispose leaves a client.
@@ -318,14 +324,32 @@ TEST(MonitorSession, OnDiscoveryServersARobotNotHeardAgainMakesTheParticipantAga
     EXPECT_NE(events.find("rejoin agent=1", madeAgain), std::string::npos) << events;
 }
 
+/// The number after `"key": ` in `json`, or NaN.
+double jsonNumber(const std::string& json, const std::string& key) {
+    const std::size_t at = json.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::nan("") : std::stod(json.substr(at + key.size() + 4));
+}
+
+TEST_F(MonitorSession, ARobotFirstHeardAfterTickZeroJoinsLateAndALateBeaconsAgeIsCounted) {
+    RunScript& run = announcedRun(8);
+    run.beacons(0, 0, 4, 99);
+    run.beacons(0, 5, 8, 99, 250 * kMs);  // late by 250 ms from tick 5 on: 4 of its 9 beacons
+    run.beacons(1, 3, 8, 99);             // first heard at tick 3
+    EXPECT_EQ(monitor.run(clock), app::kExitOk);
+    const std::string events = monitor.events();
+    EXPECT_NE(at(events, "join agent=1 late=1"), std::string::npos) << events;
+    EXPECT_EQ(at(events, "join agent=0 late=1"), std::string::npos) << events;
+    const std::string summary = monitor.summary();
+    EXPECT_NEAR(jsonNumber(summary, "beacon_age_p50_ms"), 1.0, 1e-6) << summary;
+    EXPECT_NEAR(jsonNumber(summary, "beacon_age_p99_ms"), 250.0, 1e-6) << "the late ones\n" << summary;
+    EXPECT_EQ(at(events, "lost agent"), std::string::npos) << "late is not lost\n" << events;
+}
+
 /// A process crashing at a moment of the test's.
 struct Crash {};
 
-TEST(MonitorSession, AMonitorStartedAgainAfterACrashContinuesTheRecordAndSaysSo) {
-    ScriptedClock clock;
-    MonitorUnderTest monitor(test::scratchDir("monitor"));
-    RunScript run(monitor.air, clock, 12);
-    run.worldAnnouncesAt(kBootNs + 50 * kMs);
+TEST_F(MonitorSession, AMonitorStartedAgainAfterACrashContinuesTheRecordAndSaysSo) {
+    RunScript& run = announcedRun(12);
     run.beacons(0, 0, 12, 9);  // converged after the crash: the circle stops at convergence
     run.beacons(1, 0, 12, 9);
     clock.at(RunScript::kStartNs + 6 * kTickNs + 30 * kMs, [] { throw Crash{}; });  // tick 5 sampled
