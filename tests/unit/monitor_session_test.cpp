@@ -79,12 +79,7 @@ class RunScript {
             air_.here.arrived(participant(2));
             worldSays(control(msg::RunState::WAITING));
             sendArea(0);
-            for (std::uint32_t id = 0; id < 2; ++id) {
-                msg::Assignment a;
-                a.agent_id(id);
-                a.participant(participant(static_cast<std::uint8_t>(id + 1)));
-                air_.state.assignments.push_back({a, world(), clock_.nowNs()});
-            }
+            assignBoth();
         });
         clock_.at(kStartNs - 100 * kMs, [this] { worldSays(control(msg::RunState::RUNNING)); });
     }
@@ -118,6 +113,11 @@ class RunScript {
     void stateForALateJoiner() {
         worldSays(control(msg::RunState::RUNNING));
         sendArea(0);
+        assignBoth();
+    }
+
+    /// Robots 0 and 1 are participants 1's and 2's.
+    void assignBoth() {
         for (std::uint32_t id = 0; id < 2; ++id) {
             msg::Assignment a;
             a.agent_id(id);
